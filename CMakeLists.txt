@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.18)
+project(camsync VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+if(DEFINED SKBUILD_PROJECT_NAME)
+  set(camsync_python_default ON)
+else()
+  set(camsync_python_default OFF)
+endif()
+option(CAMSYNC_BUILD_PYTHON "Build the Python extension (on under scikit-build-core)" ${camsync_python_default})
+option(CAMSYNC_BUILD_EXAMPLES "Build the C++ example and benchmark programs" ON)
+
+# The core library: solvers and their numerical utilities, usable without Python.
+add_library(camsync
+  cpp/camsync/util/normalization.cc
+  cpp/camsync/util/polynomial.cc
+  cpp/camsync/solvers/f_7pt.cc
+  cpp/camsync/solvers/f_8pt.cc
+  cpp/camsync/solvers/f_beta_8pt.cc
+  cpp/camsync/solvers/f_beta_9pt.cc
+  cpp/camsync/solvers/h_4pt.cc
+  cpp/camsync/solvers/h_beta_5pt.cc
+)
+target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
+target_link_libraries(camsync PUBLIC Eigen3::Eigen)
+target_compile_options(camsync PRIVATE -Wall -Wextra)
+
+# Random exact problem instances and the solver benchmark (stability and runtime).
+add_library(camsync_benchmark
+  benchmark/problem_generator.cc
+  benchmark/solver_benchmark.cc
+)
+target_include_directories(camsync_benchmark PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(camsync_benchmark PUBLIC camsync)
+
+if(CAMSYNC_BUILD_EXAMPLES AND NOT CAMSYNC_BUILD_PYTHON)
+  add_executable(camsync_example cpp/examples/solve_example.cc)
+  target_link_libraries(camsync_example PRIVATE camsync)
+  add_executable(camsync_benchmark_solvers benchmark/main.cc)
+  target_link_libraries(camsync_benchmark_solvers PRIVATE camsync_benchmark)
+endif()
+
+if(CAMSYNC_BUILD_PYTHON)
+  find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/benchmark.cc)
+  target_link_libraries(_core PRIVATE camsync camsync_benchmark)
+  install(TARGETS _core LIBRARY DESTINATION camsync)
+endif()

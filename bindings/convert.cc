@@ -1,0 +1,72 @@
+#include "convert.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace camsync::bindings {
+
+Points2D to_points(const InputArray &array, const char *name, size_t min_points, bool exact) {
+    if (array.ndim() != 2 || array.shape(1) != 2)
+        throw nb::value_error((std::string(name) + " must have shape (n, 2), got " + std::to_string(array.ndim()) +
+                               " dimension(s)" + (array.ndim() == 2 ? " with " + std::to_string(array.shape(1)) + " columns" : ""))
+                                  .c_str());
+    const size_t n = array.shape(0);
+    if (exact ? n != min_points : n < min_points)
+        throw nb::value_error((std::string(name) + " needs " + (exact ? "exactly " : "at least ") +
+                               std::to_string(min_points) + " points, got " + std::to_string(n))
+                                  .c_str());
+    Points2D points(n);
+    const double *data = array.data();
+    for (size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(data[2 * i]) || !std::isfinite(data[2 * i + 1]))
+            throw nb::value_error((std::string(name) + " has a non-finite value in row " + std::to_string(i)).c_str());
+        points[i] = Eigen::Vector2d(data[2 * i], data[2 * i + 1]);
+    }
+    return points;
+}
+
+void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v) {
+    if (x1.size() != x2.size() || (v && v->size() != x1.size()))
+        throw nb::value_error(("x1, x2" + std::string(v ? " and v" : "") + " must have the same number of rows, got " +
+                               std::to_string(x1.size()) + ", " + std::to_string(x2.size()) +
+                               (v ? ", " + std::to_string(v->size()) : std::string()))
+                                  .c_str());
+}
+
+namespace {
+
+template <size_t N>
+nb::object owned_array(const double *values, size_t count, const size_t (&shape)[N]) {
+    double *data = new double[count > 0 ? count : 1];
+    if (count > 0) std::memcpy(data, values, count * sizeof(double));
+    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<double *>(p); });
+    return nb::cast(nb::ndarray<nb::numpy, double>(data, N, shape, owner));
+}
+
+}  // namespace
+
+nb::object to_models(const std::vector<Matrix3> &models) {
+    std::vector<double> values;
+    values.reserve(9 * models.size());
+    for (const Matrix3 &M : models)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) values.push_back(M(r, c));
+    const size_t shape[3] = {models.size(), 3, 3};
+    return owned_array(values.data(), values.size(), shape);
+}
+
+nb::object to_betas(const std::vector<double> &betas) {
+    const size_t shape[1] = {betas.size()};
+    return owned_array(betas.data(), betas.size(), shape);
+}
+
+nb::object to_points_array(const Points2D &points) {
+    std::vector<double> values;
+    values.reserve(2 * points.size());
+    for (const auto &p : points) values.insert(values.end(), {p.x(), p.y()});
+    const size_t shape[2] = {points.size(), 2};
+    return owned_array(values.data(), values.size(), shape);
+}
+
+}  // namespace camsync::bindings

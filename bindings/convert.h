@@ -1,0 +1,31 @@
+// Conversions between numpy arrays and the core's types, with the input checks every solver shares.
+#pragma once
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <string>
+#include <vector>
+
+#include "camsync/types.h"
+
+namespace camsync::bindings {
+
+namespace nb = nanobind;
+
+// A C-contiguous float64 array; the Python layer converts other inputs before calling.
+using InputArray = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
+
+// Checks that `array` has shape (n, 2) with finite entries and n >= min_points (exactly
+// min_points when exact), raising ValueError naming `name` otherwise, and copies it.
+Points2D to_points(const InputArray &array, const char *name, size_t min_points, bool exact);
+
+// Checks that x1, x2 (and v when given) have the same number of rows.
+void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v);
+
+// Solutions as numpy arrays: models (k, 3, 3) and betas (k,).
+nb::object to_models(const std::vector<Matrix3> &models);
+nb::object to_betas(const std::vector<double> &betas);
+nb::object to_points_array(const Points2D &points);  // (n, 2)
+
+}  // namespace camsync::bindings

@@ -1,0 +1,84 @@
+// Bindings of the minimal and classical solvers, one to one with the C++ names.
+#include <nanobind/stl/string.h>
+
+#include <functional>
+
+#include "camsync/camsync.h"
+#include "convert.h"
+
+namespace camsync::bindings {
+
+namespace {
+
+nb::tuple solve_time_shift(const InputArray &x1, const InputArray &x2, const InputArray &v, size_t points,
+                           const std::function<int(const Points2D &, const Points2D &, const Points2D &,
+                                                   std::vector<Matrix3> *, std::vector<double> *)> &solver) {
+    const Points2D p1 = to_points(x1, "x1", points, true), p2 = to_points(x2, "x2", points, true),
+                   pv = to_points(v, "v", points, true);
+    std::vector<Matrix3> models;
+    std::vector<double> betas;
+    {
+        nb::gil_scoped_release release;
+        solver(p1, p2, pv, &models, &betas);
+    }
+    return nb::make_tuple(to_models(models), to_betas(betas));
+}
+
+nb::object solve_classical(const InputArray &x1, const InputArray &x2, size_t points, bool exact,
+                           int (*solver)(const Points2D &, const Points2D &, std::vector<Matrix3> *)) {
+    const Points2D p1 = to_points(x1, "x1", points, exact), p2 = to_points(x2, "x2", points, exact);
+    check_same_length(p1, p2, nullptr);
+    std::vector<Matrix3> models;
+    {
+        nb::gil_scoped_release release;
+        solver(p1, p2, &models);
+    }
+    return to_models(models);
+}
+
+RootFinder parse_root_finder(const std::string &name) {
+    if (name == "sturm") return RootFinder::kBracketing;
+    if (name == "companion") return RootFinder::kCompanion;
+    throw nb::value_error(("root_finder must be 'sturm' or 'companion', got '" + name + "'").c_str());
+}
+
+}  // namespace
+
+void bind_solvers(nb::module_ &m) {
+    m.def(
+        "f_beta_8pt",
+        [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &root_finder) {
+            const RootFinder finder = parse_root_finder(root_finder);
+            return solve_time_shift(x1, x2, v, 8, [finder](auto &a, auto &b, auto &c, auto *m, auto *t) {
+                return f_beta_8pt(a, b, c, m, t, finder);
+            });
+        },
+        nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("root_finder") = "sturm");
+    m.def(
+        "f_beta_9pt",
+        [](const InputArray &x1, const InputArray &x2, const InputArray &v, bool enforce_rank2) {
+            return solve_time_shift(x1, x2, v, 9, [enforce_rank2](auto &a, auto &b, auto &c, auto *m, auto *t) {
+                return f_beta_9pt(a, b, c, m, t, enforce_rank2);
+            });
+        },
+        nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("enforce_rank2") = false);
+    m.def(
+        "h_beta_5pt",
+        [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &method) {
+            if (method != "elimination" && method != "gep")
+                throw nb::value_error(("method must be 'elimination' or 'gep', got '" + method + "'").c_str());
+            return solve_time_shift(x1, x2, v, 5, method == "gep" ? h_beta_5pt_gep : h_beta_5pt);
+        },
+        nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("method") = "elimination");
+    m.def(
+        "f_7pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 7, true, f_7pt); },
+        nb::arg("x1"), nb::arg("x2"));
+    m.def(
+        "f_8pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 8, false, f_8pt); },
+        nb::arg("x1"), nb::arg("x2"));
+    m.def(
+        "h_4pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 4, false, h_4pt); },
+        nb::arg("x1"), nb::arg("x2"));
+}
+
+}  // namespace camsync::bindings

@@ -1,0 +1,11 @@
+// The camsync C++ core: two-view geometry of unsynchronized cameras.
+// Conventions (time model j = rho * i + beta, F/H direction, units): docs/CONVENTIONS.md.
+#pragma once
+
+#include "camsync/solvers/f_7pt.h"
+#include "camsync/solvers/f_8pt.h"
+#include "camsync/solvers/f_beta_8pt.h"
+#include "camsync/solvers/f_beta_9pt.h"
+#include "camsync/solvers/h_4pt.h"
+#include "camsync/solvers/h_beta_5pt.h"
+#include "camsync/types.h"

@@ -1,0 +1,153 @@
+#include "camsync/solvers/f_beta_8pt.h"
+
+#include <Eigen/Dense>
+
+#include "camsync/solvers/solutions.h"
+#include "camsync/util/normalization.h"
+#include "camsync/util/pencil.h"
+
+namespace camsync {
+namespace {
+
+// c += scale * a * b for polynomials a (degree da) and b (degree db).
+void multiply_add(const double *a, int da, const double *b, int db, double scale, double *c) {
+    for (int i = 0; i <= da; ++i)
+        for (int j = 0; j <= db; ++j) c[i + j] += scale * a[i] * b[j];
+}
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+// The unit null vector of a 5x6 matrix of rank 5: the last column of Q in P^T = Q R, by five
+// Householder reflections (Eigen's HouseholderQR forms all of Q, several times slower here).
+Vector6 unit_null_vector(const Eigen::Matrix<double, 5, 6> &P) {
+    Eigen::Matrix<double, 6, 5> A = P.transpose();
+    Vector6 reflectors[5];
+    for (int k = 0; k < 5; ++k) {
+        Vector6 &w = reflectors[k];
+        w.setZero();
+        w.tail(6 - k) = A.col(k).tail(6 - k);
+        const double norm = w.norm();
+        if (norm == 0.0) continue;
+        w(k) += w(k) >= 0.0 ? norm : -norm;
+        w /= w.norm();
+        for (int j = k + 1; j < 5; ++j) A.col(j) -= 2.0 * w.dot(A.col(j)) * w;
+    }
+    Vector6 q = Vector6::Unit(5);
+    for (int k = 4; k >= 0; --k) q -= 2.0 * reflectors[k].dot(q) * reflectors[k];
+    return q;
+}
+
+// The constraints after eliminating F's third row: P(beta) g = 0 with P = P0 + beta P1 (5x6) for
+// the first two rows g, and h = -(W0 + beta W1) g for the third row.
+struct ReducedSystem {
+    Eigen::Matrix<double, 5, 6> P0, P1;
+    Eigen::Matrix<double, 3, 6> W0, W1;
+
+    // F(beta) straight from the data (g: the unit null vector of P(beta), oriented along
+    // `orientation`), more accurate than the cofactor polynomials near clustered roots.
+    Matrix3 fundamental(double beta, const Vector6 &orientation) const {
+        Vector6 g = unit_null_vector(P0 + beta * P1);
+        if (g.dot(orientation) < 0.0) g = -g;
+        const Eigen::Vector3d h = -(W0 + beta * W1) * g;
+        Matrix3 F;
+        F << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
+        return F;
+    }
+};
+
+// F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
+// roots amplify; where the root's condition number says so, Newton steps on det F(beta) evaluated
+// from the data (with the polynomial's slope) polish it.
+double polish_root(const ReducedSystem &system, const double g[6][6], const double h[3][7], const double *det,
+                   double beta, Matrix3 *F) {
+    Vector6 orientation;
+    for (int k = 0; k < 6; ++k) orientation(k) = evaluate_polynomial(g[k], 5, beta);
+    double slope = 0.0, magnitude = 0.0;
+    for (int k = 16; k >= 1; --k) slope = slope * beta + k * det[k];
+    for (int k = 16; k >= 0; --k) magnitude = magnitude * std::abs(beta) + std::abs(det[k]);
+    if (magnitude < 1e4 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
+        *F << orientation(0), orientation(1), orientation(2), orientation(3), orientation(4), orientation(5),
+            evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
+        return beta;
+    }
+    const double cofactor_scale = std::pow(orientation.norm(), 3);
+    *F = system.fundamental(beta, orientation);
+    double residual = std::abs(F->determinant());
+    if (!(std::abs(slope) > 0.0)) return beta;
+    for (int iteration = 0; iteration < 3; ++iteration) {
+        const double next = beta - F->determinant() * cofactor_scale / slope;
+        const Matrix3 F_next = system.fundamental(next, orientation);
+        const double next_residual = std::abs(F_next.determinant());
+        if (!(next_residual < residual)) break;
+        beta = next;
+        *F = F_next;
+        residual = next_residual;
+    }
+    return beta;
+}
+
+}  // namespace
+
+int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
+               std::vector<double> *betas, RootFinder root_finder) {
+    Normalization n1, n2;
+    if (!hartley_normalization(x1.data(), 8, &n1) || !hartley_normalization(x2.data(), 8, &n2)) return 0;
+    const double v_scale = velocity_scale(v.data(), 8, n2);
+
+    // Rows of the constraint in vec(F) (row-major): beta-free part B0 + beta * B1 on F's first two
+    // rows, and X1 (no beta) on its third row.
+    Eigen::Matrix<double, 8, 6> B0, B1;
+    Eigen::Matrix<double, 8, 3> X1;
+    for (int i = 0; i < 8; ++i) {
+        const Eigen::Vector3d a = n1.apply(x1[i]).homogeneous();
+        const Eigen::Vector2d u = n2.apply(x2[i]);
+        const Eigen::Vector2d w = n2.scale * v[i] / v_scale;
+        B0.row(i) << u.x() * a.transpose(), u.y() * a.transpose();
+        B1.row(i) << w.x() * a.transpose(), w.y() * a.transpose();
+        X1.row(i) = a.transpose();
+    }
+    const Eigen::HouseholderQR<Eigen::Matrix<double, 8, 3>> qr(X1);
+    const Eigen::Matrix3d R = qr.matrixQR().topLeftCorner<3, 3>().triangularView<Eigen::Upper>();
+    if (!(std::abs(R(2, 2)) > 1e-10 * std::abs(R(0, 0)))) return 0;  // collinear x1: no unique F
+    const Eigen::Matrix<double, 8, 6> QtB0 = qr.householderQ().transpose() * B0;
+    const Eigen::Matrix<double, 8, 6> QtB1 = qr.householderQ().transpose() * B1;
+    // Third row of F: h = -X1^+ (B0 + beta B1) g; the remaining 5 equations constrain g alone.
+    ReducedSystem system;
+    system.W0 = R.triangularView<Eigen::Upper>().solve(QtB0.topRows<3>());
+    system.W1 = R.triangularView<Eigen::Upper>().solve(QtB1.topRows<3>());
+    system.P0 = QtB0.bottomRows<5>();
+    system.P1 = QtB1.bottomRows<5>();
+    const auto &W0 = system.W0, &W1 = system.W1;
+
+    double g[6][6];  // F's first two rows, degree 5 each
+    pencil_minors<5, 6>(system.P0, system.P1, &g[0][0]);
+    double h[3][7] = {};  // F's third row, degree 6 each
+    for (int m = 0; m < 3; ++m)
+        for (int k = 0; k < 6; ++k) {
+            for (int d = 0; d <= 5; ++d) {
+                h[m][d] -= W0(m, k) * g[k][d];
+                h[m][d + 1] -= W1(m, k) * g[k][d];
+            }
+        }
+    // det F = row3 . (row1 x row2)
+    double cross[3][11] = {};
+    for (int m = 0; m < 3; ++m) {
+        const int a = (m + 1) % 3, b = (m + 2) % 3;
+        multiply_add(g[a], 5, g[3 + b], 5, 1.0, cross[m]);
+        multiply_add(g[b], 5, g[3 + a], 5, -1.0, cross[m]);
+    }
+    double det[17] = {};
+    for (int m = 0; m < 3; ++m) multiply_add(h[m], 6, cross[m], 10, 1.0, det);
+
+    double roots[16];
+    const int n_roots = real_roots(det, 16, roots, root_finder);
+    int n_solutions = 0;
+    for (int r = 0; r < n_roots; ++r) {
+        Matrix3 Fn;
+        const double beta = polish_root(system, g, h, det, roots[r], &Fn);
+        n_solutions += append_solution(denormalize_fundamental(Fn, n1, n2), beta / v_scale, models, betas);
+    }
+    return n_solutions;
+}
+
+}  // namespace camsync

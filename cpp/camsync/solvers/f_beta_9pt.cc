@@ -1,0 +1,69 @@
+#include "camsync/solvers/f_beta_9pt.h"
+
+#include <Eigen/Dense>
+
+#include "camsync/solvers/solutions.h"
+#include "camsync/util/normalization.h"
+
+namespace camsync {
+namespace {
+
+Matrix3 nearest_rank2(const Matrix3 &F) {
+    const Eigen::JacobiSVD<Matrix3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d sigma = svd.singularValues();
+    sigma(2) = 0.0;
+    return svd.matrixU() * sigma.asDiagonal() * svd.matrixV().transpose();
+}
+
+}  // namespace
+
+int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
+               std::vector<double> *betas, bool enforce_rank2) {
+    Normalization n1, n2;
+    if (!hartley_normalization(x1.data(), 9, &n1) || !hartley_normalization(x2.data(), 9, &n2)) return 0;
+    const double v_scale = velocity_scale(v.data(), 9, n2);
+
+    Eigen::Matrix<double, 9, 6> B0, B1;  // on F's first two rows, as in f_beta_8pt
+    Eigen::Matrix<double, 9, 3> X1;      // on F's third row
+    for (int i = 0; i < 9; ++i) {
+        const Eigen::Vector3d a = n1.apply(x1[i]).homogeneous();
+        const Eigen::Vector2d u = n2.apply(x2[i]);
+        const Eigen::Vector2d w = n2.scale * v[i] / v_scale;
+        B0.row(i) << u.x() * a.transpose(), u.y() * a.transpose();
+        B1.row(i) << w.x() * a.transpose(), w.y() * a.transpose();
+        X1.row(i) = a.transpose();
+    }
+    const Eigen::HouseholderQR<Eigen::Matrix<double, 9, 3>> qr(X1);
+    const Eigen::Matrix3d R = qr.matrixQR().topLeftCorner<3, 3>().triangularView<Eigen::Upper>();
+    if (!(std::abs(R(2, 2)) > 1e-10 * std::abs(R(0, 0)))) return 0;  // collinear x1
+    const Eigen::Matrix<double, 9, 6> QtB0 = qr.householderQ().transpose() * B0;
+    const Eigen::Matrix<double, 9, 6> QtB1 = qr.householderQ().transpose() * B1;
+    const Eigen::Matrix<double, 3, 6> W0 = R.triangularView<Eigen::Upper>().solve(QtB0.topRows<3>());
+    const Eigen::Matrix<double, 3, 6> W1 = R.triangularView<Eigen::Upper>().solve(QtB1.topRows<3>());
+    const Eigen::Matrix<double, 6, 6> A = QtB0.bottomRows<6>(), B = QtB1.bottomRows<6>();
+
+    // (A + beta B) g = 0. With beta = shift + t: (A + shift B)^-1 B g = mu g, t = -1 / mu.
+    // The shift is an arbitrary value unlikely to be a solution; a second one covers that case.
+    for (const double shift : {0.3183098861837907, -0.7071067811865476}) {
+        const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(A + shift * B);
+        if (!(lu.rcond() > 1e-12)) continue;
+        const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> eig(lu.solve(B));
+        if (eig.info() != Eigen::Success) return 0;
+        int n_solutions = 0;
+        for (int k = 0; k < 6; ++k) {
+            const std::complex<double> mu = eig.eigenvalues()(k);
+            if (std::abs(mu.imag()) > 1e-8 * std::abs(mu) || std::abs(mu.real()) < 1e-12) continue;
+            const double beta = shift - 1.0 / mu.real();
+            const Eigen::Matrix<double, 6, 1> g = eig.eigenvectors().col(k).real();
+            const Eigen::Vector3d h = -(W0 + beta * W1) * g;
+            Matrix3 Fn;
+            Fn << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
+            if (enforce_rank2) Fn = nearest_rank2(Fn);
+            n_solutions += append_solution(denormalize_fundamental(Fn, n1, n2), beta / v_scale, models, betas);
+        }
+        return n_solutions;
+    }
+    return 0;
+}
+
+}  // namespace camsync

@@ -1,0 +1,18 @@
+"""camsync: two-view geometry of unsynchronized cameras.
+
+Given 2D trajectories of moving points seen by two cameras, camsync estimates the time shift
+beta (and time scale rho) between the streams together with the fundamental matrix F or the
+homography H. Camera 1 samples at integer frames i, camera 2 at frames j; the clocks are related
+by j = rho * i + beta, beta in frames of camera 2. See docs/CONVENTIONS.md.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import solvers
+
+try:
+    __version__ = version("camsync")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0.0.0"
+
+__all__ = ["solvers", "__version__"]

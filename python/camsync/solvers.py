@@ -1,0 +1,79 @@
+"""Minimal and classical solvers, following docs/CONVENTIONS.md.
+
+Inputs are (n, 2) arrays of pixel coordinates: ``x1`` camera-1 samples s_i, ``x2`` camera-2
+points u_i at the linearisation point, ``v`` camera-2 velocities in pixels per frame. The
+time-shift solvers find F (or H) and beta with
+
+    (x2_i + beta * v_i)^T F x1_i = 0        or        H x1_i ~ x2_i + beta * v_i,
+
+beta in frames of camera 2 (the correction to the current shift estimate). They return
+``models`` of shape (k, 3, 3), unit Frobenius norm, and ``betas`` of shape (k,): every real
+solution, k = 0 when there is none. Classical solvers return ``models`` only.
+
+Bad input (wrong shapes, too few points, NaN or inf) raises ValueError. Degenerate but
+well-shaped input (collinear or repeated points, zero velocities) returns zero or more finite
+solutions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt"]
+
+
+def _as_float64(array, name: str) -> np.ndarray:
+    """A C-contiguous float64 view or copy of `array`; ValueError when it is not numeric."""
+    if type(array) is np.ndarray and array.dtype == np.float64 and array.flags.c_contiguous:
+        return array  # the common case costs nothing
+    try:
+        return np.ascontiguousarray(array, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"{name} must be a numeric array of shape (n, 2): {error}") from None
+
+
+def f_beta_8pt(x1, x2, v, *, root_finder: str = "sturm") -> tuple[np.ndarray, np.ndarray]:
+    """F and time shift from exactly 8 correspondences: up to 16 real solutions.
+
+    Solves (x2_i + beta v_i)^T F x1_i = 0 with det F = 0. beta is the hidden variable: det F(beta)
+    is a degree-16 polynomial whose real roots are found with Sturm sequences
+    (``root_finder="sturm"``) or from the companion matrix (``"companion"``, the slower reference).
+    """
+    return _core.f_beta_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), root_finder)
+
+
+def f_beta_9pt(x1, x2, v, *, enforce_rank2: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """F and time shift from exactly 9 correspondences as a generalized eigenproblem: up to 6.
+
+    (M1 + beta M2) f = 0 reduced to 6x6 (three eigenvalues of the 9x9 pencil are infinite). F solves
+    the 9 linear equations and is in general not of rank 2; ``enforce_rank2=True`` returns the
+    nearest rank-2 matrix instead.
+    """
+    return _core.f_beta_9pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), enforce_rank2)
+
+
+def h_beta_5pt(x1, x2, v, *, method: str = "elimination") -> tuple[np.ndarray, np.ndarray]:
+    """H and time shift from 4.5 correspondences (pass exactly 5 points): up to 3 solutions.
+
+    Uses both equations of points 1-4 and the x-equation of point 5. ``method="elimination"``:
+    the paper's elimination to a 3x3 problem (a cubic in beta); ``"gep"``: the 9x9 generalized
+    eigenvalue problem solved by QZ, the slower reference.
+    """
+    return _core.h_beta_5pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), method)
+
+
+def f_7pt(x1, x2) -> np.ndarray:
+    """The classical 7-point fundamental matrix (exactly 7 points, no time shift): 1 or 3 models."""
+    return _core.f_7pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+
+
+def f_8pt(x1, x2) -> np.ndarray:
+    """The normalized 8-point fundamental matrix, least squares on n >= 8 points, rank 2."""
+    return _core.f_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+
+
+def h_4pt(x1, x2) -> np.ndarray:
+    """The normalized DLT homography, least squares on n >= 4 points."""
+    return _core.h_4pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
