@@ -4,6 +4,7 @@
 
 #include "camsync/solvers/solutions.h"
 #include "camsync/util/normalization.h"
+#include "camsync/util/null_vector.h"
 #include "camsync/util/pencil.h"
 
 namespace camsync {
@@ -17,26 +18,6 @@ void multiply_add(const double *a, int da, const double *b, int db, double scale
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-// The unit null vector of a 5x6 matrix of rank 5: the last column of Q in P^T = Q R, by five
-// Householder reflections (Eigen's HouseholderQR forms all of Q, several times slower here).
-Vector6 unit_null_vector(const Eigen::Matrix<double, 5, 6> &P) {
-    Eigen::Matrix<double, 6, 5> A = P.transpose();
-    Vector6 reflectors[5];
-    for (int k = 0; k < 5; ++k) {
-        Vector6 &w = reflectors[k];
-        w.setZero();
-        w.tail(6 - k) = A.col(k).tail(6 - k);
-        const double norm = w.norm();
-        if (norm == 0.0) continue;
-        w(k) += w(k) >= 0.0 ? norm : -norm;
-        w /= w.norm();
-        for (int j = k + 1; j < 5; ++j) A.col(j) -= 2.0 * w.dot(A.col(j)) * w;
-    }
-    Vector6 q = Vector6::Unit(5);
-    for (int k = 4; k >= 0; --k) q -= 2.0 * reflectors[k].dot(q) * reflectors[k];
-    return q;
-}
-
 // The constraints after eliminating F's third row: P(beta) g = 0 with P = P0 + beta P1 (5x6) for
 // the first two rows g, and h = -(W0 + beta W1) g for the third row.
 struct ReducedSystem {
@@ -46,7 +27,7 @@ struct ReducedSystem {
     // F(beta) straight from the data (g: the unit null vector of P(beta), oriented along
     // `orientation`), more accurate than the cofactor polynomials near clustered roots.
     Matrix3 fundamental(double beta, const Vector6 &orientation) const {
-        Vector6 g = unit_null_vector(P0 + beta * P1);
+        Vector6 g = unit_null_vector<5, 6>(Eigen::Matrix<double, 5, 6>(P0 + beta * P1));
         if (g.dot(orientation) < 0.0) g = -g;
         const Eigen::Vector3d h = -(W0 + beta * W1) * g;
         Matrix3 F;

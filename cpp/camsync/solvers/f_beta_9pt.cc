@@ -4,6 +4,7 @@
 
 #include "camsync/solvers/solutions.h"
 #include "camsync/util/normalization.h"
+#include "camsync/util/null_vector.h"
 
 namespace camsync {
 namespace {
@@ -47,14 +48,15 @@ int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
     for (const double shift : {0.3183098861837907, -0.7071067811865476}) {
         const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(A + shift * B);
         if (!(lu.rcond() > 1e-12)) continue;
-        const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> eig(lu.solve(B));
+        const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> eig(lu.solve(B), false);
         if (eig.info() != Eigen::Success) return 0;
         int n_solutions = 0;
         for (int k = 0; k < 6; ++k) {
             const std::complex<double> mu = eig.eigenvalues()(k);
             if (std::abs(mu.imag()) > 1e-8 * std::abs(mu) || std::abs(mu.real()) < 1e-12) continue;
             const double beta = shift - 1.0 / mu.real();
-            const Eigen::Matrix<double, 6, 1> g = eig.eigenvectors().col(k).real();
+            // The eigenvector as the null vector of A + beta B: cheaper than Eigen's eigenvectors.
+            const Eigen::Matrix<double, 6, 1> g = unit_null_vector<6, 6>(Eigen::Matrix<double, 6, 6>(A + beta * B));
             const Eigen::Vector3d h = -(W0 + beta * W1) * g;
             Matrix3 Fn;
             Fn << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);

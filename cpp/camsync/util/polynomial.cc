@@ -75,8 +75,9 @@ struct SturmChain {
             const double *a = coefficients[length - 2], *b = coefficients[length - 1];
             const int da = degrees[length - 2], db = degrees[length - 1];
             for (int k = 0; k <= da; ++k) r[k] = a[k];
+            const double inverse_lead = 1.0 / b[db];
             for (int k = da; k >= db; --k) {
-                const double q = r[k] / b[db];
+                const double q = r[k] * inverse_lead;
                 for (int j = 0; j <= db; ++j) r[k - db + j] -= q * b[j];
             }
             int dr = db - 1;
@@ -92,7 +93,8 @@ struct SturmChain {
     void append(const double *c, int degree) {
         double largest = 0.0;
         for (int k = 0; k <= degree; ++k) largest = std::max(largest, std::abs(c[k]));
-        for (int k = 0; k <= degree; ++k) coefficients[length][k] = c[k] / largest;
+        const double inverse = 1.0 / largest;
+        for (int k = 0; k <= degree; ++k) coefficients[length][k] = c[k] * inverse;
         degrees[length++] = degree;
     }
 
