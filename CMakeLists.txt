@@ -28,6 +28,7 @@ add_library(camsync
   cpp/camsync/solvers/f_beta_9pt.cc
   cpp/camsync/solvers/h_4pt.cc
   cpp/camsync/solvers/h_beta_5pt.cc
+  cpp/camsync/robust/estimators.cc
 )
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(camsync PUBLIC Eigen3::Eigen)
@@ -53,7 +54,7 @@ if(CAMSYNC_BUILD_PYTHON)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/benchmark.cc)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/benchmark.cc)
   target_link_libraries(_core PRIVATE camsync camsync_benchmark)
   install(TARGETS _core LIBRARY DESTINATION camsync)
 endif()

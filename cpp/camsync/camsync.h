@@ -2,6 +2,8 @@
 // Conventions (time model j = rho * i + beta, F/H direction, units): docs/CONVENTIONS.md.
 #pragma once
 
+#include "camsync/robust/estimators.h"
+#include "camsync/robust/ransac.h"
 #include "camsync/solvers/f_7pt.h"
 #include "camsync/solvers/f_8pt.h"
 #include "camsync/solvers/f_beta_8pt.h"

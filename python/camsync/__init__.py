@@ -8,11 +8,14 @@ by j = rho * i + beta, beta in frames of camera 2. See docs/CONVENTIONS.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import solvers
+from . import solvers, synthetic
+from .estimate import Estimate, estimate
+from .sync import SyncResult, synchronize
+from .tracks import Tracks
 
 try:
     __version__ = version("camsync")
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["solvers", "__version__"]
+__all__ = ["Estimate", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]

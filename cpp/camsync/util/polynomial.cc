@@ -113,8 +113,9 @@ struct SturmChain {
 };
 
 // The distinct real roots of p in (lo, hi], by bisection until each interval holds one root, then
-// a bracketed Newton iteration.
-int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots) {
+// a bracketed Newton iteration; at most max_roots of them (rounding can make the sign counts of
+// nested intervals inconsistent, and they must never overrun the caller's buffer).
+int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
     const SturmChain chain(c, degree);
     struct Interval {
         double lo, hi;
@@ -123,7 +124,7 @@ int roots_in_interval(const double *c, int degree, double lo, double hi, double 
     Interval stack[4 * kMaxPolynomialDegree + 8];
     int top = 0, n_roots = 0;
     stack[top++] = {lo, hi, chain.sign_changes(lo), chain.sign_changes(hi)};
-    while (top > 0) {
+    while (top > 0 && n_roots < max_roots) {
         const Interval interval = stack[--top];
         const int count = interval.changes_lo - interval.changes_hi;
         if (count <= 0) continue;
@@ -163,12 +164,12 @@ int real_roots(const double *c, int degree, double *roots) {
     // Roots in [-1, 1] from p, the others as 1 / y for the roots y in (-1, 1) of the reversed
     // polynomial y^n p(1 / y): both searches stay on [-1, 1], where Horner's rule is accurate and
     // brackets are short.
-    int n_roots = roots_in_interval(c, degree, -1.0, 1.0, roots);
+    int n_roots = roots_in_interval(c, degree, -1.0, 1.0, roots, degree);
     double reversed[kMaxPolynomialDegree + 1], inverse_roots[kMaxPolynomialDegree];
     for (int k = 0; k <= degree; ++k) reversed[k] = c[degree - k];
     const int reversed_degree = effective_degree(reversed, degree);
     const int n_inverse = reversed_degree > 0
-                              ? roots_in_interval(reversed, reversed_degree, -1.0, 1.0, inverse_roots)
+                              ? roots_in_interval(reversed, reversed_degree, -1.0, 1.0, inverse_roots, reversed_degree)
                               : 0;
     for (int k = 0; k < n_inverse; ++k)
         if (std::abs(inverse_roots[k]) < 1.0 && inverse_roots[k] != 0.0 && n_roots < degree)

@@ -1,0 +1,81 @@
+// Binding of one RANSAC over the time-shift and classical estimators (GIL released).
+#include <nanobind/stl/string.h>
+
+#include <map>
+
+#include "camsync/robust/estimators.h"
+#include "convert.h"
+
+namespace camsync::bindings {
+
+namespace {
+
+MinimalSolver parse_solver(const std::string &name) {
+    static const std::map<std::string, MinimalSolver> solvers = {
+        {"f_beta_8pt", MinimalSolver::kFBeta8pt}, {"f_beta_9pt", MinimalSolver::kFBeta9pt},
+        {"f_7pt", MinimalSolver::kF7pt},          {"h_beta_5pt", MinimalSolver::kHBeta5pt},
+        {"h_4pt", MinimalSolver::kH4pt}};
+    const auto it = solvers.find(name);
+    if (it == solvers.end())
+        throw nb::value_error(("solver must be one of f_beta_8pt, f_beta_9pt, f_7pt, h_beta_5pt, h_4pt, got '" + name + "'").c_str());
+    return it->second;
+}
+
+ErrorMetric parse_error(const std::string &name, MinimalSolver solver) {
+    if (is_homography(solver)) {
+        if (name != "transfer" && name != "sampson")  // "sampson" is the default name for every model
+            throw nb::value_error(("a homography uses the symmetric transfer error, got '" + name + "'").c_str());
+        return ErrorMetric::kSymmetricTransfer;
+    }
+    if (name == "sampson") return ErrorMetric::kSampson;
+    if (name == "symmetric_epipolar") return ErrorMetric::kSymmetricEpipolar;
+    throw nb::value_error(("error must be 'sampson' or 'symmetric_epipolar' for F, got '" + name + "'").c_str());
+}
+
+}  // namespace
+
+void bind_ransac(nb::module_ &m) {
+    m.def(
+        "ransac",
+        [](const InputArray &x1, const InputArray &u, const InputArray &v, const std::string &solver_name,
+           const std::string &error_name, double threshold, int max_iterations, int min_iterations, double confidence,
+           std::uint64_t seed, bool local_optimization) {
+            const MinimalSolver solver = parse_solver(solver_name);
+            const ErrorMetric metric = parse_error(error_name, solver);
+            if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
+            if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
+            if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+            Correspondences data{to_points(x1, "x1", 0, false), to_points(u, "u", 0, false), to_points(v, "v", 0, false)};
+            check_same_length(data.x1, data.u, &data.v);
+            RansacOptions options;
+            options.threshold = threshold;
+            options.max_iterations = max_iterations;
+            options.min_iterations = min_iterations;
+            options.confidence = confidence;
+            options.seed = seed;
+            options.local_optimization = local_optimization;
+            TimedModel model;
+            std::vector<char> mask;
+            RansacStats stats;
+            {
+                nb::gil_scoped_release release;
+                stats = estimate_timed_model(data, solver, metric, options, &model, &mask);
+            }
+            nb::dict result;
+            const bool found = stats.inliers > 0;
+            result["matrix"] = found ? to_models({model.matrix}).attr("reshape")(3, 3) : nb::none();
+            result["beta"] = found ? model.beta : 0.0;
+            std::vector<double> mask_values(mask.begin(), mask.end());
+            result["inliers"] = to_betas(mask_values).attr("astype")("bool");
+            result["n_inliers"] = stats.inliers;
+            result["inlier_ratio"] = stats.inlier_ratio;
+            result["score"] = stats.score;
+            result["iterations"] = stats.iterations;
+            return result;
+        },
+        nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error") = "sampson",
+        nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
+        nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true);
+}
+
+}  // namespace camsync::bindings

@@ -1,0 +1,106 @@
+// One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of the best model) over
+// any estimator with the verbs
+//   int sample_size() const;  size_t num_data() const;
+//   void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
+//   double score(const TimedModel &model, double squared_threshold, double bail_out, int *inliers) const;
+//     (MSAC cost; may stop early, returning a cost > bail_out, once the cost exceeds bail_out)
+//   int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
+//   void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
+//   void refine(const std::vector<int> &inliers, TimedModel *model) const;
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "camsync/robust/types.h"
+
+namespace camsync {
+
+// Iterations needed to draw one all-inlier sample with the given confidence.
+inline int required_iterations(double inlier_ratio, int sample_size, double confidence, int max_iterations) {
+    if (inlier_ratio >= 1.0) return 0;
+    const double all_inliers = std::pow(inlier_ratio, sample_size);
+    if (all_inliers <= std::numeric_limits<double>::min()) return max_iterations;
+    const double needed = std::log(1.0 - confidence) / std::log1p(-all_inliers);
+    return needed >= max_iterations ? max_iterations : static_cast<int>(std::ceil(needed));
+}
+
+template <class Estimator>
+RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedModel *best_model,
+                   std::vector<char> *inlier_mask) {
+    RansacStats stats;
+    const int n = static_cast<int>(estimator.num_data()), s = estimator.sample_size();
+    inlier_mask->assign(static_cast<size_t>(std::max(n, 0)), 0);
+    if (n < s) return stats;
+    const double squared_threshold = options.threshold * options.threshold;
+    std::mt19937_64 rng(options.seed);
+    std::vector<int> indices(static_cast<size_t>(n)), sample(static_cast<size_t>(s));
+    for (int i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
+    std::vector<TimedModel> models;
+    // The pretest subset: a random selection, fixed for the run.
+    std::vector<int> pretest;
+    if (options.pretest_points > 0 && n > 2 * options.pretest_points) {
+        std::vector<int> shuffled = indices;
+        std::shuffle(shuffled.begin(), shuffled.end(), rng);
+        pretest.assign(shuffled.begin(), shuffled.begin() + options.pretest_points);
+    }
+
+    double best_score = std::numeric_limits<double>::infinity();
+    int best_inliers = 0, needed = options.max_iterations;
+    for (stats.iterations = 0; stats.iterations < std::max(needed, options.min_iterations) &&
+                               stats.iterations < options.max_iterations;
+         ++stats.iterations) {
+        // A sample of s distinct indices by a partial Fisher-Yates shuffle.
+        for (int k = 0; k < s; ++k) {
+            const int j = k + static_cast<int>(rng() % static_cast<std::uint64_t>(n - k));
+            std::swap(indices[static_cast<size_t>(k)], indices[static_cast<size_t>(j)]);
+            sample[static_cast<size_t>(k)] = indices[static_cast<size_t>(k)];
+        }
+        models.clear();
+        estimator.generate(sample, &models);
+        for (const TimedModel &model : models) {
+            if (!pretest.empty() && best_inliers > 0 &&
+                2.0 * estimator.count_inliers(model, pretest, squared_threshold) * n <
+                    static_cast<double>(best_inliers) * static_cast<double>(pretest.size()))
+                continue;
+            int inliers = 0;
+            const double score = estimator.score(model, squared_threshold, best_score, &inliers);
+            ++stats.models_scored;
+            if (score < best_score) {
+                best_score = score;
+                best_inliers = inliers;
+                *best_model = model;
+                needed = required_iterations(static_cast<double>(inliers) / n, s, options.confidence,
+                                             options.max_iterations);
+            }
+        }
+    }
+    if (!std::isfinite(best_score)) return stats;
+
+    if (options.local_optimization) {
+        estimator.inliers(*best_model, squared_threshold, inlier_mask);
+        std::vector<int> inliers;
+        for (int i = 0; i < n; ++i)
+            if ((*inlier_mask)[static_cast<size_t>(i)]) inliers.push_back(i);
+        TimedModel refined = *best_model;
+        estimator.refine(inliers, &refined);
+        int refined_inliers = 0;
+        const double refined_score =
+            estimator.score(refined, squared_threshold, std::numeric_limits<double>::infinity(), &refined_inliers);
+        if (refined_score < best_score) {
+            best_score = refined_score;
+            best_inliers = refined_inliers;
+            *best_model = refined;
+        }
+    }
+    estimator.inliers(*best_model, squared_threshold, inlier_mask);
+    stats.inliers = best_inliers;
+    stats.inlier_ratio = static_cast<double>(best_inliers) / n;
+    stats.score = best_score;
+    return stats;
+}
+
+}  // namespace camsync

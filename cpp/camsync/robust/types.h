@@ -1,0 +1,41 @@
+// Plain option, model and statistics structs of robust estimation.
+#pragma once
+
+#include <cstdint>
+
+#include "camsync/types.h"
+
+namespace camsync {
+
+// A model with its time shift: F or H, and beta (the shift correction in frames of camera 2;
+// 0 for models without time shift).
+struct TimedModel {
+    Matrix3 matrix = Matrix3::Zero();
+    double beta = 0.0;
+};
+
+enum class ErrorMetric { kSampson, kSymmetricEpipolar, kSymmetricTransfer };
+
+struct RansacOptions {
+    int max_iterations = 5000;
+    int min_iterations = 50;
+    double confidence = 0.9999;
+    double threshold = 2.0;  // inlier threshold on the error, in pixels
+    std::uint64_t seed = 0;
+    bool local_optimization = true;  // refit + Levenberg-Marquardt of the best model on its inliers
+    int refinement_iterations = 10;
+    int max_refinement_points = 2000;  // LO uses an evenly spaced subset of the inliers beyond this
+    // Each model is first checked on this many random correspondences and scored in full only when
+    // its inlier share there reaches half the best share so far (0 disables the pretest).
+    int pretest_points = 64;
+};
+
+struct RansacStats {
+    int iterations = 0;
+    int inliers = 0;
+    double inlier_ratio = 0.0;
+    double score = 0.0;  // MSAC cost: sum of min(error^2, threshold^2), lower is better
+    int models_scored = 0;
+};
+
+}  // namespace camsync

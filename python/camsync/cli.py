@@ -1,0 +1,135 @@
+"""The camsync command line: camsync sync, camsync demo."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+import click
+import numpy as np
+
+from . import __version__
+from .io import TrackFileError, read_tracks
+from .sync import synchronize
+from .synthetic import make_scene
+
+JSON_SCHEMA_VERSION = 1
+EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
+
+
+def _progress_bar(enabled: bool, k_max: int):
+    """A tqdm bar over the walk's steps on a terminal, nothing otherwise."""
+    if not enabled or not sys.stderr.isatty():
+        return None, lambda: None
+    from tqdm import tqdm
+
+    bar = tqdm(total=k_max, desc="sync", unit="step", leave=False, file=sys.stderr)
+
+    def update(step, estimate):
+        bar.update(1)
+        bar.set_postfix(beta=f"{estimate.beta:+.2f}", inliers=estimate.n_inliers)
+
+    return update, bar.close
+
+
+def result_json(result) -> dict:
+    return {
+        "schema_version": JSON_SCHEMA_VERSION,
+        "beta": result.beta,
+        "rho": result.rho,
+        "offset_seconds": result.offset_seconds,
+        "fps1": result.fps1,
+        "fps2": result.fps2,
+        "model": result.model,
+        "matrix": None if result.matrix is None else np.asarray(result.matrix).tolist(),
+        "inlier_ratio": result.inlier_ratio,
+        "n_inliers": result.n_inliers,
+        "n_correspondences": result.n_correspondences,
+        "reliable": result.reliable,
+        "reasons": result.reasons,
+        "n_ransac": result.n_ransac,
+    }
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="camsync")
+def main():
+    """camsync: time shift and two-view geometry of unsynchronized cameras.
+
+    Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta (beta in frames of
+    camera 2; offset in seconds = beta / fps2).
+    """
+
+
+@main.command()
+@click.argument("cam1", type=click.Path(dir_okay=False))
+@click.argument("cam2", type=click.Path(dir_okay=False))
+@click.option("--fps1", type=float, required=True, help="Frame rate of camera 1.")
+@click.option("--fps2", type=float, required=True, help="Frame rate of camera 2.")
+@click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
+              help="F for a general scene, H for points on a plane (or a distant scene).")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False), help="Write the result as JSON here.")
+@click.option("--method", type=click.Choice(["iterative", "auto"]), default="iterative", show_default=True,
+              help="iterative: the paper's Algorithm 1 from --beta0; auto: coarse search over all shifts first.")
+@click.option("--beta0", type=float, default=0.0, show_default=True, help="Start shift in frames of camera 2.")
+@click.option("--rho", type=float, help="Time scale fps2/fps1 (default: from --fps1/--fps2).")
+@click.option("--variant", type=click.Choice(["pmax0", "pmax6", "pmaxvar"]), help="The paper's variant of Algorithm 1.")
+@click.option("--threshold", type=float, help="Inlier threshold in pixels.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
+@click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+              show_default=True, help="Track file format.")
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+def sync(cam1, cam2, fps1, fps2, model, json_path, method, beta0, rho, variant, threshold, seed, file_format, quiet):
+    """Synchronize two cameras from their track files.
+
+    \b
+    Example:
+      camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --json sync.json
+    """
+    try:
+        tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
+        progress, close = _progress_bar(not quiet, 50)
+        try:
+            result = synchronize(tracks1, tracks2, model=model, rho=rho or fps2 / fps1, method=method, beta0=beta0,
+                                 variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
+                                 progress=progress)
+        finally:
+            close()
+    except (TrackFileError, ValueError) as error:
+        click.echo(f"camsync: error: {error}", err=True)
+        sys.exit(EXIT_ERROR)
+    if not quiet:
+        click.echo(result.summary())
+    if json_path:
+        with open(json_path, "w") as f:
+            json.dump(result_json(result), f, indent=2)
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+@main.command()
+@click.option("--seed", type=int, default=None, help="Scene seed (default: random).")
+@click.option("--frames", type=int, default=1000, show_default=True, help="Frames per camera.")
+@click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True)
+def demo(seed, frames, model):
+    """Synchronize a synthetic scene with an unknown shift of up to +-50 frames.
+
+    A point moves along a smooth random 3D curve in front of two 1000x1000 px cameras (~8 px per
+    frame, 0.5 px noise, 10 % gross outliers); camsync recovers the shift with no prior
+    (method "auto": a coarse search over all shifts, then the paper's iterative algorithm).
+    """
+    seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
+    scene = make_scene(frames, model=model, seed=seed, max_shift=50.0)
+    start = time.perf_counter()
+    result = synchronize(scene.cam1, scene.cam2, model=model, method="auto", seed=seed, fps1=30.0, fps2=30.0)
+    elapsed = time.perf_counter() - start
+    click.echo(f"synthetic scene: seed {seed}, {frames} frames per camera, model {model}")
+    click.echo(f"truth   beta {scene.beta:+.3f} frames")
+    click.echo(result.summary())
+    click.echo(f"error   {result.beta - scene.beta:+.3f} frames")
+    click.echo(f"time    {elapsed:.2f} s")
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+if __name__ == "__main__":
+    main()

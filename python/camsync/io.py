@@ -1,0 +1,155 @@
+"""Reading and writing track files.
+
+Formats (one file per camera):
+- "text": whitespace-separated rows ``frame x y``, an optional header line; rows with x = y = 0
+  mean "not visible" and are dropped (the drone data set's convention).
+- "csv": rows ``frame,x,y[,track]`` with an optional header line; no track column: one track.
+- "twoview": the TwoViewUnsynch track format, one line per frame (frame = line number, from 0):
+  ``n id1 x1 y1 ... idn xn yn``, n points with their track ids.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from .tracks import Tracks
+
+FORMATS = ("text", "csv", "twoview")
+
+
+class TrackFileError(ValueError):
+    """A track file that cannot be read; the message names the file and line."""
+
+    def __init__(self, path, line: int | None, message: str):
+        where = f"{path}:{line}" if line is not None else f"{path}"
+        super().__init__(f"{where}: {message}")
+
+
+def _numbers(tokens, path, line):
+    try:
+        values = [float(t) for t in tokens]
+    except ValueError:
+        raise TrackFileError(path, line, f"not a number in {' '.join(tokens)!r}") from None
+    if not all(np.isfinite(values)):
+        raise TrackFileError(path, line, f"non-finite value in {' '.join(tokens)!r}")
+    return values
+
+
+def _is_header(tokens) -> bool:
+    try:
+        [float(t) for t in tokens]
+        return False
+    except ValueError:
+        return True
+
+
+def detect_format(path) -> str:
+    path = Path(path)
+    if path.suffix.lower() == ".csv":
+        return "csv"
+    with open(path) as f:
+        for line in f:
+            tokens = line.replace(",", " ").split()
+            if not tokens or _is_header(tokens):
+                continue
+            if "," in line:
+                return "csv"
+            if len(tokens) == 3:
+                return "text"
+            if len(tokens) >= 1 and float(tokens[0]).is_integer() and len(tokens) == 1 + 3 * int(float(tokens[0])):
+                return "twoview"
+            raise TrackFileError(path, None, f"unknown track format (a line has {len(tokens)} columns)")
+    raise TrackFileError(path, None, "empty file: no track rows")
+
+
+def _tracks_from_rows(rows_by_track, path) -> Tracks:
+    tracks = []
+    for track_id in sorted(rows_by_track):
+        rows = rows_by_track[track_id]
+        frames = [r[0] for r in rows]
+        for k in range(1, len(rows)):
+            if frames[k][0] <= frames[k - 1][0]:
+                raise TrackFileError(path, rows[k][1], f"frames must increase: frame {frames[k][0]:g} after "
+                                                      f"{frames[k - 1][0]:g}")
+        tracks.append(np.array([r[0] for r in rows], dtype=float))
+    if not tracks:
+        raise TrackFileError(path, None, "no visible points")
+    return Tracks(tracks, str(path))
+
+
+def read_tracks(path, format: str = "auto") -> Tracks:
+    """A camera's tracks from a file (see the module docstring for the formats)."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrackFileError(path, None, "no such file")
+    format = detect_format(path) if format == "auto" else format
+    if format not in FORMATS:
+        raise TrackFileError(path, None, f"unknown format {format!r} (expected one of {FORMATS})")
+    rows = defaultdict(list)  # track id -> [((frame, x, y), line number)]
+    with open(path, newline="") as f:
+        if format == "csv":
+            for number, fields in enumerate(csv.reader(f), start=1):
+                fields = [x.strip() for x in fields]
+                if not fields or not any(fields) or (number == 1 and _is_header(fields)):
+                    continue
+                if len(fields) not in (3, 4):
+                    raise TrackFileError(path, number, f"expected frame,x,y[,track], got {len(fields)} columns")
+                values = _numbers(fields, path, number)
+                rows[int(values[3]) if len(values) == 4 else 0].append(((values[0], values[1], values[2]), number))
+        elif format == "text":
+            for number, line in enumerate(f, start=1):
+                tokens = line.split()
+                if not tokens or (number == 1 and _is_header(tokens)):
+                    continue
+                if len(tokens) != 3:
+                    raise TrackFileError(path, number, f"expected 'frame x y', got {len(tokens)} columns")
+                frame, x, y = _numbers(tokens, path, number)
+                if x == 0 and y == 0:
+                    continue  # not visible
+                rows[0].append(((frame, x, y), number))
+        else:
+            for number, line in enumerate(f, start=1):
+                tokens = line.split()
+                if not tokens:
+                    continue
+                values = _numbers(tokens, path, number)
+                n = values[0]
+                if not n.is_integer() or n < 0 or len(values) != 1 + 3 * int(n):
+                    raise TrackFileError(path, number, f"expected 'n id x y ...' with n points, got {len(values)} numbers")
+                for k in range(int(n)):
+                    track_id, x, y = values[1 + 3 * k: 4 + 3 * k]
+                    rows[int(track_id)].append(((number - 1, x, y), number))
+    return _tracks_from_rows(rows, path)
+
+
+def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
+    """Write tracks in one of FORMATS ("text" holds a single track)."""
+    path = Path(path)
+    if format == "text":
+        if len(tracks) != 1:
+            raise ValueError(f"the text format holds one track, got {len(tracks)}: use csv or twoview")
+        np.savetxt(path, tracks.tracks[0], fmt=["%.10g", "%.6f", "%.6f"], header="frame x y", comments="")
+    elif format == "csv":
+        with open(path, "w") as f:
+            f.write("frame,x,y,track\n")
+            for k, t in enumerate(tracks):
+                for frame, x, y in t:
+                    f.write(f"{frame:.10g},{x:.6f},{y:.6f},{k}\n")
+    elif format == "twoview":
+        by_frame = defaultdict(list)
+        for k, t in enumerate(tracks):
+            for frame, x, y in t:
+                if not float(frame).is_integer() or frame < 0:
+                    raise ValueError("the twoview format needs integer frames >= 0")
+                by_frame[int(frame)].append((k, x, y))
+        last = max(by_frame) if by_frame else -1
+        with open(path, "w") as f:
+            for frame in range(last + 1):
+                points = by_frame.get(frame, [])
+                f.write(" ".join([str(len(points))] + [f"{k} {x:.6f} {y:.6f}" for k, x, y in points]) + "\n")
+    else:
+        raise ValueError(f"unknown format {format!r} (expected one of {FORMATS})")

@@ -1,0 +1,117 @@
+"""Synthetic scenes in the paper's setting: a point moving along a smooth random 3D curve seen by
+two 1000x1000 px cameras, ~8 px per frame, Gaussian noise, gross outliers, a known shift.
+
+Camera 2's frame j shows the point at camera-1 time i = (j - beta) / rho, so that the truth is
+j = rho * i + beta (docs/CONVENTIONS.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .tracks import Tracks
+
+
+@dataclass
+class Scene:
+    cam1: Tracks
+    cam2: Tracks
+    model: str  # "F" or "H"
+    matrix: np.ndarray  # the true F or H, camera 1 -> camera 2, unit Frobenius norm
+    beta: float
+    rho: float
+    K: np.ndarray  # shared intrinsics
+    R: np.ndarray  # camera 2's rotation: X2 = R X1 + t
+    t: np.ndarray
+
+
+def _look_at(center: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """R, t of a camera at `center` looking at `target` (world -> camera: X_c = R X + t)."""
+    z = target - center
+    z /= np.linalg.norm(z)
+    x = np.cross([0.0, 1.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    R = np.vstack([x, y, z])
+    return R, -R @ center
+
+
+def _smooth_curve(rng: np.random.Generator, n_terms: int = 6):
+    """A random smooth closed-form curve c(t) in a ~4 m box around the origin."""
+    frequencies = rng.uniform(0.1, 0.6, (n_terms, 3))
+    phases = rng.uniform(0, 2 * np.pi, (n_terms, 3))
+    amplitudes = rng.uniform(0.3, 1.0, (n_terms, 3)) / np.arange(1, n_terms + 1)[:, None]
+
+    def curve(t):
+        t = np.asarray(t)[:, None, None]
+        return (amplitudes * np.sin(frequencies * t + phases)).sum(axis=1)
+
+    return curve
+
+
+def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = None, rho: float = 1.0,
+               noise: float = 0.5, outlier_ratio: float = 0.1, speed: float = 8.0, max_shift: float = 50.0,
+               seed: int | None = None) -> Scene:
+    """Two cameras (1000x1000 px, focal 1000 px) observing one moving point for n_frames frames each.
+
+    model "H" keeps the point on a plane. beta defaults to a uniform draw in [-max_shift, max_shift].
+    noise: Gaussian pixel noise; outlier_ratio: fraction of each camera's samples replaced by random
+    image points; speed: median image speed in camera 1, px per frame.
+    """
+    if model not in ("F", "H"):
+        raise ValueError(f"model must be 'F' or 'H', got {model!r}")
+    rng = np.random.default_rng(seed)
+    beta = float(rng.uniform(-max_shift, max_shift)) if beta is None else float(beta)
+    K = np.array([[1000.0, 0, 500], [0, 1000.0, 500], [0, 0, 1]])
+    # Camera 1 at 10 m looking at the origin; camera 2 ~30-50 degrees around it.
+    R1, t1 = _look_at(np.array([0.0, 0.0, -10.0]), np.zeros(3))
+    angle = rng.uniform(0.5, 0.9) * rng.choice([-1, 1])
+    center2 = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -10.0]) + rng.uniform(-1, 1, 3)
+    R2, t2 = _look_at(center2, rng.uniform(-0.3, 0.3, 3))
+    curve = _smooth_curve(rng)
+    if model == "H":
+        normal = np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.3, 0.3, 3)
+        normal /= np.linalg.norm(normal)
+
+        def path(t):
+            X = curve(t)
+            return X - np.outer(X @ normal, normal)  # projected onto the plane normal . X = 0
+    else:
+        path = curve
+
+    def project(R, t, X):
+        x = (X @ R.T + t) @ K.T
+        return x[:, :2] / x[:, 2:]
+
+    # Time scale: curve time per frame so that camera 1 sees ~speed px/frame.
+    probe = np.linspace(0, 20, 2001)
+    pixels_per_unit = np.median(np.linalg.norm(np.diff(project(R1, t1, path(probe)), axis=0), axis=1)) / 0.01
+    dt = speed / pixels_per_unit
+
+    frames1 = np.arange(n_frames, dtype=float)
+    frames2 = np.arange(n_frames, dtype=float)
+    x1 = project(R1, t1, path(frames1 * dt))
+    x2 = project(R2, t2, path((frames2 - beta) / rho * dt))
+    for x in (x1, x2):
+        x += noise * rng.standard_normal(x.shape)
+        outliers = rng.random(len(x)) < outlier_ratio
+        x[outliers] = rng.uniform(0, 1000, (int(outliers.sum()), 2))
+
+    R = R2 @ R1.T
+    t = t2 - R @ t1
+    if model == "H":
+        # Plane normal . X = 0 in world coordinates is n1 . X1 = d1 in camera 1's.
+        n1 = R1 @ normal
+        d1 = n1 @ t1
+        matrix = K @ (R + np.outer(t, n1) / d1) @ np.linalg.inv(K)
+    else:
+        tx = np.array([[0, -t[2], t[1]], [t[2], 0, -t[0]], [-t[1], t[0], 0]])
+        Ki = np.linalg.inv(K)
+        matrix = Ki.T @ tx @ R @ Ki
+    matrix = matrix / np.linalg.norm(matrix)
+    cam1 = Tracks(np.column_stack([frames1, x1]), "cam1")
+    cam2 = Tracks(np.column_stack([frames2, x2]), "cam2")
+    return Scene(cam1, cam2, model, matrix, beta, rho, K, R, t)

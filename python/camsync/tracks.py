@@ -1,0 +1,162 @@
+"""Tracks of moving points, interpolation of camera 2's trajectory, and correspondences.
+
+A camera's data is one or more tracks; a track is an array of rows ``[frame, x, y]`` with frames
+strictly increasing (gaps allowed). Track k of camera 1 and track k of camera 2 see the same moving
+point. Frames are the ones of the input files (docs/CONVENTIONS.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+INTERPOLATIONS = ("linear", "cubic")
+
+
+class Tracks:
+    """One camera's observations: a list of (n_k, 3) float arrays of rows [frame, x, y]."""
+
+    def __init__(self, tracks, name: str = "tracks"):
+        if isinstance(tracks, np.ndarray) and tracks.ndim == 2:
+            tracks = [tracks]
+        if isinstance(tracks, np.ndarray) and tracks.ndim != 3:
+            raise ValueError(f"{name}: expected an array of shape (n, 3) or a list of them, got shape {tracks.shape}")
+        try:
+            arrays = [np.array(t, dtype=np.float64) for t in tracks]
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"{name}: tracks must be numeric arrays of rows [frame, x, y]: {error}") from None
+        if not arrays:
+            raise ValueError(f"{name}: no tracks")
+        for k, track in enumerate(arrays):
+            where = f"{name} track {k}"
+            if track.ndim != 2 or track.shape[1] != 3:
+                raise ValueError(f"{where}: expected shape (n, 3) of rows [frame, x, y], got {track.shape}")
+            if len(track) == 0:
+                raise ValueError(f"{where}: empty")
+            bad = ~np.isfinite(track).all(axis=1)
+            if bad.any():
+                raise ValueError(f"{where}: non-finite value in row {int(np.argmax(bad))}")
+            steps = np.diff(track[:, 0])
+            if (steps <= 0).any():
+                row = int(np.argmax(steps <= 0)) + 1
+                raise ValueError(f"{where}: frames must increase, row {row} has frame {track[row, 0]:g} "
+                                 f"after {track[row - 1, 0]:g}")
+        self.tracks: list[np.ndarray] = arrays
+        self.name = name
+
+    @classmethod
+    def coerce(cls, data, name: str) -> "Tracks":
+        """Tracks as given, or built from an (n, 3) array or a list of them."""
+        return data if isinstance(data, Tracks) else cls(data, name)
+
+    def __len__(self) -> int:
+        return len(self.tracks)
+
+    def __iter__(self):
+        return iter(self.tracks)
+
+    @property
+    def n_samples(self) -> int:
+        return sum(len(t) for t in self.tracks)
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        return min(t[0, 0] for t in self.tracks), max(t[-1, 0] for t in self.tracks)
+
+    def __repr__(self) -> str:
+        first, last = self.frame_range
+        return f"Tracks({self.name!r}, {len(self)} track(s), {self.n_samples} samples, frames {first:g}..{last:g})"
+
+
+class Trajectory:
+    """Camera 2's image trajectory s'(j) of one track, interpolated inside runs of samples whose
+    frame gaps are at most `max_gap`, never across a longer gap."""
+
+    def __init__(self, track: np.ndarray, interpolation: str = "linear", max_gap: float = 2.0):
+        if interpolation not in INTERPOLATIONS:
+            raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
+        self.frames = track[:, 0]
+        self.points = track[:, 1:3]
+        self.max_gap = max_gap
+        self.interpolation = interpolation
+        # Runs: maximal index ranges [start, stop) with every gap <= max_gap.
+        breaks = np.flatnonzero(np.diff(self.frames) > max_gap) + 1
+        self.run_starts = np.concatenate([[0], breaks])
+        self.run_stops = np.concatenate([breaks, [len(self.frames)]])
+        self.splines = None
+        if interpolation == "cubic":
+            self.splines = [
+                CubicSpline(self.frames[a:b], self.points[a:b]) if b - a >= 4 else None
+                for a, b in zip(self.run_starts, self.run_stops)
+            ]
+
+    def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
+        j = np.asarray(j, dtype=np.float64)
+        run = np.searchsorted(self.frames[self.run_starts], j, side="right") - 1
+        run_ok = run >= 0
+        run = np.clip(run, 0, len(self.run_starts) - 1)
+        first = self.frames[self.run_starts[run]]
+        last = self.frames[self.run_stops[run] - 1]
+        valid = run_ok & (j >= first) & (j <= last) & (self.run_stops[run] - self.run_starts[run] >= 2)
+        points = np.zeros((len(j), 2))
+        if self.splines is None:
+            k = np.clip(np.searchsorted(self.frames, j, side="right") - 1, 0, len(self.frames) - 2)
+            f0, f1 = self.frames[k], self.frames[k + 1]
+            t = ((j - f0) / (f1 - f0))[:, None]
+            points = (1 - t) * self.points[k] + t * self.points[k + 1]
+        else:
+            for r in np.unique(run[valid]):
+                sel = valid & (run == r)
+                a, b = self.run_starts[r], self.run_stops[r]
+                if self.splines[r] is not None:
+                    points[sel] = self.splines[r](j[sel])
+                else:
+                    points[sel] = np.column_stack([np.interp(j[sel], self.frames[a:b], self.points[a:b, c]) for c in (0, 1)])
+        points[~valid] = 0.0
+        return points, valid
+
+
+@dataclass
+class Correspondences:
+    """Correspondences for one linearisation (beta0, rho, d): camera-1 samples x1 at frames i,
+    camera-2 points u = s'(j0) at j0 = rho * i + beta0, velocities v = (s'(j0 + d) - s'(j0)) / d."""
+
+    x1: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    frames: np.ndarray  # camera-1 frames i
+    track: np.ndarray  # track index of every row
+
+    def __len__(self) -> int:
+        return len(self.x1)
+
+    def subset(self, max_rows: int) -> "Correspondences":
+        """At most max_rows rows, evenly spaced."""
+        if len(self) <= max_rows:
+            return self
+        rows = np.linspace(0, len(self) - 1, max_rows).astype(int)
+        return Correspondences(np.ascontiguousarray(self.x1[rows]), np.ascontiguousarray(self.u[rows]),
+                               np.ascontiguousarray(self.v[rows]), self.frames[rows], self.track[rows])
+
+
+def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:
+    return [Trajectory(t, interpolation, max_gap) for t in cam2]
+
+
+def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: float, d: float) -> Correspondences:
+    """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's trajectory."""
+    if d == 0:
+        raise ValueError("interpolation distance d must be non-zero")
+    parts = []
+    for k, (track, trajectory) in enumerate(zip(cam1, cam2)):
+        j0 = rho * track[:, 0] + beta0
+        u, ok0 = trajectory(j0)
+        ud, ok1 = trajectory(j0 + d)
+        ok = ok0 & ok1
+        parts.append((track[ok, 1:3], u[ok], (ud[ok] - u[ok]) / d, track[ok, 0], np.full(int(ok.sum()), k)))
+    x1, u, v, frames, track = (np.concatenate([p[m] for p in parts]) if parts else np.zeros((0, 2)) for m in range(5))
+    return Correspondences(np.ascontiguousarray(x1.reshape(-1, 2)), np.ascontiguousarray(u.reshape(-1, 2)),
+                           np.ascontiguousarray(v.reshape(-1, 2)), frames, track.astype(int))

@@ -1,0 +1,108 @@
+"""The command line end to end, and the track file formats."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from camsync import Tracks
+from camsync.cli import main
+from camsync.io import read_tracks, write_tracks
+from camsync.synthetic import make_scene
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return make_scene(800, beta=7.4, seed=21)
+
+
+@pytest.mark.parametrize("fmt", ["text", "csv", "twoview"])
+def test_formats_round_trip(tmp_path, scene, fmt):
+    path = tmp_path / f"cam.{'csv' if fmt == 'csv' else 'txt'}"
+    write_tracks(scene.cam1, path, fmt)
+    back = read_tracks(path)
+    assert len(back) == 1
+    assert np.allclose(back.tracks[0], scene.cam1.tracks[0], atol=1e-5)
+
+
+def test_text_format_drops_invisible_rows_and_reads_a_header(tmp_path):
+    path = tmp_path / "cam.txt"
+    path.write_text(" frame no.   x   y\n1.0 0 0\n2.0 10.5 20.5\n3.0 11.5 21.5\n")
+    assert read_tracks(path).tracks[0].tolist() == [[2.0, 10.5, 20.5], [3.0, 11.5, 21.5]]
+
+
+def test_csv_with_several_tracks(tmp_path):
+    path = tmp_path / "cam.csv"
+    path.write_text("frame,x,y,track\n0,1,2,0\n1,2,3,0\n0,5,6,1\n2,7,8,1\n")
+    tracks = read_tracks(path)
+    assert len(tracks) == 2 and tracks.tracks[1].tolist() == [[0, 5, 6], [2, 7, 8]]
+
+
+def test_twoview_format_with_several_points(tmp_path):
+    path = tmp_path / "cam.txt"
+    path.write_text("2 0 1.0 2.0 1 5.0 6.0\n0\n1 1 7.0 8.0\n")
+    tracks = read_tracks(path, "twoview")
+    assert tracks.tracks[0].tolist() == [[0, 1, 2]] and tracks.tracks[1].tolist() == [[0, 5, 6], [2, 7, 8]]
+
+
+def write_pair(tmp_path, scene):
+    a, b = tmp_path / "cam1.txt", tmp_path / "cam2.txt"
+    write_tracks(scene.cam1, a)
+    write_tracks(scene.cam2, b)
+    return str(a), str(b)
+
+
+def test_sync_end_to_end_writes_json(tmp_path, scene):
+    a, b = write_pair(tmp_path, scene)
+    out = tmp_path / "sync.json"
+    result = CliRunner().invoke(main, ["sync", a, b, "--fps1", "30", "--fps2", "25", "--rho", "1", "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "beta" in result.output and "offset" in result.output
+    data = json.loads(out.read_text())
+    for key in ("beta", "rho", "offset_seconds", "model", "matrix", "inlier_ratio", "reliable", "n_ransac",
+                "schema_version"):
+        assert key in data
+    assert abs(data["beta"] - 7.4) < 0.25 and data["offset_seconds"] == pytest.approx(data["beta"] / 25)
+    assert np.array(data["matrix"]).shape == (3, 3) and data["reliable"] is True
+
+
+@pytest.mark.parametrize(
+    "content,message",
+    [
+        ("0 1 2\n1 2 3\n1 3 4\n", "cam2.txt:3: frames must increase"),
+        ("0 1 2\n1 nan 3\n", "cam2.txt:2: non-finite value"),
+        ("0 1 2\n1 abc 3\n", "cam2.txt:2: not a number"),
+        ("0 1 2\n1 2 3 4 5\n", "cam2.txt:2: expected 'frame x y'"),
+        ("", "cam2.txt: empty file"),
+        ("0 1 2 3 4 5\n", "cam2.txt: unknown track format"),
+    ],
+)
+def test_sync_reports_a_bad_file_in_one_line(tmp_path, scene, content, message):
+    a, _ = write_pair(tmp_path, scene)
+    bad = tmp_path / "cam2.txt"
+    bad.write_text(content)
+    result = CliRunner().invoke(main, ["sync", a, str(bad), "--fps1", "30", "--fps2", "30"])
+    assert result.exit_code == 1
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in result.output
+
+
+def test_sync_missing_file_and_usage_errors(tmp_path):
+    result = CliRunner().invoke(main, ["sync", str(tmp_path / "nope.txt"), str(tmp_path / "nope.txt"),
+                                       "--fps1", "30", "--fps2", "30"])
+    assert result.exit_code == 1 and "nope.txt: no such file" in result.output
+    assert CliRunner().invoke(main, ["sync", "a.txt"]).exit_code == 2
+
+
+def test_installed_command_runs_the_demo():
+    done = subprocess.run([sys.executable, "-m", "camsync.cli", "demo", "--seed", "4", "--frames", "600"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode in (0, 3), done.stderr
+    assert "truth" in done.stdout and "error" in done.stdout
+    truth = float(done.stdout.split("truth   beta")[1].split()[0])
+    estimate = float(done.stdout.split("\nbeta")[1].split()[0])
+    if done.returncode == 0:  # reliable: then it must be right
+        assert abs(truth - estimate) < 0.5

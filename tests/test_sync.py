@@ -1,0 +1,137 @@
+"""One RANSAC (camsync.estimate) and the iterative synchronization (camsync.synchronize)."""
+
+import numpy as np
+import pytest
+
+import camsync
+from camsync.synthetic import make_scene
+
+
+def model_error(A, B):
+    return min(np.linalg.norm(A - B), np.linalg.norm(A + B))
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+def test_one_ransac_recovers_a_small_shift_and_the_classical_solver_does_not(model):
+    scene = make_scene(800, model=model, beta=2.4, seed=11)
+    timed = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, seed=1)
+    assert abs(timed.beta - 2.4) < 0.2
+    classical = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, seed=1,
+                                 solver="f_7pt" if model == "F" else "h_4pt")
+    assert classical.beta == 0.0
+    assert classical.n_inliers < 0.8 * timed.n_inliers
+
+
+def test_estimate_is_deterministic_with_a_seed():
+    scene = make_scene(600, beta=1.5, seed=2)
+    a = camsync.estimate(scene.cam1, scene.cam2, seed=7)
+    b = camsync.estimate(scene.cam1, scene.cam2, seed=7)
+    assert a.beta == b.beta and np.array_equal(a.matrix, b.matrix) and np.array_equal(a.inliers, b.inliers)
+
+
+def test_estimate_recovers_the_fundamental_matrix_of_a_noise_free_scene():
+    scene = make_scene(600, beta=0.7, noise=0.0, outlier_ratio=0.0, seed=4)
+    e = camsync.estimate(scene.cam1, scene.cam2, seed=1)
+    assert abs(e.beta - 0.7) < 0.05
+    assert e.inlier_ratio > 0.95
+
+
+# 12 scenes per model with |beta| <= 40 from beta0 = 0. Measured with these seeds: every F and H scene
+# within 0.25 frame but the ones the result itself marks unreliable.
+SEEDS = range(12)
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+def test_synchronize_recovers_shifts_up_to_40_frames(model):
+    recovered, confident_wrong = 0, 0
+    for seed in SEEDS:
+        scene = make_scene(1000, model=model, seed=seed, max_shift=40.0)
+        result = camsync.synchronize(scene.cam1, scene.cam2, model=model, seed=seed)
+        ok = abs(result.beta - scene.beta) < 0.25
+        recovered += ok
+        confident_wrong += result.reliable and abs(result.beta - scene.beta) > 1.0
+    assert recovered >= 0.75 * len(SEEDS), recovered
+    assert confident_wrong == 0
+
+
+@pytest.mark.parametrize("model,seed", [("F", 3), ("H", 4)])
+def test_auto_finds_large_shifts_with_no_prior(model, seed):
+    scene = make_scene(1000, model=model, seed=seed, beta=-47.3 if model == "F" else 44.8)
+    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, method="auto", seed=seed)
+    # Sub-frame accuracy depends on how much the motion crosses the epipolar lines; on this F scene
+    # the noise-free estimate is within 0.02 frame, with 0.5 px noise within ~0.3.
+    assert abs(result.beta - scene.beta) < 0.5 and result.reliable
+    best = max(result.scan, key=lambda c: c[1])
+    assert abs(best[0] - scene.beta) <= 12.0  # the candidate that won the coarse search
+
+
+def test_synchronize_with_rho_one_half():
+    # Camera 2 at half the frame rate moves ~16 px per frame: -3.2 frames are ~50 px.
+    scene = make_scene(1000, beta=-3.2, rho=0.5, seed=5)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=0.5, seed=1, fps1=60, fps2=30)
+    assert abs(result.beta + 3.2) < 0.25 and result.reliable
+    assert result.offset_seconds == pytest.approx(result.beta / 30)
+    assert result.mapping(100) == pytest.approx(50 + result.beta)
+    assert result.offset_seconds == pytest.approx(-3.2 / 30, abs=0.01)
+
+
+def test_synchronize_with_30_percent_outliers_and_gaps():
+    scene = make_scene(1500, beta=12.7, outlier_ratio=0.3, seed=8)
+    keep = np.ones(1500, bool)
+    keep[300:340] = keep[900:905] = False  # a long gap and a short one in camera 2
+    cam2 = scene.cam2.tracks[0][keep]
+    result = camsync.synchronize(scene.cam1, cam2, seed=3)
+    assert abs(result.beta - 12.7) < 0.25 and result.reliable
+
+
+def test_synchronize_is_deterministic_with_a_seed_and_reports_a_trace():
+    scene = make_scene(800, beta=9.0, seed=9)
+    a = camsync.synchronize(scene.cam1, scene.cam2, seed=5)
+    b = camsync.synchronize(scene.cam1, scene.cam2, seed=5)
+    assert a.beta == b.beta and a.n_ransac == b.n_ransac
+    assert len(a.trace) >= 2 and all(step.d in (2.0**p * s for p in range(7) for s in (1, -1)) for step in a.trace)
+    assert sum(step.accepted for step in a.trace) >= 1
+
+
+def test_pmax0_stops_after_the_first_step_without_improvement():
+    scene = make_scene(800, beta=1.0, seed=10)
+    pmax0 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax0", seed=1, refine=False)
+    pmax6 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax6", seed=1, refine=False)
+    assert pmax0.n_ransac < pmax6.n_ransac
+    assert {abs(step.d) for step in pmax0.trace} == {1.0}
+
+
+def test_static_point_is_unreliable_not_a_confident_answer():
+    frames = np.arange(500.0)
+    still = np.column_stack([frames, np.full(500, 400.0), np.full(500, 300.0)])
+    result = camsync.synchronize(still, still + [0, 5, 5], seed=1)
+    assert not result.reliable and np.isfinite(result.beta)
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        (dict(model="E"), "model must be"),
+        (dict(rho=0.0), "rho must be"),
+        (dict(rho=-1.0), "rho must be"),
+        (dict(method="magic"), "method must be"),
+        (dict(variant="pmax9"), "variant must be"),
+        (dict(fps2=0), "fps2 must be"),
+        (dict(beta0=np.nan), "beta0 must be finite"),
+        (dict(solver="h_4pt"), "solver for model 'F'"),
+    ],
+)
+def test_synchronize_rejects_bad_arguments(kwargs, message):
+    scene = make_scene(100, beta=0.0, seed=0)
+    with pytest.raises(ValueError, match=message):
+        camsync.synchronize(scene.cam1, scene.cam2, **kwargs)
+
+
+def test_synchronize_rejects_bad_tracks():
+    good = make_scene(100, beta=0.0, seed=0).cam1
+    with pytest.raises(ValueError, match="frames must increase"):
+        camsync.synchronize(good, np.array([[1, 0, 0], [1, 1, 1.0]]))
+    with pytest.raises(ValueError, match="track"):
+        camsync.synchronize(good, [good.tracks[0], good.tracks[0]])
+    with pytest.raises(ValueError, match="empty"):
+        camsync.synchronize(good, np.zeros((0, 3)))

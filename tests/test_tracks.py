@@ -1,0 +1,62 @@
+"""Tracks, camera 2's interpolated trajectory, and correspondence generation."""
+
+import numpy as np
+import pytest
+
+from camsync import Tracks
+from camsync.tracks import Trajectory, correspondences, trajectories
+
+
+def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
+    frames = np.asarray(frames, dtype=float)
+    return np.column_stack([frames, start[0] + velocity[0] * frames, start[1] + velocity[1] * frames])
+
+
+@pytest.mark.parametrize("interpolation", ["linear", "cubic"])
+def test_interpolation_is_exact_on_uniform_motion(interpolation):
+    trajectory = Trajectory(linear_track(range(0, 50)), interpolation)
+    j = np.array([0.0, 0.25, 10.5, 48.9, 49.0])
+    points, valid = trajectory(j)
+    assert valid.all()
+    assert np.allclose(points, linear_track(j)[:, 1:], atol=1e-9)
+
+
+def test_interpolation_never_crosses_a_long_gap():
+    frames = list(range(0, 10)) + [11, 12] + list(range(20, 30))  # a gap of 2 (allowed), one of 8
+    trajectory = Trajectory(linear_track(frames), max_gap=2)
+    _, valid = trajectory(np.array([-0.5, 0.0, 10.5, 15.0, 12.5, 20.0, 29.0, 29.5]))
+    assert valid.tolist() == [False, True, True, False, False, True, True, False]
+
+
+def test_correspondences_follow_the_time_model_with_rho_and_backward_d():
+    cam1 = Tracks(linear_track(range(0, 40), start=(0, 0), velocity=(1, 1)))
+    cam2 = Tracks(linear_track(np.arange(0, 100), start=(500, 500), velocity=(2.0, 0.5)))
+    data = correspondences(cam1, trajectories(cam2), beta0=3.5, rho=0.5, d=-2)
+    j0 = 0.5 * data.frames + 3.5
+    assert np.allclose(data.u, linear_track(j0, start=(500, 500), velocity=(2.0, 0.5))[:, 1:])
+    assert np.allclose(data.v, [2.0, 0.5])  # per frame, whatever the sign of d
+    assert np.allclose(data.x1, data.frames[:, None] * [1, 1])
+    assert len(data) == 40
+
+
+def test_correspondences_skip_samples_outside_camera_2():
+    cam1 = Tracks(linear_track(range(0, 100)))
+    cam2 = Tracks(linear_track(range(0, 50)))
+    data = correspondences(cam1, trajectories(cam2), beta0=-10.0, rho=1.0, d=4)
+    assert data.frames.min() == 10 and data.frames.max() == 55  # j0 = i - 10 and j0 + 4 within 0..49
+
+
+@pytest.mark.parametrize(
+    "tracks,message",
+    [
+        (np.zeros((5, 2)), "shape \\(n, 3\\)"),
+        (np.zeros((0, 3)), "empty"),
+        ([], "no tracks"),
+        (np.array([[0, 1, 2], [0, 1, 2.0]]), "frames must increase, row 1"),
+        (np.array([[0, 1, 2], [1, np.nan, 2.0]]), "non-finite value in row 1"),
+        ("abc", "numeric"),
+    ],
+)
+def test_bad_tracks_raise_value_error(tracks, message):
+    with pytest.raises(ValueError, match=message):
+        Tracks(tracks, "cam")
