@@ -47,12 +47,17 @@ class IterativeResult:
 
 def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: str, rho: float, beta0: float,
                    p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str = "sampson",
-                   reset_on_accept: bool = False, progress=None) -> IterativeResult:
-    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories."""
+                   reset_on_accept: bool = False, max_correspondences: int = 2000,
+                   progress=None) -> IterativeResult:
+    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.
+
+    Each RANSAC sees every k-th correspondence, k fixed for the walk so that camera 1 gives at most
+    max_correspondences: inlier counts stay proportional to the overlap, as in the paper."""
     if not 0 <= p_min <= p_max:
         raise ValueError(f"need 0 <= p_min <= p_max, got p_min={p_min}, p_max={p_max}")
     if k_max < 1:
         raise ValueError(f"k_max must be at least 1, got {k_max}")
+    stride = max(1, -(-cam1.n_samples // max_correspondences))
     j = int(round(beta0))
     result = IterativeResult(beta=float(beta0), estimate=None)
     best_inliers, p, skipped = -1, p_min, 0
@@ -60,7 +65,7 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
         d = 2.0**p
         runs = []
         for direction in (1, -1):
-            data = correspondences(cam1, cam2, j, rho, direction * d)
+            data = correspondences(cam1, cam2, j, rho, direction * d).every(stride)
             runs.append(ransac(data, model=model, solver=solver, beta0=j, d=direction * d, threshold=threshold,
                                seed=seed + result.n_ransac, error=error))
             result.n_ransac += 1

@@ -133,13 +133,17 @@ class Correspondences:
     def __len__(self) -> int:
         return len(self.x1)
 
-    def subset(self, max_rows: int) -> "Correspondences":
-        """At most max_rows rows, evenly spaced."""
-        if len(self) <= max_rows:
-            return self
-        rows = np.linspace(0, len(self) - 1, max_rows).astype(int)
+    def rows(self, rows) -> "Correspondences":
         return Correspondences(np.ascontiguousarray(self.x1[rows]), np.ascontiguousarray(self.u[rows]),
                                np.ascontiguousarray(self.v[rows]), self.frames[rows], self.track[rows])
+
+    def subset(self, max_rows: int) -> "Correspondences":
+        """At most max_rows rows, evenly spaced."""
+        return self if len(self) <= max_rows else self.rows(np.linspace(0, len(self) - 1, max_rows).astype(int))
+
+    def every(self, stride: int) -> "Correspondences":
+        """Every stride-th row."""
+        return self if stride <= 1 else self.rows(slice(None, None, stride))
 
 
 def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:
