@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <limits>
 
 #include "camsync/robust/errors.h"
 #include "camsync/robust/levenberg_marquardt.h"
@@ -12,6 +13,7 @@
 #include "camsync/solvers/f_beta_9pt.h"
 #include "camsync/solvers/h_4pt.h"
 #include "camsync/solvers/h_beta_5pt.h"
+#include "camsync/util/rank2.h"
 
 namespace camsync {
 namespace {
@@ -63,12 +65,35 @@ TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
     return model;
 }
 
-Matrix3 nearest_rank2(const Matrix3 &F) {
-    const Eigen::JacobiSVD<Matrix3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Vector3d sigma = svd.singularValues();
-    sigma(2) = 0.0;
-    const Matrix3 rank2 = svd.matrixU() * sigma.asDiagonal() * svd.matrixV().transpose();
-    return rank2 / rank2.norm();
+// The three uses of a model's squared errors error(i): MSAC cost (stopping once above bail_out),
+// inliers among a subset, and the inlier mask.
+template <class Error>
+double msac_cost(size_t n, const Error &error, double squared_threshold, double bail_out, int *inliers) {
+    double cost = 0.0;
+    *inliers = 0;
+    for (size_t i = 0; i < n && cost <= bail_out; ++i) {
+        const double e = error(i);
+        if (e < squared_threshold) {
+            cost += e;
+            ++*inliers;
+        } else {
+            cost += squared_threshold;
+        }
+    }
+    return cost;
+}
+
+template <class Error>
+int count_below(const std::vector<int> &subset, const Error &error, double squared_threshold) {
+    int inliers = 0;
+    for (const int i : subset) inliers += error(static_cast<size_t>(i)) < squared_threshold;
+    return inliers;
+}
+
+template <class Error>
+void below_mask(size_t n, const Error &error, double squared_threshold, std::vector<char> *mask) {
+    mask->resize(n);
+    for (size_t i = 0; i < n; ++i) (*mask)[i] = error(i) < squared_threshold;
 }
 
 }  // namespace
@@ -108,30 +133,17 @@ double FundamentalEstimator::squared_error(const Matrix3 &F, double beta, size_t
 
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                    int *inliers) const {
-    double cost = 0.0;
-    *inliers = 0;
-    for (size_t i = 0; i < num_data() && cost <= bail_out; ++i) {
-        const double e = squared_error(model.matrix, model.beta, i);
-        if (e < squared_threshold) {
-            cost += e;
-            ++*inliers;
-        } else {
-            cost += squared_threshold;
-        }
-    }
-    return cost;
+    const auto error = [&](size_t i) { return squared_error(model.matrix, model.beta, i); };
+    return msac_cost(num_data(), error, squared_threshold, bail_out, inliers);
 }
 
 int FundamentalEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
                                         double squared_threshold) const {
-    int inliers = 0;
-    for (const int i : subset) inliers += squared_error(model.matrix, model.beta, static_cast<size_t>(i)) < squared_threshold;
-    return inliers;
+    return count_below(subset, [&](size_t i) { return squared_error(model.matrix, model.beta, i); }, squared_threshold);
 }
 
 void FundamentalEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    mask->resize(num_data());
-    for (size_t i = 0; i < num_data(); ++i) (*mask)[i] = squared_error(model.matrix, model.beta, i) < squared_threshold;
+    below_mask(num_data(), [&](size_t i) { return squared_error(model.matrix, model.beta, i); }, squared_threshold, mask);
 }
 
 void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
@@ -173,11 +185,11 @@ void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *m
     Eigen::VectorXd p = pack({start, model->beta}, time_shift);
     levenberg_marquardt(residuals, &p, options_.refinement_iterations);
     TimedModel refined = unpack(p, time_shift);
-    refined.matrix = nearest_rank2(refined.matrix);
+    refined.matrix = nearest_rank2(refined.matrix).normalized();
     if (refined.matrix.allFinite() && std::isfinite(refined.beta) && subset_cost(refined) < subset_cost(*model))
         *model = refined;
     else
-        model->matrix = nearest_rank2(model->matrix);
+        model->matrix = nearest_rank2(model->matrix).normalized();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -197,47 +209,40 @@ void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<T
         models->push_back({matrices_[k], betas_.empty() ? 0.0 : betas_[k]});
 }
 
+// The transfer error of model at correspondence i, given H's inverse (a singular H has no inliers).
+double HomographyEstimator::squared_error(const TimedModel &model, const Matrix3 *H_inverse, size_t i) const {
+    if (!H_inverse) return std::numeric_limits<double>::infinity();
+    return squared_transfer_error(model.matrix, *H_inverse, data_.x1[i], data_.u[i] + model.beta * data_.v[i]);
+}
+
+namespace {
+const Matrix3 *inverse_or_null(const Matrix3 &H, Matrix3 *storage) {
+    const Eigen::FullPivLU<Matrix3> lu(H);
+    if (!lu.isInvertible()) return nullptr;
+    *storage = lu.inverse();
+    return storage;
+}
+}  // namespace
+
 double HomographyEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                   int *inliers) const {
-    const Eigen::FullPivLU<Matrix3> lu(model.matrix);
-    *inliers = 0;
-    if (!lu.isInvertible()) return squared_threshold * static_cast<double>(num_data());
-    const Matrix3 H_inverse = lu.inverse();
-    double cost = 0.0;
-    for (size_t i = 0; i < num_data() && cost <= bail_out; ++i) {
-        const double e = squared_transfer_error(model.matrix, H_inverse, data_.x1[i], data_.u[i] + model.beta * data_.v[i]);
-        if (e < squared_threshold) {
-            cost += e;
-            ++*inliers;
-        } else {
-            cost += squared_threshold;
-        }
-    }
-    return cost;
+    Matrix3 storage;
+    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
+    const auto error = [&](size_t i) { return squared_error(model, H_inverse, i); };
+    return msac_cost(num_data(), error, squared_threshold, bail_out, inliers);
 }
 
 int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
                                        double squared_threshold) const {
-    const Eigen::FullPivLU<Matrix3> lu(model.matrix);
-    if (!lu.isInvertible()) return 0;
-    const Matrix3 H_inverse = lu.inverse();
-    int inliers = 0;
-    for (const int i : subset) {
-        const size_t k = static_cast<size_t>(i);
-        inliers += squared_transfer_error(model.matrix, H_inverse, data_.x1[k], data_.u[k] + model.beta * data_.v[k]) <
-                   squared_threshold;
-    }
-    return inliers;
+    Matrix3 storage;
+    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
+    return count_below(subset, [&](size_t i) { return squared_error(model, H_inverse, i); }, squared_threshold);
 }
 
 void HomographyEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    mask->assign(num_data(), 0);
-    const Eigen::FullPivLU<Matrix3> lu(model.matrix);
-    if (!lu.isInvertible()) return;
-    const Matrix3 H_inverse = lu.inverse();
-    for (size_t i = 0; i < num_data(); ++i)
-        (*mask)[i] = squared_transfer_error(model.matrix, H_inverse, data_.x1[i], data_.u[i] + model.beta * data_.v[i]) <
-                     squared_threshold;
+    Matrix3 storage;
+    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
+    below_mask(num_data(), [&](size_t i) { return squared_error(model, H_inverse, i); }, squared_threshold, mask);
 }
 
 void HomographyEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {

@@ -57,6 +57,7 @@ class HomographyEstimator {
     void refine(const std::vector<int> &inliers, TimedModel *model) const;
 
    private:
+    double squared_error(const TimedModel &model, const Matrix3 *H_inverse, size_t i) const;
     const Correspondences &data_;
     MinimalSolver solver_;
     RansacOptions options_;

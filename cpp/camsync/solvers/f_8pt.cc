@@ -4,6 +4,7 @@
 
 #include "camsync/solvers/solutions.h"
 #include "camsync/util/normalization.h"
+#include "camsync/util/rank2.h"
 
 namespace camsync {
 
@@ -21,11 +22,7 @@ int f_8pt(const Points2D &x1, const Points2D &x2, std::vector<Matrix3> *models) 
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA.selfadjointView<Eigen::Lower>());
     const Eigen::Matrix<double, 9, 1> f = eig.eigenvectors().col(0);
     const Matrix3 Fn = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(f.data());
-    const Eigen::JacobiSVD<Matrix3> svd(Fn, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Vector3d sigma = svd.singularValues();
-    sigma(2) = 0.0;
-    const Matrix3 rank2 = svd.matrixU() * sigma.asDiagonal() * svd.matrixV().transpose();
-    return append_solution(denormalize_fundamental(rank2, n1, n2), models);
+    return append_solution(denormalize_fundamental(nearest_rank2(Fn), n1, n2), models);
 }
 
 }  // namespace camsync

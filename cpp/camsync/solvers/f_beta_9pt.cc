@@ -4,20 +4,10 @@
 
 #include "camsync/solvers/solutions.h"
 #include "camsync/util/normalization.h"
+#include "camsync/util/rank2.h"
 #include "camsync/util/null_vector.h"
 
 namespace camsync {
-namespace {
-
-Matrix3 nearest_rank2(const Matrix3 &F) {
-    const Eigen::JacobiSVD<Matrix3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Vector3d sigma = svd.singularValues();
-    sigma(2) = 0.0;
-    return svd.matrixU() * sigma.asDiagonal() * svd.matrixV().transpose();
-}
-
-}  // namespace
-
 int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
                std::vector<double> *betas, bool enforce_rank2) {
     Normalization n1, n2;
