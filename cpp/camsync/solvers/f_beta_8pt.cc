@@ -37,8 +37,9 @@ struct ReducedSystem {
 };
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
-// roots amplify; where the root's condition number says so, Newton steps on det F(beta) evaluated
-// from the data (with the polynomial's slope) polish it.
+// roots amplify; where the root's condition number says so, secant steps on det F(beta) evaluated
+// from the data (starting from the polynomial's slope) polish it. Near-double roots that rounding
+// turned into a complex pair are lost all the same (most of the remaining ~0.15 % failures).
 double polish_root(const ReducedSystem &system, const double g[6][6], const double h[3][7], const double *det,
                    double beta, Matrix3 *F) {
     Vector6 orientation;
@@ -51,18 +52,22 @@ double polish_root(const ReducedSystem &system, const double g[6][6], const doub
             evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
         return beta;
     }
-    const double cofactor_scale = std::pow(orientation.norm(), 3);
+    // Secant steps on det F(beta) from the data, starting with the polynomial's slope.
     *F = system.fundamental(beta, orientation);
-    double residual = std::abs(F->determinant());
+    double phi = F->determinant(), residual = std::abs(phi);
     if (!(std::abs(slope) > 0.0)) return beta;
-    for (int iteration = 0; iteration < 3; ++iteration) {
-        const double next = beta - F->determinant() * cofactor_scale / slope;
+    double slope_estimate = slope / std::pow(orientation.norm(), 3);  // det of the unit-norm g rows
+    for (int iteration = 0; iteration < 4; ++iteration) {
+        const double next = beta - phi / slope_estimate;
         const Matrix3 F_next = system.fundamental(next, orientation);
-        const double next_residual = std::abs(F_next.determinant());
-        if (!(next_residual < residual)) break;
+        const double phi_next = F_next.determinant();
+        if (!(std::abs(phi_next) < residual)) break;
+        if (next != beta) slope_estimate = (phi_next - phi) / (next - beta);
         beta = next;
         *F = F_next;
-        residual = next_residual;
+        phi = phi_next;
+        residual = std::abs(phi_next);
+        if (!(std::abs(slope_estimate) > 0.0)) break;
     }
     return beta;
 }
