@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from camsync import Tracks
 from camsync.cli import main
 from camsync.io import read_tracks, write_tracks
 from camsync.synthetic import make_scene

@@ -22,6 +22,14 @@ def test_one_ransac_recovers_a_small_shift_and_the_classical_solver_does_not(mod
     assert classical.n_inliers < 0.8 * timed.n_inliers
 
 
+def test_symmetric_epipolar_error_recovers_the_shift_too():
+    scene = make_scene(800, beta=-1.8, seed=12)
+    e = camsync.estimate(scene.cam1, scene.cam2, seed=1, error="symmetric_epipolar", threshold=3.0)
+    assert abs(e.beta + 1.8) < 0.2
+    with pytest.raises(ValueError, match="error must be"):
+        camsync.estimate(scene.cam1, scene.cam2, error="euclid")
+
+
 def test_estimate_is_deterministic_with_a_seed():
     scene = make_scene(600, beta=1.5, seed=2)
     a = camsync.estimate(scene.cam1, scene.cam2, seed=7)
