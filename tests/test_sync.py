@@ -1,5 +1,7 @@
 """One RANSAC (camsync.estimate) and the iterative synchronization (camsync.synchronize)."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -107,6 +109,16 @@ def test_pmax0_stops_after_the_first_step_without_improvement():
     pmax6 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax6", seed=1, refine=False)
     assert pmax0.n_ransac < pmax6.n_ransac
     assert {abs(step.d) for step in pmax0.trace} == {1.0}
+
+
+@pytest.mark.parametrize("method", ["iterative", "auto"])
+@pytest.mark.parametrize("rows", [1, 5])
+def test_tiny_tracks_give_an_unreliable_finite_result(method, rows):
+    track = make_scene(100, beta=0.0, seed=0).cam1.tracks[0][:rows]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no division by zero on the way either
+        result = camsync.synchronize(track, track, method=method, seed=1)
+    assert not result.reliable and np.isfinite(result.beta) and result.matrix is None
 
 
 def test_static_point_is_unreliable_not_a_confident_answer():

@@ -95,6 +95,8 @@ class Trajectory:
     def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
         j = np.asarray(j, dtype=np.float64)
+        if len(self.frames) < 2:  # a single sample spans no interval
+            return np.zeros((len(j), 2)), np.zeros(len(j), bool)
         run = np.searchsorted(self.frames[self.run_starts], j, side="right") - 1
         run_ok = run >= 0
         run = np.clip(run, 0, len(self.run_starts) - 1)
