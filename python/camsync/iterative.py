@@ -48,11 +48,12 @@ class IterativeResult:
 def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: str, rho: float, beta0: float,
                    p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str = "sampson",
                    reset_on_accept: bool = False, max_correspondences: int = 2000,
-                   progress=None) -> IterativeResult:
+                   local_optimization: bool = False, progress=None) -> IterativeResult:
     """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.
 
     Each RANSAC sees every k-th correspondence, k fixed for the walk so that camera 1 gives at most
-    max_correspondences: inlier counts stay proportional to the overlap, as in the paper."""
+    max_correspondences: inlier counts stay proportional to the overlap, as in the paper. The
+    walk's RANSACs are plain (local_optimization=False), as published; synchronize refines the end."""
     if not 0 <= p_min <= p_max:
         raise ValueError(f"need 0 <= p_min <= p_max, got p_min={p_min}, p_max={p_max}")
     if k_max < 1:
@@ -67,7 +68,7 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
         for direction in (1, -1):
             data = correspondences(cam1, cam2, j, rho, direction * d).every(stride)
             runs.append(ransac(data, model=model, solver=solver, beta0=j, d=direction * d, threshold=threshold,
-                               seed=seed + result.n_ransac, error=error))
+                               seed=seed + result.n_ransac, error=error, local_optimization=local_optimization))
             result.n_ransac += 1
         chosen = max(runs, key=lambda e: e.n_inliers)
         accepted = chosen.n_inliers > best_inliers and chosen.matrix is not None
