@@ -40,6 +40,22 @@ void gather(const Correspondences &data, const std::vector<int> &indices, Points
     }
 }
 
+// Camera-1 points and camera 2's shifted points u + beta v of the given correspondences: the
+// input of the non-minimal refits.
+void shifted_points(const Correspondences &data, const std::vector<int> &indices, double beta, Points2D *x1,
+                    Points2D *y) {
+    for (const int i : indices) {
+        x1->push_back(data.x1[static_cast<size_t>(i)]);
+        y->push_back(data.u[static_cast<size_t>(i)] + beta * data.v[static_cast<size_t>(i)]);
+    }
+}
+
+// Solver output as models; solvers without time shift leave betas empty (beta = 0).
+void append_models(const std::vector<Matrix3> &matrices, const std::vector<double> &betas,
+                   std::vector<TimedModel> *models) {
+    for (size_t k = 0; k < matrices.size(); ++k) models->push_back({matrices[k], betas.empty() ? 0.0 : betas[k]});
+}
+
 // At most max_points of the inliers, evenly spaced, so that refinement cost stays bounded.
 std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_points) {
     if (static_cast<int>(inliers.size()) <= max_points) return inliers;
@@ -121,8 +137,7 @@ void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<
     if (solver_ == MinimalSolver::kFBeta8pt) f_beta_8pt(x1_, u_, v_, &matrices_, &betas_);
     else if (solver_ == MinimalSolver::kFBeta9pt) f_beta_9pt(x1_, u_, v_, &matrices_, &betas_, true);
     else f_7pt(x1_, u_, &matrices_);
-    for (size_t k = 0; k < matrices_.size(); ++k)
-        models->push_back({matrices_[k], betas_.empty() ? 0.0 : betas_[k]});
+    append_models(matrices_, betas_, models);
 }
 
 double FundamentalEstimator::squared_error(const Matrix3 &F, double beta, size_t i) const {
@@ -152,10 +167,7 @@ void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *m
     const bool time_shift = has_time_shift(solver_);
     // Non-minimal refit at the current shift.
     Points2D x1, y;
-    for (const int i : subset) {
-        x1.push_back(data_.x1[static_cast<size_t>(i)]);
-        y.push_back(data_.u[static_cast<size_t>(i)] + model->beta * data_.v[static_cast<size_t>(i)]);
-    }
+    shifted_points(data_, subset, model->beta, &x1, &y);
     std::vector<Matrix3> refit;
     f_8pt(x1, y, &refit);
     auto subset_cost = [&](const TimedModel &m) {
@@ -205,8 +217,7 @@ void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<T
     betas_.clear();
     if (solver_ == MinimalSolver::kHBeta5pt) h_beta_5pt(x1_, u_, v_, &matrices_, &betas_);
     else h_4pt(x1_, u_, &matrices_);
-    for (size_t k = 0; k < matrices_.size(); ++k)
-        models->push_back({matrices_[k], betas_.empty() ? 0.0 : betas_[k]});
+    append_models(matrices_, betas_, models);
 }
 
 // The transfer error of model at correspondence i, given H's inverse (a singular H has no inliers).
@@ -250,10 +261,7 @@ void HomographyEstimator::refine(const std::vector<int> &inliers, TimedModel *mo
     if (subset.size() < 5) return;
     const bool time_shift = has_time_shift(solver_);
     Points2D x1, y;
-    for (const int i : subset) {
-        x1.push_back(data_.x1[static_cast<size_t>(i)]);
-        y.push_back(data_.u[static_cast<size_t>(i)] + model->beta * data_.v[static_cast<size_t>(i)]);
-    }
+    shifted_points(data_, subset, model->beta, &x1, &y);
     const auto transfer_cost = [&](const TimedModel &m) {
         double cost = 0.0;
         for (const int i : subset) {
