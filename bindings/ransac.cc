@@ -23,7 +23,7 @@ MinimalSolver parse_solver(const std::string &name) {
 
 ErrorMetric parse_error(const std::string &name, MinimalSolver solver) {
     if (is_homography(solver)) {
-        if (name != "transfer" && name != "sampson")  // "sampson" is the default name for every model
+        if (name != "transfer")
             throw nb::value_error(("a homography uses the symmetric transfer error, got '" + name + "'").c_str());
         return ErrorMetric::kSymmetricTransfer;
     }
@@ -73,7 +73,7 @@ void bind_ransac(nb::module_ &m) {
             result["iterations"] = stats.iterations;
             return result;
         },
-        nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error") = "sampson",
+        nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error"),
         nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
         nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true);
 }

@@ -30,6 +30,8 @@ def test_symmetric_epipolar_error_recovers_the_shift_too():
     assert abs(e.beta + 1.8) < 0.2
     with pytest.raises(ValueError, match="error must be"):
         camsync.estimate(scene.cam1, scene.cam2, error="euclid")
+    with pytest.raises(ValueError, match="symmetric transfer error"):
+        camsync.estimate(scene.cam1, scene.cam2, model="H", error="sampson")
 
 
 def test_estimate_is_deterministic_with_a_seed():

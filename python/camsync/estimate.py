@@ -14,6 +14,8 @@ DEFAULT_SOLVER = {"F": "f_beta_8pt", "H": "h_beta_5pt"}
 SOLVERS = {"F": ("f_beta_8pt", "f_beta_9pt", "f_7pt"), "H": ("h_beta_5pt", "h_4pt")}
 # Inlier thresholds in pixels: Sampson distance for F, symmetric transfer error for H.
 DEFAULT_THRESHOLD = {"F": 2.0, "H": 4.0}
+# Error functions: "sampson" or "symmetric_epipolar" for F, "transfer" (symmetric) for H.
+DEFAULT_ERROR = {"F": "sampson", "H": "transfer"}
 
 
 @dataclass
@@ -49,11 +51,11 @@ def check_solver(model: str, solver: str | None) -> str:
 
 
 def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
-           seed: int, error: str = "sampson", max_iterations: int = 500, local_optimization: bool = True) -> Estimate:
+           seed: int, error: str | None = None, max_iterations: int = 500, local_optimization: bool = True) -> Estimate:
     """One RANSAC on prepared correspondences (the path every higher level takes)."""
     if len(data) == 0:
         return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
-    r = _core.ransac(data.x1, data.u, data.v, solver, error="transfer" if model == "H" else error,
+    r = _core.ransac(data.x1, data.u, data.v, solver, error=error or DEFAULT_ERROR[model],
                      threshold=threshold, max_iterations=max_iterations, seed=seed,
                      local_optimization=local_optimization)
     return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
@@ -62,13 +64,14 @@ def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: f
 
 def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
              solver: str | None = None, threshold: float | None = None, seed: int = 0, *,
-             error: str = "sampson", interpolation: str = "linear", max_gap: float = 2.0,
+             error: str | None = None, interpolation: str = "linear", max_gap: float = 2.0,
              max_iterations: int = 2000) -> Estimate:
     """One RANSAC of F (or H) and the time shift at one interpolation distance d.
 
     Camera-1 samples at frames i are matched with camera 2's trajectory at j0 = rho * i + beta0;
     the solver estimates the correction dbeta (frames of camera 2) and the model, so that
-    beta = beta0 + dbeta. d > 0 looks forward, d < 0 backward.
+    beta = beta0 + dbeta. d > 0 looks forward, d < 0 backward. error: "sampson" (default) or
+    "symmetric_epipolar" for F, "transfer" for H.
     """
     model = check_model(model)
     solver = check_solver(model, solver)

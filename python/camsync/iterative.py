@@ -46,7 +46,7 @@ class IterativeResult:
 
 
 def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: str, rho: float, beta0: float,
-                   p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str = "sampson",
+                   p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str | None = None,
                    reset_on_accept: bool = False, max_correspondences: int = 2000,
                    local_optimization: bool = False, progress=None) -> IterativeResult:
     """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.

@@ -128,7 +128,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float = 1.0, method: str =
                 p_min: int = 0, p_max: int = 6, k_max: int = 50, threshold: float | None = None,
                 seed: int | None = None, fps1: float | None = None, fps2: float | None = None,
                 variant: str | None = None, solver: str | None = None, interpolation: str = "linear",
-                max_gap: float = 2.0, error: str = "sampson", refine: bool = True, progress=None) -> SyncResult:
+                max_gap: float = 2.0, error: str | None = None, refine: bool = True, progress=None) -> SyncResult:
     """Time shift (and the model F or H) between two cameras from their tracks.
 
     cam1, cam2: camsync.Tracks, an (n, 3) array of rows [frame, x, y], or a list of such arrays
