@@ -3,6 +3,9 @@
 
 #include <map>
 
+#include <cmath>
+
+#include "camsync/robust/errors.h"
 #include "camsync/robust/estimators.h"
 #include "convert.h"
 
@@ -30,6 +33,16 @@ ErrorMetric parse_error(const std::string &name, MinimalSolver solver) {
     if (name == "sampson") return ErrorMetric::kSampson;
     if (name == "symmetric_epipolar") return ErrorMetric::kSymmetricEpipolar;
     throw nb::value_error(("error must be 'sampson' or 'symmetric_epipolar' for F, got '" + name + "'").c_str());
+}
+
+// A 3x3 C-contiguous float64 array as a matrix.
+Matrix3 to_matrix3(const InputArray &array) {
+    if (array.ndim() != 2 || array.shape(0) != 3 || array.shape(1) != 3) throw nb::value_error("matrix must have shape (3, 3)");
+    Matrix3 M;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M(r, c) = array.data()[3 * r + c];
+    if (!M.allFinite()) throw nb::value_error("matrix must be finite");
+    return M;
 }
 
 }  // namespace
@@ -76,6 +89,28 @@ void bind_ransac(nb::module_ &m) {
         nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error"),
         nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
         nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true);
+
+    m.def(
+        "errors",
+        [](const InputArray &matrix, const InputArray &x1, const InputArray &x2, const std::string &error_name) {
+            const Matrix3 M = to_matrix3(matrix);
+            const bool homography = error_name == "transfer";
+            const ErrorMetric metric = parse_error(error_name, homography ? MinimalSolver::kH4pt : MinimalSolver::kF7pt);
+            const Points2D a = to_points(x1, "x1", 0, false), b = to_points(x2, "x2", 0, false);
+            check_same_length(a, b, nullptr);
+            const Matrix3 M_inverse = homography ? Matrix3(M.inverse()) : M;
+            std::vector<double> errors(a.size());
+            for (size_t k = 0; k < a.size(); ++k) {
+                const double squared = metric == ErrorMetric::kSampson ? squared_sampson_error(M, a[k], b[k])
+                                       : metric == ErrorMetric::kSymmetricEpipolar
+                                           ? squared_symmetric_epipolar_error(M, a[k], b[k])
+                                           : squared_transfer_error(M, M_inverse, a[k], b[k]);
+                errors[k] = std::sqrt(squared);
+            }
+            return to_betas(errors);
+        },
+        nb::arg("matrix"), nb::arg("x1"), nb::arg("x2"), nb::arg("error"),
+        "Per-point errors in pixels of (x1, x2) under F or H: 'sampson', 'symmetric_epipolar' or 'transfer'.");
 }
 
 }  // namespace camsync::bindings

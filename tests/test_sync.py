@@ -58,7 +58,7 @@ def test_synchronize_recovers_shifts_up_to_40_frames(model):
     recovered, confident_wrong = 0, 0
     for seed in SEEDS:
         scene = make_scene(1000, model=model, seed=seed, max_shift=40.0)
-        result = camsync.synchronize(scene.cam1, scene.cam2, model=model, seed=seed)
+        result = camsync.synchronize(scene.cam1, scene.cam2, model=model, method="iterative", seed=seed)
         ok = abs(result.beta - scene.beta) < 0.25
         recovered += ok
         confident_wrong += result.reliable and abs(result.beta - scene.beta) > 1.0
@@ -69,18 +69,18 @@ def test_synchronize_recovers_shifts_up_to_40_frames(model):
 @pytest.mark.parametrize("model,seed", [("F", 3), ("H", 4)])
 def test_auto_finds_large_shifts_with_no_prior(model, seed):
     scene = make_scene(1000, model=model, seed=seed, beta=-47.3 if model == "F" else 44.8)
-    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, method="auto", seed=seed)
-    # Sub-frame accuracy depends on how much the motion crosses the epipolar lines; on this F scene
-    # the noise-free estimate is within 0.02 frame, with 0.5 px noise within ~0.3.
-    assert abs(result.beta - scene.beta) < 0.5 and result.reliable
-    best = max(result.scan, key=lambda c: c[1])
-    assert abs(best[0] - scene.beta) <= 12.0  # the candidate that won the coarse search
+    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, rho=1.0, seed=seed)
+    assert abs(result.beta - scene.beta) < 0.2 and result.reliable
+    assert abs(result.rho - 1.0) < 1e-3 and 0 < result.beta_std < 0.2
+    best = max(result.scan, key=lambda c: c.evidence)
+    assert abs(best.beta - scene.beta) <= result.search.d  # the winner of round 1 was near already
+    assert result.runner_up_contrast > 3 and result.evidence.contrast > 2
 
 
 def test_synchronize_with_rho_one_half():
     # Camera 2 at half the frame rate moves ~16 px per frame: -3.2 frames are ~50 px.
     scene = make_scene(1000, beta=-3.2, rho=0.5, seed=5)
-    result = camsync.synchronize(scene.cam1, scene.cam2, rho=0.5, seed=1, fps1=60, fps2=30)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=0.5, method="iterative", seed=1, fps1=60, fps2=30)
     assert abs(result.beta + 3.2) < 0.25 and result.reliable
     assert result.offset_seconds == pytest.approx(result.beta / 30)
     assert result.mapping(100) == pytest.approx(50 + result.beta)
@@ -92,14 +92,14 @@ def test_synchronize_with_30_percent_outliers_and_gaps():
     keep = np.ones(1500, bool)
     keep[300:340] = keep[900:905] = False  # a long gap and a short one in camera 2
     cam2 = scene.cam2.tracks[0][keep]
-    result = camsync.synchronize(scene.cam1, cam2, seed=3)
+    result = camsync.synchronize(scene.cam1, cam2, rho=1.0, seed=3)
     assert abs(result.beta - 12.7) < 0.25 and result.reliable
 
 
 def test_synchronize_is_deterministic_with_a_seed_and_reports_a_trace():
     scene = make_scene(800, beta=9.0, seed=9)
-    a = camsync.synchronize(scene.cam1, scene.cam2, seed=5)
-    b = camsync.synchronize(scene.cam1, scene.cam2, seed=5)
+    a = camsync.synchronize(scene.cam1, scene.cam2, method="iterative", seed=5)
+    b = camsync.synchronize(scene.cam1, scene.cam2, method="iterative", seed=5)
     assert a.beta == b.beta and a.n_ransac == b.n_ransac
     assert len(a.trace) >= 2 and all(step.d in (2.0**p * s for p in range(7) for s in (1, -1)) for step in a.trace)
     assert sum(step.accepted for step in a.trace) >= 1
@@ -107,8 +107,8 @@ def test_synchronize_is_deterministic_with_a_seed_and_reports_a_trace():
 
 def test_pmax0_stops_after_the_first_step_without_improvement():
     scene = make_scene(800, beta=1.0, seed=10)
-    pmax0 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax0", seed=1, refine=False)
-    pmax6 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax6", seed=1, refine=False)
+    pmax0 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax0", method="iterative", seed=1, refine=False)
+    pmax6 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax6", method="iterative", seed=1, refine=False)
     assert pmax0.n_ransac < pmax6.n_ransac
     assert {abs(step.d) for step in pmax0.trace} == {1.0}
 
@@ -119,14 +119,14 @@ def test_tiny_tracks_give_an_unreliable_finite_result(method, rows):
     track = make_scene(100, beta=0.0, seed=0).cam1.tracks[0][:rows]
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no division by zero on the way either
-        result = camsync.synchronize(track, track, method=method, seed=1)
+        result = camsync.synchronize(track, track, method=method, rho=1.0, seed=1)
     assert not result.reliable and np.isfinite(result.beta) and result.matrix is None
 
 
 def test_static_point_is_unreliable_not_a_confident_answer():
     frames = np.arange(500.0)
     still = np.column_stack([frames, np.full(500, 400.0), np.full(500, 300.0)])
-    result = camsync.synchronize(still, still + [0, 5, 5], seed=1)
+    result = camsync.synchronize(still, still + [0, 5, 5], rho=1.0, seed=1)
     assert not result.reliable and np.isfinite(result.beta)
 
 

@@ -9,6 +9,7 @@ by j = rho * i + beta, beta in frames of camera 2. See docs/CONVENTIONS.md.
 from importlib.metadata import PackageNotFoundError, version
 
 from . import solvers, synthetic
+from .camera import Camera
 from .estimate import Estimate, estimate
 from .sync import SyncResult, synchronize
 from .tracks import Tracks
@@ -18,4 +19,4 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Estimate", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]
+__all__ = ["Camera", "Estimate", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]

@@ -10,6 +10,7 @@ import click
 import numpy as np
 
 from . import __version__
+from .camera import Camera
 from .io import TrackFileError, read_tracks
 from .sync import synchronize
 from .synthetic import make_scene
@@ -18,17 +19,18 @@ JSON_SCHEMA_VERSION = 1
 EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
 
 
-def _progress_bar(enabled: bool, k_max: int):
-    """A tqdm bar over the walk's steps on a terminal, nothing otherwise."""
+def _progress_bar(enabled: bool, desc: str = "sync"):
+    """A tqdm bar fed by progress(done, total) on a terminal, nothing otherwise."""
     if not enabled or not sys.stderr.isatty():
         return None, lambda: None
     from tqdm import tqdm
 
-    bar = tqdm(total=k_max, desc="sync", unit="step", leave=False, file=sys.stderr)
+    bar = tqdm(desc=desc, leave=False, file=sys.stderr)
 
-    def update(step, estimate):
-        bar.update(1)
-        bar.set_postfix(beta=f"{estimate.beta:+.2f}", inliers=estimate.n_inliers)
+    def update(done, total):
+        bar.total = total
+        bar.n = done
+        bar.refresh()
 
     return update, bar.close
 
@@ -49,7 +51,15 @@ def result_json(result) -> dict:
         "reliable": result.reliable,
         "reasons": result.reasons,
         "n_ransac": result.n_ransac,
+        "method": result.method,
+        "beta_std": _finite_or_none(result.beta_std),
+        "rho_std": _finite_or_none(result.rho_std),
+        "score": result.score(),
     }
+
+
+def _finite_or_none(value):
+    return float(value) if value is not None and np.isfinite(value) else None
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -65,35 +75,44 @@ def main():
 @main.command()
 @click.argument("cam1", type=click.Path(dir_okay=False))
 @click.argument("cam2", type=click.Path(dir_okay=False))
-@click.option("--fps1", type=float, required=True, help="Frame rate of camera 1.")
-@click.option("--fps2", type=float, required=True, help="Frame rate of camera 2.")
+@click.option("--fps1", type=float, help="Frame rate of camera 1 (default: from --calib1).")
+@click.option("--fps2", type=float, help="Frame rate of camera 2 (default: from --calib2).")
+@click.option("--calib1", type=click.Path(dir_okay=False),
+              help="Calibration JSON of camera 1 (K-matrix, distCoeff, fps): points are undistorted.")
+@click.option("--calib2", type=click.Path(dir_okay=False), help="Calibration JSON of camera 2.")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
               help="F for a general scene, H for points on a plane (or a distant scene).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False), help="Write the result as JSON here.")
-@click.option("--method", type=click.Choice(["iterative", "auto"]), default="iterative", show_default=True,
-              help="iterative: the paper's Algorithm 1 from --beta0; auto: coarse search over all shifts first.")
+@click.option("--method", type=click.Choice(["auto", "iterative"]), default="auto", show_default=True,
+              help="auto: global search over every shift, rho refined; iterative: the paper's Algorithm 1 from --beta0.")
 @click.option("--beta0", type=float, default=0.0, show_default=True, help="Start shift in frames of camera 2.")
-@click.option("--rho", type=float, help="Time scale fps2/fps1 (default: from --fps1/--fps2).")
+@click.option("--rho", type=float,
+              help="Nominal time scale fps2/fps1 (default: from the frame rates; none known: estimated).")
 @click.option("--variant", type=click.Choice(["pmax0", "pmax6", "pmaxvar"]), help="The paper's variant of Algorithm 1.")
 @click.option("--threshold", type=float, help="Inlier threshold in pixels.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
 @click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
               show_default=True, help="Track file format.")
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
-def sync(cam1, cam2, fps1, fps2, model, json_path, method, beta0, rho, variant, threshold, seed, file_format, quiet):
+def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
+         file_format, quiet):
     """Synchronize two cameras from their track files.
 
     \b
-    Example:
+    Examples:
       camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --json sync.json
+      camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json
+      camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
     """
     try:
+        camera1 = Camera.from_json(calib1) if calib1 else None
+        camera2 = Camera.from_json(calib2) if calib2 else None
         tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
-        progress, close = _progress_bar(not quiet, 50)
+        progress, close = _progress_bar(not quiet)
         try:
-            result = synchronize(tracks1, tracks2, model=model, rho=rho or fps2 / fps1, method=method, beta0=beta0,
-                                 variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
-                                 progress=progress)
+            result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0,
+                                 camera1=camera1, camera2=camera2, variant=variant, threshold=threshold, seed=seed,
+                                 fps1=fps1, fps2=fps2, progress=progress)
         finally:
             close()
     except (TrackFileError, ValueError) as error:
@@ -116,7 +135,7 @@ def demo(seed, frames, model):
 
     A point moves along a smooth random 3D curve in front of two 1000x1000 px cameras (~8 px per
     frame, 0.5 px noise, 10 % gross outliers); camsync recovers the shift with no prior
-    (method "auto": a coarse search over all shifts, then the paper's iterative algorithm).
+    (method "auto": a global search over all shifts, then the time scale and a final refinement).
     """
     seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
     scene = make_scene(frames, model=model, seed=seed, max_shift=50.0)

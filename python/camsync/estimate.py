@@ -62,6 +62,13 @@ def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: f
                     len(data), r["iterations"], r["score"], d)
 
 
+def errors(matrix, x1, x2, error: str) -> np.ndarray:
+    """Per-point errors in pixels of (x1, x2) under F or H ("sampson", "symmetric_epipolar", "transfer")."""
+    matrix = np.ascontiguousarray(matrix, dtype=np.float64)
+    return _core.errors(matrix, np.ascontiguousarray(x1, dtype=np.float64),
+                        np.ascontiguousarray(x2, dtype=np.float64), error)
+
+
 def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
              solver: str | None = None, threshold: float | None = None, seed: int = 0, *,
              error: str | None = None, interpolation: str = "linear", max_gap: float = 2.0,

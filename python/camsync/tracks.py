@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
+from scipy.ndimage import median_filter
 
 INTERPOLATIONS = ("linear", "cubic")
 
@@ -64,6 +65,10 @@ class Tracks:
     @property
     def frame_range(self) -> tuple[float, float]:
         return min(t[0, 0] for t in self.tracks), max(t[-1, 0] for t in self.tracks)
+
+    def every(self, stride: int) -> "Tracks":
+        """Every stride-th sample of each track."""
+        return self if stride <= 1 else Tracks([t[::stride] for t in self.tracks], self.name)
 
     def __repr__(self) -> str:
         first, last = self.frame_range
@@ -148,21 +153,41 @@ class Correspondences:
         return self if stride <= 1 else self.rows(slice(None, None, stride))
 
 
+def without_spikes(tracks: Tracks, max_deviation: float) -> Tracks:
+    """Tracks without samples farther than max_deviation px from the running median of 5 samples
+    (gross detection errors)."""
+    cleaned = []
+    for t in tracks:
+        if len(t) < 5:
+            cleaned.append(t)
+            continue
+        smooth = np.column_stack([median_filter(t[:, c], size=5, mode="nearest") for c in (1, 2)])
+        keep = np.linalg.norm(t[:, 1:3] - smooth, axis=1) <= max_deviation
+        cleaned.append(t[keep] if keep.sum() >= 2 else t)
+    return Tracks(cleaned, tracks.name)
+
+
 def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:
     return [Trajectory(t, interpolation, max_gap) for t in cam2]
 
 
-def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: float, d: float) -> Correspondences:
-    """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's trajectory."""
+def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: float, d: float,
+                    central: bool = False) -> Correspondences:
+    """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's trajectory.
+
+    central=True takes the velocity from j0 - d/2 to j0 + d/2 instead: a tangent that reaches
+    shifts of either sign equally far (the global search uses it)."""
     if d == 0:
         raise ValueError("interpolation distance d must be non-zero")
     parts = []
     for k, (track, trajectory) in enumerate(zip(cam1, cam2)):
         j0 = rho * track[:, 0] + beta0
-        u, ok0 = trajectory(j0)
-        ud, ok1 = trajectory(j0 + d)
-        ok = ok0 & ok1
-        parts.append((track[ok, 1:3], u[ok], (ud[ok] - u[ok]) / d, track[ok, 0], np.full(int(ok.sum()), k)))
+        u, ok = trajectory(j0)
+        back, ahead = (-d / 2, d / 2) if central else (0.0, d)
+        ub, ok_back = trajectory(j0 + back) if central else (u, ok)
+        ua, ok_ahead = trajectory(j0 + ahead)
+        ok = ok & ok_back & ok_ahead
+        parts.append((track[ok, 1:3], u[ok], (ua[ok] - ub[ok]) / d, track[ok, 0], np.full(int(ok.sum()), k)))
     x1, u, v, frames, track = (np.concatenate([p[m] for p in parts]) if parts else np.zeros((0, 2)) for m in range(5))
     return Correspondences(np.ascontiguousarray(x1.reshape(-1, 2)), np.ascontiguousarray(u.reshape(-1, 2)),
                            np.ascontiguousarray(v.reshape(-1, 2)), frames, track.astype(int))

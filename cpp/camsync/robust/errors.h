@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // homogeneous(), hnormalized()
 
 #include "camsync/robust/types.h"
 

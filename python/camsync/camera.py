@@ -1,0 +1,82 @@
+"""Camera intrinsics, lens distortion and frame rate: camsync.Camera.
+
+Points are undistorted with OpenCV (cv2.undistortPoints with P = K), so they stay in pixels of
+the same camera and the pixel thresholds keep their meaning.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .tracks import Tracks
+
+
+@dataclass
+class Camera:
+    """K: 3x3 intrinsics; dist: OpenCV distortion [k1, k2, p1, p2[, k3[, k4, k5, k6]]] or None;
+    fps: nominal frame rate; resolution: (width, height) in pixels."""
+
+    K: np.ndarray
+    dist: np.ndarray | None = None
+    fps: float | None = None
+    resolution: tuple[int, int] | None = None
+    name: str = "camera"
+
+    def __post_init__(self):
+        self.K = np.asarray(self.K, dtype=np.float64)
+        if self.K.shape != (3, 3) or not np.isfinite(self.K).all():
+            raise ValueError(f"{self.name}: K must be a finite 3x3 matrix, got shape {self.K.shape}")
+        if self.K[0, 0] <= 0 or self.K[1, 1] <= 0 or self.K[2, 2] == 0:
+            raise ValueError(f"{self.name}: K must have positive focal lengths and K[2, 2] != 0")
+        self.K = self.K / self.K[2, 2]
+        if self.dist is not None:
+            self.dist = np.asarray(self.dist, dtype=np.float64).ravel()
+            if len(self.dist) not in (4, 5, 8) or not np.isfinite(self.dist).all():
+                raise ValueError(f"{self.name}: dist must hold 4, 5 or 8 finite OpenCV coefficients, "
+                                 f"got {len(self.dist)}")
+        if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
+            raise ValueError(f"{self.name}: fps must be a positive number, got {self.fps}")
+
+    @classmethod
+    def from_json(cls, path) -> "Camera":
+        """A calibration file with "K-matrix", optional "distCoeff", "fps" and "resolution"."""
+        path = Path(path)
+        try:
+            with open(path) as f:
+                data = json.load(f)
+        except FileNotFoundError:
+            raise ValueError(f"{path}: no such calibration file") from None
+        except json.JSONDecodeError as error:
+            raise ValueError(f"{path}:{error.lineno}: not valid JSON: {error.msg}") from None
+        if not isinstance(data, dict) or "K-matrix" not in data:
+            raise ValueError(f"{path}: a calibration needs a 'K-matrix' entry")
+        try:
+            resolution = data.get("resolution")
+            return cls(K=data["K-matrix"], dist=data.get("distCoeff"), fps=data.get("fps"),
+                       resolution=None if resolution is None else (int(resolution[0]), int(resolution[1])),
+                       name=str(path))
+        except (TypeError, ValueError, IndexError) as error:
+            message = str(error)
+            raise ValueError(message if message.startswith(str(path)) else f"{path}: {message}") from None
+
+    def undistort_points(self, points: np.ndarray) -> np.ndarray:
+        """(n, 2) distorted pixels -> (n, 2) undistorted pixels of the same camera."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if self.dist is None or not self.dist.any() or len(points) == 0:
+            return points.copy()
+        import cv2
+
+        # Iterate longer than OpenCV's default 5 steps: strong wide-angle distortion needs it.
+        criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 30, 1e-6)
+        return cv2.undistortPoints(points.reshape(-1, 1, 2), self.K, self.dist, R=None, P=self.K,
+                                   criteria=criteria).reshape(-1, 2)
+
+    def undistort(self, tracks) -> Tracks:
+        """Tracks with every point undistorted."""
+        tracks = Tracks.coerce(tracks, self.name)
+        out = [np.column_stack([t[:, 0], self.undistort_points(t[:, 1:3])]) for t in tracks]
+        return Tracks(out, tracks.name)

@@ -1,0 +1,74 @@
+"""Evidence for a shift: inliers that depend on time.
+
+A model fitted at the right shift loses its moving inliers when camera 2's points are taken a few
+frames earlier or later; a hovering or degenerate stretch keeps them at any shift. The evidence of
+(model, beta) is the inlier count at beta minus the larger count at beta +- delta, the same model
+scored on a fixed footing (every camera-1 sample that overlaps, no refit), so a ratio on a tiny
+overlap or a motionless stretch cannot pass for a synchronization.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .estimate import DEFAULT_ERROR, errors
+from .tracks import Tracks, Trajectory, correspondences
+
+# delta moves camera 2's median point by this many thresholds (clipped to [1, max_delta] frames).
+DELTA_THRESHOLDS = 4.0
+
+
+@dataclass
+class Evidence:
+    inliers: int  # at beta
+    shifted_inliers: int  # the larger count at beta +- delta
+    n_overlap: int
+    delta: float
+
+    @property
+    def value(self) -> int:
+        return self.inliers - self.shifted_inliers
+
+    @property
+    def contrast(self) -> float:
+        """inliers / shifted_inliers: 1 when time does not matter."""
+        return self.inliers / max(self.shifted_inliers, 1)
+
+
+def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
+                threshold: float, error: str | None = None) -> np.ndarray:
+    """Over camera 1's samples (tracks concatenated): inlier of a fixed model with camera 2 at
+    j = rho * i + beta; False where camera 2 has no trajectory at j."""
+    masks = []
+    for track, t in zip(cam1, trajectory):
+        points, valid = t(rho * track[:, 0] + beta)
+        e = errors(matrix, track[:, 1:3], points, error or DEFAULT_ERROR[model])
+        masks.append(valid & (e < threshold))
+    return np.concatenate(masks)
+
+
+def inliers_at(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
+               threshold: float, error: str | None = None) -> tuple[int, int]:
+    """(inliers, correspondences) of a fixed model with camera 2 taken at j = rho * i + beta."""
+    data = correspondences(cam1, trajectory, beta, rho, 1.0)
+    if len(data) == 0:
+        return 0, 0
+    return int((errors(matrix, data.x1, data.u, error or DEFAULT_ERROR[model]) < threshold).sum()), len(data)
+
+
+def median_speed(cam1: Tracks, trajectory: list[Trajectory], beta: float, rho: float) -> float:
+    """Median image speed of camera 2 (px per frame) over the overlap."""
+    data = correspondences(cam1, trajectory, beta, rho, 1.0)
+    return float(np.median(np.linalg.norm(data.v, axis=1))) if len(data) else 0.0
+
+
+def evidence(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
+             threshold: float, max_delta: float = 16.0, error: str | None = None) -> Evidence:
+    speed = median_speed(cam1, trajectory, beta, rho)
+    delta = float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max_delta))
+    inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, model, threshold, error)
+    shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, model, threshold, error)[0]
+                  for s in (-1.0, 1.0))
+    return Evidence(inliers, shifted, n, delta)

@@ -1,0 +1,194 @@
+"""Camera networks: camsync.synchronize_network.
+
+Every pair is synchronized (in parallel: a local process pool, or a Dask cluster), then one
+timeline is solved for all cameras: camera k's frame is rho_k * t + beta_k with t the frames of
+the reference camera (rho = 1, beta = 0). log rho_k and then beta_k come from weighted least
+squares on the graph of reliable pairs, each pair measured at the middle of its overlap; the pair
+that disagrees most with the others (by more than MAX_PAIR_RESIDUAL frames) is dropped and the
+solve repeated, so one wrong pair cannot bend the timeline. Cycle errors (a -> b -> c against
+a -> c) are reported for every triangle of used pairs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import numpy as np
+
+from .camera import Camera
+from .parallel import map_pairs
+from .sync import SyncResult, synchronize
+from .tracks import Tracks
+
+MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
+BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
+
+
+@dataclass
+class PairLink:
+    a: int
+    b: int
+    result: SyncResult
+    middle: float  # camera-a frame at the middle of the overlap
+    used: bool = False  # in the final global solve
+    residual: float = float("nan")  # frames of camera b, global timeline minus pair estimate, at middle
+
+
+@dataclass
+class NetworkResult:
+    """Camera k's frame = rho[k] * t + beta[k], t in frames of the reference camera."""
+
+    rho: np.ndarray
+    beta: np.ndarray
+    reliable: np.ndarray  # per camera: connected to the reference through reliable, consistent pairs
+    reference: int
+    pairs: list[PairLink]
+    cycle_errors: list[tuple[tuple[int, int, int], float]] = field(default_factory=list)
+    names: list[str] = field(default_factory=list)
+
+    def mapping(self, a: int, b: int) -> tuple[float, float]:
+        """(rho, beta) with camera-a frame i <-> camera-b frame rho * i + beta."""
+        rho = self.rho[b] / self.rho[a]
+        return float(rho), float(self.beta[b] - rho * self.beta[a])
+
+    def pair(self, a: int, b: int) -> PairLink | None:
+        return next((p for p in self.pairs if (p.a, p.b) == (a, b)), None)
+
+    def summary(self) -> str:
+        lines = [f"reference camera {self.reference}; camera k frame = rho_k * t + beta_k"]
+        for k in range(len(self.rho)):
+            name = self.names[k] if k < len(self.names) else f"cam{k}"
+            state = "reliable" if self.reliable[k] else "unreliable"
+            lines.append(f"  {k} {name:<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}  {state}")
+        used = sum(p.used for p in self.pairs)
+        lines.append(f"pairs: {used} used of {len(self.pairs)} "
+                     f"({sum(p.result.reliable for p in self.pairs)} reliable)")
+        if self.cycle_errors:
+            worst = max(e for _, e in self.cycle_errors)
+            lines.append(f"cycle errors: {len(self.cycle_errors)} triangles, worst {worst:.2f} frames")
+        return "\n".join(lines)
+
+
+def _middle(result: SyncResult, cam1: Tracks) -> float:
+    frames = np.concatenate([t[:, 0] for t in cam1])
+    inliers = result.inliers if result.inliers is not None and result.inliers.any() else np.ones(len(frames), bool)
+    return float(np.median(frames[inliers]))
+
+
+def _solve(n: int, links: list[PairLink], reference: int):
+    """Weighted least squares for (log rho_k) then beta_k over the given links."""
+    weights = np.array([1.0 / (BETA_STD_FLOOR**2 + np.nan_to_num(p.result.beta_std, nan=1.0) ** 2) for p in links])
+    unknowns = [k for k in range(n) if k != reference]
+    column = {k: c for c, k in enumerate(unknowns)}
+    A = np.zeros((len(links), len(unknowns)))
+    y = np.array([np.log(p.result.rho) for p in links])
+    for r, p in enumerate(links):  # log rho_ab = l_b - l_a
+        if p.b in column:
+            A[r, column[p.b]] += 1
+        if p.a in column:
+            A[r, column[p.a]] -= 1
+    w = np.sqrt(weights)[:, None]
+    logs = np.zeros(n)
+    logs[unknowns] = np.linalg.lstsq(A * w, y * w[:, 0], rcond=None)[0]
+    rho = np.exp(logs)
+    # At camera-a frame m: j = (rho_b / rho_a) (m - beta_a) + beta_b, linear in the betas.
+    B = np.zeros((len(links), len(unknowns)))
+    z = np.zeros(len(links))
+    for r, p in enumerate(links):
+        ratio = rho[p.b] / rho[p.a]
+        z[r] = p.result.mapping(p.middle) - ratio * p.middle
+        if p.b in column:
+            B[r, column[p.b]] += 1
+        if p.a in column:
+            B[r, column[p.a]] -= ratio
+    beta = np.zeros(n)
+    beta[unknowns] = np.linalg.lstsq(B * w, z * w[:, 0], rcond=None)[0]
+    return rho, beta
+
+
+def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
+    reached = np.zeros(n, bool)
+    reached[reference] = True
+    changed = True
+    while changed:
+        changed = False
+        for p in links:
+            if reached[p.a] != reached[p.b]:
+                reached[p.a] = reached[p.b] = changed = True
+    return reached
+
+
+def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
+    """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used."""
+    active = [p for p in links if p.result.reliable]
+    while True:
+        reached = _connected(n, active, reference)
+        component = [p for p in active if reached[p.a] and reached[p.b]]
+        rho, beta = _solve(n, component, reference) if component else (np.ones(n), np.zeros(n))
+        for p in links:
+            ratio = rho[p.b] / rho[p.a]
+            p.residual = float(ratio * (p.middle - beta[p.a]) + beta[p.b] - p.result.mapping(p.middle))
+        worst = max(component, key=lambda p: abs(p.residual), default=None)
+        # Cameras joined by a single link cannot be checked against anything: keep such links.
+        if worst is None or abs(worst.residual) <= MAX_PAIR_RESIDUAL or len(component) <= n - 1:
+            break
+        active.remove(worst)
+    for p in links:
+        p.used = p in component
+    rho[~reached], beta[~reached] = 1.0, 0.0
+    return rho, beta, reached
+
+
+def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], float]]:
+    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
+    by_pair = {(p.a, p.b): p for p in links if p.used}
+    errors = []
+    for a, b, c in combinations(sorted({k for p in by_pair for k in (p.a, p.b)}), 3):
+        if {(a, b), (b, c), (a, c)} <= by_pair.keys():
+            i = by_pair[(a, c)].middle
+            via_b = by_pair[(b, c)].result.mapping(by_pair[(a, b)].result.mapping(i))
+            errors.append(((a, b, c), float(abs(via_b - by_pair[(a, c)].result.mapping(i)))))
+    return errors
+
+
+def _sync_pair(job):
+    """One pair's synchronize (top level, so that process pools and Dask can ship it)."""
+    tracks_a, tracks_b, camera_a, camera_b, options = job
+    return synchronize(tracks_a, tracks_b, camera1=camera_a, camera2=camera_b, **options)
+
+
+def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
+                        reference: int = 0, seed: int = 0, scheduler=None, workers: int | None = None,
+                        names: list[str] | None = None, progress=None, **options) -> NetworkResult:
+    """Synchronize N cameras on one timeline.
+
+    cams: N tracks (camsync.Tracks or arrays); fps: N nominal frame rates (or from cameras);
+    cameras: N camsync.Camera for undistortion (optional). Every pair (a < b) runs
+    camsync.synchronize with seed + pair index, in parallel: scheduler=None uses a local process
+    pool of `workers` processes (1: in this process), a Dask scheduler address or a
+    dask.distributed.Client runs them on that cluster, with identical results for the same seeds.
+    Other keyword options go to synchronize."""
+    n = len(cams)
+    if n < 2:
+        raise ValueError(f"a network needs at least 2 cameras, got {n}")
+    cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
+    if cameras is not None and len(cameras) != n:
+        raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
+    if fps is not None and len(fps) != n:
+        raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
+    if not 0 <= reference < n:
+        raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
+    cameras = cameras or [None] * n
+    pairs = list(combinations(range(n), 2))
+    jobs = []
+    for index, (a, b) in enumerate(pairs):
+        pair_options = dict(options, model=model, seed=seed + index)
+        if fps is not None:
+            pair_options.update(fps1=fps[a], fps2=fps[b])
+        jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
+    results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
+    links = [PairLink(a, b, r, _middle(r, cams[a])) for (a, b), r in zip(pairs, results)]
+    rho, beta, reliable = solve_timeline(n, links, reference)
+    return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),
+                         names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)])

@@ -1,0 +1,190 @@
+"""Global search for the time shift with no prior (method="auto").
+
+A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
+d away, as long as camera 2's trajectory is close to a line over d frames. The search picks the
+largest such d from the data (scan_distance), tries candidates about d apart over every shift that
+leaves enough overlap, each with a short RANSAC (round 1), and confirms the best few with longer
+RANSACs at a finer linearisation (round 2). Candidates are ranked by evidence: the estimated
+number of inliers over the whole overlap, never by an inlier ratio, which means nothing on a tiny
+overlap. Cost: O(range / d) short RANSACs, against O(range) for an exhaustive search.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import median_filter
+
+from .estimate import Estimate, ransac
+from .evidence import Evidence, evidence
+from .timescale import refine_timescale
+from .tracks import Tracks, Trajectory, correspondences
+
+# Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
+# trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
+# d = 32 on the drone recordings (30 fps), 6-10 px at d = 8 on the paper's synthetic setting.
+SCAN_DISTANCES = (64.0, 32.0, 16.0, 8.0, 4.0, 2.0, 1.0)
+MAX_CHORD_DEVIATION = 10.0
+ROUND1_ITERATIONS = 40
+ROUND1_CORRESPONDENCES = 300
+ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
+ROUND2_CANDIDATES = 12
+ROUND2_ITERATIONS = 300
+ROUND2_CORRESPONDENCES = 1000
+MIN_OVERLAP_SHARE = 0.1  # of camera 1's samples
+MIN_OVERLAP = 30  # correspondences, whatever the share
+MIN_SPEED = 0.5  # px per frame of camera 2
+
+
+@dataclass
+class Candidate:
+    """One candidate of the search: the shift it was linearised at and what its RANSAC found."""
+
+    beta0: float
+    rho: float
+    beta: float
+    # Round 1: estimated inliers over the whole overlap (inlier ratio x overlap); round 2: the
+    # inliers that depend on time (camsync.evidence).
+    evidence: float
+    n_overlap: int
+    estimate: Estimate | None = None
+    evidence_detail: Evidence | None = None  # round 2: inliers that depend on time
+
+
+@dataclass
+class SearchResult:
+    best: Candidate | None
+    runner_up: Candidate | None  # the best confirmed candidate far from the best
+    scan: list[Candidate]  # round 1, every candidate
+    confirmed: list[Candidate]  # round 2
+    d: float
+    n_ransac: int
+
+    @property
+    def contrast(self) -> float:
+        """How many times more evidence the best has than the runner-up (inf: no runner-up)."""
+        if self.best is None:
+            return 0.0
+        if self.runner_up is None or self.runner_up.evidence <= 0:
+            return np.inf
+        return self.best.evidence / self.runner_up.evidence
+
+
+def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
+    """Median distance of s(j + d/2) from the chord's midpoint (s(j) + s(j + d)) / 2, in px, on
+    the running median of camera 2's samples (gross outliers say nothing about the motion)."""
+    deviations = []
+    for t in trajectory:
+        if len(t.frames) < 5:
+            continue
+        smooth = np.column_stack([t.frames] + [median_filter(t.points[:, c], size=5, mode="nearest") for c in (0, 1)])
+        s = Trajectory(smooth, "linear", t.max_gap)
+        frames = t.frames[:: max(1, len(t.frames) * len(trajectory) // max_samples)]
+        p0, ok0 = s(frames)
+        p1, ok1 = s(frames + d / 2)
+        p2, ok2 = s(frames + d)
+        ok = ok0 & ok1 & ok2
+        deviations.append(np.linalg.norm(p1[ok] - (p0[ok] + p2[ok]) / 2, axis=1))
+    deviations = np.concatenate(deviations) if deviations else np.zeros(0)
+    return float(np.median(deviations)) if len(deviations) else np.inf
+
+
+def scan_distance(trajectory: list[Trajectory]) -> float:
+    """The largest interpolation distance over which camera 2's trajectory is nearly straight."""
+    for d in SCAN_DISTANCES:
+        if chord_deviation(trajectory, d) <= MAX_CHORD_DEVIATION:
+            return d
+    return SCAN_DISTANCES[-1]
+
+
+def shift_range(cam1: Tracks, trajectory: list[Trajectory], rho: float) -> tuple[float, float]:
+    """Shifts beta for which j = rho * i + beta maps camera 1's span onto camera 2's at all."""
+    first1, last1 = cam1.frame_range
+    first2 = min(t.frames[0] for t in trajectory)
+    last2 = max(t.frames[-1] for t in trajectory)
+    return first2 - rho * last1, last2 - rho * first1
+
+
+def _evaluate(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed, iterations, max_rows,
+              min_overlap, stride=1, local_optimization=False) -> Candidate:
+    """One candidate's RANSAC; cam1 may be thinned to every stride-th sample, which counts stride times."""
+    data = correspondences(cam1, trajectory, beta0, rho, d, central=True)
+    # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
+    data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
+    n_overlap = len(data) * stride
+    if n_overlap < min_overlap:
+        return Candidate(beta0, rho, beta0, 0.0, n_overlap)
+    e = ransac(data.subset(max_rows), model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
+               seed=seed, max_iterations=iterations, local_optimization=local_optimization)
+    # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
+    if e.matrix is None or abs(e.dbeta) > 1.5 * abs(d):
+        return Candidate(beta0, rho, beta0, 0.0, n_overlap)
+    return Candidate(beta0, rho, e.beta, e.inlier_ratio * n_overlap, n_overlap, e)
+
+
+def _confirm(cam1, trajectory, c: Candidate, *, d, model, solver, threshold, min_overlap, seed) -> Candidate:
+    """Round 2 for one candidate: RANSAC at a finer d, the time scale refined with that model,
+    RANSAC again at the refined mapping, and the evidence of the result."""
+    common = dict(model=model, solver=solver, threshold=threshold, iterations=ROUND2_ITERATIONS,
+                  max_rows=ROUND2_CORRESPONDENCES, min_overlap=min_overlap, local_optimization=True)
+    c = _evaluate(cam1, trajectory, beta0=c.beta, rho=c.rho, d=max(d / 4, 1.0), seed=seed, **common)
+    if c.estimate is None:
+        return c
+    rho, beta, _ = refine_timescale(cam1, trajectory, c.estimate.matrix, c.beta, c.rho, model=model,
+                                    threshold=threshold, max_offset=d)
+    refined = _evaluate(cam1, trajectory, beta0=beta, rho=rho, d=1.0, seed=seed + 1, **common)
+    if refined.estimate is not None and refined.evidence >= c.evidence:
+        c = refined
+    c.evidence_detail = evidence(cam1, trajectory, c.estimate.matrix, c.beta, c.rho, model=model,
+                                 threshold=threshold, max_delta=d)
+    c.evidence = float(c.evidence_detail.value)
+    return c
+
+
+def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: str, solver: str,
+                  threshold: float, seed: int, progress=None) -> SearchResult:
+    """Search every shift with enough overlap, for each time scale in rhos."""
+    d = scan_distance(trajectory)
+    min_overlap = max(MIN_OVERLAP, MIN_OVERLAP_SHARE * cam1.n_samples)
+    common = dict(model=model, solver=solver, threshold=threshold)
+    # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
+    stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
+    thinned = cam1.every(stride)
+    scan, n_ransac = [], 0
+    grids = []
+    for rho in rhos:
+        low, high = shift_range(cam1, trajectory, rho)
+        grids.append((rho, np.arange(low + d / 2, high, d)))
+    total = sum(len(g) for _, g in grids)
+    for rho, grid in grids:
+        for beta0 in grid:
+            scan.append(_evaluate(thinned, trajectory, beta0=float(beta0), rho=rho, d=d, seed=seed + n_ransac,
+                                  iterations=ROUND1_ITERATIONS, max_rows=ROUND1_CORRESPONDENCES,
+                                  min_overlap=min_overlap, stride=stride, **common))
+            n_ransac += scan[-1].estimate is not None
+            if progress is not None:
+                progress(len(scan), total)
+    # Round 2: the best few distinct candidates, confirmed one by one.
+    middle = float(np.mean(cam1.frame_range))
+
+    def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
+        return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
+
+    shortlist = []
+    for c in sorted(scan, key=lambda c: -c.evidence):
+        if c.evidence <= 0 or len(shortlist) == ROUND2_CANDIDATES:
+            break
+        if all(far_apart(c, s) for s in shortlist):
+            shortlist.append(c)
+    confirmed = []
+    for c in shortlist:
+        c = _confirm(cam1, trajectory, c, d=d, min_overlap=min_overlap, seed=seed + n_ransac, **common)
+        n_ransac += 2
+        confirmed.append(c)
+    confirmed.sort(key=lambda c: -c.evidence)
+    best = confirmed[0] if confirmed and confirmed[0].evidence > 0 else None
+    runner_up = None
+    if best is not None:
+        runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
+    return SearchResult(best, runner_up, scan, confirmed, d, n_ransac)
