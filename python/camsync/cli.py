@@ -1,4 +1,4 @@
-"""The camsync command line: camsync sync, camsync demo."""
+"""The camsync command line: camsync sync, network, demo, experiments."""
 
 from __future__ import annotations
 
@@ -11,7 +11,9 @@ import numpy as np
 
 from . import __version__
 from .camera import Camera
+from .config import read_config
 from .io import TrackFileError, read_tracks
+from .network import synchronize_network
 from .sync import synchronize
 from .synthetic import make_scene
 
@@ -148,6 +150,91 @@ def demo(seed, frames, model):
     click.echo(f"error   {result.beta - scene.beta:+.3f} frames")
     click.echo(f"time    {elapsed:.2f} s")
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def network_json(net, names) -> dict:
+    return {
+        "schema_version": JSON_SCHEMA_VERSION,
+        "kind": "network",
+        "reference": net.reference,
+        "time_model": "camera k frame = rho * t + beta, t in frames of the reference camera",
+        "cameras": [{"name": name, "rho": float(net.rho[k]), "beta": float(net.beta[k]), "reliable": bool(net.reliable[k])}
+                    for k, name in enumerate(names)],
+        "pairs": [dict(result_json(p.result), a=p.a, b=p.b, used=p.used, residual=_finite_or_none(p.residual))
+                  for p in net.pairs],
+        "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in net.cycle_errors],
+    }
+
+
+@main.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--json", "json_path", type=click.Path(dir_okay=False), help="Write the timeline as JSON here.")
+@click.option("--workers", type=int, help="Local processes (default: every core).")
+@click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+def network(config, json_path, workers, scheduler, seed, quiet):
+    """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
+
+    \b
+    The configuration lists per camera its detection file, fps and optional calibration:
+      cameras:
+        - {name: cam0, detections: cam0.txt, calibration: gopro3.json}
+        - {name: cam1, detections: cam1.txt, fps: 30}
+    Example:
+      camsync network cameras.yaml --json timeline.json
+    Exit code 3 when some camera could not be placed on the timeline reliably.
+    """
+    try:
+        cfg = read_config(config)
+        progress, close = _progress_bar(not quiet, "pairs")
+        try:
+            net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
+                                      reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
+                                      names=cfg.names, progress=progress)
+        finally:
+            close()
+    except (TrackFileError, ValueError) as error:
+        click.echo(f"camsync: error: {error}", err=True)
+        sys.exit(EXIT_ERROR)
+    if not quiet:
+        click.echo(net.summary())
+    if json_path:
+        with open(json_path, "w") as f:
+            json.dump(network_json(net, cfg.names), f, indent=2)
+    sys.exit(0 if net.reliable.all() else EXIT_UNRELIABLE)
+
+
+@main.group()
+def experiments():
+    """Experiments behind docs/EVALUATION.md (each prints its table and writes CSVs to --out)."""
+
+
+@experiments.command("drone")
+@click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
+@click.option("--dataset", "datasets", multiple=True, type=click.Choice(["dataset4", "dataset1", "dataset2"]),
+              help="Data sets to run (default: all three).")
+@click.option("--workers", type=int, help="Local processes (default: every core).")
+@click.option("--scheduler", help="Dask scheduler address: run the pairs on that cluster.")
+@click.option("--seed", type=int, default=0, show_default=True)
+def experiments_drone(out, datasets, workers, scheduler, seed):
+    """The drone recordings with no prior: every dataset4 pair and the network against the ground
+    truth; cycle consistency on datasets 1 and 2. Needs the data ($CAMSYNC_DATA).
+
+    \b
+    Example:
+      CAMSYNC_DATA=/data/drone camsync experiments drone --out out/drone
+    """
+    from pathlib import Path
+
+    from .experiments import drone as drone_experiment
+
+    try:
+        drone_experiment.run(Path(out), datasets=datasets or ("dataset4", "dataset1", "dataset2"), workers=workers,
+                             scheduler=scheduler, seed=seed, echo=click.echo)
+    except ValueError as error:
+        click.echo(f"camsync: error: {error}", err=True)
+        sys.exit(EXIT_ERROR)
 
 
 if __name__ == "__main__":

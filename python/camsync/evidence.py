@@ -37,16 +37,22 @@ class Evidence:
         return self.inliers / max(self.shifted_inliers, 1)
 
 
-def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
-                threshold: float, error: str | None = None) -> np.ndarray:
-    """Over camera 1's samples (tracks concatenated): inlier of a fixed model with camera 2 at
-    j = rho * i + beta; False where camera 2 has no trajectory at j."""
-    masks = []
+def sample_masks(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
+                 threshold: float, error: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Over camera 1's samples (tracks concatenated): (inlier of a fixed model with camera 2 at
+    j = rho * i + beta, camera 2 has a trajectory at j)."""
+    inliers, overlaps = [], []
     for track, t in zip(cam1, trajectory):
         points, valid = t(rho * track[:, 0] + beta)
         e = errors(matrix, track[:, 1:3], points, error or DEFAULT_ERROR[model])
-        masks.append(valid & (e < threshold))
-    return np.concatenate(masks)
+        inliers.append(valid & (e < threshold))
+        overlaps.append(valid)
+    return np.concatenate(inliers), np.concatenate(overlaps)
+
+
+def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
+                threshold: float, error: str | None = None) -> np.ndarray:
+    return sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)[0]
 
 
 def inliers_at(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,

@@ -92,19 +92,20 @@ def _solve(n: int, links: list[PairLink], reference: int):
     logs = np.zeros(n)
     logs[unknowns] = np.linalg.lstsq(A * w, y * w[:, 0], rcond=None)[0]
     rho = np.exp(logs)
-    # At camera-a frame m: j = (rho_b / rho_a) (m - beta_a) + beta_b, linear in the betas.
+    # At camera-a frame m: j = (rho_b / rho_a) (m - beta_a) + beta_b. Divided by rho_b it is
+    # u_b - u_a = (j - (rho_b / rho_a) m) / rho_b with u_k = beta_k / rho_k: every row in frames
+    # of the reference, so no pair outweighs the others by its cameras' frame rates.
     B = np.zeros((len(links), len(unknowns)))
     z = np.zeros(len(links))
     for r, p in enumerate(links):
-        ratio = rho[p.b] / rho[p.a]
-        z[r] = p.result.mapping(p.middle) - ratio * p.middle
+        z[r] = (p.result.mapping(p.middle) - rho[p.b] / rho[p.a] * p.middle) / rho[p.b]
         if p.b in column:
             B[r, column[p.b]] += 1
         if p.a in column:
-            B[r, column[p.a]] -= ratio
-    beta = np.zeros(n)
-    beta[unknowns] = np.linalg.lstsq(B * w, z * w[:, 0], rcond=None)[0]
-    return rho, beta
+            B[r, column[p.a]] -= 1
+    u = np.zeros(n)
+    u[unknowns] = np.linalg.lstsq(B * w, z * w[:, 0], rcond=None)[0]
+    return rho, u * rho
 
 
 def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
@@ -129,7 +130,7 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
         for p in links:
             ratio = rho[p.b] / rho[p.a]
             p.residual = float(ratio * (p.middle - beta[p.a]) + beta[p.b] - p.result.mapping(p.middle))
-        worst = max(component, key=lambda p: abs(p.residual), default=None)
+        worst = max(component, key=lambda p: abs(p.residual) / rho[p.b], default=None)
         # Cameras joined by a single link cannot be checked against anything: keep such links.
         if worst is None or abs(worst.residual) <= MAX_PAIR_RESIDUAL or len(component) <= n - 1:
             break
@@ -144,7 +145,7 @@ def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], floa
     """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
     by_pair = {(p.a, p.b): p for p in links if p.used}
     errors = []
-    for a, b, c in combinations(sorted({k for p in by_pair for k in (p.a, p.b)}), 3):
+    for a, b, c in combinations(sorted({k for pair in by_pair for k in pair}), 3):
         if {(a, b), (b, c), (a, c)} <= by_pair.keys():
             i = by_pair[(a, c)].middle
             via_b = by_pair[(b, c)].result.mapping(by_pair[(a, b)].result.mapping(i))

@@ -29,7 +29,7 @@ MAX_CHORD_DEVIATION = 10.0
 ROUND1_ITERATIONS = 40
 ROUND1_CORRESPONDENCES = 300
 ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
-ROUND2_CANDIDATES = 12
+ROUND2_CANDIDATES = 8
 ROUND2_ITERATIONS = 300
 ROUND2_CORRESPONDENCES = 1000
 MIN_OVERLAP_SHARE = 0.1  # of camera 1's samples
@@ -84,7 +84,8 @@ def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2
         p0, ok0 = s(frames)
         p1, ok1 = s(frames + d / 2)
         p2, ok2 = s(frames + d)
-        ok = ok0 & ok1 & ok2
+        # Where the point stands still every d looks straight: judge the moving stretches.
+        ok = ok0 & ok1 & ok2 & (np.linalg.norm(p2 - p0, axis=1) >= MIN_SPEED * d)
         deviations.append(np.linalg.norm(p1[ok] - (p0[ok] + p2[ok]) / 2, axis=1))
     deviations = np.concatenate(deviations) if deviations else np.zeros(0)
     return float(np.median(deviations)) if len(deviations) else np.inf

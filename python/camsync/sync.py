@@ -9,7 +9,7 @@ import numpy as np
 
 from .camera import Camera
 from .estimate import DEFAULT_THRESHOLD, check_model, check_solver, ransac
-from .evidence import Evidence, evidence, inlier_mask, median_speed
+from .evidence import Evidence, evidence, median_speed, sample_masks
 from .iterative import VARIANTS, TraceStep, iterative_sync
 from .refine import refine_mapping
 from .search import Candidate, SearchResult, global_search
@@ -211,9 +211,9 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         mask = np.zeros(cam1.n_samples, bool)
         overlap, ev = 0, None
     else:
-        mask = inlier_mask(cam1, trajectory, matrix, beta, rho, model, threshold, error)
+        mask, valid = sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)
         ev = evidence(cam1, trajectory, matrix, beta, rho, model=model, threshold=threshold, error=error)
-        overlap = ev.n_overlap
+        overlap = int(valid.sum())
     speed = median_speed(cam1, trajectory, beta, rho)
     n_inliers = int(mask.sum())
     ratio = n_inliers / overlap if overlap else 0.0

@@ -52,6 +52,25 @@ def _smooth_curve(rng: np.random.Generator, n_terms: int = 6):
     return curve
 
 
+def _project(K, R, t, X):
+    x = (X @ R.T + t) @ K.T
+    return x[:, :2] / x[:, 2:]
+
+
+def _curve_step(project, path, speed: float) -> float:
+    """Curve time per frame so that `project` sees ~speed px per frame."""
+    probe = np.linspace(0, 20, 2001)
+    pixels_per_unit = np.median(np.linalg.norm(np.diff(project(path(probe)), axis=0), axis=1)) / 0.01
+    return speed / pixels_per_unit
+
+
+def _corrupt(rng, x, noise: float, outlier_ratio: float) -> None:
+    """Gaussian noise, and a fraction of samples replaced by random image points, in place."""
+    x += noise * rng.standard_normal(x.shape)
+    outliers = rng.random(len(x)) < outlier_ratio
+    x[outliers] = rng.uniform(0, 1000, (int(outliers.sum()), 2))
+
+
 def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = None, rho: float = 1.0,
                noise: float = 0.5, outlier_ratio: float = 0.1, speed: float = 8.0, max_shift: float = 50.0,
                seed: int | None = None) -> Scene:
@@ -83,22 +102,16 @@ def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = N
         path = curve
 
     def project(R, t, X):
-        x = (X @ R.T + t) @ K.T
-        return x[:, :2] / x[:, 2:]
+        return _project(K, R, t, X)
 
-    # Time scale: curve time per frame so that camera 1 sees ~speed px/frame.
-    probe = np.linspace(0, 20, 2001)
-    pixels_per_unit = np.median(np.linalg.norm(np.diff(project(R1, t1, path(probe)), axis=0), axis=1)) / 0.01
-    dt = speed / pixels_per_unit
+    dt = _curve_step(lambda X: project(R1, t1, X), path, speed)
 
     frames1 = np.arange(n_frames, dtype=float)
     frames2 = np.arange(n_frames, dtype=float)
     x1 = project(R1, t1, path(frames1 * dt))
     x2 = project(R2, t2, path((frames2 - beta) / rho * dt))
     for x in (x1, x2):
-        x += noise * rng.standard_normal(x.shape)
-        outliers = rng.random(len(x)) < outlier_ratio
-        x[outliers] = rng.uniform(0, 1000, (int(outliers.sum()), 2))
+        _corrupt(rng, x, noise, outlier_ratio)
 
     R = R2 @ R1.T
     t = t2 - R @ t1
@@ -115,3 +128,45 @@ def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = N
     cam1 = Tracks(np.column_stack([frames1, x1]), "cam1")
     cam2 = Tracks(np.column_stack([frames2, x2]), "cam2")
     return Scene(cam1, cam2, model, matrix, beta, rho, K, R, t)
+
+
+@dataclass
+class NetworkScene:
+    cams: list[Tracks]
+    rho: np.ndarray  # camera k's frame = rho[k] * t + beta[k], t in frames of camera 0
+    beta: np.ndarray
+    fps: list[float]
+
+    def mapping(self, a: int, b: int) -> tuple[float, float]:
+        """(rho, beta) with camera-a frame i <-> camera-b frame rho * i + beta."""
+        rho = self.rho[b] / self.rho[a]
+        return float(rho), float(self.beta[b] - rho * self.beta[a])
+
+
+def make_network(n_cameras: int = 4, n_frames: int = 1000, *, fps=None, max_shift: float = 200.0,
+                 noise: float = 0.5, outlier_ratio: float = 0.05, speed: float = 8.0,
+                 seed: int | None = None) -> NetworkScene:
+    """n_cameras (1000x1000 px, focal 1000 px) around one point moving along a smooth 3D curve,
+    each recording n_frames frames at its fps (default 30 for all) with a random start within
+    +-max_shift frames of camera 0's."""
+    rng = np.random.default_rng(seed)
+    fps = [30.0] * n_cameras if fps is None else [float(f) for f in fps]
+    if len(fps) != n_cameras:
+        raise ValueError(f"got {len(fps)} frame rates for {n_cameras} cameras")
+    K = np.array([[1000.0, 0, 500], [0, 1000.0, 500], [0, 0, 1]])
+    poses = []
+    for k in range(n_cameras):
+        angle = 2 * np.pi * k / n_cameras * 0.35 + rng.uniform(-0.1, 0.1)
+        center = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -10.0]) + rng.uniform(-1, 1, 3)
+        poses.append(_look_at(center, rng.uniform(-0.3, 0.3, 3)))
+    curve = _smooth_curve(rng)
+    dt = _curve_step(lambda X: _project(K, *poses[0], X), curve, speed)
+    rho = np.array([f / fps[0] for f in fps])
+    beta = np.concatenate([[0.0], rng.uniform(-max_shift, max_shift, n_cameras - 1)])
+    cams = []
+    for k, (R, t) in enumerate(poses):
+        frames = np.arange(n_frames, dtype=float)
+        x = _project(K, R, t, curve((frames - beta[k]) / rho[k] * dt))
+        _corrupt(rng, x, noise, outlier_ratio)
+        cams.append(Tracks(np.column_stack([frames, x]), f"cam{k}"))
+    return NetworkScene(cams, rho, beta, fps)

@@ -19,7 +19,7 @@ COMMON_FPS = (24.0, 25.0, 29.97, 30.0, 50.0, 59.94, 60.0)
 N_WINDOWS = 8
 OFFSET_STEP = 0.5  # frames of camera 2
 MIN_WINDOW_INLIERS = 10
-MAX_SAMPLES = 6000  # camera-1 samples used (evenly thinned beyond)
+MAX_SAMPLES = 3000  # camera-1 samples used (evenly thinned beyond)
 
 
 def common_ratios(tolerance: float = 3e-3) -> list[float]:

@@ -90,6 +90,9 @@ class Trajectory:
         breaks = np.flatnonzero(np.diff(self.frames) > max_gap) + 1
         self.run_starts = np.concatenate([[0], breaks])
         self.run_stops = np.concatenate([breaks, [len(self.frames)]])
+        self._run_first = self.frames[self.run_starts]
+        self._run_last = self.frames[self.run_stops - 1]
+        self._run_usable = self.run_stops - self.run_starts >= 2
         self.splines = None
         if interpolation == "cubic":
             self.splines = [
@@ -102,12 +105,10 @@ class Trajectory:
         j = np.asarray(j, dtype=np.float64)
         if len(self.frames) < 2:  # a single sample spans no interval
             return np.zeros((len(j), 2)), np.zeros(len(j), bool)
-        run = np.searchsorted(self.frames[self.run_starts], j, side="right") - 1
+        run = np.searchsorted(self._run_first, j, side="right") - 1
         run_ok = run >= 0
         run = np.clip(run, 0, len(self.run_starts) - 1)
-        first = self.frames[self.run_starts[run]]
-        last = self.frames[self.run_stops[run] - 1]
-        valid = run_ok & (j >= first) & (j <= last) & (self.run_stops[run] - self.run_starts[run] >= 2)
+        valid = run_ok & (j <= self._run_last[run]) & self._run_usable[run]
         points = np.zeros((len(j), 2))
         if self.splines is None:
             k = np.clip(np.searchsorted(self.frames, j, side="right") - 1, 0, len(self.frames) - 2)

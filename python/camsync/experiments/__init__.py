@@ -1,0 +1,1 @@
+"""Experiments behind docs/EVALUATION.md, one module per experiment (camsync experiments NAME)."""

@@ -1,0 +1,133 @@
+"""The drone recordings with no prior: every dataset4 pair against the ground truth, the network,
+and the cycle consistency of datasets 1 and 2 (camsync experiments drone).
+
+A pair "fits" its ground truth when F refitted at the ground-truth mapping (7-point RANSAC,
+2 px) keeps at least FIT_RATIO of the overlap; a pair that does not fit must come out unreliable.
+The same refit at camsync's mapping is printed beside it: where the two disagree by more than a
+frame, it tells which mapping the detections support.
+"""
+
+from __future__ import annotations
+
+import csv
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import drone
+from ..estimate import ransac
+from ..network import synchronize_network
+from ..tracks import correspondences, trajectories
+
+FIT_RATIO = 0.4
+THRESHOLD = 2.0
+
+
+def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> float:
+    """Inlier ratio of F refitted (7-point RANSAC, no time shift) with camera 2 at rho * i + beta."""
+    data = correspondences(tracks1, trajectories(tracks2), beta, rho, 1.0)
+    e = ransac(data, model="F", solver="f_7pt", beta0=beta, d=1.0, threshold=THRESHOLD, seed=seed,
+               max_iterations=2000)
+    return e.inlier_ratio
+
+
+def _overlap_frames(link, tracks_a) -> np.ndarray:
+    frames = np.concatenate([t[:, 0] for t in tracks_a])
+    mask = link.result.inliers if link.result.inliers is not None and link.result.inliers.any() else None
+    chosen = frames if mask is None else frames[mask]
+    return np.array([chosen.min(), np.median(chosen), chosen.max()])
+
+
+def pair_rows(ds, net) -> list[dict]:
+    rows = []
+    undistorted = [c.undistort(t) for c, t in zip(ds.cameras, ds.tracks)]
+    for link in net.pairs:
+        a, b, r = link.a, link.b, link.result
+        row = dict(pair=f"{a}-{b}", reliable=r.reliable, beta=r.beta, rho=r.rho, beta_std=r.beta_std,
+                   seconds=getattr(r, "seconds", float("nan")), reasons="; ".join(r.reasons))
+        truth = ds.ground_truth(a, b)
+        if truth is not None:
+            frames = _overlap_frames(link, ds.tracks[a])
+            errors = r.mapping(frames) - (truth[0] * frames + truth[1])
+            row.update(err_start=errors[0], err_middle=errors[1], err_end=errors[2],
+                       gt_fit=refit_ratio(undistorted[a], undistorted[b], *truth),
+                       our_fit=refit_ratio(undistorted[a], undistorted[b], r.rho, r.beta) if r.matrix is not None else 0.0)
+            row["fits"] = row["gt_fit"] >= FIT_RATIO
+        rows.append(row)
+    return rows
+
+
+def camera_rows(ds, net) -> list[dict]:
+    """Per camera: the network's mapping from the reference camera against the ground truth."""
+    rows = []
+    ref = net.reference
+    for k in range(len(ds.tracks)):
+        row = dict(camera=k, device=ds.devices[k], reliable=bool(net.reliable[k]), rho=net.rho[k], beta=net.beta[k])
+        truth = ds.ground_truth(ref, k)
+        if truth is not None and k != ref:
+            link = net.pair(min(ref, k), max(ref, k))
+            frames = ds.tracks[ref][0][:, 0] if link is None else _overlap_frames(link, ds.tracks[link.a])
+            if link is not None and link.a != ref:  # frames of camera k: map them back to the reference
+                frames = (frames - truth[1]) / truth[0]
+            rho, beta = net.mapping(ref, k)
+            e = rho * frames + beta - (truth[0] * frames + truth[1])
+            row.update(err_start=e[0], err_middle=e[1], err_end=e[2])
+        rows.append(row)
+    return rows
+
+
+def _fmt(value, spec):
+    return "" if value is None or (isinstance(value, float) and not np.isfinite(value)) else format(value, spec)
+
+
+def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"), workers: int | None = None,
+        scheduler=None, seed: int = 0, echo=print) -> dict:
+    """Run the experiment, print the tables, write CSVs to out; returns the rows."""
+    results = {}
+    for name in datasets:
+        ds = drone.load(name)
+        start = time.perf_counter()
+        net = synchronize_network(ds.tracks, cameras=ds.cameras, seed=seed, workers=workers, scheduler=scheduler,
+                                  names=[f"cam{k} ({d})" for k, d in enumerate(ds.devices)])
+        wall = time.perf_counter() - start
+        pairs, cameras = pair_rows(ds, net), camera_rows(ds, net)
+        worst_cycle = max((e for _, e in net.cycle_errors), default=float("nan"))
+        results[name] = dict(pairs=pairs, cameras=cameras, wall=wall, cycles=net.cycle_errors)
+        echo(f"\n{name}: {len(ds.tracks)} cameras, {len(pairs)} pairs, network wall time {wall:.1f} s "
+             f"(workers={workers or 'all cores'}), seed {seed}")
+        has_truth = ds.alpha is not None
+        header = "pair  reliable   beta        rho        beta_std"
+        if has_truth:
+            header += "  err start/middle/end (frames)  GT fit  our fit  fits"
+        echo(header)
+        for row in pairs:
+            line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
+                    f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9}")
+            if has_truth:
+                line += (f"  {row['err_start']:+8.2f} {row['err_middle']:+8.2f} {row['err_end']:+8.2f}     "
+                         f"{row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
+            echo(line)
+        if has_truth:
+            fitting = [r for r in pairs if r["fits"]]
+            within = [r for r in fitting if r["reliable"] and max(abs(r[k]) for k in ("err_start", "err_middle", "err_end")) <= 2.0]
+            wrong_but_reliable = [r for r in pairs if not r["fits"] and r["reliable"]]
+            worst = max((max(abs(r[k]) for k in ("err_start", "err_middle", "err_end")) for r in fitting if r["reliable"]),
+                        default=float("nan"))
+            echo(f"fitting pairs: {len(fitting)}; reliable and within 2 frames: {len(within)}; "
+                 f"worst error {worst:.2f} frames; non-fitting pairs marked reliable: {len(wrong_but_reliable)}")
+            echo("camera  device              reliable  network err start/middle/end vs ground truth")
+            for row in cameras:
+                errs = "reference" if row["camera"] == net.reference else (
+                    f"{row['err_start']:+8.2f} {row['err_middle']:+8.2f} {row['err_end']:+8.2f}")
+                echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
+        echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
+        if out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            for kind, rows in (("pairs", pairs), ("cameras", cameras)):
+                with open(out / f"drone_{name}_{kind}.csv", "w", newline="") as f:
+                    keys = sorted({k for r in rows for k in r})
+                    writer = csv.DictWriter(f, fieldnames=keys)
+                    writer.writeheader()
+                    writer.writerows(rows)
+    return results

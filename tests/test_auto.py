@@ -1,0 +1,78 @@
+"""method="auto": global search with no prior, time scale, final refinement, evidence."""
+
+import numpy as np
+import pytest
+
+import camsync
+from camsync.search import scan_distance
+from camsync.synthetic import make_scene
+from camsync.timescale import common_ratios
+from camsync.tracks import trajectories
+
+
+def test_auto_is_the_default_and_reaches_any_offset():
+    # 3000 frames, shift of 900: far beyond any interpolation distance.
+    scene = make_scene(3000, beta=-903.4, seed=21)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1)
+    assert result.method == "auto" and result.reliable
+    assert abs(result.beta - scene.beta) < 0.1
+    # O(range / d) candidates, far fewer than the 6000 shifts an exhaustive search would try.
+    assert len(result.scan) <= 6000 / result.search.d + 2
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+def test_noise_free_scene_is_recovered_exactly(model):
+    scene = make_scene(1000, model=model, beta=31.37, noise=0.0, outlier_ratio=0.0, seed=5)
+    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, rho=1.0, seed=2)
+    assert abs(result.beta - 31.37) < 0.01 and abs(result.rho - 1.0) < 1e-5
+    assert min(np.linalg.norm(result.matrix - scene.matrix), np.linalg.norm(result.matrix + scene.matrix)) < 1e-3
+
+
+def test_a_wrong_nominal_rho_is_refined():
+    # Nominal 1.0 but the truth is 1.002: 6 frames of drift over 3000 frames.
+    scene = make_scene(3000, beta=17.2, rho=1.002, seed=6)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1)
+    assert result.reliable and abs(result.rho - 1.002) < 2e-5
+    assert np.abs(result.mapping([0, 1500, 2999]) - (1.002 * np.array([0, 1500, 2999]) + 17.2)).max() < 0.1
+
+
+def test_unknown_rho_is_found_among_the_common_frame_rate_ratios():
+    assert all(any(abs(r - target) < 1e-3 for r in common_ratios()) for target in (0.5, 25 / 30, 1.0, 2.0, 0.8))
+    scene = make_scene(1200, beta=-12.6, rho=0.5, seed=7)  # 60 fps -> 30 fps, nothing said
+    result = camsync.synchronize(scene.cam1, scene.cam2, seed=1)
+    assert result.reliable and abs(result.rho - 0.5) < 1e-4 and abs(result.beta + 12.6) < 0.1
+
+
+def test_standard_errors_match_the_spread_over_noise_draws():
+    errors, stds = [], []
+    for seed in range(6):
+        scene = make_scene(800, beta=5.5, noise=1.0, seed=100 + seed)
+        result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=seed)
+        errors.append(result.beta - 5.5)
+        stds.append(result.beta_std)
+    rms, typical = np.sqrt(np.mean(np.square(errors))), np.median(stds)
+    assert 0.3 * typical < rms < 3 * typical, (rms, typical)
+
+
+def test_scan_distance_follows_the_trajectory():
+    # The paper's setting (8 px/frame on a curving path) allows d = 8; a slow one much more.
+    fast = scan_distance(trajectories(make_scene(1000, seed=1).cam2))
+    slow = scan_distance(trajectories(make_scene(1000, speed=1.0, seed=1).cam2))
+    assert fast <= 8 and slow >= 4 * fast
+
+
+def test_a_hovering_stretch_does_not_win_the_search():
+    # Camera 2 sees the point stand still for 600 frames before it moves: any shift fits the still
+    # part, only the right one fits the motion.
+    scene = make_scene(1500, beta=250.0, seed=9)
+    cam1, cam2 = scene.cam1.tracks[0].copy(), scene.cam2.tracks[0].copy()
+    cam2[:600, 1:3] = cam2[600, 1:3] + np.random.default_rng(0).normal(0, 0.5, (600, 2))
+    result = camsync.synchronize(cam1, cam2, rho=1.0, seed=1)
+    assert result.reliable and abs(result.beta - 250.0) < 0.2
+    assert result.score()["time_contrast"] > 1.3
+
+
+def test_unrelated_tracks_are_unreliable():
+    a, b = make_scene(1000, seed=1), make_scene(1000, seed=2)
+    result = camsync.synchronize(a.cam1, b.cam2, rho=1.0, seed=1)
+    assert not result.reliable and np.isfinite(result.beta) and result.reasons

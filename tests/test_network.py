@@ -1,0 +1,98 @@
+"""Camera networks: pairwise sync, the global timeline, outlier pairs, Dask, the CLI."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from camsync.cli import main
+from camsync.io import write_tracks
+from camsync.network import PairLink, solve_timeline, synchronize_network
+from camsync.sync import SyncResult
+from camsync.synthetic import make_network
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return make_network(4, 700, fps=[30, 30, 60, 25], seed=1)
+
+
+@pytest.fixture(scope="module")
+def local(scene):
+    return synchronize_network(scene.cams, fps=scene.fps, seed=0, workers=2)
+
+
+def test_every_camera_lands_on_the_timeline(scene, local):
+    assert local.reliable.all()
+    assert np.abs(local.rho - scene.rho).max() < 1e-4
+    assert np.abs(local.beta - scene.beta).max() < 0.1
+    rho, beta = local.mapping(2, 3)
+    true_rho, true_beta = scene.mapping(2, 3)
+    assert abs(rho - true_rho) < 1e-4 and abs(rho * 300 + beta - (true_rho * 300 + true_beta)) < 0.1
+    assert all(p.used for p in local.pairs) and max(e for _, e in local.cycle_errors) < 0.2
+
+
+def _link(a, b, rho, beta, middle=500.0):
+    result = SyncResult(beta=beta, rho=rho, model="F", matrix=np.eye(3), inlier_ratio=0.9, n_inliers=900,
+                        n_correspondences=1000, n_ransac=1, reliable=True, beta_std=0.05)
+    return PairLink(a, b, result, middle)
+
+
+def test_a_wrong_pair_is_rejected_by_the_others():
+    truth_rho, truth_beta = np.array([1.0, 1.0, 2.0, 0.5]), np.array([0.0, 40.0, -30.0, 12.0])
+    links = []
+    for a in range(4):
+        for b in range(a + 1, 4):
+            rho = truth_rho[b] / truth_rho[a]
+            links.append(_link(a, b, rho, truth_beta[b] - rho * truth_beta[a]))
+    links[1].result.beta += 25.0  # pair 0-2, confidently wrong
+    rho, beta, reliable = solve_timeline(4, links)
+    assert reliable.all() and np.allclose(rho, truth_rho) and np.allclose(beta, truth_beta, atol=1e-6)
+    assert not links[1].used and all(p.used for p in links if p is not links[1])
+
+
+def test_unconnected_cameras_are_unreliable_not_guessed():
+    links = [_link(0, 1, 1.0, 5.0), _link(1, 2, 1.0, 5.0), _link(0, 2, 1.0, 10.0)]
+    links[1].result.reliable = links[2].result.reliable = False
+    rho, beta, reliable = solve_timeline(3, links)
+    assert list(reliable) == [True, True, False] and np.isfinite(beta).all()
+
+
+def test_dask_cluster_gives_the_local_result(scene, local):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            remote = synchronize_network(scene.cams, fps=scene.fps, seed=0, scheduler=client)
+    assert np.array_equal(remote.rho, local.rho) and np.array_equal(remote.beta, local.beta)
+    assert [p.result.beta for p in remote.pairs] == [p.result.beta for p in local.pairs]
+
+
+def test_network_cli_writes_the_timeline(tmp_path, scene):
+    cameras = []
+    for k, tracks in enumerate(scene.cams[:3]):
+        write_tracks(tracks, tmp_path / f"cam{k}.txt")
+        cameras.append({"name": f"cam{k}", "detections": f"cam{k}.txt", "fps": scene.fps[k]})
+    (tmp_path / "net.yaml").write_text(yaml.safe_dump({"cameras": cameras}))
+    out = tmp_path / "timeline.json"
+    result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    timeline = json.loads(out.read_text())
+    assert timeline["schema_version"] == 1 and len(timeline["pairs"]) == 3
+    betas = [c["beta"] for c in timeline["cameras"]]
+    assert np.allclose(betas, scene.beta[:3], atol=0.1)
+
+
+@pytest.mark.parametrize("config,message", [
+    ("cameras: [{detections: a.txt}]", "at least 2"),
+    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: needs a 'detections'"),
+    ("cameras:\n  - {detections: missing.txt}\n  - {detections: missing.txt}", "missing.txt: no such file"),
+    ("cameras: [\n  {detections: a.txt", "net.yaml:2: not valid YAML"),
+])
+def test_network_cli_rejects_bad_configs_in_one_line(tmp_path, config, message):
+    (tmp_path / "net.yaml").write_text(config)
+    result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml")])
+    assert result.exit_code == 1
+    assert message in result.output and "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1
