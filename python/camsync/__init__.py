@@ -11,6 +11,7 @@ from importlib.metadata import PackageNotFoundError, version
 from . import solvers, synthetic
 from .camera import Camera
 from .estimate import Estimate, estimate
+from .network import NetworkResult, synchronize_network
 from .sync import SyncResult, synchronize
 from .tracks import Tracks
 
@@ -19,4 +20,4 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]
+__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]

@@ -11,6 +11,7 @@ from .tracks import Correspondences, Tracks, correspondences, trajectories
 
 MODELS = ("F", "H")
 DEFAULT_SOLVER = {"F": "f_beta_8pt", "H": "h_beta_5pt"}
+CLASSICAL_SOLVER = {"F": "f_7pt", "H": "h_4pt"}  # no time shift
 SOLVERS = {"F": ("f_beta_8pt", "f_beta_9pt", "f_7pt"), "H": ("h_beta_5pt", "h_4pt")}
 # Inlier thresholds in pixels: Sampson distance for F, symmetric transfer error for H.
 DEFAULT_THRESHOLD = {"F": 2.0, "H": 4.0}

@@ -67,7 +67,7 @@ def camera_rows(ds, net) -> list[dict]:
         truth = ds.ground_truth(ref, k)
         if truth is not None and k != ref:
             link = net.pair(min(ref, k), max(ref, k))
-            frames = ds.tracks[ref][0][:, 0] if link is None else _overlap_frames(link, ds.tracks[link.a])
+            frames = ds.tracks[ref].tracks[0][:, 0] if link is None else _overlap_frames(link, ds.tracks[link.a])
             if link is not None and link.a != ref:  # frames of camera k: map them back to the reference
                 frames = (frames - truth[1]) / truth[0]
             rho, beta = net.mapping(ref, k)

@@ -1,0 +1,48 @@
+"""The real drone recordings (skipped when the data is not on this machine; see camsync.drone)."""
+
+import numpy as np
+import pytest
+
+import camsync
+from camsync import drone
+
+pytestmark = pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
+
+
+@pytest.fixture(scope="module")
+def dataset4():
+    return drone.load("dataset4")
+
+
+def test_loader_reads_cameras_detections_and_ground_truth(dataset4):
+    assert len(dataset4.tracks) == len(dataset4.cameras) == 7
+    assert dataset4.devices[0] == "gopro3" and dataset4.cameras[0].fps == pytest.approx(59.94, abs=0.01)
+    rho, beta = dataset4.ground_truth(0, 1)
+    assert rho == pytest.approx(0.4983) and beta == pytest.approx(1156.29)
+    # The detections' "0 0" rows (not visible) are gone.
+    assert all((np.abs(t[:, 1:3]).sum(axis=1) > 0).all() for tracks in dataset4.tracks for t in tracks)
+
+
+def test_a_fitting_pair_syncs_within_two_frames_with_no_prior(dataset4):
+    a, b = 4, 6  # sony5100 (30 fps) and sony5n (25 fps), about 2300 frames apart
+    r = camsync.synchronize(dataset4.tracks[a], dataset4.tracks[b], camera1=dataset4.cameras[a],
+                            camera2=dataset4.cameras[b], seed=1)
+    rho, beta = dataset4.ground_truth(a, b)
+    frames = dataset4.tracks[a].tracks[0][:, 0][r.inliers]
+    checkpoints = np.array([frames.min(), np.median(frames), frames.max()])
+    assert r.reliable and np.abs(r.mapping(checkpoints) - (rho * checkpoints + beta)).max() < 2.0
+
+
+def test_a_pair_whose_ground_truth_does_not_fit_is_unreliable(dataset4):
+    a, b = 3, 5  # mate10 (variable frame rate): F refitted at the ground truth keeps 8 % of the overlap
+    r = camsync.synchronize(dataset4.tracks[a], dataset4.tracks[b], camera1=dataset4.cameras[a],
+                            camera2=dataset4.cameras[b], seed=1)
+    assert not r.reliable and r.reasons and np.isfinite(r.beta)
+
+
+def test_dataset2_network_is_cycle_consistent_within_a_frame():
+    from camsync.experiments import drone as experiment
+
+    results = experiment.run(None, datasets=("dataset2",), workers=2, echo=lambda *_: None)["dataset2"]
+    assert all(row["reliable"] for row in results["pairs"])
+    assert results["cycles"] and max(e for _, e in results["cycles"]) < 1.0
