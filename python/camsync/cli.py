@@ -95,9 +95,11 @@ def main():
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
 @click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
               show_default=True, help="Track file format.")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html with figures (trajectories, search, residuals).")
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, quiet):
+         file_format, report_dir, quiet):
     """Synchronize two cameras from their track files.
 
     \b
@@ -125,6 +127,13 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     if json_path:
         with open(json_path, "w") as f:
             json.dump(result_json(result), f, indent=2)
+    if report_dir:
+        from .report import write_sync_report
+
+        path = write_sync_report(report_dir, result, tracks1, tracks2, camera1=camera1, camera2=camera2,
+                                 threshold=threshold)
+        if not quiet:
+            click.echo(f"report  {path}")
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
@@ -172,8 +181,10 @@ def network_json(net, names) -> dict:
 @click.option("--workers", type=int, help="Local processes (default: every core).")
 @click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html with the timeline and the pair graph.")
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
-def network(config, json_path, workers, scheduler, seed, quiet):
+def network(config, json_path, workers, scheduler, seed, report_dir, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
@@ -202,6 +213,12 @@ def network(config, json_path, workers, scheduler, seed, quiet):
     if json_path:
         with open(json_path, "w") as f:
             json.dump(network_json(net, cfg.names), f, indent=2)
+    if report_dir:
+        from .report import write_network_report
+
+        path = write_network_report(report_dir, net, cfg.tracks)
+        if not quiet:
+            click.echo(f"report  {path}")
     sys.exit(0 if net.reliable.all() else EXIT_UNRELIABLE)
 
 

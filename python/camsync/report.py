@@ -1,0 +1,243 @@
+"""Reports a person can look at: DIR/report.html with PNG figures beside it (opens offline).
+
+write_sync_report: the summary, both trajectories before and after sync (H: camera 1 mapped into
+camera 2; F: epipolar lines with the synced points on them), the score over the search's
+candidate shifts, the walk's trace (method="iterative", as the paper's Fig. 7), the residual
+histogram with the threshold and the inlier ratio over time. write_network_report: every camera's
+recording on the common clock and the pair graph with residuals.
+"""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .estimate import DEFAULT_ERROR, DEFAULT_THRESHOLD, errors  # noqa: E402
+from .tracks import Tracks, trajectories  # noqa: E402
+
+DPI = 110
+
+
+def _samples(tracks: Tracks):
+    return np.concatenate([t[:, 0] for t in tracks]), np.concatenate([t[:, 1:3] for t in tracks])
+
+
+def _save(fig, out: Path, name: str) -> str:
+    fig.tight_layout()
+    fig.savefig(out / name, dpi=DPI)
+    plt.close(fig)
+    return name
+
+
+def _synced(result, cam1: Tracks, cam2: Tracks):
+    """Camera-1 frames and points, camera 2 at rho * i + beta, and where camera 2 has a point."""
+    frames, x1 = _samples(cam1)
+    x2 = np.zeros_like(x1)
+    valid = np.zeros(len(frames), bool)
+    offset = 0
+    for track, trajectory in zip(cam1, trajectories(cam2)):
+        points, ok = trajectory(result.mapping(track[:, 0]))
+        x2[offset:offset + len(track)], valid[offset:offset + len(track)] = points, ok
+        offset += len(track)
+    return frames, x1, x2, valid
+
+
+def figure_trajectories(result, cam1, cam2, out) -> str:
+    frames1, x1 = _samples(cam1)
+    frames2, x2 = _samples(cam2)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    # Colour by time on camera 1's clock: camera 2's frame j is camera 1's (j - beta) / rho.
+    t2 = (frames2 - result.beta) / result.rho
+    lo, hi = min(frames1.min(), t2.min()), max(frames1.max(), t2.max())
+    for ax, points, t, title in ((axes[0], x1, frames1, "camera 1"), (axes[1], x2, t2, "camera 2")):
+        sc = ax.scatter(points[:, 0], points[:, 1], c=t, s=2, cmap="viridis", vmin=lo, vmax=hi)
+        ax.set_title(f"{title} (colour: camera-1 frame after sync)")
+        ax.invert_yaxis()
+        ax.set_aspect("equal", adjustable="datalim")
+    fig.colorbar(sc, ax=axes[1], label="camera-1 frame")
+    ax = axes[2]
+    frames, p1, p2, valid = _synced(result, cam1, cam2)
+    if result.matrix is None or not valid.any():
+        ax.text(0.5, 0.5, "no model", ha="center", va="center", transform=ax.transAxes)
+    elif result.model == "H":
+        mapped = np.column_stack([p1, np.ones(len(p1))]) @ result.matrix.T
+        mapped = mapped[:, :2] / mapped[:, 2:]
+        ax.plot(p2[valid, 0], p2[valid, 1], ".", ms=2, color="0.6", label="camera 2 at the synced frames")
+        ax.scatter(mapped[valid, 0], mapped[valid, 1], c=frames[valid], s=2, cmap="viridis", label="H x camera 1")
+        ax.set_title("camera 1 mapped into camera 2 by H, beside camera 2 at the synced frames")
+        ax.legend(loc="best", fontsize=8)
+        ax.invert_yaxis()
+    else:
+        ax.plot(p2[valid, 0], p2[valid, 1], "-", lw=0.5, color="0.7")
+        picks = np.flatnonzero(valid & (result.inliers if result.inliers is not None else valid))
+        picks = picks[np.linspace(0, len(picks) - 1, min(8, len(picks))).astype(int)] if len(picks) else picks
+        width = np.ptp(p2[valid, 0]) or 1.0
+        xs = np.linspace(p2[valid, 0].min() - 0.1 * width, p2[valid, 0].max() + 0.1 * width, 2)
+        colours = plt.cm.viridis(np.linspace(0, 1, max(len(picks), 1)))
+        for k, c in zip(picks, colours):
+            a, b, cc = result.matrix @ np.append(p1[k], 1.0)
+            if abs(b) > 1e-12:
+                ax.plot(xs, -(a * xs + cc) / b, color=c, lw=0.8)
+            ax.plot(*p2[k], "o", color=c, ms=5, mec="k")
+        ax.set_ylim(p2[valid, 1].max() + 0.1 * width, p2[valid, 1].min() - 0.1 * width)
+        ax.set_title("camera 2: epipolar lines of 8 camera-1 points\nand the synced camera-2 points on them")
+    return _save(fig, out, "trajectories.png")
+
+
+def figure_search(result, out) -> str | None:
+    if not result.scan:
+        return None
+    fig, ax = plt.subplots(figsize=(10, 3.6))
+    scan = sorted(result.scan, key=lambda c: c.beta0)
+    ax.plot([c.beta0 for c in scan], [c.evidence for c in scan], ".-", lw=0.6, ms=3, label="round 1: inliers x overlap")
+    confirmed = result.search.confirmed
+    ax.plot([c.beta for c in confirmed], [c.evidence for c in confirmed], "s", color="C1",
+            label="round 2: time-dependent inliers")
+    ax.axvline(result.beta, color="C3", lw=1, label=f"chosen beta {result.beta:+.2f}")
+    ax.set_xlabel("candidate shift (frames of camera 2)")
+    ax.set_ylabel("evidence")
+    ax.set_title(f"global search over every shift (d = {result.search.d:g}); "
+                 f"best / runner-up = {result.runner_up_contrast:.1f}")
+    ax.legend(fontsize=8)
+    return _save(fig, out, "search.png")
+
+
+def figure_trace(result, out) -> str | None:
+    if not result.trace:
+        return None
+    chosen = [s for s in result.trace if s.chosen]
+    steps = np.arange(len(chosen))
+    fig, axes = plt.subplots(3, 1, figsize=(8, 6), sharex=True)
+    axes[0].plot(steps, [s.beta for s in chosen], "o-")
+    axes[0].set_ylabel("beta_k")
+    axes[1].plot(steps, [s.inliers for s in chosen], "o-", color="C1")
+    axes[1].set_ylabel("inliers_k")
+    axes[2].plot(steps, [s.d for s in chosen], "o-", color="C2")
+    axes[2].set_ylabel("d_k")
+    axes[2].set_xlabel("iteration k")
+    for s, k in zip(chosen, steps):
+        if s.accepted:
+            axes[0].plot(k, s.beta, "o", color="C3")
+    axes[0].set_title("Algorithm 1 (red: accepted steps)")
+    return _save(fig, out, "trace.png")
+
+
+def figure_residuals(result, cam1, cam2, threshold, out) -> str | None:
+    if result.matrix is None:
+        return None
+    frames, p1, p2, valid = _synced(result, cam1, cam2)
+    e = errors(result.matrix, p1[valid], p2[valid], DEFAULT_ERROR[result.model])
+    fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
+    axes[0].hist(np.minimum(e, 5 * threshold), bins=60, color="C0")
+    axes[0].axvline(threshold, color="C3", label=f"threshold {threshold:g} px")
+    axes[0].set_xlabel(f"{DEFAULT_ERROR[result.model]} error, px (clipped at {5 * threshold:g})")
+    axes[0].legend()
+    order = np.argsort(frames[valid])
+    inlier = (e < threshold)[order]
+    window = max(25, len(inlier) // 60)
+    ratio = np.convolve(inlier, np.ones(window) / window, mode="valid")
+    axes[1].plot(frames[valid][order][window // 2: window // 2 + len(ratio)], ratio, ".", ms=2)
+    axes[1].set_ylim(0, 1.05)
+    axes[1].set_xlabel("camera-1 frame")
+    axes[1].set_ylabel(f"inlier ratio ({window} samples)")
+    axes[1].set_title("where the model holds")
+    return _save(fig, out, "residuals.png")
+
+
+def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "") -> str:
+    rows = "\n".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in summary)
+    figures = "\n".join(f'<p><img src="{html.escape(name)}" alt="{html.escape(name)}"></p>' for name in images)
+    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
+            "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
+            "th{text-align:left;padding-right:1em}img{max-width:100%}</style></head>\n"
+            f"<body><h1>{html.escape(title)}</h1>\n<table>\n{rows}\n</table>\n"
+            f"<p>{html.escape(note)}</p>\n{figures}\n</body></html>\n")
+
+
+def write_sync_report(out, result, cam1, cam2, *, camera1=None, camera2=None, threshold=None,
+                      title="camsync: two-camera synchronization") -> Path:
+    """DIR/report.html for a SyncResult and the tracks it came from (raw; undistorted here with
+    the same cameras as the sync)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
+    if camera1 is not None:
+        cam1 = camera1.undistort(cam1)
+    if camera2 is not None:
+        cam2 = camera2.undistort(cam2)
+    threshold = threshold or DEFAULT_THRESHOLD[result.model]
+    std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
+    summary = [("beta", f"{result.beta:+.3f}{std} frames of camera 2"),
+               ("offset", "unknown (no fps2)" if result.offset_seconds is None else f"{result.offset_seconds:+.4f} s"),
+               ("rho", f"{result.rho:.6f}" + ("" if not np.isfinite(result.rho_std) else f" +- {result.rho_std:.2g}")),
+               ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_correspondences} ({100 * result.inlier_ratio:.1f} %)"),
+               ("method", f"{result.method}, {result.n_ransac} RANSACs"),
+               ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
+    summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
+    images = [figure_trajectories(result, cam1, cam2, out), figure_search(result, out), figure_trace(result, out),
+              figure_residuals(result, cam1, cam2, threshold, out)]
+    note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
+    (out / "report.html").write_text(_page(title, summary, [i for i in images if i], note))
+    return out / "report.html"
+
+
+def figure_timeline(net, cams, out) -> str:
+    fig, ax = plt.subplots(figsize=(11, 0.6 * len(cams) + 1.5))
+    for k, tracks in enumerate(cams):
+        frames = np.concatenate([t[:, 0] for t in tracks])
+        t = (frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
+        colour = "C0" if net.reliable[k] else "0.7"
+        ax.barh(k, t.max() - t.min(), left=t.min(), color=colour, height=0.5)
+        ax.plot(t, np.full(len(t), k), "|", color="k", ms=4, alpha=0.05)
+    ax.set_yticks(range(len(cams)), [net.names[k] if k < len(net.names) else f"cam{k}" for k in range(len(cams))])
+    ax.invert_yaxis()
+    ax.set_xlabel(f"frames of the reference camera {net.reference} (grey: not placed reliably)")
+    ax.set_title("recordings on the common clock")
+    return _save(fig, out, "timeline.png")
+
+
+def figure_graph(net, out) -> str:
+    n = len(net.rho)
+    angles = 2 * np.pi * np.arange(n) / n
+    xy = np.column_stack([np.cos(angles), np.sin(angles)])
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    for p in net.pairs:
+        (x0, y0), (x1, y1) = xy[p.a], xy[p.b]
+        style = dict(color="C2", lw=2) if p.used else dict(color="C3", lw=1, ls=":") if p.result.reliable else \
+            dict(color="0.8", lw=1, ls="--")
+        ax.plot([x0, x1], [y0, y1], **style)
+        if p.used or p.result.reliable:
+            ax.text((x0 + x1) / 2, (y0 + y1) / 2, f"{p.residual:+.2f}", fontsize=8, ha="center",
+                    bbox=dict(fc="white", ec="none", alpha=0.8))
+    for k, (x, y) in enumerate(xy):
+        ax.plot(x, y, "o", ms=18, color="C0" if net.reliable[k] else "0.7")
+        ax.text(x, y, str(k), ha="center", va="center", color="white", fontweight="bold")
+    ax.set_title("pairs: green used, red dotted rejected, grey unreliable\nlabels: residual to the timeline (frames)")
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return _save(fig, out, "graph.png")
+
+
+def write_network_report(out, net, cams, title="camsync: camera network") -> Path:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
+    summary = [(net.names[k] if k < len(net.names) else f"cam{k}",
+                f"rho {net.rho[k]:.6f}, beta {net.beta[k]:+.2f}, {'reliable' if net.reliable[k] else 'NOT reliable'}")
+               for k in range(len(net.rho))]
+    worst = max((e for _, e in net.cycle_errors), default=float("nan"))
+    summary.append(("pairs", f"{sum(p.used for p in net.pairs)} used of {len(net.pairs)}; "
+                             f"worst cycle error {worst:.2f} frames over {len(net.cycle_errors)} triangles"))
+    for p in net.pairs:
+        state = "used" if p.used else "reliable, rejected" if p.result.reliable else "unreliable: " + "; ".join(p.result.reasons)
+        summary.append((f"pair {p.a}-{p.b}", f"beta {p.result.beta:+.2f}, rho {p.result.rho:.6f}, {state}"))
+    images = [figure_timeline(net, cams, out), figure_graph(net, out)]
+    note = f"Camera k's frame = rho_k * t + beta_k, t in frames of the reference camera {net.reference}."
+    (out / "report.html").write_text(_page(title, summary, images, note))
+    return out / "report.html"
