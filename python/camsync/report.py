@@ -95,7 +95,7 @@ def figure_search(result, out) -> str | None:
         return None
     fig, ax = plt.subplots(figsize=(10, 3.6))
     scan = sorted(result.scan, key=lambda c: c.beta0)
-    ax.plot([c.beta0 for c in scan], [c.evidence for c in scan], ".-", lw=0.6, ms=3, label="round 1: inliers x overlap")
+    ax.plot([c.beta0 for c in scan], [c.evidence for c in scan], ".-", lw=0.6, ms=3, label="round 1: time-dependent inliers (linearised)")
     confirmed = result.search.confirmed
     ax.plot([c.beta for c in confirmed], [c.evidence for c in confirmed], "s", color="C1",
             label="round 2: time-dependent inliers")

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import median_filter
 
-from .estimate import Estimate, ransac
-from .evidence import Evidence, evidence
+from .estimate import DEFAULT_ERROR, Estimate, errors, ransac
+from .evidence import DELTA_THRESHOLDS, Evidence, evidence
 from .timescale import refine_timescale
 from .tracks import Tracks, Trajectory, correspondences
 
@@ -44,8 +44,8 @@ class Candidate:
     beta0: float
     rho: float
     beta: float
-    # Round 1: estimated inliers over the whole overlap (inlier ratio x overlap); round 2: the
-    # inliers that depend on time (camsync.evidence).
+    # Estimated inliers over the whole overlap that depend on time (round 1: along the
+    # linearisation; round 2: camsync.evidence).
     evidence: float
     n_overlap: int
     estimate: Estimate | None = None
@@ -116,22 +116,36 @@ def _evaluate(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed
     n_overlap = len(data) * stride
     if n_overlap < min_overlap:
         return Candidate(beta0, rho, beta0, 0.0, n_overlap)
-    e = ransac(data.subset(max_rows), model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
+    sample = data.subset(max_rows)
+    e = ransac(sample, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
                seed=seed, max_iterations=iterations, local_optimization=local_optimization)
     # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
     if e.matrix is None or abs(e.dbeta) > 1.5 * abs(d):
         return Candidate(beta0, rho, beta0, 0.0, n_overlap)
-    return Candidate(beta0, rho, e.beta, e.inlier_ratio * n_overlap, n_overlap, e)
+    return Candidate(beta0, rho, e.beta, _time_dependent_share(sample, e, model, threshold, d) * n_overlap, n_overlap, e)
+
+
+def _time_dependent_share(sample, e: Estimate, model: str, threshold: float, d: float) -> float:
+    """Share of the rows that are inliers at the estimate but not delta frames away, along the
+    linearisation (camsync.evidence, cheaply): degenerate stretches fit any shift and score 0."""
+    speed = float(np.median(np.linalg.norm(sample.v, axis=1)))
+    delta = float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max(abs(d) / 2, 1.0)))
+    counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, DEFAULT_ERROR[model])
+                   < threshold).sum()) for s in (0.0, -delta, delta)]
+    return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)
 
 
 def _confirm(cam1, trajectory, c: Candidate, *, d, model, solver, threshold, min_overlap, seed) -> Candidate:
-    """Round 2 for one candidate: RANSAC at a finer d, the time scale refined with that model,
-    RANSAC again at the refined mapping, and the evidence of the result."""
+    """Round 2 for one candidate: RANSACs at the scan's d and a finer one, the time scale refined
+    with that model, RANSAC again at the refined mapping, and the evidence of the result."""
     common = dict(model=model, solver=solver, threshold=threshold, iterations=ROUND2_ITERATIONS,
                   max_rows=ROUND2_CORRESPONDENCES, min_overlap=min_overlap, local_optimization=True)
-    c = _evaluate(cam1, trajectory, beta0=c.beta, rho=c.rho, d=max(d / 4, 1.0), seed=seed, **common)
-    if c.estimate is None:
-        return c
+    # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
+    # be d/2 off), then finer.
+    for k, step in enumerate((d, max(d / 4, 1.0))):
+        c = _evaluate(cam1, trajectory, beta0=c.beta, rho=c.rho, d=step, seed=seed + 2 + k, **common)
+        if c.estimate is None:
+            return c
     rho, beta, _ = refine_timescale(cam1, trajectory, c.estimate.matrix, c.beta, c.rho, model=model,
                                     threshold=threshold, max_offset=d)
     refined = _evaluate(cam1, trajectory, beta0=beta, rho=rho, d=1.0, seed=seed + 1, **common)
@@ -181,7 +195,7 @@ def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: st
     confirmed = []
     for c in shortlist:
         c = _confirm(cam1, trajectory, c, d=d, min_overlap=min_overlap, seed=seed + n_ransac, **common)
-        n_ransac += 2
+        n_ransac += 3
         confirmed.append(c)
     confirmed.sort(key=lambda c: -c.evidence)
     best = confirmed[0] if confirmed and confirmed[0].evidence > 0 else None
