@@ -105,3 +105,23 @@ def test_installed_command_runs_the_demo():
     estimate = float(done.stdout.split("\nbeta")[1].split()[0])
     if done.returncode == 0:  # reliable: then it must be right
         assert abs(truth - estimate) < 0.5
+
+
+def test_convert_between_formats(tmp_path, scene):
+    write_tracks(scene.cam1, tmp_path / "cam.txt")
+    runner = CliRunner()
+    assert runner.invoke(main, ["convert", str(tmp_path / "cam.txt"), str(tmp_path / "cam.csv")]).exit_code == 0
+    assert runner.invoke(main, ["convert", str(tmp_path / "cam.csv"), str(tmp_path / "cam.tv"), "--to", "twoview"]).exit_code == 0
+    back = read_tracks(tmp_path / "cam.tv", "twoview")
+    assert np.allclose(back.tracks[0][:, 1:], scene.cam1.tracks[0][:, 1:], atol=1e-5)
+    bad = runner.invoke(main, ["convert", str(tmp_path / "missing.txt"), str(tmp_path / "x.csv")])
+    assert bad.exit_code == 1 and "missing.txt: no such file" in bad.output
+
+
+def test_help_and_version_and_verbose():
+    runner = CliRunner()
+    for command in ([], ["sync"], ["network"], ["convert"], ["demo"], ["experiments", "drone"]):
+        result = runner.invoke(main, command + ["--help"])
+        assert result.exit_code == 0 and "Usage" in result.output
+    assert runner.invoke(main, ["--version"]).output.startswith("camsync, version")
+    assert runner.invoke(main, ["--verbose", "convert", "--help"]).exit_code == 0

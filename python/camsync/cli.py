@@ -12,7 +12,7 @@ import numpy as np
 from . import __version__
 from .camera import Camera
 from .config import read_config
-from .io import TrackFileError, read_tracks
+from .io import TrackFileError, read_tracks, write_tracks
 from .network import synchronize_network
 from .sync import synchronize
 from .synthetic import make_scene
@@ -64,14 +64,65 @@ def _finite_or_none(value):
     return float(value) if value is not None and np.isfinite(value) else None
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _Group(click.Group):
+    """Unexpected failures are one line on stderr and exit code 1; --verbose shows the traceback."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except (click.exceptions.Exit, click.exceptions.Abort, click.ClickException, SystemExit):
+            raise
+        except Exception as error:  # noqa: BLE001 - the last line of defence of a command-line tool
+            if ctx.obj and ctx.obj.get("verbose"):
+                raise
+            click.echo(f"camsync: error: {type(error).__name__}: {error} (rerun with --verbose for details)", err=True)
+            sys.exit(EXIT_ERROR)
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="camsync")
-def main():
-    """camsync: time shift and two-view geometry of unsynchronized cameras.
+@click.option("--verbose", "-v", is_flag=True, help="Tracebacks on errors.")
+@click.pass_context
+def main(ctx, verbose):
+    """camsync: time shift, time scale and two-view geometry of unsynchronized cameras.
 
     Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta (beta in frames of
-    camera 2; offset in seconds = beta / fps2).
+    camera 2; offset in seconds = beta / fps2). Exit codes: 0 ok, 1 error, 2 usage, 3 ran but
+    the result is unreliable.
+
+    \b
+    Examples:
+      camsync demo
+      camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --report out/sync
+      camsync network cameras.yaml --json timeline.json
+      camsync convert cam0.txt cam0.csv
     """
+    ctx.obj = {"verbose": verbose}
+
+
+@main.command()
+@click.argument("source", type=click.Path(dir_okay=False))
+@click.argument("target", type=click.Path(dir_okay=False))
+@click.option("--from", "source_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+              show_default=True, help="Format of SOURCE.")
+@click.option("--to", "target_format", type=click.Choice(["text", "csv", "twoview"]),
+              help="Format of TARGET (default: csv for a .csv name, else text for one track, twoview for several).")
+def convert(source, target, source_format, target_format):
+    """Convert a track file between the formats (text 'frame x y', CSV, TwoViewUnsynch).
+
+    \b
+    Examples:
+      camsync convert cam0.txt cam0.csv
+      camsync convert tracks.csv tracks.txt --to twoview
+    """
+    try:
+        tracks = read_tracks(source, source_format)
+        if target_format is None:
+            target_format = "csv" if target.lower().endswith(".csv") else "text" if len(tracks) == 1 else "twoview"
+        write_tracks(tracks, target, target_format)
+    except (TrackFileError, ValueError) as error:
+        click.echo(f"camsync: error: {error}", err=True)
+        sys.exit(EXIT_ERROR)
 
 
 @main.command()

@@ -19,6 +19,7 @@ COMMON_FPS = (24.0, 25.0, 29.97, 30.0, 50.0, 59.94, 60.0)
 N_WINDOWS = 8
 OFFSET_STEP = 0.5  # frames of camera 2
 MIN_WINDOW_INLIERS = 10
+MAX_RELATIVE_CHANGE = 0.01
 MAX_SAMPLES = 3000  # camera-1 samples used (evenly thinned beyond)
 
 
@@ -84,13 +85,14 @@ def refine_timescale(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: f
                      threshold: float, max_offset: float, error: str | None = None) -> tuple[float, float, int]:
     """(rho, beta) from the line through the local shifts, and the number of windows that agree.
 
-    Unchanged when fewer than 3 windows agree: too little to tell a drift."""
+    Unchanged when fewer than 3 windows agree (too little to tell a drift), or when the line asks
+    for more than MAX_RELATIVE_CHANGE: clocks drift by far less, such a line fits noise."""
     centres, offsets, counts = local_shifts(cam1, trajectory, matrix, beta, rho, model=model, threshold=threshold,
                                             max_offset=max_offset, error=error)
     if len(centres) < 3:
         return rho, beta, len(centres)
     middle = float(np.median(centres))
     a, b, agree = fit_line(centres - middle, offsets, np.sqrt(counts), scale=2.0)
-    if agree.sum() < 3:
+    if agree.sum() < 3 or abs(b) > MAX_RELATIVE_CHANGE * rho:
         return rho, beta, int(agree.sum())
     return rho + b, beta + a - b * middle, int(agree.sum())
