@@ -1,6 +1,12 @@
-"""Baselines the paper and camsync are compared with.
+"""Baselines the paper and camsync are compared with (Albl et al. 2017, section 5).
 
-exhaustive_search (Stein 1999; Tresadern & Reid 2009 style): every shift on a grid over the whole
+- classical ("T"): the 7-point F / 4-point H in RANSAC, no time shift (beta = beta0).
+- nonlinear ("T_beta-lin", Noguchi & Kato 2007; "T_beta-spl", Nischt & Swaminathan 2009):
+  Levenberg-Marquardt over (F or H, beta) on the inliers of the classical RANSAC, with camera 2's
+  trajectory taken as the line to the next sample or as a cubic spline; 100 iterations.
+- nonlinear_iterative ("T_beta-new-lin-iter"): Algorithm 1 with T_beta-lin inside: restart from
+  each new estimate while the residual drops.
+- exhaustive_search (Stein 1999; Tresadern & Reid 2009 style): every shift on a grid over the whole
 range, a classical RANSAC (no time shift) at each, the shift with the most inliers, then a local
 refinement with the time-shift solver. The cost is O(range / step) RANSACs: the baseline that
 method="auto" (O(range / d) short RANSACs) has to beat.
@@ -13,8 +19,76 @@ from dataclasses import dataclass
 import numpy as np
 
 from .estimate import CLASSICAL_SOLVER, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model, ransac
+from .refine import refine
 from .search import shift_range
 from .tracks import Tracks, correspondences, trajectories
+
+
+BASELINES = ("T", "T_beta-lin", "T_beta-spl", "T_beta-new-lin-iter", "exhaustive")
+NONLINEAR_ITERATIONS = 100
+
+
+@dataclass
+class BaselineResult:
+    beta: float
+    matrix: np.ndarray | None
+    inlier_ratio: float
+    cost: float = np.inf  # rms residual of the non-linear fit, px
+    steps: int = 1
+
+
+def classical(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 0.0, threshold: float | None = None,
+              seed: int = 0) -> BaselineResult:
+    """"T": the classical solver in RANSAC at beta0, the shift unchanged."""
+    model = check_model(model)
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
+    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
+    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0,
+               threshold=threshold or DEFAULT_THRESHOLD[model], seed=seed, max_iterations=2000)
+    return BaselineResult(beta0, e.matrix, e.inlier_ratio)
+
+
+def _inlier_samples(cam1, data, inliers) -> np.ndarray:
+    """The camera-1 samples (tracks concatenated) behind the inlier correspondences."""
+    frames = np.concatenate([t[:, 0] for t in cam1])
+    track = np.concatenate([np.full(len(t), k) for k, t in enumerate(cam1)])
+    keys = set(zip(data.track[inliers].tolist(), data.frames[inliers].tolist()))
+    return np.array([(k, f) in keys for k, f in zip(track.tolist(), frames.tolist())])
+
+
+def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 0.0, spline: bool = False,
+              threshold: float | None = None, seed: int = 0) -> BaselineResult:
+    """"T_beta-lin" (spline=False) or "T_beta-spl" (spline=True), initialised by "T" at beta0."""
+    model = check_model(model)
+    threshold = threshold or DEFAULT_THRESHOLD[model]
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
+    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
+    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold,
+               seed=seed, max_iterations=2000)
+    if e.matrix is None:
+        return BaselineResult(beta0, None, 0.0)
+    r = refine(cam1, cam2, e.matrix, beta0, rho, _inlier_samples(cam1, data, e.inliers), model=model,
+               threshold=threshold, interpolation="cubic" if spline else "linear", fix_rho=True, loss="linear",
+               max_evaluations=NONLINEAR_ITERATIONS)
+    if r is None:
+        return BaselineResult(beta0, e.matrix, e.inlier_ratio)
+    return BaselineResult(r.beta, r.matrix, e.inlier_ratio, r.rms)
+
+
+def nonlinear_iterative(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 0.0,
+                        threshold: float | None = None, seed: int = 0, max_steps: int = 20) -> BaselineResult:
+    """"T_beta-new-lin-iter": T_beta-lin restarted at each new estimate, accepted while its
+    residual drops."""
+    best = nonlinear(cam1, cam2, model=model, rho=rho, beta0=beta0, threshold=threshold, seed=seed)
+    steps = 1
+    while steps < max_steps:
+        step = nonlinear(cam1, cam2, model=model, rho=rho, beta0=best.beta, threshold=threshold, seed=seed + steps)
+        steps += 1
+        if not step.cost < best.cost:
+            break
+        best = step
+    best.steps = steps
+    return best
 
 
 @dataclass

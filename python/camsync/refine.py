@@ -60,12 +60,14 @@ def _transfer(H, x1, x2):
 
 
 def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_frames, *, model: str,
-           threshold: float, max_gap: float = 2.0) -> Refinement | None:
+           threshold: float, max_gap: float = 2.0, interpolation: str = "cubic", fix_rho: bool = False,
+           loss: str = "soft_l1", max_evaluations: int = MAX_EVALUATIONS) -> Refinement | None:
     """Refine on the camera-1 samples at inlier_frames (one mask over the concatenated samples);
     None when too few samples stay inside camera 2's trajectory. A cubic spline through a gross
     outlier rings over its neighbours and biases beta toward whole frames: give cam2 without
-    spikes (camsync.tracks.without_spikes)."""
-    splines = trajectories(cam2, "cubic", max_gap)
+    spikes (camsync.tracks.without_spikes). interpolation="linear" (the line to the next sample)
+    and fix_rho=True with loss="linear" give the Noguchi-Kato baseline (camsync.baselines)."""
+    splines = trajectories(cam2, interpolation, max_gap)
     x1 = np.concatenate([t[:, 1:3] for t in cam1])
     frames = np.concatenate([t[:, 0] for t in cam1])
     track = np.concatenate([np.full(len(t), k) for k, t in enumerate(cam1)])
@@ -86,8 +88,12 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
         start_model = np.zeros(8)
         model_of = lambda p: _h_from(p, matrix)  # noqa: E731
 
+    def mapping_of(params):  # (j at the middle frame, rho)
+        return params[n_model], rho if fix_rho else params[n_model + 1]
+
     def camera2(params):
-        j = params[-1] * (frames - middle) + params[-2]
+        at_middle, scale = mapping_of(params)
+        j = scale * (frames - middle) + at_middle
         x2, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
         for k, spline in enumerate(splines):
             rows = track == k
@@ -102,10 +108,10 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
         mask = valid if model == "F" else np.concatenate([np.repeat(valid, 2)] * 2)
         return np.where(mask, r, threshold)
 
-    start = np.concatenate([start_model, [rho * middle + beta, rho]])
+    start = np.concatenate([start_model, [rho * middle + beta] if fix_rho else [rho * middle + beta, rho]])
     try:
-        result = least_squares(residuals, start, method="trf", loss="soft_l1", f_scale=threshold,
-                               max_nfev=MAX_EVALUATIONS, x_scale="jac")
+        result = least_squares(residuals, start, method="trf", loss=loss, f_scale=threshold,
+                               max_nfev=max_evaluations, x_scale="jac")
     except (ValueError, np.linalg.LinAlgError):
         return None
     if not np.all(np.isfinite(result.x)):
@@ -117,9 +123,10 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
         covariance = np.linalg.pinv(J.T @ J) * sigma2
     except np.linalg.LinAlgError:
         return None
-    var_bm, var_rho, cov = covariance[-2, -2], covariance[-1, -1], covariance[-2, -1]
-    rho_new = float(result.x[-1])
-    beta_new = float(result.x[-2] - rho_new * middle)
+    at_middle, rho_new = (float(v) for v in mapping_of(result.x))
+    var_bm = covariance[n_model, n_model]
+    var_rho, cov = (0.0, 0.0) if fix_rho else (covariance[n_model + 1, n_model + 1], covariance[n_model, n_model + 1])
+    beta_new = at_middle - rho_new * middle
     var_beta = var_bm + middle**2 * var_rho - 2 * middle * cov
     M = model_of(result.x)
     return Refinement(matrix=M / np.linalg.norm(M), beta=beta_new, rho=rho_new,

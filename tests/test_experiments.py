@@ -1,0 +1,61 @@
+"""The paper's experiments in their --quick form: they run, write their files, and show what the
+paper shows (CI's smoke test of docs/EVALUATION.md)."""
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from camsync import drone
+from camsync.cli import main
+from camsync.experiments import paper, real
+
+
+def _near(rows, beta, **where):
+    return [r for r in rows if abs(r["beta_gt"] - beta) < 0.5 and all(r[k] == v for k, v in where.items())]
+
+
+def test_fig3_one_ransac_with_d1_recovers_a_few_frames_and_the_7pt_does_not(tmp_path):
+    rows = paper.fig3(tmp_path, quick=True)
+    assert (tmp_path / "fig3.csv").stat().st_size > 0 and (tmp_path / "fig3.png").stat().st_size > 10_000
+    for model, classical in (("F", "f_7pt"), ("H", "h_4pt")):
+        timed = _near(rows, 4.3, model=model, solver="d=1")
+        assert np.median([abs(r["beta"] - r["beta_gt"]) for r in timed]) < 0.5
+        assert all(r["beta"] == 0.0 for r in _near(rows, 4.3, model=model, solver=classical))
+        at_truth = np.mean([r["inlier_ratio"] for r in _near(rows, 0.3, model=model, solver=classical)])
+        shifted = np.mean([r["inlier_ratio"] for r in _near(rows, 4.3, model=model, solver=classical)])
+        assert shifted < 0.5 * at_truth
+
+
+def test_fig5_sub_frame_accuracy_grows_with_noise(tmp_path):
+    rows = paper.fig5(tmp_path, quick=True)
+    median = {n: np.median([r["error"] for r in rows if r["noise"] == n]) for n in (0.0, 2.0)}
+    assert median[0.0] < 0.05 and median[0.0] < median[2.0] < 0.5
+
+
+def test_fig8_pose_from_the_time_shift_solver_beats_the_7pt_away_from_zero(tmp_path):
+    rows = paper.fig8(tmp_path, quick=True)
+    for solver, limit in (("f_beta_8pt", 10.0),):
+        assert np.median([r["rotation_deg"] for r in _near(rows, 5.3, solver=solver)]) < limit
+    assert np.median([r["rotation_deg"] for r in _near(rows, 5.3, solver="f_7pt")]) > 20.0
+
+
+def test_table1_pmax0_is_cheapest_and_wider_variants_reach_further(tmp_path):
+    rows = paper.table1(tmp_path, quick=True, echo=lambda *_: None)
+    cost = {v: np.mean([r["n_ransac"] for r in rows if r["variant"] == v]) for v in ("pmax0", "pmax6", "pmaxvar")}
+    assert cost["pmax0"] < cost["pmax6"] and cost["pmax0"] < cost["pmaxvar"]
+    far = {v: np.mean([r["success"] for r in rows if r["variant"] == v and r["bin"] != "0-10"]) for v in cost}
+    assert far["pmax6"] > far["pmax0"] and all(r["success"] for r in rows if r["bin"] == "0-10")
+
+
+@pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
+def test_real_algorithm1_converges_from_far_where_the_baselines_do_not(tmp_path):
+    rows = real.run(tmp_path, quick=True, echo=lambda *_: None)
+    rate = {a: np.mean([r["success"] for r in rows if r["algorithm"] == a and r["shift"] != 0])
+            for a in ("T", "T_beta-lin", "Algorithm 1 pmax6")}
+    assert rate["Algorithm 1 pmax6"] >= 0.9 and rate["T"] == 0.0 and rate["T_beta-lin"] < 0.5
+
+
+def test_experiments_cli_writes_its_files(tmp_path):
+    result = CliRunner().invoke(main, ["experiments", "run", "fig8", "--quick", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "fig8.csv").exists() and (tmp_path / "fig8.png").exists()
