@@ -46,3 +46,13 @@ def test_dataset2_network_is_cycle_consistent_within_a_frame():
     results = experiment.run(None, datasets=("dataset2",), workers=2, echo=lambda *_: None)["dataset2"]
     assert all(row["reliable"] for row in results["pairs"])
     assert results["cycles"] and max(e for _, e in results["cycles"]) < 1.0
+
+
+def test_the_tutorial_configuration_reads(monkeypatch):
+    from pathlib import Path
+
+    from camsync.config import read_config
+
+    monkeypatch.setenv("CAMSYNC_DATA", str(drone.data_root()))
+    cfg = read_config(Path(__file__).parents[1] / "examples" / "drone_dataset4.yaml")
+    assert cfg.names[0] == "gopro3" and len(cfg.tracks) == 7 and cfg.fps[0] == pytest.approx(59.94, abs=0.01)

@@ -283,7 +283,8 @@ def experiments():
 @click.option("--quick", is_flag=True, help="A reduced grid, under two minutes.")
 @click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
 @click.option("--seed", type=int, default=0, show_default=True)
-def experiments_run(name, quick, out, seed):
+@click.option("--scenes", type=int, help="Scenes (real: runs) per point; default: the paper's (100 / 20 / 5).")
+def experiments_run(name, quick, out, seed, scenes):
     """One of the paper's experiments: writes NAME.csv (every run) and NAME.png to --out.
 
     \b
@@ -302,11 +303,11 @@ def experiments_run(name, quick, out, seed):
     target = Path(out)
     try:
         if name == "real":
-            real.run(target, quick=quick, seed=seed, echo=click.echo)
+            real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
         elif name == "table1":
-            paper.table1(target, quick=quick, seed=seed, echo=click.echo)
+            paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
         else:
-            getattr(paper, name)(target, quick=quick, seed=seed)
+            getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
     except ValueError as error:
         click.echo(f"camsync: error: {error}", err=True)
         sys.exit(EXIT_ERROR)

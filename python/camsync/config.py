@@ -9,12 +9,13 @@
     model: F                            # optional
     reference: 0                        # optional
 
-Relative paths are relative to the configuration file.
+Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file.
 """
 
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,6 +34,10 @@ class NetworkConfig:
     fps: list[float | None]
     model: str = "F"
     reference: int = 0
+
+
+def _resolve(base: Path, value) -> Path:
+    return base / os.path.expandvars(os.path.expanduser(str(value)))
 
 
 def _error(path, message, line=None):
@@ -62,12 +67,12 @@ def read_config(path) -> NetworkConfig:
         where = f"camera {k}"
         camera = None
         if entry.get("calibration"):
-            camera = Camera.from_json(path.parent / entry["calibration"])
+            camera = Camera.from_json(_resolve(path.parent, entry["calibration"]))
         rate = entry.get("fps", None if camera is None else camera.fps)
         if rate is not None and not (isinstance(rate, (int, float)) and rate > 0):
             raise _error(path, f"{where}: fps must be a positive number, got {rate!r}")
         names.append(str(entry.get("name", f"cam{k}")))
-        tracks.append(read_tracks(path.parent / entry["detections"], entry.get("format", "auto")))
+        tracks.append(read_tracks(_resolve(path.parent, entry["detections"]), entry.get("format", "auto")))
         cameras.append(camera)
         fps.append(None if rate is None else float(rate))
     model = data.get("model", "F")

@@ -2,7 +2,7 @@
 
 Setting: the package's scene generator (1000x1000 px, focal 1000 px, ~8 px per frame, 0.5 px noise,
 10 % outliers), F and H. Every run is a CSV row; every figure a PNG. quick=True runs a reduced
-grid (fewer scenes and shifts) in well under two minutes.
+grid (fewer scenes and shifts) in well under two minutes; scenes=N sets the scenes per point.
 
 - fig3: one RANSAC from beta0 = 0 with interpolation distance d: estimated beta and inlier ratio
   vs beta_gt, beside the classical 7-point F / 4-point H.
@@ -56,10 +56,10 @@ def _mean_by(rows, key, value, **where):
     return {k: float(np.mean(v)) for k, v in sorted(groups.items())}
 
 
-def fig3(out: Path, quick: bool = False, seed: int = 0) -> list[dict]:
+def fig3(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
     shifts = np.arange(-20, 21, 4 if quick else 1, dtype=float)
     distances = (1, 4, 16) if quick else (1, 2, 4, 8, 16, 32)
-    scenes = 3 if quick else 100
+    scenes = scenes or (3 if quick else 100)
     rows = []
     for model in ("F", "H"):
         for beta in _progress(shifts, f"fig3 {model}"):
@@ -93,10 +93,10 @@ def fig3(out: Path, quick: bool = False, seed: int = 0) -> list[dict]:
     return rows
 
 
-def fig5(out: Path, quick: bool = False, seed: int = 0) -> list[dict]:
+def fig5(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
     shifts = np.arange(-20, 21, 10 if quick else 2, dtype=float)
     noises = (0.0, 0.5, 1.0, 2.0)
-    scenes = 2 if quick else 20
+    scenes = scenes or (2 if quick else 20)
     rows = []
     for noise in _progress(noises, "fig5"):
         for beta in shifts:
@@ -138,11 +138,11 @@ def _pose_errors(F, scene, data) -> tuple[float, float]:
     return float(angle), float(t_angle)
 
 
-def fig8(out: Path, quick: bool = False, seed: int = 0) -> list[dict]:
+def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
     from ..tracks import correspondences, trajectories
 
     shifts = np.arange(0, 21, 5 if quick else 1, dtype=float)
-    scenes = 3 if quick else 100
+    scenes = scenes or (3 if quick else 100)
     rows = []
     for beta in _progress(shifts, "fig8"):
         for k in range(scenes):
@@ -177,9 +177,9 @@ def fig8(out: Path, quick: bool = False, seed: int = 0) -> list[dict]:
     return rows
 
 
-def table1(out: Path, quick: bool = False, seed: int = 0, echo=print) -> list[dict]:
+def table1(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: int | None = None) -> list[dict]:
     bins = [(0, 10), (10, 20), (20, 30), (30, 40), (40, 50)]
-    scenes = 3 if quick else 20
+    scenes = scenes or (3 if quick else 20)
     rows = []
     for low, high in _progress(bins, "table1"):
         for k in range(scenes):

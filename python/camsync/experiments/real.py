@@ -27,11 +27,11 @@ def _algorithms(cam1, cam2, rho, beta0, seed):
                                            seed=seed).beta
 
 
-def run(out: Path, quick: bool = False, seed: int = 0, echo=print) -> list[dict]:
+def run(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: int | None = None) -> list[dict]:
     ds = drone.load("dataset4")
     pairs = PAIRS[:2] if quick else PAIRS
     shifts = np.arange(-50, 51, 25 if quick else 5, dtype=float)
-    runs = 1 if quick else 5
+    runs = scenes or (1 if quick else 5)
     rows = []
     for a, b in pairs:
         cam1, cam2 = ds.cameras[a].undistort(ds.tracks[a]), ds.cameras[b].undistort(ds.tracks[b])
