@@ -120,7 +120,7 @@ def test_convert_between_formats(tmp_path, scene):
 
 def test_help_and_version_and_verbose():
     runner = CliRunner()
-    for command in ([], ["sync"], ["network"], ["convert"], ["demo"], ["experiments", "drone"]):
+    for command in ([], ["sync"], ["network"], ["convert"], ["demo"], ["experiments", "drone"], ["experiments", "fig3"]):
         result = runner.invoke(main, command + ["--help"])
         assert result.exit_code == 0 and "Usage" in result.output
     assert runner.invoke(main, ["--version"]).output.startswith("camsync, version")

@@ -56,6 +56,6 @@ def test_real_algorithm1_converges_from_far_where_the_baselines_do_not(tmp_path)
 
 
 def test_experiments_cli_writes_its_files(tmp_path):
-    result = CliRunner().invoke(main, ["experiments", "run", "fig8", "--quick", "--out", str(tmp_path)])
+    result = CliRunner().invoke(main, ["experiments", "fig8", "--quick", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert (tmp_path / "fig8.csv").exists() and (tmp_path / "fig8.png").exists()

@@ -278,41 +278,52 @@ def experiments():
     """Experiments behind docs/EVALUATION.md (each prints its table and writes CSVs to --out)."""
 
 
-@experiments.command("run")
-@click.argument("name", type=click.Choice(["fig3", "fig5", "fig8", "table1", "real"]))
-@click.option("--quick", is_flag=True, help="A reduced grid, under two minutes.")
-@click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True)
-@click.option("--scenes", type=int, help="Scenes (real: runs) per point; default: the paper's (100 / 20 / 5).")
-def experiments_run(name, quick, out, seed, scenes):
-    """One of the paper's experiments: writes NAME.csv (every run) and NAME.png to --out.
+PAPER_EXPERIMENTS = {
+    "fig3": "One RANSAC from beta0 = 0: estimated beta and inlier ratio vs beta_gt per d, beside 7pt-F / 4pt-H.",
+    "fig5": "Sub-frame error of Algorithm 1 vs beta_gt for noise 0, 0.5, 1, 2 px.",
+    "fig8": "Rotation and translation error of the pose from F (known K) vs beta_gt, beside 7pt-F.",
+    "table1": "RANSACs per synchronization of pmax0 / pmax6 / pmaxvar per |beta_gt| bin.",
+    "real": "dataset4: success rate of every algorithm vs start shift from the ground truth (needs the data).",
+}
+
+
+def _paper_experiment(name: str, help_text: str):
+    @click.option("--quick", is_flag=True, help="A reduced grid, under two minutes.")
+    @click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
+    @click.option("--seed", type=int, default=0, show_default=True)
+    @click.option("--scenes", type=int, help="Scenes (real: runs) per point; default: the paper's (100 / 20 / 5).")
+    def command(quick, out, seed, scenes):
+        from pathlib import Path
+
+        from .experiments import paper, real
+
+        target = Path(out)
+        try:
+            if name == "real":
+                real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
+            elif name == "table1":
+                paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
+            else:
+                getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
+        except ValueError as error:
+            click.echo(f"camsync: error: {error}", err=True)
+            sys.exit(EXIT_ERROR)
+        click.echo(f"wrote {target / (name + '.csv')}" + ("" if name == "table1" else f" and {target / (name + '.png')}"))
+
+    files = f"{name}.csv (every run)" + ("" if name == "table1" else f" and {name}.png")
+    command.__doc__ = f"""{help_text}
+
+    Writes {files} to --out.
 
     \b
-    fig3: one RANSAC from beta0 = 0, estimated beta and inliers vs beta_gt, per d, beside 7pt/4pt
-    fig5: sub-frame error of Algorithm 1 vs beta_gt for noise 0, 0.5, 1, 2 px
-    fig8: rotation/translation error of the pose from F (known K) vs beta_gt, beside 7pt
-    table1: RANSACs of pmax0 / pmax6 / pmaxvar per |beta_gt| bin
-    real: dataset4, success rate of every algorithm vs start shift from the ground truth
     Example:
-      camsync experiments run fig3 --quick --out out/fig3
+      camsync experiments {name} --quick --out out/{name}
     """
-    from pathlib import Path
+    return experiments.command(name)(command)
 
-    from .experiments import paper, real
 
-    target = Path(out)
-    try:
-        if name == "real":
-            real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
-        elif name == "table1":
-            paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
-        else:
-            getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
-    except ValueError as error:
-        click.echo(f"camsync: error: {error}", err=True)
-        sys.exit(EXIT_ERROR)
-    click.echo(f"wrote {target / (name + '.csv')} and {target / (name + '.png')}" if name != "table1"
-               else f"wrote {target / 'table1.csv'}")
+for _name, _help in PAPER_EXPERIMENTS.items():
+    _paper_experiment(_name, _help)
 
 
 @experiments.command("drone")
