@@ -12,7 +12,7 @@ import numpy as np
 from . import __version__
 from .camera import Camera
 from .config import read_config
-from .io import TrackFileError, read_tracks, write_tracks
+from .io import read_tracks, write_tracks
 from .network import synchronize_network
 from .sync import synchronize
 from .synthetic import make_scene
@@ -60,6 +60,11 @@ def result_json(result) -> dict:
     }
 
 
+def _write_json(path, data: dict) -> None:
+    with open(path, "w") as f:
+        json.dump(data, f, indent=2)
+
+
 def _finite_or_none(value):
     return float(value) if value is not None and np.isfinite(value) else None
 
@@ -75,7 +80,10 @@ class _Group(click.Group):
         except Exception as error:  # noqa: BLE001 - the last line of defence of a command-line tool
             if ctx.obj and ctx.obj.get("verbose"):
                 raise
-            click.echo(f"camsync: error: {type(error).__name__}: {error} (rerun with --verbose for details)", err=True)
+            # Bad input (ValueError, TrackFileError) already names the file and line.
+            message = str(error) if isinstance(error, ValueError) else (
+                f"{type(error).__name__}: {error} (rerun with --verbose for details)")
+            click.echo(f"camsync: error: {message}", err=True)
             sys.exit(EXIT_ERROR)
 
 
@@ -115,14 +123,10 @@ def convert(source, target, source_format, target_format):
       camsync convert cam0.txt cam0.csv
       camsync convert tracks.csv tracks.txt --to twoview
     """
-    try:
-        tracks = read_tracks(source, source_format)
-        if target_format is None:
-            target_format = "csv" if target.lower().endswith(".csv") else "text" if len(tracks) == 1 else "twoview"
-        write_tracks(tracks, target, target_format)
-    except (TrackFileError, ValueError) as error:
-        click.echo(f"camsync: error: {error}", err=True)
-        sys.exit(EXIT_ERROR)
+    tracks = read_tracks(source, source_format)
+    if target_format is None:
+        target_format = "csv" if target.lower().endswith(".csv") else "text" if len(tracks) == 1 else "twoview"
+    write_tracks(tracks, target, target_format)
 
 
 @main.command()
@@ -159,25 +163,20 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
       camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json
       camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
     """
+    camera1 = Camera.from_json(calib1) if calib1 else None
+    camera2 = Camera.from_json(calib2) if calib2 else None
+    tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
+    progress, close = _progress_bar(not quiet)
     try:
-        camera1 = Camera.from_json(calib1) if calib1 else None
-        camera2 = Camera.from_json(calib2) if calib2 else None
-        tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
-        progress, close = _progress_bar(not quiet)
-        try:
-            result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0,
-                                 camera1=camera1, camera2=camera2, variant=variant, threshold=threshold, seed=seed,
-                                 fps1=fps1, fps2=fps2, progress=progress)
-        finally:
-            close()
-    except (TrackFileError, ValueError) as error:
-        click.echo(f"camsync: error: {error}", err=True)
-        sys.exit(EXIT_ERROR)
+        result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
+                             camera2=camera2, variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
+                             progress=progress)
+    finally:
+        close()
     if not quiet:
         click.echo(result.summary())
     if json_path:
-        with open(json_path, "w") as f:
-            json.dump(result_json(result), f, indent=2)
+        _write_json(json_path, result_json(result))
     if report_dir:
         from .report import write_sync_report
 
@@ -247,23 +246,18 @@ def network(config, json_path, workers, scheduler, seed, report_dir, quiet):
       camsync network cameras.yaml --json timeline.json
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """
+    cfg = read_config(config)
+    progress, close = _progress_bar(not quiet, "pairs")
     try:
-        cfg = read_config(config)
-        progress, close = _progress_bar(not quiet, "pairs")
-        try:
-            net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
-                                      reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
-                                      names=cfg.names, progress=progress)
-        finally:
-            close()
-    except (TrackFileError, ValueError) as error:
-        click.echo(f"camsync: error: {error}", err=True)
-        sys.exit(EXIT_ERROR)
+        net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
+                                  reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
+                                  names=cfg.names, progress=progress)
+    finally:
+        close()
     if not quiet:
         click.echo(net.summary())
     if json_path:
-        with open(json_path, "w") as f:
-            json.dump(network_json(net, cfg.names), f, indent=2)
+        _write_json(json_path, network_json(net, cfg.names))
     if report_dir:
         from .report import write_network_report
 
@@ -298,16 +292,12 @@ def _paper_experiment(name: str, help_text: str):
         from .experiments import paper, real
 
         target = Path(out)
-        try:
-            if name == "real":
-                real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
-            elif name == "table1":
-                paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
-            else:
-                getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
-        except ValueError as error:
-            click.echo(f"camsync: error: {error}", err=True)
-            sys.exit(EXIT_ERROR)
+        if name == "real":
+            real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
+        elif name == "table1":
+            paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
+        else:
+            getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
         click.echo(f"wrote {target / (name + '.csv')}" + ("" if name == "table1" else f" and {target / (name + '.png')}"))
 
     files = f"{name}.csv (every run)" + ("" if name == "table1" else f" and {name}.png")
@@ -345,12 +335,8 @@ def experiments_drone(out, datasets, workers, scheduler, seed):
 
     from .experiments import drone as drone_experiment
 
-    try:
-        drone_experiment.run(Path(out), datasets=datasets or ("dataset4", "dataset1", "dataset2"), workers=workers,
-                             scheduler=scheduler, seed=seed, echo=click.echo)
-    except ValueError as error:
-        click.echo(f"camsync: error: {error}", err=True)
-        sys.exit(EXIT_ERROR)
+    drone_experiment.run(Path(out), datasets=datasets or ("dataset4", "dataset1", "dataset2"), workers=workers,
+                         scheduler=scheduler, seed=seed, echo=click.echo)
 
 
 if __name__ == "__main__":
