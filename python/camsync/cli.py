@@ -187,26 +187,36 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
+DEMO_DRIFT = 1.0005  # camera 2's true clock against the nominal 30 / 30 fps
+
+
 @main.command()
 @click.option("--seed", type=int, default=None, help="Scene seed (default: random).")
-@click.option("--frames", type=int, default=1000, show_default=True, help="Frames per camera.")
+@click.option("--frames", type=int, default=3000, show_default=True, help="Frames per camera.")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True)
 def demo(seed, frames, model):
-    """Synchronize a synthetic scene with an unknown shift of up to +-50 frames.
+    """Synchronize a synthetic pair with an unknown offset of up to half the recording.
 
     A point moves along a smooth random 3D curve in front of two 1000x1000 px cameras (~8 px per
-    frame, 0.5 px noise, 10 % gross outliers); camsync recovers the shift with no prior
-    (method "auto": a global search over all shifts, then the time scale and a final refinement).
+    frame, 0.5 px noise, 10 % gross outliers). Both claim 30 fps, but camera 2's clock runs 0.05 %
+    fast (1.5 frames over 3000). camsync finds the offset with no prior, refines the time scale and
+    reports both with standard errors (method "auto").
+
+    \b
+    Example:
+      camsync demo --seed 1
     """
     seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
-    scene = make_scene(frames, model=model, seed=seed, max_shift=50.0)
+    scene = make_scene(frames, model=model, seed=seed, max_shift=frames / 2, rho=DEMO_DRIFT)
     start = time.perf_counter()
-    result = synchronize(scene.cam1, scene.cam2, model=model, method="auto", seed=seed, fps1=30.0, fps2=30.0)
+    result = synchronize(scene.cam1, scene.cam2, model=model, seed=seed, fps1=30.0, fps2=30.0)
     elapsed = time.perf_counter() - start
     click.echo(f"synthetic scene: seed {seed}, {frames} frames per camera, model {model}")
-    click.echo(f"truth   beta {scene.beta:+.3f} frames")
+    click.echo(f"truth   beta {scene.beta:+.3f} frames, rho {scene.rho:.6f} (nominal 1)")
     click.echo(result.summary())
-    click.echo(f"error   {result.beta - scene.beta:+.3f} frames")
+    middle = frames / 2
+    click.echo(f"error   {result.mapping(middle) - (scene.rho * middle + scene.beta):+.3f} frames at the middle, "
+               f"beta {result.beta - scene.beta:+.3f}, rho {result.rho - scene.rho:+.1e}")
     click.echo(f"time    {elapsed:.2f} s")
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
