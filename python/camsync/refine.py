@@ -15,6 +15,7 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from .evidence import inlier_mask
+from .timescale import MAX_RELATIVE_CHANGE
 from .tracks import Tracks, trajectories
 
 MAX_EVALUATIONS = 60
@@ -148,7 +149,7 @@ def refine_mapping(cam1: Tracks, cam2: Tracks, trajectory, matrix, beta: float, 
     mask, best = gather(matrix, beta, rho), None
     for _ in range(rounds):
         r = refine(cam1, cam2, matrix, beta, rho, mask, model=model, threshold=threshold, max_gap=max_gap)
-        if r is None:
+        if r is None or abs(r.rho / rho - 1) > MAX_RELATIVE_CHANGE:  # clocks do not drift that much
             break
         grown = inlier_mask(cam1, trajectory, r.matrix, r.beta, r.rho, model, threshold).sum()
         if grown < 0.98 * inliers:
