@@ -18,6 +18,7 @@ from .tracks import Tracks, Trajectory, correspondences
 
 # delta moves camera 2's median point by this many thresholds (clipped to [1, max_delta] frames).
 DELTA_THRESHOLDS = 4.0
+MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
 
 
 @dataclass
@@ -57,11 +58,9 @@ def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float,
 
 def inliers_at(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
                threshold: float, error: str | None = None) -> tuple[int, int]:
-    """(inliers, correspondences) of a fixed model with camera 2 taken at j = rho * i + beta."""
-    data = correspondences(cam1, trajectory, beta, rho, 1.0)
-    if len(data) == 0:
-        return 0, 0
-    return int((errors(matrix, data.x1, data.u, error or DEFAULT_ERROR[model]) < threshold).sum()), len(data)
+    """(inliers, overlap) of a fixed model with camera 2 taken at j = rho * i + beta."""
+    inliers, overlap = sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)
+    return int(inliers.sum()), int(overlap.sum())
 
 
 def median_speed(cam1: Tracks, trajectory: list[Trajectory], beta: float, rho: float) -> float:

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.ndimage import median_filter
 
 from .estimate import DEFAULT_ERROR, Estimate, errors, ransac
-from .evidence import DELTA_THRESHOLDS, Evidence, evidence
+from .evidence import DELTA_THRESHOLDS, MIN_SPEED, Evidence, evidence
 from .timescale import refine_timescale
 from .tracks import Tracks, Trajectory, correspondences
 
@@ -32,9 +32,8 @@ ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
 ROUND2_CANDIDATES = 8
 ROUND2_ITERATIONS = 300
 ROUND2_CORRESPONDENCES = 1000
-MIN_OVERLAP_SHARE = 0.1  # of camera 1's samples
+MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
 MIN_OVERLAP = 30  # correspondences, whatever the share
-MIN_SPEED = 0.5  # px per frame of camera 2
 
 
 @dataclass
@@ -161,7 +160,7 @@ def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: st
                   threshold: float, seed: int, progress=None) -> SearchResult:
     """Search every shift with enough overlap, for each time scale in rhos."""
     d = scan_distance(trajectory)
-    min_overlap = max(MIN_OVERLAP, MIN_OVERLAP_SHARE * cam1.n_samples)
+    min_overlap = max(MIN_OVERLAP, MIN_CANDIDATE_OVERLAP * cam1.n_samples)
     common = dict(model=model, solver=solver, threshold=threshold)
     # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
     stride = max(1, cam1.n_samples // ROUND1_SAMPLES)

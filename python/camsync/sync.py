@@ -9,7 +9,7 @@ import numpy as np
 
 from .camera import Camera
 from .estimate import DEFAULT_THRESHOLD, check_model, check_solver, ransac
-from .evidence import Evidence, evidence, median_speed, sample_masks
+from .evidence import MIN_SPEED, Evidence, evidence, median_speed, sample_masks
 from .iterative import VARIANTS, TraceStep, iterative_sync
 from .refine import refine_mapping
 from .search import Candidate, SearchResult, global_search
@@ -22,7 +22,6 @@ METHODS = ("auto", "iterative")
 # drone recordings, docs/EVALUATION.md).
 MIN_CORRESPONDENCES = 30
 MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
-MIN_MEDIAN_SPEED = 0.5  # px per frame: slower motion leaves the shift unobservable
 MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.evidence)
 MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": evidence of the best over the best elsewhere
 MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
@@ -223,7 +222,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         reasons.append(f"only {overlap} correspondences at the estimate (need {MIN_CORRESPONDENCES})")
     elif share < MIN_OVERLAP_SHARE:
         reasons.append(f"the overlap holds only {100 * share:.0f} % of the shorter recording")
-    if speed < MIN_MEDIAN_SPEED:
+    if speed < MIN_SPEED:
         reasons.append(f"too little motion: median {speed:.2f} px/frame")
     if ratio < MIN_INLIER_RATIO:
         reasons.append(f"inlier ratio {ratio:.2f} below {MIN_INLIER_RATIO}")
