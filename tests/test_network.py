@@ -96,3 +96,15 @@ def test_network_cli_rejects_bad_configs_in_one_line(tmp_path, config, message):
     assert result.exit_code == 1
     assert message in result.output and "Traceback" not in result.output
     assert len(result.output.strip().splitlines()) == 1
+
+
+def test_the_reference_defaults_to_the_best_connected_camera():
+    from camsync.network import choose_reference
+
+    links = [_link(0, 1, 1.0, 5.0), _link(0, 2, 1.0, 5.0), _link(1, 2, 1.0, 0.0), _link(1, 3, 1.0, 2.0),
+             _link(2, 3, 1.0, 2.0), _link(0, 3, 1.0, 7.0)]
+    for p in links:
+        p.result.reliable = 0 not in (p.a, p.b)  # camera 0 is broken
+    assert choose_reference(4, links) == 1
+    rho, beta, reliable = solve_timeline(4, links, choose_reference(4, links))
+    assert list(reliable) == [False, True, True, True] and beta[1] == 0.0 and abs(beta[2] - 0.0) < 1e-9

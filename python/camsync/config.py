@@ -7,7 +7,7 @@
         fps: 59.94                      # optional when the calibration has it
         calibration: gopro3.json        # optional: K-matrix, distCoeff, fps
     model: F                            # optional
-    reference: 0                        # optional
+    reference: 0                        # optional (default: the best-connected camera)
 
 Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file.
 """
@@ -33,7 +33,7 @@ class NetworkConfig:
     cameras: list[Camera | None]
     fps: list[float | None]
     model: str = "F"
-    reference: int = 0
+    reference: int | None = None
 
 
 def _resolve(base: Path, value) -> Path:
@@ -78,7 +78,7 @@ def read_config(path) -> NetworkConfig:
     model = data.get("model", "F")
     if model not in ("F", "H"):
         raise _error(path, f"model must be 'F' or 'H', got {model!r}")
-    reference = data.get("reference", 0)
-    if not isinstance(reference, int) or not 0 <= reference < len(names):
+    reference = data.get("reference")
+    if reference is not None and (not isinstance(reference, int) or not 0 <= reference < len(names)):
         raise _error(path, f"reference must be a camera index in [0, {len(names)}), got {reference!r}")
     return NetworkConfig(names, tracks, cameras, fps, model, reference)

@@ -120,6 +120,14 @@ def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
     return reached
 
 
+def choose_reference(n: int, links: list[PairLink]) -> int:
+    """The camera in the largest group joined by reliable pairs, with the most reliable pairs."""
+    reliable = [p for p in links if p.result.reliable]
+    degree = np.bincount([k for p in reliable for k in (p.a, p.b)], minlength=n)
+    group = [int(_connected(n, reliable, k).sum()) for k in range(n)]
+    return max(range(n), key=lambda k: (group[k], degree[k], -k))
+
+
 def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
     """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used."""
     active = [p for p in links if p.result.reliable]
@@ -160,7 +168,7 @@ def _sync_pair(job):
 
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
-                        reference: int = 0, seed: int = 0, scheduler=None, workers: int | None = None,
+                        reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
                         names: list[str] | None = None, progress=None, **options) -> NetworkResult:
     """Synchronize N cameras on one timeline.
 
@@ -169,6 +177,8 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     camsync.synchronize with seed + pair index, in parallel: scheduler=None uses a local process
     pool of `workers` processes (1: in this process), a Dask scheduler address or a
     dask.distributed.Client runs them on that cluster, with identical results for the same seeds.
+    reference: the camera whose frames are the timeline; None (default) picks the camera with the
+    most reliable pairs in the largest connected group, so one bad camera cannot sink the rest.
     Other keyword options go to synchronize."""
     n = len(cams)
     if n < 2:
@@ -178,7 +188,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
     if fps is not None and len(fps) != n:
         raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
-    if not 0 <= reference < n:
+    if reference is not None and not 0 <= reference < n:
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
     cameras = cameras or [None] * n
     pairs = list(combinations(range(n), 2))
@@ -190,6 +200,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
     results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
     links = [PairLink(a, b, r, _middle(r, cams[a])) for (a, b), r in zip(pairs, results)]
+    reference = choose_reference(n, links) if reference is None else reference
     rho, beta, reliable = solve_timeline(n, links, reference)
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),
                          names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)])
