@@ -6,6 +6,7 @@ Needs the drone data (camsync.drone: $CAMSYNC_DATA); prints the wall time per wo
 one run, and how many cameras were placed reliably. Target: <= 30 s wall on 2 cores.
 --exhaustive adds pair 4-6 with method "auto" beside exhaustive search over every integer shift
 (camsync.baselines), both at the nominal rho, and their mapping error against the ground truth.
+--no-fps adds pairs 4-6 and 0-1 synchronized with no frame rate known (rho=None).
 """
 
 from __future__ import annotations
@@ -36,11 +37,25 @@ def auto_vs_exhaustive(ds, a: int = 4, b: int = 6) -> None:
     print(f"exhaustive / auto time ratio: {exhaustive_s / auto_s:.0f}")
 
 
+def without_frame_rates(ds, pairs=((4, 6), (0, 1))) -> None:
+    print(f"\n{'rho=None':<10}{'s':>7}{'rho':>11}{'truth':>9}{'error at the middle':>21}{'reliable':>10}")
+    for a, b in pairs:
+        cam1, cam2 = ds.cameras[a].undistort(ds.tracks[a]), ds.cameras[b].undistort(ds.tracks[b])
+        rho, beta = ds.ground_truth(a, b)
+        middle = float(cam1.tracks[0][:, 0].mean())
+        start = time.perf_counter()
+        r = camsync.synchronize(cam1, cam2, seed=1)
+        seconds = time.perf_counter() - start
+        print(f"{f'pair {a}-{b}':<10}{seconds:>7.1f}{r.rho:>11.6f}{rho:>9.4f}"
+              f"{r.mapping(middle) - (rho * middle + beta):>+21.2f}{str(r.reliable):>10}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--dataset", default="dataset4")
     parser.add_argument("--exhaustive", action="store_true", help="also pair 4-6 against exhaustive search")
+    parser.add_argument("--no-fps", action="store_true", help="also two pairs with no frame rate known")
     args = parser.parse_args()
     ds = drone.load(args.dataset)
     print(f"{args.dataset}: {len(ds.tracks)} cameras, {len(ds.tracks) * (len(ds.tracks) - 1) // 2} pairs")
@@ -53,6 +68,8 @@ def main() -> None:
               f"{sum(p.used for p in net.pairs):>12}")
     if args.exhaustive:
         auto_vs_exhaustive(ds)
+    if args.no_fps:
+        without_frame_rates(ds)
 
 
 if __name__ == "__main__":
