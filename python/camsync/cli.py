@@ -14,27 +14,12 @@ from .camera import Camera
 from .config import read_config
 from .io import read_tracks, write_tracks
 from .network import synchronize_network
+from .progress import progress_bar
 from .sync import synchronize
 from .synthetic import make_scene
 
 JSON_SCHEMA_VERSION = 1
 EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
-
-
-def _progress_bar(enabled: bool, desc: str = "sync"):
-    """A tqdm bar fed by progress(done, total) on a terminal, nothing otherwise."""
-    if not enabled or not sys.stderr.isatty():
-        return None, lambda: None
-    from tqdm import tqdm
-
-    bar = tqdm(desc=desc, leave=False, file=sys.stderr)
-
-    def update(done, total):
-        bar.total = total
-        bar.n = done
-        bar.refresh()
-
-    return update, bar.close
 
 
 def result_json(result) -> dict:
@@ -166,7 +151,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     camera1 = Camera.from_json(calib1) if calib1 else None
     camera2 = Camera.from_json(calib2) if calib2 else None
     tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
-    progress, close = _progress_bar(not quiet)
+    progress, close = progress_bar(not quiet)
     try:
         result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
                              camera2=camera2, variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
@@ -257,7 +242,7 @@ def network(config, json_path, workers, scheduler, seed, report_dir, quiet):
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """
     cfg = read_config(config)
-    progress, close = _progress_bar(not quiet, "pairs")
+    progress, close = progress_bar(not quiet, "pairs")
     try:
         net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
                                   reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,

@@ -18,6 +18,7 @@ import numpy as np
 from .. import drone
 from ..estimate import ransac
 from ..network import synchronize_network
+from ..progress import progress_bar
 from ..tracks import correspondences, trajectories
 
 FIT_RATIO = 0.4
@@ -88,8 +89,12 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
     for name in datasets:
         ds = drone.load(name)
         start = time.perf_counter()
-        net = synchronize_network(ds.tracks, cameras=ds.cameras, seed=seed, workers=workers, scheduler=scheduler,
-                                  names=[f"cam{k} ({d})" for k, d in enumerate(ds.devices)])
+        progress, close = progress_bar(True, f"{name} pairs")
+        try:
+            net = synchronize_network(ds.tracks, cameras=ds.cameras, seed=seed, workers=workers, scheduler=scheduler,
+                                      names=[f"cam{k} ({d})" for k, d in enumerate(ds.devices)], progress=progress)
+        finally:
+            close()
         wall = time.perf_counter() - start
         pairs, cameras = pair_rows(ds, net), camera_rows(ds, net)
         worst_cycle = max((e for _, e in net.cycle_errors), default=float("nan"))
