@@ -108,3 +108,21 @@ def test_the_reference_defaults_to_the_best_connected_camera():
     assert choose_reference(4, links) == 1
     rho, beta, reliable = solve_timeline(4, links, choose_reference(4, links))
     assert list(reliable) == [False, True, True, True] and beta[1] == 0.0 and abs(beta[2] - 0.0) < 1e-9
+
+
+def test_network_cli_on_a_dask_scheduler_address_with_a_report(tmp_path, scene, local):
+    distributed = pytest.importorskip("dask.distributed")
+    cameras = []
+    for k, tracks in enumerate(scene.cams):
+        write_tracks(tracks, tmp_path / f"cam{k}.txt")
+        cameras.append({"name": f"cam{k}", "detections": f"cam{k}.txt", "fps": scene.fps[k]})
+    (tmp_path / "net.json").write_text(json.dumps({"cameras": cameras, "reference": 0}))
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        result = CliRunner().invoke(main, ["network", str(tmp_path / "net.json"), "--scheduler",
+                                           cluster.scheduler_address, "--json", str(tmp_path / "t.json"),
+                                           "--report", str(tmp_path / "report"), "--quiet"])
+    assert result.exit_code == 0, result.output
+    timeline = json.loads((tmp_path / "t.json").read_text())
+    # The track files hold 6 decimals, so the inputs differ from `local`'s in the last digits.
+    assert np.allclose([c["beta"] for c in timeline["cameras"]], local.beta, atol=1e-3)
+    assert (tmp_path / "report" / "report.html").exists() and (tmp_path / "report" / "graph.png").exists()
