@@ -29,7 +29,6 @@ class Refinement:
     rho: float
     beta_std: float  # of beta (the shift at camera-1 frame 0)
     rho_std: float
-    mapping_std: float  # of j at camera 1's middle frame
     rms: float  # residual, px
     n_points: int
     converged: bool
@@ -132,7 +131,7 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
     M = model_of(result.x)
     return Refinement(matrix=M / np.linalg.norm(M), beta=beta_new, rho=rho_new,
                       beta_std=float(np.sqrt(max(var_beta, 0.0))), rho_std=float(np.sqrt(max(var_rho, 0.0))),
-                      mapping_std=float(np.sqrt(max(var_bm, 0.0))), rms=float(np.sqrt(np.mean(r**2))),
+                      rms=float(np.sqrt(np.mean(r**2))),
                       n_points=len(frames), converged=bool(result.success))
 
 
