@@ -50,10 +50,8 @@ def classical(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
 
 def _inlier_samples(cam1, data, inliers) -> np.ndarray:
     """The camera-1 samples (tracks concatenated) behind the inlier correspondences."""
-    frames = np.concatenate([t[:, 0] for t in cam1])
-    track = np.concatenate([np.full(len(t), k) for k, t in enumerate(cam1)])
     keys = set(zip(data.track[inliers].tolist(), data.frames[inliers].tolist()))
-    return np.array([(k, f) in keys for k, f in zip(track.tolist(), frames.tolist())])
+    return np.array([(k, f) in keys for k, f in zip(cam1.track_ids.tolist(), cam1.frames.tolist())])
 
 
 def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 0.0, spline: bool = False,

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .estimate import DEFAULT_ERROR, errors
-from .tracks import Tracks, Trajectory, correspondences
+from .tracks import Tracks, Trajectory, correspondences, trajectory_points
 
 # delta moves camera 2's median point by this many thresholds (clipped to [1, max_delta] frames).
 DELTA_THRESHOLDS = 4.0
@@ -42,13 +42,8 @@ def sample_masks(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float
                  threshold: float, error: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Over camera 1's samples (tracks concatenated): (inlier of a fixed model with camera 2 at
     j = rho * i + beta, camera 2 has a trajectory at j)."""
-    inliers, overlaps = [], []
-    for track, t in zip(cam1, trajectory):
-        points, valid = t(rho * track[:, 0] + beta)
-        e = errors(matrix, track[:, 1:3], points, error or DEFAULT_ERROR[model])
-        inliers.append(valid & (e < threshold))
-        overlaps.append(valid)
-    return np.concatenate(inliers), np.concatenate(overlaps)
+    points, valid = trajectory_points(trajectory, cam1.track_ids, rho * cam1.frames + beta)
+    return valid & (errors(matrix, cam1.points, points, error or DEFAULT_ERROR[model]) < threshold), valid
 
 
 def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
@@ -69,10 +64,14 @@ def median_speed(cam1: Tracks, trajectory: list[Trajectory], beta: float, rho: f
     return float(np.median(np.linalg.norm(data.v, axis=1))) if len(data) else 0.0
 
 
+def time_step(speed: float, threshold: float, max_delta: float) -> float:
+    """delta: the shift that moves camera 2's median point by DELTA_THRESHOLDS thresholds, in [1, max_delta]."""
+    return float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max_delta))
+
+
 def evidence(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
              threshold: float, max_delta: float = 16.0, error: str | None = None) -> Evidence:
-    speed = median_speed(cam1, trajectory, beta, rho)
-    delta = float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max_delta))
+    delta = time_step(median_speed(cam1, trajectory, beta, rho), threshold, max_delta)
     inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, model, threshold, error)
     shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, model, threshold, error)[0]
                   for s in (-1.0, 1.0))

@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 
 from .evidence import inlier_mask
 from .timescale import MAX_RELATIVE_CHANGE
-from .tracks import Tracks, trajectories
+from .tracks import Tracks, trajectories, trajectory_points
 
 MAX_EVALUATIONS = 60
 GATHER_THRESHOLDS = 3.0
@@ -68,9 +68,7 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
     spikes (camsync.tracks.without_spikes). interpolation="linear" (the line to the next sample)
     and fix_rho=True with loss="linear" give the Noguchi-Kato baseline (camsync.baselines)."""
     splines = trajectories(cam2, interpolation, max_gap)
-    x1 = np.concatenate([t[:, 1:3] for t in cam1])
-    frames = np.concatenate([t[:, 0] for t in cam1])
-    track = np.concatenate([np.full(len(t), k) for k, t in enumerate(cam1)])
+    x1, frames, track = cam1.points, cam1.frames, cam1.track_ids
     keep = np.asarray(inlier_frames, bool)
     x1, frames, track = x1[keep], frames[keep], track[keep]
     middle = float(np.median(frames)) if len(frames) else 0.0
@@ -93,12 +91,7 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
 
     def camera2(params):
         at_middle, scale = mapping_of(params)
-        j = scale * (frames - middle) + at_middle
-        x2, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
-        for k, spline in enumerate(splines):
-            rows = track == k
-            x2[rows], valid[rows] = spline(j[rows])
-        return x2, valid
+        return trajectory_points(splines, track, scale * (frames - middle) + at_middle)
 
     def residuals(params):
         x2, valid = camera2(params)

@@ -19,13 +19,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .estimate import DEFAULT_ERROR, DEFAULT_THRESHOLD, errors  # noqa: E402
-from .tracks import Tracks, trajectories  # noqa: E402
+from .tracks import Tracks, trajectories, trajectory_points  # noqa: E402
 
 DPI = 110
-
-
-def _samples(tracks: Tracks):
-    return np.concatenate([t[:, 0] for t in tracks]), np.concatenate([t[:, 1:3] for t in tracks])
 
 
 def _save(fig, out: Path, name: str) -> str:
@@ -37,20 +33,14 @@ def _save(fig, out: Path, name: str) -> str:
 
 def _synced(result, cam1: Tracks, cam2: Tracks):
     """Camera-1 frames and points, camera 2 at rho * i + beta, and where camera 2 has a point."""
-    frames, x1 = _samples(cam1)
-    x2 = np.zeros_like(x1)
-    valid = np.zeros(len(frames), bool)
-    offset = 0
-    for track, trajectory in zip(cam1, trajectories(cam2)):
-        points, ok = trajectory(result.mapping(track[:, 0]))
-        x2[offset:offset + len(track)], valid[offset:offset + len(track)] = points, ok
-        offset += len(track)
-    return frames, x1, x2, valid
+    frames = cam1.frames
+    x2, valid = trajectory_points(trajectories(cam2), cam1.track_ids, result.mapping(frames))
+    return frames, cam1.points, x2, valid
 
 
 def figure_trajectories(result, cam1, cam2, out) -> str:
-    frames1, x1 = _samples(cam1)
-    frames2, x2 = _samples(cam2)
+    frames1, x1 = cam1.frames, cam1.points
+    frames2, x2 = cam2.frames, cam2.points
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     # Colour by time on camera 1's clock: camera 2's frame j is camera 1's (j - beta) / rho.
     t2 = (frames2 - result.beta) / result.rho
@@ -190,8 +180,7 @@ def write_sync_report(out, result, cam1, cam2, *, camera1=None, camera2=None, th
 def figure_timeline(net, cams, out) -> str:
     fig, ax = plt.subplots(figsize=(11, 0.6 * len(cams) + 1.5))
     for k, tracks in enumerate(cams):
-        frames = np.concatenate([t[:, 0] for t in tracks])
-        t = (frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
+        t = (tracks.frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
         colour = "C0" if net.reliable[k] else "0.7"
         ax.barh(k, t.max() - t.min(), left=t.min(), color=colour, height=0.5)
         ax.plot(t, np.full(len(t), k), "|", color="k", ms=4, alpha=0.05)

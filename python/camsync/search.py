@@ -14,12 +14,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import median_filter
 
 from .estimate import DEFAULT_ERROR, Estimate, errors, ransac
-from .evidence import DELTA_THRESHOLDS, MIN_SPEED, Evidence, evidence
+from .evidence import MIN_SPEED, Evidence, evidence, time_step
 from .timescale import refine_timescale
-from .tracks import Tracks, Trajectory, correspondences
+from .tracks import Tracks, Trajectory, correspondences, running_median
 
 # Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
 # trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
@@ -77,8 +76,7 @@ def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2
     for t in trajectory:
         if len(t.frames) < 5:
             continue
-        smooth = np.column_stack([t.frames] + [median_filter(t.points[:, c], size=5, mode="nearest") for c in (0, 1)])
-        s = Trajectory(smooth, "linear", t.max_gap)
+        s = Trajectory(np.column_stack([t.frames, running_median(t.points)]), "linear", t.max_gap)
         frames = t.frames[:: max(1, len(t.frames) * len(trajectory) // max_samples)]
         p0, ok0 = s(frames)
         p1, ok1 = s(frames + d / 2)
@@ -127,8 +125,7 @@ def _evaluate(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed
 def _time_dependent_share(sample, e: Estimate, model: str, threshold: float, d: float) -> float:
     """Share of the rows that are inliers at the estimate but not delta frames away, along the
     linearisation (camsync.evidence, cheaply): degenerate stretches fit any shift and score 0."""
-    speed = float(np.median(np.linalg.norm(sample.v, axis=1)))
-    delta = float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max(abs(d) / 2, 1.0)))
+    delta = time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0))
     counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, DEFAULT_ERROR[model])
                    < threshold).sum()) for s in (0.0, -delta, delta)]
     return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)

@@ -66,6 +66,21 @@ class Tracks:
     def frame_range(self) -> tuple[float, float]:
         return min(t[0, 0] for t in self.tracks), max(t[-1, 0] for t in self.tracks)
 
+    @property
+    def frames(self) -> np.ndarray:
+        """Every sample's frame, tracks concatenated."""
+        return np.concatenate([t[:, 0] for t in self.tracks])
+
+    @property
+    def points(self) -> np.ndarray:
+        """Every sample's (x, y), tracks concatenated."""
+        return np.concatenate([t[:, 1:3] for t in self.tracks])
+
+    @property
+    def track_ids(self) -> np.ndarray:
+        """Every sample's track index, tracks concatenated."""
+        return np.concatenate([np.full(len(t), k) for k, t in enumerate(self.tracks)])
+
     def every(self, stride: int) -> "Tracks":
         """Every stride-th sample of each track."""
         return self if stride <= 1 else Tracks([t[::stride] for t in self.tracks], self.name)
@@ -154,6 +169,11 @@ class Correspondences:
         return self if stride <= 1 else self.rows(slice(None, None, stride))
 
 
+def running_median(points: np.ndarray) -> np.ndarray:
+    """(n, 2) points -> their running median over 5 samples (gross outliers say nothing of the motion)."""
+    return np.column_stack([median_filter(points[:, c], size=5, mode="nearest") for c in (0, 1)])
+
+
 def without_spikes(tracks: Tracks, max_deviation: float) -> Tracks:
     """Tracks without samples farther than max_deviation px from the running median of 5 samples
     (gross detection errors)."""
@@ -162,10 +182,18 @@ def without_spikes(tracks: Tracks, max_deviation: float) -> Tracks:
         if len(t) < 5:
             cleaned.append(t)
             continue
-        smooth = np.column_stack([median_filter(t[:, c], size=5, mode="nearest") for c in (1, 2)])
-        keep = np.linalg.norm(t[:, 1:3] - smooth, axis=1) <= max_deviation
+        keep = np.linalg.norm(t[:, 1:3] - running_median(t[:, 1:3]), axis=1) <= max_deviation
         cleaned.append(t[keep] if keep.sum() >= 2 else t)
     return Tracks(cleaned, tracks.name)
+
+
+def trajectory_points(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray):
+    """Camera 2's points at frames j, one per sample of track track_ids[k]: ((m, 2) points, valid mask)."""
+    points, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
+    for k, t in enumerate(trajectory):
+        rows = track_ids == k
+        points[rows], valid[rows] = t(j[rows])
+    return points, valid
 
 
 def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:

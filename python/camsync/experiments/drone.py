@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import drone
 from ..estimate import ransac
-from ..network import synchronize_network
+from ..network import inlier_frames, synchronize_network
 from ..progress import progress_bar
 from ..tracks import correspondences, trajectories
 
@@ -34,10 +34,9 @@ def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> flo
 
 
 def _overlap_frames(link, tracks_a) -> np.ndarray:
-    frames = np.concatenate([t[:, 0] for t in tracks_a])
-    mask = link.result.inliers if link.result.inliers is not None and link.result.inliers.any() else None
-    chosen = frames if mask is None else frames[mask]
-    return np.array([chosen.min(), np.median(chosen), chosen.max()])
+    """First, middle and last inlier frame of camera a."""
+    frames = inlier_frames(link.result, tracks_a)
+    return np.array([frames.min(), np.median(frames), frames.max()])
 
 
 def pair_rows(ds, net) -> list[dict]:
