@@ -28,6 +28,11 @@ const std::map<std::string, SolverEntry> &solver_table() {
          {8, false, true,
           [](const Problem &p, auto *m, auto *b) { f_beta_8pt(p.x1, p.x2, p.v, m, b, RootFinder::kCompanion); }}},
         {"f_beta_9pt", {9, false, true, [](const Problem &p, auto *m, auto *b) { f_beta_9pt(p.x1, p.x2, p.v, m, b); }}},
+        {"f_beta_9pt[shift-invert]",
+         {9, false, true,
+          [](const Problem &p, auto *m, auto *b) {
+              f_beta_9pt(p.x1, p.x2, p.v, m, b, false, PencilEigenvalues::kShiftAndInvert);
+          }}},
         {"h_beta_5pt", {5, true, true, [](const Problem &p, auto *m, auto *b) { h_beta_5pt(p.x1, p.x2, p.v, m, b); }}},
         {"h_beta_5pt_gep",
          {5, true, true, [](const Problem &p, auto *m, auto *b) { h_beta_5pt_gep(p.x1, p.x2, p.v, m, b); }}},
@@ -53,7 +58,7 @@ double quantile(std::vector<double> values, double q) {
 }  // namespace
 
 std::vector<std::string> benchmarked_solvers() {
-    return {"f_beta_8pt", "f_beta_8pt[companion]", "f_beta_9pt", "h_beta_5pt",
+    return {"f_beta_8pt", "f_beta_8pt[companion]", "f_beta_9pt", "f_beta_9pt[shift-invert]", "h_beta_5pt",
             "h_beta_5pt_gep", "f_7pt", "f_8pt", "h_4pt"};
 }
 

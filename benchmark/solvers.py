@@ -22,6 +22,7 @@ PYTHON_CALLS = {
     "f_beta_8pt": lambda p: solvers.f_beta_8pt(p["x1"], p["x2"], p["v"]),
     "f_beta_8pt[companion]": lambda p: solvers.f_beta_8pt(p["x1"], p["x2"], p["v"], root_finder="companion"),
     "f_beta_9pt": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"]),
+    "f_beta_9pt[shift-invert]": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"], method="shift-invert"),
     "h_beta_5pt": lambda p: solvers.h_beta_5pt(p["x1"], p["x2"], p["v"]),
     "h_beta_5pt_gep": lambda p: solvers.h_beta_5pt(p["x1"], p["x2"], p["v"], method="gep"),
     "f_7pt": lambda p: solvers.f_7pt(p["x1"], p["x2"]),

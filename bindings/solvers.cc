@@ -42,6 +42,12 @@ RootFinder parse_root_finder(const std::string &name) {
     throw nb::value_error(("root_finder must be 'sturm' or 'companion', got '" + name + "'").c_str());
 }
 
+PencilEigenvalues parse_pencil_eigenvalues(const std::string &name) {
+    if (name == "polynomial") return PencilEigenvalues::kCharacteristicPolynomial;
+    if (name == "shift-invert") return PencilEigenvalues::kShiftAndInvert;
+    throw nb::value_error(("method must be 'polynomial' or 'shift-invert', got '" + name + "'").c_str());
+}
+
 }  // namespace
 
 void bind_solvers(nb::module_ &m) {
@@ -56,12 +62,15 @@ void bind_solvers(nb::module_ &m) {
         nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("root_finder") = "sturm");
     m.def(
         "f_beta_9pt",
-        [](const InputArray &x1, const InputArray &x2, const InputArray &v, bool enforce_rank2) {
-            return solve_time_shift(x1, x2, v, 9, [enforce_rank2](auto &a, auto &b, auto &c, auto *m, auto *t) {
-                return f_beta_9pt(a, b, c, m, t, enforce_rank2);
+        [](const InputArray &x1, const InputArray &x2, const InputArray &v, bool enforce_rank2,
+           const std::string &method) {
+            const PencilEigenvalues eigenvalues = parse_pencil_eigenvalues(method);
+            return solve_time_shift(x1, x2, v, 9, [=](auto &a, auto &b, auto &c, auto *m, auto *t) {
+                return f_beta_9pt(a, b, c, m, t, enforce_rank2, eigenvalues);
             });
         },
-        nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("enforce_rank2") = false);
+        nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("enforce_rank2") = false,
+        nb::arg("method") = "polynomial");
     m.def(
         "h_beta_5pt",
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &method) {

@@ -13,6 +13,8 @@ TIME_SHIFT_SOLVERS = [
     ("f_beta_8pt[companion]", lambda x1, x2, v: solvers.f_beta_8pt(x1, x2, v, root_finder="companion"), 8,
      fundamental_instance),
     ("f_beta_9pt", lambda x1, x2, v: solvers.f_beta_9pt(x1, x2, v), 9, fundamental_instance),
+    ("f_beta_9pt[shift-invert]", lambda x1, x2, v: solvers.f_beta_9pt(x1, x2, v, method="shift-invert"), 9,
+     fundamental_instance),
     ("h_beta_5pt", lambda x1, x2, v: solvers.h_beta_5pt(x1, x2, v), 5, homography_instance),
     ("h_beta_5pt[gep]", lambda x1, x2, v: solvers.h_beta_5pt(x1, x2, v, method="gep"), 5, homography_instance),
 ]
@@ -189,6 +191,8 @@ def test_bad_input_to_the_other_solvers():
         solvers.h_beta_5pt(x1[:5], x2[:5], v[:5], method="groebner")
     with pytest.raises(ValueError, match="root_finder must be"):
         solvers.f_beta_8pt(x1[:8], x2[:8], v[:8], root_finder="magic")
+    with pytest.raises(ValueError, match="method must be 'polynomial'"):
+        solvers.f_beta_9pt(x1[:9], x2[:9], v[:9], method="qz")
 
 
 def test_integer_and_list_input_is_converted():

@@ -44,14 +44,16 @@ def f_beta_8pt(x1, x2, v, *, root_finder: str = "sturm") -> tuple[np.ndarray, np
     return _core.f_beta_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), root_finder)
 
 
-def f_beta_9pt(x1, x2, v, *, enforce_rank2: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def f_beta_9pt(x1, x2, v, *, enforce_rank2: bool = False, method: str = "polynomial") -> tuple[np.ndarray, np.ndarray]:
     """F and time shift from exactly 9 correspondences as a generalized eigenproblem: up to 6.
 
-    (M1 + beta M2) f = 0 reduced to 6x6 (three eigenvalues of the 9x9 pencil are infinite). F solves
-    the 9 linear equations and is in general not of rank 2; ``enforce_rank2=True`` returns the
-    nearest rank-2 matrix instead.
+    (M1 + beta M2) f = 0 reduced to 6x6 (three eigenvalues of the 9x9 pencil are infinite). The
+    eigenvalues are the real roots of det(M1' + beta M2') (``method="polynomial"``, exact minors and
+    Sturm sequences) or come from shift-and-invert and Eigen's real Schur form (``"shift-invert"``,
+    the slower reference). F solves the 9 linear equations and is in general not of rank 2;
+    ``enforce_rank2=True`` returns the nearest rank-2 matrix instead.
     """
-    return _core.f_beta_9pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), enforce_rank2)
+    return _core.f_beta_9pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), enforce_rank2, method)
 
 
 def h_beta_5pt(x1, x2, v, *, method: str = "elimination") -> tuple[np.ndarray, np.ndarray]:

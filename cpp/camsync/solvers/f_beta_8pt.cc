@@ -47,7 +47,7 @@ double polish_root(const ReducedSystem &system, const double g[6][6], const doub
     double slope = 0.0, magnitude = 0.0;
     for (int k = 16; k >= 1; --k) slope = slope * beta + k * det[k];
     for (int k = 16; k >= 0; --k) magnitude = magnitude * std::abs(beta) + std::abs(det[k]);
-    if (magnitude < 1e4 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
+    if (magnitude < 1e5 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
         *F << orientation(0), orientation(1), orientation(2), orientation(3), orientation(4), orientation(5),
             evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
         return beta;

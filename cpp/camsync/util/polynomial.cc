@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace camsync {
 namespace {
@@ -19,122 +20,180 @@ int effective_degree(const double *c, int degree) {
     return degree;
 }
 
-// p and p' at x by Horner's rule.
-void evaluate_with_derivative(const double *c, int degree, double x, double *p, double *dp) {
-    double value = c[degree], derivative = 0.0;
-    for (int k = degree - 1; k >= 0; --k) {
-        derivative = derivative * x + value;
-        value = value * x + c[k];
-    }
-    *p = value;
-    *dp = derivative;
-}
+// An interval (lo, hi] holding one simple root of p: p(lo) and p(hi) differ in sign.
+struct Bracket {
+    double lo, hi, p_lo, p_hi;
+};
 
-// The root of p in [lo, hi], where p(lo) and p(hi) differ in sign, to relative accuracy
-// `tolerance`: Newton steps from the secant point, with a bisection instead whenever a step would
-// leave the bracket.
-double bracketed_root(const double *c, int degree, double lo, double hi, double p_lo, double p_hi,
-                      double tolerance) {
-    double x = lo - p_lo * (hi - lo) / (p_hi - p_lo);
-    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-    for (int iteration = 0; iteration < 200; ++iteration) {
-        double p, dp;
-        evaluate_with_derivative(c, degree, x, &p, &dp);
-        if (p == 0.0) return x;
-        if ((p < 0.0) == (p_lo < 0.0)) {
-            lo = x;
-            p_lo = p;
-        } else {
-            hi = x;
+// Refines the root in every bracket to the accuracy of double arithmetic: Newton steps from the
+// secant point, a bisection instead whenever a step would leave the bracket or |p| fails to halve
+// (Newton creeps on high-degree polynomials far from a root). A root is done when |p| is down to
+// its rounding error (|p| <= eps/4 sum |c_k| |x|^k) or the Newton step below the resolution of x
+// (after that last step), or when the bracket is. All brackets advance in lockstep, so that
+// their Horner passes interleave instead of waiting on each other's multiply latency.
+void refine_roots(const double *c, int degree, const Bracket *brackets, int n, double *roots) {
+    constexpr double kEpsilon = 2.220446049250313e-16;
+    // Slots 0..active-1 hold the brackets still refining; a finished one is replaced by the last.
+    double lo[kMaxPolynomialDegree], hi[kMaxPolynomialDegree], p_lo[kMaxPolynomialDegree];
+    double x[kMaxPolynomialDegree], previous_residual[kMaxPolynomialDegree];
+    int root_index[kMaxPolynomialDegree];
+    for (int r = 0; r < n; ++r) {
+        const Bracket &b = brackets[r];
+        lo[r] = b.lo;
+        hi[r] = b.hi;
+        p_lo[r] = b.p_lo;
+        x[r] = b.lo - b.p_lo * (b.hi - b.lo) / (b.p_hi - b.p_lo);
+        if (!(x[r] > b.lo && x[r] < b.hi)) x[r] = 0.5 * (b.lo + b.hi);
+        previous_residual[r] = std::numeric_limits<double>::infinity();
+        root_index[r] = r;
+    }
+    int active = n;
+    for (int iteration = 0; iteration < 100 && active > 0; ++iteration) {
+        double value[kMaxPolynomialDegree], derivative[kMaxPolynomialDegree], bound[kMaxPolynomialDegree];
+        for (int r = 0; r < active; ++r) {
+            value[r] = c[degree];
+            derivative[r] = 0.0;
+            bound[r] = std::abs(c[degree]);
         }
-        double next = x - p / dp;
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        const double step = std::abs(next - x);
-        x = next;
-        if (step <= tolerance * std::abs(x) || hi - lo <= tolerance * std::abs(x)) break;
-    }
-    return x;
-}
-
-// The Sturm chain p, p', -rem(p, p'), ...: the number of its sign changes drops by one at each
-// distinct real root. Every member is scaled to a largest coefficient of 1, which keeps the
-// remainders in range and leaves the signs alone.
-struct SturmChain {
-    double coefficients[kMaxPolynomialDegree + 1][kMaxPolynomialDegree + 1];
-    int degrees[kMaxPolynomialDegree + 1];
-    int length = 0;
-
-    SturmChain(const double *c, int degree) {
-        append(c, degree);
-        double derivative[kMaxPolynomialDegree];
-        for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * c[k];
-        append(derivative, degree - 1);
-        while (degrees[length - 1] > 0) {
-            // remainder of a / b, negated: a = coefficients[length - 2], b = coefficients[length - 1]
-            double r[kMaxPolynomialDegree + 1];
-            const double *a = coefficients[length - 2], *b = coefficients[length - 1];
-            const int da = degrees[length - 2], db = degrees[length - 1];
-            for (int k = 0; k <= da; ++k) r[k] = a[k];
-            const double inverse_lead = 1.0 / b[db];
-            for (int k = da; k >= db; --k) {
-                const double q = r[k] * inverse_lead;
-                for (int j = 0; j <= db; ++j) r[k - db + j] -= q * b[j];
+        for (int k = degree - 1; k >= 0; --k)
+            for (int r = 0; r < active; ++r) {
+                derivative[r] = derivative[r] * x[r] + value[r];
+                value[r] = value[r] * x[r] + c[k];
+                bound[r] = bound[r] * std::abs(x[r]) + std::abs(c[k]);
             }
-            int dr = db - 1;
+        for (int r = active - 1; r >= 0; --r) {
+            const double p = value[r];
+            const bool below = (p < 0.0) == (p_lo[r] < 0.0);
+            lo[r] = below ? x[r] : lo[r];
+            p_lo[r] = below ? p : p_lo[r];
+            hi[r] = below ? hi[r] : x[r];
+            const double newton = x[r] - p / derivative[r], middle = 0.5 * (lo[r] + hi[r]);
+            const bool inside = newton > lo[r] && newton < hi[r];
+            const double resolution = 1e-15 * std::max(std::abs(x[r]), 1e-2);
+            double next;
+            bool finished;
+            if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound[r] || std::abs(newton - x[r]) <= resolution) {
+                next = (p != 0.0 && inside) ? newton : x[r];
+                finished = true;
+            } else {
+                next = (inside && std::abs(p) <= 0.5 * previous_residual[r]) ? newton : middle;
+                finished = std::abs(next - x[r]) <= resolution || hi[r] - lo[r] <= resolution;
+            }
+            previous_residual[r] = std::abs(p);
+            x[r] = next;
+            if (finished) {
+                roots[root_index[r]] = next;
+                --active;
+                lo[r] = lo[active];
+                hi[r] = hi[active];
+                p_lo[r] = p_lo[active];
+                x[r] = x[active];
+                previous_residual[r] = previous_residual[active];
+                root_index[r] = root_index[active];
+            }
+        }
+    }
+    for (int r = 0; r < active; ++r) roots[root_index[r]] = x[r];
+}
+
+// The Sturm chain p_0 = p, p_1 = p', p_{k+1} = -rem(p_{k-1}, p_k): the number of its sign
+// changes drops by one at each distinct real root. Every member is scaled to a largest
+// coefficient of 1, which keeps the remainders in range and leaves the signs alone. Coefficients
+// are stored by power, so that one Horner pass evaluates all members at once (the members are
+// independent: the pass runs at the speed of one polynomial, not of seventeen).
+struct SturmChain {
+    static constexpr int kMembers = kMaxPolynomialDegree + 2;  // even, room for degree + 1
+    double by_power[kMaxPolynomialDegree + 1][kMembers] = {};
+    int degree, length = 0;
+
+    SturmChain(const double *c, int degree_of_p) : degree(degree_of_p) {
+        double buffers[2][kMaxPolynomialDegree + 1];
+        double *previous = buffers[0], *current = buffers[1];
+        for (int k = 0; k <= degree; ++k) previous[k] = c[k];
+        append(previous, degree);
+        for (int k = 1; k <= degree; ++k) current[k - 1] = k * previous[k];
+        append(current, degree - 1);
+        int d_previous = degree, d_current = degree - 1;
+        while (d_current > 0) {
+            // previous := remainder of previous / current, then the pair moves on to (current, -remainder)
+            const double inverse_lead = 1.0 / current[d_current];
+            for (int k = d_previous; k >= d_current; --k) {
+                const double q = previous[k] * inverse_lead;
+                for (int j = 0; j < d_current; ++j) previous[k - d_current + j] -= q * current[j];
+            }
+            const int d_remainder = d_current - 1;
             double largest = 0.0;
-            for (int k = 0; k <= dr; ++k) largest = std::max(largest, std::abs(r[k]));
-            // A vanishing remainder means a multiple root (b is the gcd): the chain ends here.
+            for (int k = 0; k <= d_remainder; ++k) largest = std::max(largest, std::abs(previous[k]));
+            // A vanishing remainder means a multiple root (current is the gcd): the chain ends here.
             if (!(largest > 1e-13)) break;
-            for (int k = 0; k <= dr; ++k) r[k] = -r[k];
-            append(r, dr);
+            for (int k = 0; k <= d_remainder; ++k) previous[k] = -previous[k];
+            append(previous, d_remainder);
+            std::swap(previous, current);
+            d_previous = d_current;
+            d_current = d_remainder;
         }
     }
 
-    void append(const double *c, int degree) {
+    // Appends the member c (degree d) scaled to a largest coefficient of 1, and scales c alike.
+    void append(double *c, int d) {
         double largest = 0.0;
-        for (int k = 0; k <= degree; ++k) largest = std::max(largest, std::abs(c[k]));
+        for (int k = 0; k <= d; ++k) largest = std::max(largest, std::abs(c[k]));
         const double inverse = 1.0 / largest;
-        for (int k = 0; k <= degree; ++k) coefficients[length][k] = c[k] * inverse;
-        degrees[length++] = degree;
+        for (int k = 0; k <= d; ++k) {
+            c[k] *= inverse;
+            by_power[k][length] = c[k];
+        }
+        ++length;
     }
 
-    int sign_changes(double x) const {
+    // The number of sign changes along the chain at x (zeros skipped), and p(x).
+    int sign_changes(double x, double *p) const {
+        double values[kMembers] = {};
+        for (int k = degree; k >= 0; --k)
+            for (int m = 0; m < kMembers; ++m) values[m] = values[m] * x + by_power[k][m];
+        // Branch-free count while no member vanishes (the rule), zeros skipped otherwise.
         int changes = 0;
-        bool have_previous = false, previous_negative = false;
-        for (int m = 0; m < length; ++m) {
-            const double value = evaluate_polynomial(coefficients[m], degrees[m], x);
-            if (value == 0.0) continue;
-            if (have_previous && (value < 0.0) != previous_negative) ++changes;
-            previous_negative = value < 0.0;
-            have_previous = true;
+        bool any_zero = false;
+        for (int m = 0; m < length; ++m) any_zero |= values[m] == 0.0;
+        if (!any_zero) {
+            for (int m = 1; m < length; ++m) changes += (values[m] < 0.0) != (values[m - 1] < 0.0);
+        } else {
+            double last = 0.0;
+            for (int m = 0; m < length; ++m) {
+                if (values[m] == 0.0) continue;
+                if (last != 0.0 && (values[m] < 0.0) != (last < 0.0)) ++changes;
+                last = values[m];
+            }
         }
+        *p = values[0];
         return changes;
     }
 };
 
 // The distinct real roots of p in (lo, hi], by bisection until each interval holds one root, then
-// a bracketed Newton iteration; at most max_roots of them (rounding can make the sign counts of
-// nested intervals inconsistent, and they must never overrun the caller's buffer).
+// refine_roots; at most max_roots of them (rounding can make the sign counts of nested intervals
+// inconsistent, and they must never overrun the caller's buffer).
 int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
     const SturmChain chain(c, degree);
     struct Interval {
-        double lo, hi;
+        double lo, hi, p_lo, p_hi;
         int changes_lo, changes_hi;
     };
     Interval stack[4 * kMaxPolynomialDegree + 8];
-    int top = 0, n_roots = 0;
-    stack[top++] = {lo, hi, chain.sign_changes(lo), chain.sign_changes(hi)};
-    while (top > 0 && n_roots < max_roots) {
+    Bracket brackets[kMaxPolynomialDegree];
+    int top = 0, n_roots = 0, n_brackets = 0;
+    double p_lo, p_hi;
+    const int changes_lo = chain.sign_changes(lo, &p_lo), changes_hi = chain.sign_changes(hi, &p_hi);
+    stack[top++] = {lo, hi, p_lo, p_hi, changes_lo, changes_hi};
+    while (top > 0 && n_roots + n_brackets < max_roots) {
         const Interval interval = stack[--top];
         const int count = interval.changes_lo - interval.changes_hi;
         if (count <= 0) continue;
         if (count == 1) {
-            const double p_lo = evaluate_polynomial(c, degree, interval.lo);
-            const double p_hi = evaluate_polynomial(c, degree, interval.hi);
-            if (p_hi == 0.0) {
+            if (interval.p_hi == 0.0) {
                 roots[n_roots++] = interval.hi;
-            } else if ((p_lo < 0.0) != (p_hi < 0.0)) {
-                roots[n_roots++] = bracketed_root(c, degree, interval.lo, interval.hi, p_lo, p_hi, 1e-15);
+            } else if ((interval.p_lo < 0.0) != (interval.p_hi < 0.0)) {
+                brackets[n_brackets++] = {interval.lo, interval.hi, interval.p_lo, interval.p_hi};
             }
             continue;
         }
@@ -143,11 +202,13 @@ int roots_in_interval(const double *c, int degree, double lo, double hi, double 
             roots[n_roots++] = middle;  // a cluster below the resolution of doubles: one root for all
             continue;
         }
-        const int changes_middle = chain.sign_changes(middle);
-        stack[top++] = {interval.lo, middle, interval.changes_lo, changes_middle};
-        stack[top++] = {middle, interval.hi, changes_middle, interval.changes_hi};
+        double p_middle;
+        const int changes_middle = chain.sign_changes(middle, &p_middle);
+        stack[top++] = {interval.lo, middle, interval.p_lo, p_middle, interval.changes_lo, changes_middle};
+        stack[top++] = {middle, interval.hi, p_middle, interval.p_hi, changes_middle, interval.changes_hi};
     }
-    return n_roots;
+    refine_roots(c, degree, brackets, n_brackets, roots + n_roots);
+    return n_roots + n_brackets;
 }
 
 }  // namespace
@@ -191,8 +252,12 @@ int real_roots_companion(const double *c, int degree, double *roots) {
         const std::complex<double> lambda = solver.eigenvalues()[k];
         if (std::abs(lambda.imag()) <= 1e-8 * (1.0 + std::abs(lambda.real()))) {
             // One Newton step polishes the eigenvalue to the accuracy real_roots reaches.
-            double x = lambda.real(), p, dp;
-            evaluate_with_derivative(c, degree, x, &p, &dp);
+            // One Newton step polishes the eigenvalue to the accuracy real_roots reaches.
+            double x = lambda.real(), p = c[degree], dp = 0.0;
+            for (int j = degree - 1; j >= 0; --j) {
+                dp = dp * x + p;
+                p = p * x + c[j];
+            }
             if (dp != 0.0) x -= p / dp;
             roots[n_roots++] = x;
         }
