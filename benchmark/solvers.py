@@ -55,7 +55,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
 
-    header = f"{'solver':<24}{'scale':<7}{'med log10':>10}{'p99 log10':>10}{'fail %':>8}{'sols':>6}{'C++ us':>8}{'Py us':>8}"
+    header = f"{'solver':<26}{'scale':<7}{'med log10':>10}{'p99 log10':>10}{'fail %':>8}{'sols':>6}{'C++ us':>8}{'Py us':>8}"
     print(header)
     print("-" * len(header))
     for solver in _core.benchmark.solvers():
@@ -64,12 +64,12 @@ def main() -> None:
             problems = _core.benchmark.problems(solver, scale, args.python_instances, args.seed)
             python_us = microseconds_per_call(PYTHON_CALLS[solver], problems)
             print(
-                f"{solver:<24}{scale:<7}{row['median_log10_error']:>10.2f}{row['p99_log10_error']:>10.2f}"
+                f"{solver:<26}{scale:<7}{row['median_log10_error']:>10.2f}{row['p99_log10_error']:>10.2f}"
                 f"{100 * row['failure_rate']:>8.3f}{row['mean_solutions']:>6.2f}"
                 f"{row['microseconds_per_call']:>8.2f}{python_us:>8.2f}"
             )
             if solver == "f_7pt":
-                print(f"{'  OpenCV FM_7POINT':<24}{scale:<7}{'':>10}{'':>10}{'':>8}{'':>6}{'':>8}"
+                print(f"{'  OpenCV FM_7POINT':<26}{scale:<7}{'':>10}{'':>10}{'':>8}{'':>6}{'':>8}"
                       f"{microseconds_per_call(opencv_7pt, problems):>8.2f}")
 
 
