@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <limits>
+#include <numeric>
 
 #include "camsync/robust/errors.h"
 #include "camsync/robust/levenberg_marquardt.h"
@@ -81,21 +82,45 @@ TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
     return model;
 }
 
-// The three uses of a model's squared errors error(i): MSAC cost (stopping once above bail_out),
-// inliers among a subset, and the inlier mask.
+// A step through 0..n-1 that visits every index once and spreads over the whole range from the
+// start (coprime with n, near n / golden ratio): counts along it estimate the count over all.
+size_t scattered_step(size_t n) {
+    if (n < 3) return 1;
+    size_t step = static_cast<size_t>(0.6180339887498949 * static_cast<double>(n));
+    while (std::gcd(step, n) != 1) ++step;  // ends by n - 1 at the latest
+    return step;
+}
+
+// The three uses of a model's squared errors error(i): MSAC cost, inliers among a subset, and the
+// inlier mask. The cost visits the points in the scattered order and stops early, returning
+// infinity, once the cost exceeds bail_out or, checked every 32 points, the inliers so far fall 3
+// standard deviations (Poisson) below best_inliers' share: such a model cannot plausibly win,
+// and on data with few inliers this saves most of the scoring.
 template <class Error>
-double msac_cost(size_t n, const Error &error, double squared_threshold, double bail_out, int *inliers) {
+double msac_cost(size_t n, const Error &error, double squared_threshold, double bail_out, int best_inliers,
+                 int *inliers) {
+    const size_t step = scattered_step(n);
+    const double best_share = static_cast<double>(best_inliers) / static_cast<double>(n);
     double cost = 0.0;
+    int count = 0;
     *inliers = 0;
-    for (size_t i = 0; i < n && cost <= bail_out; ++i) {
+    for (size_t k = 1, i = 0; k <= n; ++k) {
         const double e = error(i);
         if (e < squared_threshold) {
             cost += e;
-            ++*inliers;
+            ++count;
         } else {
             cost += squared_threshold;
         }
+        if (cost > bail_out) return std::numeric_limits<double>::infinity();
+        if (k % 32 == 0 && best_inliers > 0) {
+            const double expected = best_share * static_cast<double>(k);
+            if (count < expected - 3.0 * std::sqrt(expected)) return std::numeric_limits<double>::infinity();
+        }
+        i += step;
+        if (i >= n) i -= n;
     }
+    *inliers = count;
     return cost;
 }
 
@@ -147,9 +172,9 @@ double FundamentalEstimator::squared_error(const Matrix3 &F, double beta, size_t
 }
 
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
-                                   int *inliers) const {
+                                   int best_inliers, int *inliers) const {
     const auto error = [&](size_t i) { return squared_error(model.matrix, model.beta, i); };
-    return msac_cost(num_data(), error, squared_threshold, bail_out, inliers);
+    return msac_cost(num_data(), error, squared_threshold, bail_out, best_inliers, inliers);
 }
 
 int FundamentalEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
@@ -236,11 +261,11 @@ const Matrix3 *inverse_or_null(const Matrix3 &H, Matrix3 *storage) {
 }  // namespace
 
 double HomographyEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
-                                  int *inliers) const {
+                                  int best_inliers, int *inliers) const {
     Matrix3 storage;
     const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
     const auto error = [&](size_t i) { return squared_error(model, H_inverse, i); };
-    return msac_cost(num_data(), error, squared_threshold, bail_out, inliers);
+    return msac_cost(num_data(), error, squared_threshold, bail_out, best_inliers, inliers);
 }
 
 int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,

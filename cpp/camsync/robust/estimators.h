@@ -24,7 +24,8 @@ class FundamentalEstimator {
     int sample_size() const;
     size_t num_data() const { return data_.x1.size(); }
     void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
-    double score(const TimedModel &model, double squared_threshold, double bail_out, int *inliers) const;
+    double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
+                 int *inliers) const;
     int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
     void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
     // Refit by the normalized 8-point algorithm on the shifted inliers, then Levenberg-Marquardt
@@ -49,7 +50,8 @@ class HomographyEstimator {
     int sample_size() const;
     size_t num_data() const { return data_.x1.size(); }
     void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
-    double score(const TimedModel &model, double squared_threshold, double bail_out, int *inliers) const;
+    double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
+                 int *inliers) const;
     int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
     void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
     // Refit by the DLT on the shifted inliers, then Levenberg-Marquardt on the transfer errors

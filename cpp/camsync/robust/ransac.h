@@ -2,8 +2,10 @@
 // any estimator with the verbs
 //   int sample_size() const;  size_t num_data() const;
 //   void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
-//   double score(const TimedModel &model, double squared_threshold, double bail_out, int *inliers) const;
-//     (MSAC cost; may stop early, returning a cost > bail_out, once the cost exceeds bail_out)
+//   double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
+//                int *inliers) const;
+//     (MSAC cost; may stop early, returning infinity, once the model cannot plausibly beat the best
+//      one: cost above bail_out, or too few inliers against best_inliers; 0 disables the latter)
 //   int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
 //   void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
 //   void refine(const std::vector<int> &inliers, TimedModel *model) const;
@@ -67,7 +69,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
                     static_cast<double>(best_inliers) * static_cast<double>(pretest.size()))
                 continue;
             int inliers = 0;
-            const double score = estimator.score(model, squared_threshold, best_score, &inliers);
+            const double score = estimator.score(model, squared_threshold, best_score, best_inliers, &inliers);
             ++stats.models_scored;
             if (score < best_score) {
                 best_score = score;
@@ -89,7 +91,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
         estimator.refine(inliers, &refined);
         int refined_inliers = 0;
         const double refined_score =
-            estimator.score(refined, squared_threshold, std::numeric_limits<double>::infinity(), &refined_inliers);
+            estimator.score(refined, squared_threshold, std::numeric_limits<double>::infinity(), 0, &refined_inliers);
         if (refined_score < best_score) {
             best_score = refined_score;
             best_inliers = refined_inliers;
