@@ -5,9 +5,10 @@ baseline, and one RANSAC beside OpenCV.
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
 integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
-("iterative", from beta0 = 0) on 1k and 10k; then one RANSAC on the same correspondences (beta = 0
-data, 10 % outliers per camera) with camsync's F+beta 8-point, camsync's 7-point and
-cv2.findFundamentalMat(USAC_DEFAULT). Everything in one run, medians of --repeats.
+("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift; then one
+RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's
+F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT). Everything in one
+run, medians of --repeats.
 """
 
 from __future__ import annotations
@@ -49,11 +50,11 @@ def main() -> None:
         exhaustive_s, e = timed(lambda: exhaustive_search(scene.cam1, scene.cam2, seed=1), 1)
         row(f"exhaustive search (1 run), {n} samples", exhaustive_s, e.beta - beta, e.n_ransac)
         print(f"{'':<4}exhaustive / auto time ratio: {exhaustive_s / auto_s:.1f}")
-    for n in (1_000, 10_000):
-        scene = make_scene(n, beta=17.3, seed=1)
+    for n, beta in ((1_000, 17.3), (10_000, 17.3), (10_000, -49.6)):
+        scene = make_scene(n, beta=beta, seed=1)
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=1),
                            args.repeats)
-        row(f"iterative (Algorithm 1), {n} samples, beta +17.3", seconds, r.beta - 17.3, r.n_ransac, r.reliable)
+        row(f"iterative (Algorithm 1), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
 
     import cv2
 
