@@ -5,10 +5,10 @@ baseline, and one RANSAC beside OpenCV.
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
 integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
-("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift; then one
-RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's
-F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT). Everything in one
-run, medians of --repeats.
+("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift (and
+"auto" on that pair); then one RANSAC on the same correspondences (beta = 0 data, 10 % outliers per
+camera) with camsync's F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT).
+Everything in one run, medians of --repeats.
 """
 
 from __future__ import annotations
@@ -55,6 +55,8 @@ def main() -> None:
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=1),
                            args.repeats)
         row(f"iterative (Algorithm 1), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
+    seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1), 1)
+    row(f"auto (1 run), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
 
     import cv2
 
