@@ -17,7 +17,8 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 // The real eigenvalues beta of (A + beta B) g = 0 as the real roots of det(A + beta B), expanded
 // along its last row; the cofactors of that row (degree 5) are the eigenvector at each root.
 int characteristic_roots(const Matrix6 &A, const Matrix6 &B, double *eigenvalues, double cofactors[6][6]) {
-    pencil_minors<5, 6>(Eigen::Matrix<double, 5, 6>(A.topRows<5>()), Eigen::Matrix<double, 5, 6>(B.topRows<5>()), &cofactors[0][0]);
+    using Rows = Eigen::Matrix<double, 5, 6>;
+    pencil_minors<5, 6>(Rows(A.topRows<5>()), Rows(B.topRows<5>()), &cofactors[0][0]);
     double determinant[7] = {};
     for (int c = 0; c < 6; ++c)
         for (int k = 0; k <= 5; ++k) {

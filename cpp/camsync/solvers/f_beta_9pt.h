@@ -14,8 +14,9 @@ namespace camsync {
 // polynomial det(A + beta B) (degree 6, exact minors, Sturm root finder: the default and fastest),
 // or come from shift-and-invert as a standard eigenproblem (Eigen's real Schur form, kept as the
 // reference the benchmark compares with). The eigenvector is the cofactor vector of the
-// polynomial expansion, or the null vector of A + beta B from the data. F is the exact solution of the 9 linear equations, in general not of
-// rank 2; with enforce_rank2 its nearest rank-2 matrix is returned instead.
+// polynomial expansion, or the null vector of A + beta B from the data. F is the exact solution
+// of the 9 linear equations, in general not of rank 2; with enforce_rank2 its nearest rank-2
+// matrix is returned instead.
 enum class PencilEigenvalues { kCharacteristicPolynomial, kShiftAndInvert };
 
 int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,

@@ -151,7 +151,7 @@ struct SturmChain {
         double values[kMembers] = {};
         for (int k = degree; k >= 0; --k)
             for (int m = 0; m < kMembers; ++m) values[m] = values[m] * x + by_power[k][m];
-        // Branch-free count while no member vanishes (the rule), zeros skipped otherwise.
+        // A branch-free count when no member vanishes (the usual case); zeros are skipped otherwise.
         int changes = 0;
         bool any_zero = false;
         for (int m = 0; m < length; ++m) any_zero |= values[m] == 0.0;
@@ -251,7 +251,6 @@ int real_roots_companion(const double *c, int degree, double *roots) {
     for (int k = 0; k < degree; ++k) {
         const std::complex<double> lambda = solver.eigenvalues()[k];
         if (std::abs(lambda.imag()) <= 1e-8 * (1.0 + std::abs(lambda.real()))) {
-            // One Newton step polishes the eigenvalue to the accuracy real_roots reaches.
             // One Newton step polishes the eigenvalue to the accuracy real_roots reaches.
             double x = lambda.real(), p = c[degree], dp = 0.0;
             for (int j = degree - 1; j >= 0; --j) {
