@@ -10,9 +10,8 @@ namespace camsync::bindings {
 namespace {
 
 benchmark::ProblemScale parse_scale(const std::string &scale) {
-    if (scale == "unit") return benchmark::ProblemScale::kUnit;
-    if (scale == "pixel") return benchmark::ProblemScale::kPixel;
-    throw nb::value_error(("scale must be 'unit' or 'pixel', got '" + scale + "'").c_str());
+    return parse_choice<benchmark::ProblemScale>(
+        scale, "scale", {{"unit", benchmark::ProblemScale::kUnit}, {"pixel", benchmark::ProblemScale::kPixel}});
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "camsync/types.h"
@@ -27,5 +29,22 @@ void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v
 nb::object to_models(const std::vector<Matrix3> &models);
 nb::object to_betas(const std::vector<double> &betas);
 nb::object to_points_array(const Points2D &points);  // (n, 2)
+
+// The value named `name` among `choices`, or ValueError "<what> must be 'a' or 'b', got 'x'"
+// ("must be one of 'a', 'b', 'c'" for more choices).
+template <class T>
+T parse_choice(const std::string &name, const char *what, std::initializer_list<std::pair<const char *, T>> choices) {
+    for (const auto &choice : choices)
+        if (name == choice.first) return choice.second;
+    std::string names;
+    size_t k = 0;
+    for (const auto &choice : choices) {
+        if (k > 0) names += (choices.size() == 2) ? " or " : ", ";
+        names += "'" + std::string(choice.first) + "'";
+        ++k;
+    }
+    throw nb::value_error((std::string(what) + " must be " + (choices.size() > 2 ? "one of " : "") + names + ", got '" +
+                           name + "'").c_str());
+}
 
 }  // namespace camsync::bindings

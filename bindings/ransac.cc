@@ -1,8 +1,6 @@
 // Binding of one RANSAC over the time-shift and classical estimators (GIL released).
 #include <nanobind/stl/string.h>
 
-#include <map>
-
 #include <cmath>
 
 #include "camsync/robust/errors.h"
@@ -14,14 +12,12 @@ namespace camsync::bindings {
 namespace {
 
 MinimalSolver parse_solver(const std::string &name) {
-    static const std::map<std::string, MinimalSolver> solvers = {
-        {"f_beta_8pt", MinimalSolver::kFBeta8pt}, {"f_beta_9pt", MinimalSolver::kFBeta9pt},
-        {"f_7pt", MinimalSolver::kF7pt},          {"h_beta_5pt", MinimalSolver::kHBeta5pt},
-        {"h_4pt", MinimalSolver::kH4pt}};
-    const auto it = solvers.find(name);
-    if (it == solvers.end())
-        throw nb::value_error(("solver must be one of f_beta_8pt, f_beta_9pt, f_7pt, h_beta_5pt, h_4pt, got '" + name + "'").c_str());
-    return it->second;
+    return parse_choice<MinimalSolver>(name, "solver",
+                                       {{"f_beta_8pt", MinimalSolver::kFBeta8pt},
+                                        {"f_beta_9pt", MinimalSolver::kFBeta9pt},
+                                        {"f_7pt", MinimalSolver::kF7pt},
+                                        {"h_beta_5pt", MinimalSolver::kHBeta5pt},
+                                        {"h_4pt", MinimalSolver::kH4pt}});
 }
 
 ErrorMetric parse_error(const std::string &name, MinimalSolver solver) {

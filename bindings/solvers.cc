@@ -36,25 +36,14 @@ nb::object solve_classical(const InputArray &x1, const InputArray &x2, size_t po
     return to_models(models);
 }
 
-RootFinder parse_root_finder(const std::string &name) {
-    if (name == "sturm") return RootFinder::kBracketing;
-    if (name == "companion") return RootFinder::kCompanion;
-    throw nb::value_error(("root_finder must be 'sturm' or 'companion', got '" + name + "'").c_str());
-}
-
-PencilEigenvalues parse_pencil_eigenvalues(const std::string &name) {
-    if (name == "polynomial") return PencilEigenvalues::kCharacteristicPolynomial;
-    if (name == "shift-invert") return PencilEigenvalues::kShiftAndInvert;
-    throw nb::value_error(("method must be 'polynomial' or 'shift-invert', got '" + name + "'").c_str());
-}
-
 }  // namespace
 
 void bind_solvers(nb::module_ &m) {
     m.def(
         "f_beta_8pt",
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &root_finder) {
-            const RootFinder finder = parse_root_finder(root_finder);
+            const RootFinder finder = parse_choice<RootFinder>(
+                root_finder, "root_finder", {{"sturm", RootFinder::kBracketing}, {"companion", RootFinder::kCompanion}});
             return solve_time_shift(x1, x2, v, 8, [finder](auto &a, auto &b, auto &c, auto *m, auto *t) {
                 return f_beta_8pt(a, b, c, m, t, finder);
             });
@@ -64,7 +53,10 @@ void bind_solvers(nb::module_ &m) {
         "f_beta_9pt",
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, bool enforce_rank2,
            const std::string &method) {
-            const PencilEigenvalues eigenvalues = parse_pencil_eigenvalues(method);
+            const PencilEigenvalues eigenvalues = parse_choice<PencilEigenvalues>(
+                method, "method",
+                {{"polynomial", PencilEigenvalues::kCharacteristicPolynomial},
+                 {"shift-invert", PencilEigenvalues::kShiftAndInvert}});
             return solve_time_shift(x1, x2, v, 9, [=](auto &a, auto &b, auto &c, auto *m, auto *t) {
                 return f_beta_9pt(a, b, c, m, t, enforce_rank2, eigenvalues);
             });
@@ -74,9 +66,11 @@ void bind_solvers(nb::module_ &m) {
     m.def(
         "h_beta_5pt",
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &method) {
-            if (method != "elimination" && method != "gep")
-                throw nb::value_error(("method must be 'elimination' or 'gep', got '" + method + "'").c_str());
-            return solve_time_shift(x1, x2, v, 5, method == "gep" ? h_beta_5pt_gep : h_beta_5pt);
+            using Solver = int (*)(const Points2D &, const Points2D &, const Points2D &, std::vector<Matrix3> *,
+                                   std::vector<double> *);
+            const Solver solver =
+                parse_choice<Solver>(method, "method", {{"elimination", h_beta_5pt}, {"gep", h_beta_5pt_gep}});
+            return solve_time_shift(x1, x2, v, 5, solver);
         },
         nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("method") = "elimination");
     m.def(
