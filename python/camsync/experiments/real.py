@@ -36,11 +36,10 @@ def run(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: int |
     for a, b in pairs:
         cam1, cam2 = ds.cameras[a].undistort(ds.tracks[a]), ds.cameras[b].undistort(ds.tracks[b])
         rho, beta = ds.ground_truth(a, b)
-        middle = float(np.median(cam1.tracks[0][:, 0]))
         for shift in _progress(shifts, f"real {a}-{b}"):
             for k in range(runs):
                 for name, estimate in _algorithms(cam1, cam2, rho, beta + shift, seed + k):
-                    error = rho * middle + estimate - (rho * middle + beta)
+                    error = estimate - beta  # rho is fixed: the mapping's error at any frame
                     rows.append(dict(pair=f"{a}-{b}", algorithm=name, shift=shift, run=k, error=error,
                                      success=abs(error) < 1.0))
     write_csv(rows, out / "real.csv")
