@@ -29,6 +29,7 @@ add_library(camsync
   cpp/camsync/solvers/h_4pt.cc
   cpp/camsync/solvers/h_beta_5pt.cc
   cpp/camsync/robust/estimators.cc
+  cpp/camsync/robust/scoring.cc
 )
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(camsync PUBLIC Eigen3::Eigen)

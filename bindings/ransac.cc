@@ -1,6 +1,7 @@
 // Binding of one RANSAC over the time-shift and classical estimators (GIL released).
 #include <nanobind/stl/string.h>
 
+#include <Eigen/LU>  // inverse()
 #include <cmath>
 
 #include "camsync/robust/errors.h"

@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <limits>
-#include <numeric>
 
 #include "camsync/robust/errors.h"
 #include "camsync/robust/levenberg_marquardt.h"
@@ -82,59 +81,17 @@ TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
     return model;
 }
 
-// A step through 0..n-1 that visits every index once and spreads over the whole range from the
-// start (coprime with n, near n / golden ratio): counts along it estimate the count over all.
-size_t scattered_step(size_t n) {
-    if (n < 3) return 1;
-    size_t step = static_cast<size_t>(0.6180339887498949 * static_cast<double>(n));
-    while (std::gcd(step, n) != 1) ++step;  // ends by n - 1 at the latest
-    return step;
-}
-
-// The three uses of a model's squared errors error(i): MSAC cost, inliers among a subset, and the
-// inlier mask. The cost visits the points in the scattered order and stops early, returning
-// infinity, once the cost exceeds bail_out or, checked every 32 points, the inliers so far fall 3
-// standard deviations (Poisson) below best_inliers' share: such a model cannot plausibly win,
-// and on data with few inliers this saves most of the scoring.
-template <class Error>
-double msac_cost(size_t n, const Error &error, double squared_threshold, double bail_out, int best_inliers,
-                 int *inliers) {
-    const size_t step = scattered_step(n);
-    const double best_share = static_cast<double>(best_inliers) / static_cast<double>(n);
-    double cost = 0.0;
-    int count = 0;
-    *inliers = 0;
-    for (size_t k = 1, i = 0; k <= n; ++k) {
-        const double e = error(i);
-        if (e < squared_threshold) {
-            cost += e;
-            ++count;
-        } else {
-            cost += squared_threshold;
-        }
-        if (cost > bail_out) return std::numeric_limits<double>::infinity();
-        if (k % 32 == 0 && best_inliers > 0) {
-            const double expected = best_share * static_cast<double>(k);
-            if (count < expected - 3.0 * std::sqrt(expected)) return std::numeric_limits<double>::infinity();
-        }
-        i += step;
-        if (i >= n) i -= n;
-    }
-    *inliers = count;
-    return cost;
-}
-
-template <class Error>
-int count_below(const std::vector<int> &subset, const Error &error, double squared_threshold) {
+// Inliers among a subset of the correspondences, read in place (the pretest).
+template <class PointError>
+int count_below(const Correspondences &data, const std::vector<int> &subset, double beta, const PointError &error,
+                double squared_threshold) {
     int inliers = 0;
-    for (const int i : subset) inliers += error(static_cast<size_t>(i)) < squared_threshold;
+    for (const int k : subset) {
+        const size_t i = static_cast<size_t>(k);
+        const Eigen::Vector2d y = data.u[i] + beta * data.v[i];
+        inliers += error(data.x1[i].x(), data.x1[i].y(), y.x(), y.y()) < squared_threshold;
+    }
     return inliers;
-}
-
-template <class Error>
-void below_mask(size_t n, const Error &error, double squared_threshold, std::vector<char> *mask) {
-    mask->resize(n);
-    for (size_t i = 0; i < n; ++i) (*mask)[i] = error(i) < squared_threshold;
 }
 
 }  // namespace
@@ -151,7 +108,7 @@ bool is_homography(MinimalSolver solver) {
 // ---------------------------------------------------------------------------------------------
 FundamentalEstimator::FundamentalEstimator(const Correspondences &data, MinimalSolver solver, ErrorMetric metric,
                                            const RansacOptions &options)
-    : data_(data), solver_(solver), metric_(metric), options_(options) {}
+    : data_(data), layout_(data), solver_(solver), metric_(metric), options_(options) {}
 
 int FundamentalEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
@@ -165,25 +122,35 @@ void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<
     append_models(matrices_, betas_, models);
 }
 
-double FundamentalEstimator::squared_error(const Matrix3 &F, double beta, size_t i) const {
-    const Eigen::Vector2d y = data_.u[i] + beta * data_.v[i];
-    return metric_ == ErrorMetric::kSymmetricEpipolar ? squared_symmetric_epipolar_error(F, data_.x1[i], y)
-                                                      : squared_sampson_error(F, data_.x1[i], y);
+template <class Visit>
+auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) const {
+    const Entries3 f(F);
+    if (metric_ == ErrorMetric::kSymmetricEpipolar)
+        return visit([f](double x, double y, double yx, double yy) {
+            return squared_symmetric_epipolar_error(f, x, y, yx, yy);
+        });
+    return visit([f](double x, double y, double yx, double yy) { return squared_sampson_error(f, x, y, yx, yy); });
 }
 
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                    int best_inliers, int *inliers) const {
-    const auto error = [&](size_t i) { return squared_error(model.matrix, model.beta, i); };
-    return msac_cost(num_data(), error, squared_threshold, bail_out, best_inliers, inliers);
+    return with_error(model.matrix, [&](const auto &error) {
+        return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers, inliers);
+    });
 }
 
 int FundamentalEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
                                         double squared_threshold) const {
-    return count_below(subset, [&](size_t i) { return squared_error(model.matrix, model.beta, i); }, squared_threshold);
+    return with_error(model.matrix, [&](const auto &error) {
+        return count_below(data_, subset, model.beta, error, squared_threshold);
+    });
 }
 
 void FundamentalEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    below_mask(num_data(), [&](size_t i) { return squared_error(model.matrix, model.beta, i); }, squared_threshold, mask);
+    with_error(model.matrix, [&](const auto &error) {
+        inlier_mask(layout_, model.beta, error, squared_threshold, mask);
+        return 0;
+    });
 }
 
 void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
@@ -232,7 +199,7 @@ void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *m
 // ---------------------------------------------------------------------------------------------
 HomographyEstimator::HomographyEstimator(const Correspondences &data, MinimalSolver solver,
                                          const RansacOptions &options)
-    : data_(data), solver_(solver), options_(options) {}
+    : data_(data), layout_(data), solver_(solver), options_(options) {}
 
 int HomographyEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
@@ -245,40 +212,41 @@ void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<T
     append_models(matrices_, betas_, models);
 }
 
-// The transfer error of model at correspondence i, given H's inverse (a singular H has no inliers).
-double HomographyEstimator::squared_error(const TimedModel &model, const Matrix3 *H_inverse, size_t i) const {
-    if (!H_inverse) return std::numeric_limits<double>::infinity();
-    return squared_transfer_error(model.matrix, *H_inverse, data_.x1[i], data_.u[i] + model.beta * data_.v[i]);
-}
-
 namespace {
-const Matrix3 *inverse_or_null(const Matrix3 &H, Matrix3 *storage) {
+// The transfer error of H at the shifted points, or none when H is singular (no inliers then).
+struct TransferError {
+    Entries3 H, H_inverse;
+    double operator()(double x, double y, double yx, double yy) const {
+        return squared_transfer_error(H, H_inverse, x, y, yx, yy);
+    }
+};
+
+bool transfer_error(const Matrix3 &H, TransferError *error) {
     const Eigen::FullPivLU<Matrix3> lu(H);
-    if (!lu.isInvertible()) return nullptr;
-    *storage = lu.inverse();
-    return storage;
+    if (!lu.isInvertible()) return false;
+    *error = {Entries3(H), Entries3(lu.inverse())};
+    return true;
 }
 }  // namespace
 
 double HomographyEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                   int best_inliers, int *inliers) const {
-    Matrix3 storage;
-    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
-    const auto error = [&](size_t i) { return squared_error(model, H_inverse, i); };
-    return msac_cost(num_data(), error, squared_threshold, bail_out, best_inliers, inliers);
+    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
+    *inliers = 0;
+    if (!transfer_error(model.matrix, &error)) return std::numeric_limits<double>::infinity();
+    return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers, inliers);
 }
 
 int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
                                        double squared_threshold) const {
-    Matrix3 storage;
-    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
-    return count_below(subset, [&](size_t i) { return squared_error(model, H_inverse, i); }, squared_threshold);
+    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
+    return transfer_error(model.matrix, &error) ? count_below(data_, subset, model.beta, error, squared_threshold) : 0;
 }
 
 void HomographyEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    Matrix3 storage;
-    const Matrix3 *H_inverse = inverse_or_null(model.matrix, &storage);
-    below_mask(num_data(), [&](size_t i) { return squared_error(model, H_inverse, i); }, squared_threshold, mask);
+    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
+    if (transfer_error(model.matrix, &error)) inlier_mask(layout_, model.beta, error, squared_threshold, mask);
+    else mask->assign(num_data(), 0);
 }
 
 void HomographyEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {

@@ -3,16 +3,11 @@
 
 #include <vector>
 
+#include "camsync/robust/scoring.h"
 #include "camsync/robust/types.h"
 #include "camsync/types.h"
 
 namespace camsync {
-
-// Correspondences for one linearisation (beta0, rho, d): camera-1 samples x1, camera-2 points u
-// at j0 = rho * i + beta0 and camera-2 velocities v per frame (docs/CONVENTIONS.md).
-struct Correspondences {
-    Points2D x1, u, v;
-};
 
 enum class MinimalSolver { kFBeta8pt, kFBeta9pt, kF7pt, kHBeta5pt, kH4pt };
 
@@ -33,8 +28,11 @@ class FundamentalEstimator {
     void refine(const std::vector<int> &inliers, TimedModel *model) const;
 
    private:
-    double squared_error(const Matrix3 &F, double beta, size_t i) const;
+    // visit(error) with the metric's scalar error for F (see errors.h).
+    template <class Visit>
+    auto with_error(const Matrix3 &F, const Visit &visit) const;
     const Correspondences &data_;
+    ScoringLayout layout_;
     MinimalSolver solver_;
     ErrorMetric metric_;
     RansacOptions options_;
@@ -59,8 +57,8 @@ class HomographyEstimator {
     void refine(const std::vector<int> &inliers, TimedModel *model) const;
 
    private:
-    double squared_error(const TimedModel &model, const Matrix3 *H_inverse, size_t i) const;
     const Correspondences &data_;
+    ScoringLayout layout_;
     MinimalSolver solver_;
     RansacOptions options_;
     Points2D x1_, u_, v_;

@@ -1,4 +1,4 @@
-// Plain option, model and statistics structs of robust estimation.
+// Plain data, option, model and statistics structs of robust estimation.
 #pragma once
 
 #include <cstdint>
@@ -6,6 +6,12 @@
 #include "camsync/types.h"
 
 namespace camsync {
+
+// Correspondences for one linearisation (beta0, rho, d): camera-1 samples x1, camera-2 points u
+// at j0 = rho * i + beta0 and camera-2 velocities v per frame (docs/CONVENTIONS.md).
+struct Correspondences {
+    Points2D x1, u, v;
+};
 
 // A model with its time shift: F or H, and beta (the shift correction in frames of camera 2;
 // 0 for models without time shift).

@@ -1,0 +1,36 @@
+#include "camsync/robust/scoring.h"
+
+#include <numeric>
+
+namespace camsync {
+namespace {
+
+// A step through 0..n-1 that visits every index once and spreads over the whole range from the
+// start: coprime with n, near n / golden ratio.
+size_t scattered_step(size_t n) {
+    if (n < 3) return 1;
+    size_t step = static_cast<size_t>(0.6180339887498949 * static_cast<double>(n));
+    while (std::gcd(step, n) != 1) ++step;  // ends by n - 1 at the latest
+    return step;
+}
+
+}  // namespace
+
+ScoringLayout::ScoringLayout(const Correspondences &data) {
+    const size_t n = data.x1.size(), step = scattered_step(n);
+    for (auto *column : {&x, &y, &ux, &uy, &vx, &vy}) column->reserve(n);
+    index.reserve(n);
+    for (size_t k = 0, i = 0; k < n; ++k) {
+        index.push_back(static_cast<int>(i));
+        x.push_back(data.x1[i].x());
+        y.push_back(data.x1[i].y());
+        ux.push_back(data.u[i].x());
+        uy.push_back(data.u[i].y());
+        vx.push_back(data.v[i].x());
+        vy.push_back(data.v[i].y());
+        i += step;
+        if (i >= n) i -= n;
+    }
+}
+
+}  // namespace camsync
