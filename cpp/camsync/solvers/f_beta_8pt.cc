@@ -6,6 +6,7 @@
 #include "camsync/util/normalization.h"
 #include "camsync/util/null_vector.h"
 #include "camsync/util/pencil.h"
+#include "camsync/util/time_shift_system.h"
 
 namespace camsync {
 namespace {
@@ -18,29 +19,22 @@ void multiply_add(const double *a, int da, const double *b, int db, double scale
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-// The constraints after eliminating F's third row: P(beta) g = 0 with P = P0 + beta P1 (5x6) for
-// the first two rows g, and h = -(W0 + beta W1) g for the third row.
-struct ReducedSystem {
-    Eigen::Matrix<double, 5, 6> P0, P1;
-    Eigen::Matrix<double, 3, 6> W0, W1;
-
-    // F(beta) straight from the data (g: the unit null vector of P(beta), oriented along
-    // `orientation`), more accurate than the cofactor polynomials near clustered roots.
-    Matrix3 fundamental(double beta, const Vector6 &orientation) const {
-        Vector6 g = unit_null_vector<5, 6>(Eigen::Matrix<double, 5, 6>(P0 + beta * P1));
-        if (g.dot(orientation) < 0.0) g = -g;
-        const Eigen::Vector3d h = -(W0 + beta * W1) * g;
-        Matrix3 F;
-        F << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
-        return F;
-    }
-};
+// F(beta) straight from the data (g: the unit null vector of P(beta), oriented along
+// `orientation`), more accurate than the cofactor polynomials near clustered roots.
+Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, const Vector6 &orientation) {
+    Vector6 g = unit_null_vector<5, 6>(Eigen::Matrix<double, 5, 6>(system.P0 + beta * system.P1));
+    if (g.dot(orientation) < 0.0) g = -g;
+    const Eigen::Vector3d h = -(system.W0 + beta * system.W1) * g;
+    Matrix3 F;
+    F << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
+    return F;
+}
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
 // roots amplify; where the root's condition number says so, secant steps on det F(beta) evaluated
 // from the data (starting from the polynomial's slope) polish it. Near-double roots that rounding
 // turned into a complex pair are lost all the same (most of the remaining ~0.15 % failures).
-double polish_root(const ReducedSystem &system, const double g[6][6], const double h[3][7], const double *det,
+double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const double h[3][7], const double *det,
                    double beta, Matrix3 *F) {
     Vector6 orientation;
     for (int k = 0; k < 6; ++k) orientation(k) = evaluate_polynomial(g[k], 5, beta);
@@ -53,13 +47,13 @@ double polish_root(const ReducedSystem &system, const double g[6][6], const doub
         return beta;
     }
     // Secant steps on det F(beta) from the data, starting with the polynomial's slope.
-    *F = system.fundamental(beta, orientation);
+    *F = fundamental_from_data(system, beta, orientation);
     double phi = F->determinant(), residual = std::abs(phi);
     if (!(std::abs(slope) > 0.0)) return beta;
     double slope_estimate = slope / std::pow(orientation.norm(), 3);  // det of the unit-norm g rows
     for (int iteration = 0; iteration < 4; ++iteration) {
         const double next = beta - phi / slope_estimate;
-        const Matrix3 F_next = system.fundamental(next, orientation);
+        const Matrix3 F_next = fundamental_from_data(system, next, orientation);
         const double phi_next = F_next.determinant();
         if (!(std::abs(phi_next) < residual)) break;
         if (next != beta) slope_estimate = (phi_next - phi) / (next - beta);
@@ -76,33 +70,8 @@ double polish_root(const ReducedSystem &system, const double g[6][6], const doub
 
 int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
                std::vector<double> *betas, RootFinder root_finder) {
-    Normalization n1, n2;
-    if (!hartley_normalization(x1.data(), 8, &n1) || !hartley_normalization(x2.data(), 8, &n2)) return 0;
-    const double v_scale = velocity_scale(v.data(), 8, n2);
-
-    // Rows of the constraint in vec(F) (row-major): beta-free part B0 + beta * B1 on F's first two
-    // rows, and X1 (no beta) on its third row.
-    Eigen::Matrix<double, 8, 6> B0, B1;
-    Eigen::Matrix<double, 8, 3> X1;
-    for (int i = 0; i < 8; ++i) {
-        const Eigen::Vector3d a = n1.apply(x1[i]).homogeneous();
-        const Eigen::Vector2d u = n2.apply(x2[i]);
-        const Eigen::Vector2d w = n2.scale * v[i] / v_scale;
-        B0.row(i) << u.x() * a.transpose(), u.y() * a.transpose();
-        B1.row(i) << w.x() * a.transpose(), w.y() * a.transpose();
-        X1.row(i) = a.transpose();
-    }
-    const Eigen::HouseholderQR<Eigen::Matrix<double, 8, 3>> qr(X1);
-    const Eigen::Matrix3d R = qr.matrixQR().topLeftCorner<3, 3>().triangularView<Eigen::Upper>();
-    if (!(std::abs(R(2, 2)) > 1e-10 * std::abs(R(0, 0)))) return 0;  // collinear x1: no unique F
-    const Eigen::Matrix<double, 8, 6> QtB0 = qr.householderQ().transpose() * B0;
-    const Eigen::Matrix<double, 8, 6> QtB1 = qr.householderQ().transpose() * B1;
-    // Third row of F: h = -X1^+ (B0 + beta B1) g; the remaining 5 equations constrain g alone.
-    ReducedSystem system;
-    system.W0 = R.triangularView<Eigen::Upper>().solve(QtB0.topRows<3>());
-    system.W1 = R.triangularView<Eigen::Upper>().solve(QtB1.topRows<3>());
-    system.P0 = QtB0.bottomRows<5>();
-    system.P1 = QtB1.bottomRows<5>();
+    TimeShiftSystem<8> system;  // (P0 + beta P1) g = 0 for F's first two rows g (5x6)
+    if (!time_shift_system(x1, x2, v, &system)) return 0;
     const auto &W0 = system.W0, &W1 = system.W1;
 
     double g[6][6];  // F's first two rows, degree 5 each
@@ -131,7 +100,7 @@ int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
     for (int r = 0; r < n_roots; ++r) {
         Matrix3 Fn;
         const double beta = polish_root(system, g, h, det, roots[r], &Fn);
-        n_solutions += append_solution(denormalize_fundamental(Fn, n1, n2), beta / v_scale, models, betas);
+        n_solutions += append_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale, models, betas);
     }
     return n_solutions;
 }

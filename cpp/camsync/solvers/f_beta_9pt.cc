@@ -8,6 +8,7 @@
 #include "camsync/util/null_vector.h"
 #include "camsync/util/pencil.h"
 #include "camsync/util/polynomial.h"
+#include "camsync/util/time_shift_system.h"
 
 namespace camsync {
 namespace {
@@ -51,28 +52,10 @@ int shift_and_invert_eigenvalues(const Matrix6 &A, const Matrix6 &B, double *eig
 
 int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
                std::vector<double> *betas, bool enforce_rank2, PencilEigenvalues method) {
-    Normalization n1, n2;
-    if (!hartley_normalization(x1.data(), 9, &n1) || !hartley_normalization(x2.data(), 9, &n2)) return 0;
-    const double v_scale = velocity_scale(v.data(), 9, n2);
-
-    Eigen::Matrix<double, 9, 6> B0, B1;  // on F's first two rows, as in f_beta_8pt
-    Eigen::Matrix<double, 9, 3> X1;      // on F's third row
-    for (int i = 0; i < 9; ++i) {
-        const Eigen::Vector3d a = n1.apply(x1[i]).homogeneous();
-        const Eigen::Vector2d u = n2.apply(x2[i]);
-        const Eigen::Vector2d w = n2.scale * v[i] / v_scale;
-        B0.row(i) << u.x() * a.transpose(), u.y() * a.transpose();
-        B1.row(i) << w.x() * a.transpose(), w.y() * a.transpose();
-        X1.row(i) = a.transpose();
-    }
-    const Eigen::HouseholderQR<Eigen::Matrix<double, 9, 3>> qr(X1);
-    const Eigen::Matrix3d R = qr.matrixQR().topLeftCorner<3, 3>().triangularView<Eigen::Upper>();
-    if (!(std::abs(R(2, 2)) > 1e-10 * std::abs(R(0, 0)))) return 0;  // collinear x1
-    const Eigen::Matrix<double, 9, 6> QtB0 = qr.householderQ().transpose() * B0;
-    const Eigen::Matrix<double, 9, 6> QtB1 = qr.householderQ().transpose() * B1;
-    const Eigen::Matrix<double, 3, 6> W0 = R.triangularView<Eigen::Upper>().solve(QtB0.topRows<3>());
-    const Eigen::Matrix<double, 3, 6> W1 = R.triangularView<Eigen::Upper>().solve(QtB1.topRows<3>());
-    const Matrix6 A = QtB0.bottomRows<6>(), B = QtB1.bottomRows<6>();
+    TimeShiftSystem<9> system;
+    if (!time_shift_system(x1, x2, v, &system)) return 0;
+    const Matrix6 &A = system.P0, &B = system.P1;
+    const Eigen::Matrix<double, 3, 6> &W0 = system.W0, &W1 = system.W1;
 
     double eigenvalues[6], cofactors[6][6];
     const int n_eigenvalues = method == PencilEigenvalues::kCharacteristicPolynomial
@@ -93,7 +76,7 @@ int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
         Matrix3 Fn;
         Fn << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
         if (enforce_rank2) Fn = nearest_rank2(Fn);
-        n_solutions += append_solution(denormalize_fundamental(Fn, n1, n2), beta / v_scale, models, betas);
+        n_solutions += append_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale, models, betas);
     }
     return n_solutions;
 }

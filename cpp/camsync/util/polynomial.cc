@@ -100,10 +100,12 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
 // changes drops by one at each distinct real root. Every member is scaled to a largest
 // coefficient of 1, which keeps the remainders in range and leaves the signs alone. Coefficients
 // are stored by power, so that one Horner pass evaluates all members at once (the members are
-// independent: the pass runs at the speed of one polynomial, not of seventeen).
+// independent: the pass runs at the speed of one polynomial, not of seventeen). kMembers is the
+// room for the degree + 1 members, a fixed even size so that the pass vectorizes; a chain sized
+// to the degree keeps the cubics and sextics of the other solvers from paying for degree 16.
+template <int kMembers>
 struct SturmChain {
-    static constexpr int kMembers = kMaxPolynomialDegree + 2;  // even, room for degree + 1
-    double by_power[kMaxPolynomialDegree + 1][kMembers] = {};
+    double by_power[kMembers][kMembers] = {};
     int degree, length = 0;
 
     SturmChain(const double *c, int degree_of_p) : degree(degree_of_p) {
@@ -173,8 +175,9 @@ struct SturmChain {
 // The distinct real roots of p in (lo, hi], by bisection until each interval holds one root, then
 // refine_roots; at most max_roots of them (rounding can make the sign counts of nested intervals
 // inconsistent, and they must never overrun the caller's buffer).
-int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
-    const SturmChain chain(c, degree);
+template <int kMembers>
+int isolate_and_refine(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
+    const SturmChain<kMembers> chain(c, degree);
     struct Interval {
         double lo, hi, p_lo, p_hi;
         int changes_lo, changes_hi;
@@ -209,6 +212,12 @@ int roots_in_interval(const double *c, int degree, double lo, double hi, double 
     }
     refine_roots(c, degree, brackets, n_brackets, roots + n_roots);
     return n_roots + n_brackets;
+}
+
+int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
+    if (degree <= 3) return isolate_and_refine<4>(c, degree, lo, hi, roots, max_roots);
+    if (degree <= 7) return isolate_and_refine<8>(c, degree, lo, hi, roots, max_roots);
+    return isolate_and_refine<kMaxPolynomialDegree + 2>(c, degree, lo, hi, roots, max_roots);
 }
 
 }  // namespace
