@@ -22,6 +22,7 @@ option(CAMSYNC_BUILD_EXAMPLES "Build the C++ example and benchmark programs" ON)
 add_library(camsync
   cpp/camsync/util/normalization.cc
   cpp/camsync/util/polynomial.cc
+  cpp/camsync/util/trajectory.cc
   cpp/camsync/solvers/f_7pt.cc
   cpp/camsync/solvers/f_8pt.cc
   cpp/camsync/solvers/f_beta_8pt.cc
@@ -55,7 +56,7 @@ if(CAMSYNC_BUILD_PYTHON)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/benchmark.cc)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc bindings/benchmark.cc)
   target_link_libraries(_core PRIVATE camsync camsync_benchmark)
   install(TARGETS _core LIBRARY DESTINATION camsync)
 endif()

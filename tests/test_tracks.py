@@ -28,6 +28,21 @@ def test_interpolation_never_crosses_a_long_gap():
     assert valid.tolist() == [False, True, True, False, False, True, True, False]
 
 
+def test_linear_interpolation_matches_numpy_inside_runs_for_any_query_order():
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        frames = np.sort(rng.choice(80, size=int(rng.integers(1, 40)), replace=False)).astype(float)
+        track = np.column_stack([frames, rng.normal(size=(len(frames), 2))])
+        j = np.concatenate([rng.uniform(-5, 85, 100), np.sort(rng.uniform(-5, 85, 100)), frames])
+        points, valid = Trajectory(track, "linear")(j)
+        # The run logic of the cubic path (runs of >= 4 samples are splines, shorter ones linear)
+        # must agree on where the trajectory exists.
+        assert (Trajectory(track, "cubic")(j)[1] == valid).all()
+        expected = np.column_stack([np.interp(j, frames, track[:, c]) for c in (1, 2)])
+        assert np.allclose(points[valid], expected[valid])
+        assert (points[~valid] == 0).all()
+
+
 def test_correspondences_follow_the_time_model_with_rho_and_backward_d():
     cam1 = Tracks(linear_track(range(0, 40), start=(0, 0), velocity=(1, 1)))
     cam2 = Tracks(linear_track(np.arange(0, 100), start=(500, 500), velocity=(2.0, 0.5)))

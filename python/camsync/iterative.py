@@ -51,14 +51,14 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
                    local_optimization: bool = False, progress=None) -> IterativeResult:
     """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.
 
-    Each RANSAC sees every k-th correspondence, k fixed for the walk so that camera 1 gives at most
-    max_correspondences: inlier counts stay proportional to the overlap, as in the paper. The
+    Each RANSAC sees every k-th sample of camera 1, k fixed for the walk so that camera 1 gives at
+    most max_correspondences: inlier counts stay proportional to the overlap, as in the paper. The
     walk's RANSACs are plain (local_optimization=False), as published; synchronize refines the end."""
     if not 0 <= p_min <= p_max:
         raise ValueError(f"need 0 <= p_min <= p_max, got p_min={p_min}, p_max={p_max}")
     if k_max < 1:
         raise ValueError(f"k_max must be at least 1, got {k_max}")
-    stride = max(1, -(-cam1.n_samples // max_correspondences))
+    thinned = cam1.every(max(1, -(-cam1.n_samples // max_correspondences)))
     j = int(round(beta0))
     result = IterativeResult(beta=float(beta0), estimate=None)
     best_inliers, p, skipped = -1, p_min, 0
@@ -66,7 +66,7 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
         d = 2.0**p
         runs = []
         for direction in (1, -1):
-            data = correspondences(cam1, cam2, j, rho, direction * d).every(stride)
+            data = correspondences(thinned, cam2, j, rho, direction * d)
             runs.append(ransac(data, model=model, solver=solver, beta0=j, d=direction * d, threshold=threshold,
                                seed=seed + result.n_ransac, error=error, local_optimization=local_optimization))
             result.n_ransac += 1

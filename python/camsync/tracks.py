@@ -13,6 +13,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.ndimage import median_filter
 
+from . import _core
+
 INTERPOLATIONS = ("linear", "cubic")
 
 
@@ -97,8 +99,8 @@ class Trajectory:
     def __init__(self, track: np.ndarray, interpolation: str = "linear", max_gap: float = 2.0):
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
-        self.frames = track[:, 0]
-        self.points = track[:, 1:3]
+        self.frames = np.ascontiguousarray(track[:, 0], dtype=np.float64)
+        self.points = np.ascontiguousarray(track[:, 1:3], dtype=np.float64)
         self.max_gap = max_gap
         self.interpolation = interpolation
         # Runs: maximal index ranges [start, stop) with every gap <= max_gap.
@@ -117,7 +119,9 @@ class Trajectory:
 
     def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
-        j = np.asarray(j, dtype=np.float64)
+        j = np.ascontiguousarray(j, dtype=np.float64).reshape(-1)
+        if self.splines is None:  # the hot path, in the C++ core
+            return _core.interpolate_linear(self.frames, self.points, j, self.max_gap)
         if len(self.frames) < 2:  # a single sample spans no interval
             return np.zeros((len(j), 2)), np.zeros(len(j), bool)
         run = np.searchsorted(self._run_first, j, side="right") - 1
@@ -125,20 +129,13 @@ class Trajectory:
         run = np.clip(run, 0, len(self.run_starts) - 1)
         valid = run_ok & (j <= self._run_last[run]) & self._run_usable[run]
         points = np.zeros((len(j), 2))
-        if self.splines is None:
-            k = np.clip(np.searchsorted(self.frames, j, side="right") - 1, 0, len(self.frames) - 2)
-            f0, f1 = self.frames[k], self.frames[k + 1]
-            t = ((j - f0) / (f1 - f0))[:, None]
-            points = (1 - t) * self.points[k] + t * self.points[k + 1]
-        else:
-            for r in np.unique(run[valid]):
-                sel = valid & (run == r)
-                a, b = self.run_starts[r], self.run_stops[r]
-                if self.splines[r] is not None:
-                    points[sel] = self.splines[r](j[sel])
-                else:
-                    points[sel] = np.column_stack([np.interp(j[sel], self.frames[a:b], self.points[a:b, c]) for c in (0, 1)])
-        points[~valid] = 0.0
+        for r in np.unique(run[valid]):
+            sel = valid & (run == r)
+            a, b = self.run_starts[r], self.run_stops[r]
+            if self.splines[r] is not None:
+                points[sel] = self.splines[r](j[sel])
+            else:
+                points[sel] = np.column_stack([np.interp(j[sel], self.frames[a:b], self.points[a:b, c]) for c in (0, 1)])
         return points, valid
 
 
