@@ -33,6 +33,7 @@ ROUND2_ITERATIONS = 300
 ROUND2_CORRESPONDENCES = 1000
 MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
 MIN_OVERLAP = 30  # correspondences, whatever the share
+REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
 
 
 @dataclass
@@ -117,7 +118,7 @@ def _evaluate(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed
     e = ransac(sample, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
                seed=seed, max_iterations=iterations, local_optimization=local_optimization)
     # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
-    if e.matrix is None or abs(e.dbeta) > 1.5 * abs(d):
+    if e.matrix is None or abs(e.dbeta) > REACH * abs(d):
         return Candidate(beta0, rho, beta0, 0.0, n_overlap)
     return Candidate(beta0, rho, e.beta, _time_dependent_share(sample, e, model, threshold, d) * n_overlap, n_overlap, e)
 
@@ -133,24 +134,35 @@ def _time_dependent_share(sample, e: Estimate, model: str, threshold: float, d: 
 
 def _confirm(cam1, trajectory, c: Candidate, *, d, model, solver, threshold, min_overlap, seed) -> Candidate:
     """Round 2 for one candidate: RANSACs at the scan's d and a finer one, the time scale refined
-    with that model, RANSAC again at the refined mapping, and the evidence of the result."""
+    from the better of the two, RANSAC again at the refined mapping; the result with the most
+    evidence over the whole overlap (time steps up to d: one footing for all three, where round 1's
+    share along the linearisation depends on d)."""
     common = dict(model=model, solver=solver, threshold=threshold, iterations=ROUND2_ITERATIONS,
                   max_rows=ROUND2_CORRESPONDENCES, min_overlap=min_overlap, local_optimization=True)
+
+    def with_evidence(r: Candidate) -> Candidate:
+        r.evidence_detail = evidence(cam1, trajectory, r.estimate.matrix, r.beta, r.rho, model=model,
+                                     threshold=threshold, max_delta=d)
+        r.evidence = float(r.evidence_detail.value)
+        return r
+
     # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
     # be d/2 off), then finer.
+    results = []
     for k, step in enumerate((d, max(d / 4, 1.0))):
         c = _evaluate(cam1, trajectory, beta0=c.beta, rho=c.rho, d=step, seed=seed + 2 + k, **common)
         if c.estimate is None:
-            return c
-    rho, beta, _ = refine_timescale(cam1, trajectory, c.estimate.matrix, c.beta, c.rho, model=model,
+            break
+        results.append(with_evidence(c))
+    if not results:
+        return c
+    best = max(results, key=lambda r: r.evidence)
+    rho, beta, _ = refine_timescale(cam1, trajectory, best.estimate.matrix, best.beta, best.rho, model=model,
                                     threshold=threshold, max_offset=d)
     refined = _evaluate(cam1, trajectory, beta0=beta, rho=rho, d=1.0, seed=seed + 1, **common)
-    if refined.estimate is not None and refined.evidence >= c.evidence:
-        c = refined
-    c.evidence_detail = evidence(cam1, trajectory, c.estimate.matrix, c.beta, c.rho, model=model,
-                                 threshold=threshold, max_delta=d)
-    c.evidence = float(c.evidence_detail.value)
-    return c
+    if refined.estimate is not None:
+        results.append(with_evidence(refined))
+    return max(results, key=lambda r: r.evidence)
 
 
 def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: str, solver: str,
