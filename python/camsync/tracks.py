@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 from scipy.ndimage import median_filter
 
 from . import _core
@@ -103,40 +103,40 @@ class Trajectory:
         self.points = np.ascontiguousarray(track[:, 1:3], dtype=np.float64)
         self.max_gap = max_gap
         self.interpolation = interpolation
-        # Runs: maximal index ranges [start, stop) with every gap <= max_gap.
-        breaks = np.flatnonzero(np.diff(self.frames) > max_gap) + 1
-        self.run_starts = np.concatenate([[0], breaks])
-        self.run_stops = np.concatenate([breaks, [len(self.frames)]])
-        self._run_first = self.frames[self.run_starts]
-        self._run_last = self.frames[self.run_stops - 1]
-        self._run_usable = self.run_stops - self.run_starts >= 2
-        self.splines = None
-        if interpolation == "cubic":
-            self.splines = [
-                CubicSpline(self.frames[a:b], self.points[a:b]) if b - a >= 4 else None
-                for a, b in zip(self.run_starts, self.run_stops)
-            ]
+        self.spline = _runs_spline(self.frames, self.points, max_gap) if interpolation == "cubic" else None
 
     def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
         j = np.ascontiguousarray(j, dtype=np.float64).reshape(-1)
-        if self.splines is None:  # the hot path, in the C++ core
-            return _core.interpolate_linear(self.frames, self.points, j, self.max_gap)
-        if len(self.frames) < 2:  # a single sample spans no interval
-            return np.zeros((len(j), 2)), np.zeros(len(j), bool)
-        run = np.searchsorted(self._run_first, j, side="right") - 1
-        run_ok = run >= 0
-        run = np.clip(run, 0, len(self.run_starts) - 1)
-        valid = run_ok & (j <= self._run_last[run]) & self._run_usable[run]
-        points = np.zeros((len(j), 2))
-        for r in np.unique(run[valid]):
-            sel = valid & (run == r)
-            a, b = self.run_starts[r], self.run_stops[r]
-            if self.splines[r] is not None:
-                points[sel] = self.splines[r](j[sel])
-            else:
-                points[sel] = np.column_stack([np.interp(j[sel], self.frames[a:b], self.points[a:b, c]) for c in (0, 1)])
+        # The runs (and the linear interpolation, the hot path) in the C++ core.
+        points, valid = _core.interpolate_linear(self.frames, self.points, j, self.max_gap)
+        if self.spline is not None and valid.any():
+            points[valid] = self.spline(j[valid])
         return points, valid
+
+
+def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPoly | None:
+    """One piecewise cubic over the whole track: a cubic spline through each run of at least 4
+    samples, the chords of shorter runs, and between runs the last sample held (a gap is never
+    evaluated but its first breakpoint is: the end of the run). None when no run has 2 samples."""
+    breaks = np.flatnonzero(np.diff(frames) > max_gap) + 1
+    knots, coefficients = [], []
+    for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]])):
+        if b - a < 2:
+            continue
+        f, p = frames[a:b], points[a:b]
+        if b - a >= 4:
+            c = CubicSpline(f, p).c  # (4, intervals, 2)
+        else:
+            slope = np.diff(p, axis=0) / np.diff(f)[:, None]
+            c = np.stack([np.zeros_like(slope), np.zeros_like(slope), slope, p[:-1]])
+        if knots:  # the gap since the previous run
+            coefficients.append(np.concatenate([np.zeros((3, 1, 2)), knots[-1][1][None, None]], axis=0))
+        knots.append((f, p[-1]))
+        coefficients.append(c)
+    if not knots:
+        return None
+    return PPoly(np.concatenate(coefficients, axis=1), np.concatenate([f for f, _ in knots]), extrapolate=False)
 
 
 @dataclass
