@@ -7,8 +7,9 @@ Rows: method "auto" with no prior (nominal rho given) against exhaustive search 
 integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
 ("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift (and
 "auto" on that pair); then one RANSAC on the same correspondences (beta = 0 data, 10 % outliers per
-camera) with camsync's F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT).
-Everything in one run, medians of --repeats.
+camera) with camsync's F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT),
+and one RANSAC of the walk linearised far from the truth (where its time goes). Everything in one
+run, medians of --repeats.
 """
 
 from __future__ import annotations
@@ -71,6 +72,14 @@ def main() -> None:
         seconds, (F, mask) = timed(lambda: cv2.findFundamentalMat(data.x1, data.u, cv2.USAC_DEFAULT, 2.0, 0.9999),
                                    args.repeats)
         print(f"{f'OpenCV USAC_DEFAULT, {n} correspondences':<52}{1e3 * seconds:>10.1f}{int(mask.sum()):>10}{'':>9}")
+    # What the walk pays far from the truth: a RANSAC of Algorithm 1 (500 iterations, no local
+    # optimisation, 2000 correspondences) linearised 17.3 frames off, where few points fit.
+    scene = make_scene(10_000, beta=17.3, seed=1)
+    data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
+    seconds, e = timed(lambda: ransac(data, model="F", solver="f_beta_8pt", beta0=0.0, d=1.0, threshold=2.0, seed=1,
+                                      local_optimization=False), args.repeats)
+    print(f"{f'camsync f_beta_8pt, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
+          f"{e.iterations:>9}")
 
 
 if __name__ == "__main__":
