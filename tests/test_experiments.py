@@ -26,6 +26,13 @@ def test_fig3_one_ransac_with_d1_recovers_a_few_frames_and_the_7pt_does_not(tmp_
         assert shifted < 0.5 * at_truth
 
 
+def test_fig3_summary_lists_the_recovered_shifts_as_ranges_of_the_grid():
+    rows = [dict(solver="d=1", beta_gt=b, beta=b + error) for b, error in
+            [(-2.7, 3.0), (-1.7, 0.1), (-0.7, 0.2), (0.3, 0.0), (1.3, 0.9), (2.3, 0.4), (2.3, 0.45)]]
+    assert paper.recovered_shifts(rows, solver="d=1") == "-1.7 ... +0.3, +2.3"
+    assert paper.recovered_shifts(rows, solver="f_7pt") == "none"
+
+
 def test_fig5_sub_frame_accuracy_grows_with_noise(tmp_path):
     rows = paper.fig5(tmp_path, quick=True)
     median = {n: np.median([r["error"] for r in rows if r["noise"] == n]) for n in (0.0, 2.0)}

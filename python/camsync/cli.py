@@ -289,10 +289,8 @@ def _paper_experiment(name: str, help_text: str):
         target = Path(out)
         if name == "real":
             real.run(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
-        elif name == "table1":
-            paper.table1(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
         else:
-            getattr(paper, name)(target, quick=quick, seed=seed, scenes=scenes)
+            getattr(paper, name)(target, quick=quick, seed=seed, echo=click.echo, scenes=scenes)
         click.echo(f"wrote {target / (name + '.csv')}" + ("" if name == "table1" else f" and {target / (name + '.png')}"))
 
     files = f"{name}.csv (every run)" + ("" if name == "table1" else f" and {name}.png")

@@ -56,7 +56,29 @@ def _mean_by(rows, key, value, **where):
     return {k: float(np.mean(v)) for k, v in sorted(groups.items())}
 
 
-def fig3(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
+# Fig. 3's summary: a shift counts as recovered where this share of the scenes is within this many frames.
+RECOVERED_FRAMES = 0.5
+RECOVERED_SHARE = 0.8
+
+
+def recovered_shifts(rows, **where) -> str:
+    """The beta_gt of the rows matching where that count as recovered, as ranges of the grid."""
+    hits = {}
+    for r in rows:
+        if all(r[k] == v for k, v in where.items()):
+            hits.setdefault(r["beta_gt"], []).append(abs(r["beta"] - r["beta_gt"]) <= RECOVERED_FRAMES)
+    grid = sorted(hits)
+    good = [i for i, b in enumerate(grid) if np.mean(hits[b]) >= RECOVERED_SHARE]
+    ranges = []
+    for i in good:
+        if ranges and ranges[-1][1] == i - 1:
+            ranges[-1][1] = i
+        else:
+            ranges.append([i, i])
+    return ", ".join(f"{grid[a]:+.1f}" if a == b else f"{grid[a]:+.1f} ... {grid[b]:+.1f}" for a, b in ranges) or "none"
+
+
+def fig3(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None, echo=print) -> list[dict]:
     shifts = np.arange(-20, 21, 4 if quick else 1, dtype=float)
     distances = (1, 4, 16) if quick else (1, 2, 4, 8, 16, 32)
     scenes = scenes or (3 if quick else 100)
@@ -73,6 +95,10 @@ def fig3(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = Non
                 rows.append(dict(model=model, solver=CLASSICAL_SOLVER[model], beta_gt=scene.beta, beta=e.beta,
                                  inlier_ratio=e.inlier_ratio))
     write_csv(rows, out / "fig3.csv")
+    echo(f"beta_gt recovered (within {RECOVERED_FRAMES} frame in {100 * RECOVERED_SHARE:.0f} % of {scenes} scenes):")
+    for model in ("F", "H"):
+        for solver in [f"d={d}" for d in distances] + [CLASSICAL_SOLVER[model]]:
+            echo(f"{model}  {solver:<8}{recovered_shifts(rows, model=model, solver=solver)}")
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     for col, model in enumerate(("F", "H")):
@@ -93,7 +119,7 @@ def fig3(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = Non
     return rows
 
 
-def fig5(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
+def fig5(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None, echo=print) -> list[dict]:
     shifts = np.arange(-20, 21, 10 if quick else 2, dtype=float)
     noises = (0.0, 0.5, 1.0, 2.0)
     scenes = scenes or (2 if quick else 20)
@@ -106,6 +132,13 @@ def fig5(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = Non
                 rows.append(dict(noise=noise, beta_gt=scene.beta, beta=r.beta, error=abs(r.beta - scene.beta),
                                  reliable=r.reliable))
     write_csv(rows, out / "fig5.csv")
+    echo(f"{'noise px':>8}{'median error':>14}{'within 0.25':>13}{'reliable':>10}{'reliable, > 1 off':>19}")
+    for noise in noises:
+        sel = [r for r in rows if r["noise"] == noise]
+        error = np.array([r["error"] for r in sel])
+        reliable = np.array([r["reliable"] for r in sel])
+        echo(f"{noise:>8}{np.median(error):>14.3f}{100 * np.mean(error <= 0.25):>12.0f}%{100 * np.mean(reliable):>9.0f}%"
+             f"{int(np.sum(reliable & (error > 1))):>19}")
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for noise in noises:
@@ -138,7 +171,7 @@ def _pose_errors(F, scene, data) -> tuple[float, float]:
     return float(angle), float(t_angle)
 
 
-def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None) -> list[dict]:
+def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None, echo=print) -> list[dict]:
     from ..tracks import correspondences, trajectories
 
     shifts = np.arange(0, 21, 5 if quick else 1, dtype=float)
@@ -158,6 +191,12 @@ def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = Non
                 rotation, translation = _pose_errors(e.matrix, scene, data)
                 rows.append(dict(solver=solver, beta_gt=scene.beta, rotation_deg=rotation, translation_deg=translation))
     write_csv(rows, out / "fig8.csv")
+    columns = [b for b in sorted({r["beta_gt"] for r in rows}) if round(b - 0.3) in (0, 2, 5, 10, 15, 20)]
+    echo("median errors (degrees) at beta_gt " + " ".join(f"{b:>7.1f}" for b in columns))
+    for solver in ("f_beta_8pt", "f_7pt"):
+        for key in ("rotation_deg", "translation_deg"):
+            cells = [np.median([r[key] for r in rows if r["solver"] == solver and r["beta_gt"] == b]) for b in columns]
+            echo(f"{solver:<12}{key.replace('_deg', ''):<22}" + " ".join(f"{c:>7.1f}" for c in cells))
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for solver in ("f_beta_8pt", "f_7pt"):
