@@ -150,8 +150,12 @@ struct SturmChain {
 
     // The number of sign changes along the chain at x (zeros skipped), and p(x).
     int sign_changes(double x, double *p) const {
-        double values[kMembers] = {};
-        for (int k = degree; k >= 0; --k)
+        // Fully unrolled over the members, so that the values stay in registers through the pass.
+        double values[kMembers];
+#pragma GCC unroll 32
+        for (int m = 0; m < kMembers; ++m) values[m] = by_power[degree][m];
+        for (int k = degree - 1; k >= 0; --k)
+#pragma GCC unroll 32
             for (int m = 0; m < kMembers; ++m) values[m] = values[m] * x + by_power[k][m];
         // A branch-free count when no member vanishes (the usual case); zeros are skipped otherwise.
         int changes = 0;
