@@ -3,7 +3,8 @@
 Camera 2's trajectory is a cubic spline, so beta and rho move continuously (sub-frame). F keeps
 rank 2 through its SVD, F = U diag(1, s, 0) V^T, with U and V updated by rotations; H = H0 (I + D)
 with D[2, 2] = 0. The mapping is fitted about camera 1's middle frame m, j = rho (i - m) + b_m,
-which decorrelates the two; standard errors come from the Gauss-Newton covariance at the optimum.
+which decorrelates the two; standard errors come from the Gauss-Newton covariance at the optimum,
+widened for the correlation of neighbouring residuals.
 """
 
 from __future__ import annotations
@@ -59,6 +60,18 @@ def _transfer(H, x1, x2):
     return np.concatenate([(forward[:, :2] / forward[:, 2:] - x2).ravel(), (backward[:, :2] / backward[:, 2:] - x1).ravel()])
 
 
+def residual_correlation(residuals: np.ndarray, track: np.ndarray, components: int) -> float:
+    """Lag-1 autocorrelation of the residuals along each track, in [0, 0.95]. residuals holds
+    `components` series of one value per sample (F: the Sampson residual; H: forward x, y and
+    backward x, y), track each sample's track."""
+    series = residuals.reshape(components, -1) if components == 1 else np.concatenate(
+        [residuals[: residuals.size // 2].reshape(-1, 2).T, residuals[residuals.size // 2:].reshape(-1, 2).T])
+    same = track[1:] == track[:-1]
+    products = (series[:, 1:] * series[:, :-1])[:, same].sum()
+    squares = (series**2).sum()
+    return float(np.clip(products / squares, 0.0, 0.95)) if squares > 0 else 0.0
+
+
 def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_frames, *, model: str,
            threshold: float, max_gap: float = 2.0, interpolation: str = "cubic", fix_rho: bool = False,
            loss: str = "soft_l1", max_evaluations: int = MAX_EVALUATIONS) -> Refinement | None:
@@ -111,7 +124,11 @@ def refine(cam1: Tracks, cam2: Tracks, matrix, beta: float, rho: float, inlier_f
         return None
     J, r = result.jac, result.fun
     dof = max(len(r) - len(start), 1)
-    sigma2 = float(r @ r) / dof
+    # Neighbouring samples share camera 2's spline (and any slow drift of the detections): their
+    # residuals are correlated, which leaves fewer independent samples than rows. The variance of
+    # a mean of AR(1) residuals grows by (1 + c) / (1 - c).
+    c = residual_correlation(r, track, 1 if model == "F" else 4)
+    sigma2 = float(r @ r) / dof * (1 + c) / (1 - c)
     try:
         covariance = np.linalg.pinv(J.T @ J) * sigma2
     except np.linalg.LinAlgError:
