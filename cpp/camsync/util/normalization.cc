@@ -28,16 +28,33 @@ bool hartley_normalization(const Eigen::Vector2d *points, int n, Normalization *
     return true;
 }
 
+namespace {
+
+// M T for T = n.matrix() = [s 0 -s cx; 0 s -s cy; 0 0 1], in closed form (these run once per
+// solution of every solver).
+Matrix3 times_normalization(const Matrix3 &M, const Normalization &n) {
+    Matrix3 R;
+    R.col(0) = n.scale * M.col(0);
+    R.col(1) = n.scale * M.col(1);
+    R.col(2) = M.col(2) - n.scale * (n.center.x() * M.col(0) + n.center.y() * M.col(1));
+    return R;
+}
+
+}  // namespace
+
 Matrix3 denormalize_fundamental(const Matrix3 &Fn, const Normalization &n1, const Normalization &n2) {
-    Matrix3 F = n2.matrix().transpose() * Fn * n1.matrix();
+    // T2^T (Fn T1) = ((Fn T1)^T T2)^T.
+    const Matrix3 F = times_normalization(times_normalization(Fn, n1).transpose(), n2).transpose();
     return F / F.norm();
 }
 
 Matrix3 denormalize_homography(const Matrix3 &Hn, const Normalization &n1, const Normalization &n2) {
     // T2^-1 maps normalized back to pixels: x = center + x_n / scale.
-    Matrix3 T2_inverse;
-    T2_inverse << 1.0 / n2.scale, 0.0, n2.center.x(), 0.0, 1.0 / n2.scale, n2.center.y(), 0.0, 0.0, 1.0;
-    Matrix3 H = T2_inverse * Hn * n1.matrix();
+    const Matrix3 G = times_normalization(Hn, n1);
+    Matrix3 H;
+    H.row(0) = G.row(0) / n2.scale + n2.center.x() * G.row(2);
+    H.row(1) = G.row(1) / n2.scale + n2.center.y() * G.row(2);
+    H.row(2) = G.row(2);
     return H / H.norm();
 }
 
