@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "camsync/robust/errors.h"
 #include "camsync/robust/levenberg_marquardt.h"
@@ -221,31 +222,30 @@ struct TransferError {
     }
 };
 
-bool transfer_error(const Matrix3 &H, TransferError *error) {
+std::optional<TransferError> transfer_error(const Matrix3 &H) {
     const Eigen::FullPivLU<Matrix3> lu(H);
-    if (!lu.isInvertible()) return false;
-    *error = {Entries3(H), Entries3(lu.inverse())};
-    return true;
+    if (!lu.isInvertible()) return std::nullopt;
+    return TransferError{Entries3(H), Entries3(lu.inverse())};
 }
 }  // namespace
 
 double HomographyEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                   int best_inliers, int *inliers) const {
-    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
+    const std::optional<TransferError> error = transfer_error(model.matrix);
     *inliers = 0;
-    if (!transfer_error(model.matrix, &error)) return std::numeric_limits<double>::infinity();
-    return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers, inliers);
+    if (!error) return std::numeric_limits<double>::infinity();
+    return msac_cost(layout_, model.beta, *error, squared_threshold, bail_out, best_inliers, inliers);
 }
 
 int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
                                        double squared_threshold) const {
-    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
-    return transfer_error(model.matrix, &error) ? count_below(data_, subset, model.beta, error, squared_threshold) : 0;
+    const std::optional<TransferError> error = transfer_error(model.matrix);
+    return error ? count_below(data_, subset, model.beta, *error, squared_threshold) : 0;
 }
 
 void HomographyEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    TransferError error{Entries3(model.matrix), Entries3(model.matrix)};
-    if (transfer_error(model.matrix, &error)) inlier_mask(layout_, model.beta, error, squared_threshold, mask);
+    const std::optional<TransferError> error = transfer_error(model.matrix);
+    if (error) inlier_mask(layout_, model.beta, *error, squared_threshold, mask);
     else mask->assign(num_data(), 0);
 }
 
