@@ -32,9 +32,9 @@ Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, con
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
 // roots amplify; where the root's condition number says so, secant steps on det F(beta) evaluated
-// from the data (starting from the polynomial's slope) polish it. A root that the root finder
-// never returns cannot be polished: the remaining ~0.15 % failures, mostly at larger shifts where
-// the polynomial is ill-conditioned (its nearest returned root is then often 1e-3 to 1e-1 away).
+// from the data (starting from the polynomial's slope) polish it. A root that the computed
+// polynomial lacks (most likely turned complex by its rounding) cannot be polished: the remaining
+// ~0.15 % failures, mostly at larger shifts; the nearest real root is then 1e-3 to 1e-1 away.
 double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const double h[3][7], const double *det,
                    double beta, Matrix3 *F) {
     Vector6 orientation;
