@@ -154,8 +154,10 @@ class Correspondences:
         return len(self.x1)
 
     def rows(self, rows) -> "Correspondences":
-        return Correspondences(np.ascontiguousarray(self.x1[rows]), np.ascontiguousarray(self.u[rows]),
-                               np.ascontiguousarray(self.v[rows]), self.frames[rows], self.track[rows])
+        """The rows selected by a boolean mask, an index array or a slice."""
+        pick = _row_picker(rows)
+        return Correspondences(np.ascontiguousarray(pick(self.x1)), np.ascontiguousarray(pick(self.u)),
+                               np.ascontiguousarray(pick(self.v)), pick(self.frames), pick(self.track))
 
     def subset(self, max_rows: int) -> "Correspondences":
         """At most max_rows rows, evenly spaced."""
@@ -164,6 +166,14 @@ class Correspondences:
     def every(self, stride: int) -> "Correspondences":
         """Every stride-th row."""
         return self if stride <= 1 else self.rows(slice(None, None, stride))
+
+
+def _row_picker(rows):
+    """a -> a[rows]; for a boolean mask by np.compress, several times faster than a[mask] on (n, 2)
+    arrays (correspondences are built and filtered thousands of times per search)."""
+    if isinstance(rows, np.ndarray) and rows.dtype == bool:
+        return lambda a: np.compress(rows, a, axis=0)
+    return lambda a: a[rows]
 
 
 def running_median(points: np.ndarray) -> np.ndarray:
@@ -213,7 +223,9 @@ def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: flo
         ub, ok_back = trajectory(j0 + back) if central else (u, ok)
         ua, ok_ahead = trajectory(j0 + ahead)
         ok = ok & ok_back & ok_ahead
-        parts.append((track[ok, 1:3], u[ok], (ua[ok] - ub[ok]) / d, track[ok, 0], np.full(int(ok.sum()), k)))
+        pick = _row_picker(ok)
+        parts.append((pick(track[:, 1:3]), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0]),
+                      np.full(int(ok.sum()), k)))
     x1, u, v, frames, track = (np.concatenate([p[m] for p in parts]) if parts else np.zeros((0, 2)) for m in range(5))
     return Correspondences(np.ascontiguousarray(x1.reshape(-1, 2)), np.ascontiguousarray(u.reshape(-1, 2)),
                            np.ascontiguousarray(v.reshape(-1, 2)), frames, track.astype(int))
