@@ -148,10 +148,7 @@ int FundamentalEstimator::count_inliers(const TimedModel &model, const std::vect
 }
 
 void FundamentalEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    with_error(model.matrix, [&](const auto &error) {
-        inlier_mask(layout_, model.beta, error, squared_threshold, mask);
-        return 0;
-    });
+    with_error(model.matrix, [&](const auto &error) { inlier_mask(layout_, model.beta, error, squared_threshold, mask); });
 }
 
 void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {

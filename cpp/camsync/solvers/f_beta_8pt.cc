@@ -24,10 +24,7 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, const Vector6 &orientation) {
     Vector6 g = unit_null_vector<5, 6>(Eigen::Matrix<double, 5, 6>(system.P0 + beta * system.P1));
     if (g.dot(orientation) < 0.0) g = -g;
-    const Eigen::Vector3d h = -(system.W0 + beta * system.W1) * g;
-    Matrix3 F;
-    F << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
-    return F;
+    return system.fundamental(beta, g);
 }
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered

@@ -55,7 +55,6 @@ int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
     TimeShiftSystem<9> system;
     if (!time_shift_system(x1, x2, v, &system)) return 0;
     const Matrix6 &A = system.P0, &B = system.P1;
-    const Eigen::Matrix<double, 3, 6> &W0 = system.W0, &W1 = system.W1;
 
     double eigenvalues[6], cofactors[6][6];
     const int n_eigenvalues = method == PencilEigenvalues::kCharacteristicPolynomial
@@ -72,9 +71,7 @@ int f_beta_9pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
         } else {
             g = unit_null_vector<6, 6>(Matrix6(A + beta * B));
         }
-        const Eigen::Vector3d h = -(W0 + beta * W1) * g;
-        Matrix3 Fn;
-        Fn << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
+        Matrix3 Fn = system.fundamental(beta, g);
         if (enforce_rank2) Fn = nearest_rank2(Fn);
         n_solutions += append_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale, models, betas);
     }

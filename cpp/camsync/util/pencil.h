@@ -21,10 +21,11 @@ struct ColumnSubsets {
 };
 
 // Row r of the Laplace expansion: for every subset of r + 1 columns, the minor of rows 0..r on
-// those columns (degree r + 1) from the minors of rows 0..r-1 (degree r) on its subsets.
+// those columns (degree r + 1) from the minors of rows 0..r-1 (degree r) on its subsets. Both sit
+// in one table indexed by subset: subsets of size r + 1 never overlap those of size r.
 template <int R, int C, int r>
 inline void expand_row(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
-                       const double (*previous)[R + 1], double (*current)[R + 1]) {
+                       double (*minors)[R + 1]) {
     constexpr ColumnSubsets<C> subsets{};
     for (int i = 0; i < subsets.count[r + 1]; ++i) {
         const int mask = subsets.masks[r + 1][i];
@@ -34,14 +35,14 @@ inline void expand_row(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matri
             if (!(mask & (1 << c))) continue;
             const double sign = ((r + position) % 2 == 0) ? 1.0 : -1.0;
             const double a = sign * P0(r, c), b = sign * P1(r, c);
-            const double *sub = previous[mask ^ (1 << c)];
+            const double *sub = minors[mask ^ (1 << c)];
             for (int k = 0; k <= r; ++k) {
                 minor[k] += a * sub[k];
                 minor[k + 1] += b * sub[k];
             }
             ++position;
         }
-        for (int k = 0; k <= r + 1; ++k) current[mask][k] = minor[k];
+        for (int k = 0; k <= r + 1; ++k) minors[mask][k] = minor[k];
     }
 }
 
@@ -49,7 +50,7 @@ template <int R, int C, int r>
 inline void expand_rows(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
                         double (*minors)[R + 1]) {
     if constexpr (r < R) {
-        expand_row<R, C, r>(P0, P1, minors, minors);  // subsets of size r + 1 never overlap size r
+        expand_row<R, C, r>(P0, P1, minors);
         expand_rows<R, C, r + 1>(P0, P1, minors);
     }
 }

@@ -23,6 +23,14 @@ struct TimeShiftSystem {
     double v_scale = 1.0;
     Eigen::Matrix<double, N - 3, 6> P0, P1;
     Eigen::Matrix<double, 3, 6> W0, W1;
+
+    // F (normalized) with first two rows g and the third row they imply at beta.
+    Matrix3 fundamental(double beta, const Eigen::Matrix<double, 6, 1> &g) const {
+        const Eigen::Vector3d h = -(W0 + beta * W1) * g;
+        Matrix3 F;
+        F << g(0), g(1), g(2), g(3), g(4), g(5), h(0), h(1), h(2);
+        return F;
+    }
 };
 
 // The system of the first N correspondences; false on degenerate data (points without spread, or
