@@ -4,7 +4,7 @@ import cv2
 import numpy as np
 import pytest
 
-from camsync import solvers
+from camsync import _core, solvers
 from instances import best_error, fundamental_instance, homography_instance, model_distance
 
 SEEDS = range(40)
@@ -200,3 +200,25 @@ def test_integer_and_list_input_is_converted():
     models, betas = solvers.f_beta_8pt(x1.tolist(), x2.tolist(), v.tolist())
     assert best_error(models, betas, F, beta) < 1e-8
     assert solvers.h_4pt(np.array([[0, 0], [1, 0], [0, 1], [1, 1]]), np.array([[0, 0], [2, 0], [0, 2], [2, 2]])).shape == (1, 3, 3)
+
+
+# Benchmark instances (pixel scale, seed 1) on which the degree-16 polynomial alone misses the
+# solution: the 5x6 pencil is close to rank 4 there, and the solver recovers F and beta from its
+# near-null space.
+NEAR_RANK_DROP = (245, 3417, 8327, 9719, 11870, 13114)
+
+
+def test_f_beta_8pt_recovers_solutions_near_a_rank_drop_of_the_pencil():
+    problems = _core.benchmark.problems("f_beta_8pt", "pixel", max(NEAR_RANK_DROP) + 1, 1)
+    for k in NEAR_RANK_DROP:
+        p = problems[k]
+        models, betas = solvers.f_beta_8pt(p["x1"], p["x2"], p["v"])
+        assert best_error(models, betas, p["model"], p["beta"]) < 1e-10, k
+
+
+@pytest.mark.parametrize("scale", ["unit", "pixel"])
+def test_f_beta_8pt_failure_rate_within_target(scale):
+    # The target: at most 0.1 % of noise-free instances without a solution within 1e-6.
+    row = _core.benchmark.run("f_beta_8pt", scale, 100_000, 1)
+    assert row["failure_rate"] <= 1e-3
+    assert row["median_log10_error"] <= -11

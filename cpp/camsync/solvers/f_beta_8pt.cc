@@ -1,6 +1,7 @@
 #include "camsync/solvers/f_beta_8pt.h"
 
 #include <Eigen/Dense>
+#include <cmath>
 
 #include "camsync/solvers/solutions.h"
 #include "camsync/util/normalization.h"
@@ -29,16 +30,17 @@ Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, con
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
 // roots amplify; where the root's condition number says so, secant steps on det F(beta) evaluated
-// from the data (starting from the polynomial's slope) polish it. A root that the computed
-// polynomial lacks (most likely turned complex by its rounding) cannot be polished: the remaining
-// ~0.15 % failures, mostly at larger shifts; the nearest real root is then 1e-3 to 1e-1 away.
+// from the data (starting from the polynomial's slope) polish it. *unresolved is set when even
+// the polished root leaves det F clearly nonzero: the polynomial lacks the solution there
+// (recover_near_rank_drop).
 double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const double h[3][7], const double *det,
-                   double beta, Matrix3 *F) {
+                   double beta, Matrix3 *F, bool *unresolved) {
     Vector6 orientation;
     for (int k = 0; k < 6; ++k) orientation(k) = evaluate_polynomial(g[k], 5, beta);
     double slope = 0.0, magnitude = 0.0;
     for (int k = 16; k >= 1; --k) slope = slope * beta + k * det[k];
     for (int k = 16; k >= 0; --k) magnitude = magnitude * std::abs(beta) + std::abs(det[k]);
+    *unresolved = false;
     if (magnitude < 1e5 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
         *F << orientation(0), orientation(1), orientation(2), orientation(3), orientation(4), orientation(5),
             evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
@@ -47,9 +49,8 @@ double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const
     // Secant steps on det F(beta) from the data, starting with the polynomial's slope.
     *F = fundamental_from_data(system, beta, orientation);
     double phi = F->determinant(), residual = std::abs(phi);
-    if (!(std::abs(slope) > 0.0)) return beta;
     double slope_estimate = slope / std::pow(orientation.norm(), 3);  // det of the unit-norm g rows
-    for (int iteration = 0; iteration < 4; ++iteration) {
+    for (int iteration = 0; iteration < 4 && std::abs(slope_estimate) > 0.0; ++iteration) {
         const double next = beta - phi / slope_estimate;
         const Matrix3 F_next = fundamental_from_data(system, next, orientation);
         const double phi_next = F_next.determinant();
@@ -59,9 +60,65 @@ double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const
         *F = F_next;
         phi = phi_next;
         residual = std::abs(phi_next);
-        if (!(std::abs(slope_estimate) > 0.0)) break;
     }
+    *unresolved = !(residual <= 1e-13 * std::pow(F->norm(), 3));
     return beta;
+}
+
+// Newton's method on the joint system P(beta) g = 0, det F(beta, g) = 0, g . g_start = 1 (seven
+// equations in g and beta), which stays well conditioned where the cofactor polynomials are not.
+// False when it does not converge to a solution.
+bool solve_jointly(const TimeShiftSystem<8> &system, double *beta, Vector6 *g) {
+    using Vector7 = Eigen::Matrix<double, 7, 1>;
+    const Vector6 g_start = *g;
+    for (int iteration = 0; iteration < 12; ++iteration) {
+        const Eigen::Matrix<double, 5, 6> P = system.P0 + *beta * system.P1;
+        const Matrix3 F = system.fundamental(*beta, *g);
+        Matrix3 C;  // cofactors: the gradient of det F in F's entries
+        C.row(0) = F.row(1).cross(F.row(2));
+        C.row(1) = F.row(2).cross(F.row(0));
+        C.row(2) = F.row(0).cross(F.row(1));
+        Vector7 r;
+        r << P * *g, F.determinant(), g->dot(g_start) - 1.0;
+        Vector6 gradient;  // of det F in g, through F's first two rows and the third row they imply
+        gradient << C.row(0).transpose(), C.row(1).transpose();
+        gradient -= (system.W0 + *beta * system.W1).transpose() * C.row(2).transpose();
+        Eigen::Matrix<double, 7, 7> J;
+        J << P, system.P1 * *g, gradient.transpose(), -C.row(2).dot(system.W1 * *g), g_start.transpose(), 0.0;
+        const Vector7 step = J.partialPivLu().solve(-r);
+        if (!step.allFinite()) return false;
+        *g += step.head<6>();
+        *beta += step(6);
+        if (step.norm() <= 1e-14 * (1.0 + std::abs(*beta))) break;
+    }
+    const Eigen::Matrix<double, 5, 6> P = system.P0 + *beta * system.P1;
+    return std::isfinite(*beta) && (P * *g).norm() <= 1e-9 * P.norm() * g->norm();
+}
+
+// Where P(beta) is close to rank 4, its cofactors g, and with them det F, nearly vanish: the
+// polynomial's roots around such a beta scatter by up to 1e-2 and can miss the solution (most of
+// the failures of the polynomial alone). There F is taken from P's two-dimensional near-null space
+// as in the 7-point solver (the real roots of a cubic) and refined by solve_jointly. Returns the
+// number of solutions added.
+int recover_near_rank_drop(const TimeShiftSystem<8> &system, double beta, std::vector<Matrix3> *models,
+                           std::vector<double> *betas) {
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 5, 6>> svd(Eigen::Matrix<double, 5, 6>(system.P0 + beta * system.P1),
+                                                            Eigen::ComputeFullV);
+    const Vector6 a = svd.matrixV().col(4), b = svd.matrixV().col(5);
+    // det F(beta, b + t (a - b)) = 0 is a cubic in t.
+    const Matrix3 Fb = system.fundamental(beta, b), D = system.fundamental(beta, a) - Fb;
+    double cubic[4], roots[3];
+    pencil_minors<3, 3>(Fb, D, cubic);
+    const int n_roots = real_roots(cubic, 3, roots);
+    int added = 0;
+    for (int k = 0; k < n_roots; ++k) {
+        Vector6 g = (b + roots[k] * (a - b)).normalized();
+        double root = beta;
+        if (solve_jointly(system, &root, &g))
+            added += append_solution(denormalize_fundamental(system.fundamental(root, g), system.n1, system.n2),
+                                     root / system.v_scale, models, betas);
+    }
+    return added;
 }
 
 }  // namespace
@@ -97,8 +154,10 @@ int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
     int n_solutions = 0;
     for (int r = 0; r < n_roots; ++r) {
         Matrix3 Fn;
-        const double beta = polish_root(system, g, h, det, roots[r], &Fn);
+        bool unresolved = false;
+        const double beta = polish_root(system, g, h, det, roots[r], &Fn, &unresolved);
         n_solutions += append_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale, models, betas);
+        if (unresolved) n_solutions += recover_near_rank_drop(system, beta, models, betas);
     }
     return n_solutions;
 }
