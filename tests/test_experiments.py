@@ -66,3 +66,26 @@ def test_experiments_cli_writes_its_files(tmp_path):
     result = CliRunner().invoke(main, ["experiments", "fig8", "--quick", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert (tmp_path / "fig8.csv").exists() and (tmp_path / "fig8.png").exists()
+
+
+def test_ground_truth_spread_measures_how_far_the_table_disagrees_with_itself():
+    from types import SimpleNamespace
+
+    from camsync.experiments.drone import ground_truth_spread
+
+    # A consistent table for three cameras: camera k's frame j_k = rho_k * t + beta_k.
+    rho, beta = np.array([1.0, 0.5, 2.0]), np.array([0.0, 100.0, -50.0])
+    alpha = rho[None, :] / rho[:, None]
+    shift = beta[None, :] - alpha * beta[:, None]
+    frames = np.array([0.0, 500.0, 1000.0])
+    everything_fits = lambda i, j: True  # noqa: E731
+    table = SimpleNamespace(alpha=alpha, beta=shift)
+    assert np.allclose(ground_truth_spread(table, 0, 1, frames, everything_fits), 0.0, atol=1e-9)
+    # One entry rounded off by 1e-3 in its time scale: the spread grows with the frame.
+    alpha_off = alpha.copy()
+    alpha_off[0, 1] += 1e-3
+    spread = ground_truth_spread(SimpleNamespace(alpha=alpha_off, beta=shift), 0, 1, frames, everything_fits)
+    assert np.allclose(spread, 1e-3 * frames)
+    # Through no camera whose pairs do not fit: only the inverted entry of (1, 0) is left.
+    spread = ground_truth_spread(SimpleNamespace(alpha=alpha_off, beta=shift), 0, 1, frames, lambda i, j: False)
+    assert np.allclose(spread, 1e-3 * frames)

@@ -5,6 +5,11 @@ A pair "fits" its ground truth when F refitted at the ground-truth mapping (7-po
 2 px) keeps at least FIT_RATIO of the overlap; a pair that does not fit must come out unreliable.
 The same refit at camsync's mapping is printed beside it: where the two disagree by more than a
 frame, it tells which mapping the detections support.
+
+The ground truth is itself a table of rounded, separately estimated entries: the entry of (b, a)
+inverted, or the entries through a third camera c, give other mappings for (a, b). Their largest
+distance from the direct entry at the same frames, the GT spread, is how far the ground truth
+disagrees with itself (through cameras c whose pairs with a and b both fit).
 """
 
 from __future__ import annotations
@@ -39,6 +44,18 @@ def _overlap_frames(link, tracks_a) -> np.ndarray:
     return np.array([frames.min(), np.median(frames), frames.max()])
 
 
+def ground_truth_spread(ds, a: int, b: int, frames: np.ndarray, fits) -> np.ndarray:
+    """Per frame of camera a: the largest distance of the ground truth's other mappings for (a, b)
+    (the inverted entry of (b, a); through each camera c with fits(a, c) and fits(c, b)) from its
+    direct entry, in frames of camera b."""
+    A, B = ds.alpha, ds.beta
+    direct = A[a, b] * frames + B[a, b]
+    others = [(frames - B[b, a]) / A[b, a]]
+    others += [A[c, b] * (A[a, c] * frames + B[a, c]) + B[c, b]
+               for c in range(len(A)) if c not in (a, b) and fits(a, c) and fits(c, b)]
+    return np.max(np.abs(np.array(others) - direct), axis=0)
+
+
 def pair_rows(ds, net) -> list[dict]:
     rows = []
     undistorted = [c.undistort(t) for c, t in zip(ds.cameras, ds.tracks)]
@@ -54,7 +71,15 @@ def pair_rows(ds, net) -> list[dict]:
                        gt_fit=refit_ratio(undistorted[a], undistorted[b], *truth),
                        our_fit=refit_ratio(undistorted[a], undistorted[b], r.rho, r.beta) if r.matrix is not None else 0.0)
             row["fits"] = row["gt_fit"] >= FIT_RATIO
+            row["frames"] = frames
         rows.append(row)
+    if ds.alpha is not None:
+        fitting = {tuple(sorted(map(int, r["pair"].split("-")))) for r in rows if r["fits"]}
+        fits = lambda i, j: tuple(sorted((i, j))) in fitting  # noqa: E731
+        for r in rows:
+            a, b = map(int, r["pair"].split("-"))
+            spread = ground_truth_spread(ds, a, b, r.pop("frames"), fits)
+            r.update(gt_spread_start=spread[0], gt_spread_middle=spread[1], gt_spread_end=spread[2])
     return rows
 
 
@@ -103,14 +128,15 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         has_truth = ds.alpha is not None
         header = "pair  reliable   beta        rho        beta_std"
         if has_truth:
-            header += "  err start/middle/end (frames)  GT fit  our fit  fits"
+            header += "  err start/middle/end (frames)  GT spread  GT fit  our fit  fits"
         echo(header)
         for row in pairs:
             line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
                     f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9}")
             if has_truth:
+                spread = max(row[f"gt_spread_{k}"] for k in ("start", "middle", "end"))
                 line += (f"  {row['err_start']:+8.2f} {row['err_middle']:+8.2f} {row['err_end']:+8.2f}     "
-                         f"{row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
+                         f"{spread:6.2f}     {row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
             echo(line)
         if has_truth:
             fitting = [r for r in pairs if r["fits"]]
@@ -118,8 +144,13 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
             wrong_but_reliable = [r for r in pairs if not r["fits"] and r["reliable"]]
             worst = max((max(abs(r[k]) for k in ("err_start", "err_middle", "err_end")) for r in fitting if r["reliable"]),
                         default=float("nan"))
+            within_spread = [r for r in fitting if r["reliable"] and all(
+                abs(r[f"err_{k}"]) <= 2.0 + r[f"gt_spread_{k}"] for k in ("start", "middle", "end"))]
             echo(f"fitting pairs: {len(fitting)}; reliable and within 2 frames: {len(within)}; "
                  f"worst error {worst:.2f} frames; non-fitting pairs marked reliable: {len(wrong_but_reliable)}")
+            echo(f"reliable and within 2 frames plus the GT spread at each frame: {len(within_spread)} of {len(fitting)}; "
+                 f"largest GT spread over fitting pairs "
+                 f"{max(r[f'gt_spread_{k}'] for r in fitting for k in ('start', 'middle', 'end')):.2f} frames")
             echo("camera  device              reliable  network err start/middle/end vs ground truth")
             for row in cameras:
                 errs = "reference" if row["camera"] == net.reference else (
