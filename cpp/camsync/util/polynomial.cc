@@ -28,8 +28,10 @@ struct Bracket {
 // Refines the root in every bracket to the accuracy of double arithmetic: Newton steps from the
 // secant point, a bisection instead whenever a step would leave the bracket or |p| fails to halve
 // (Newton creeps on high-degree polynomials far from a root). A root is done when |p| is down to
-// its rounding error (|p| <= eps/4 sum |c_k| |x|^k) or the Newton step below the resolution of x
-// (after that last step), or when the bracket is. All brackets advance in lockstep, so that
+// its rounding error (|p| <= eps/4 sum |c_k| |x|^k), or when the Newton step is below 1e-8 of x
+// (after that last step: Newton converges quadratically, so the step after it would be below the
+// resolution of doubles and only confirm the root), or when the bracket is below the resolution
+// of x. All brackets advance in lockstep, so that
 // their Horner passes interleave instead of waiting on each other's multiply latency.
 void refine_roots(const double *c, int degree, const Bracket *brackets, int n, double *roots) {
     constexpr double kEpsilon = 2.220446049250313e-16;
@@ -72,7 +74,8 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
             const double resolution = 1e-15 * std::max(std::abs(x[r]), 1e-2);
             double next;
             bool finished;
-            if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound[r] || std::abs(newton - x[r]) <= resolution) {
+            if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound[r] ||
+                std::abs(newton - x[r]) <= 1e-8 * std::max(std::abs(x[r]), 1e-2)) {
                 next = (p != 0.0 && inside) ? newton : x[r];
                 finished = true;
             } else {
