@@ -86,6 +86,6 @@ def test_ground_truth_spread_measures_how_far_the_table_disagrees_with_itself():
     alpha_off[0, 1] += 1e-3
     spread = ground_truth_spread(SimpleNamespace(alpha=alpha_off, beta=shift), 0, 1, frames, everything_fits)
     assert np.allclose(spread, 1e-3 * frames)
-    # Through no camera whose pairs do not fit: only the inverted entry of (1, 0) is left.
+    # With no third camera usable (no pair fits), only the inverted entry of (1, 0) is left.
     spread = ground_truth_spread(SimpleNamespace(alpha=alpha_off, beta=shift), 0, 1, frames, lambda i, j: False)
     assert np.allclose(spread, 1e-3 * frames)

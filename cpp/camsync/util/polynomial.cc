@@ -31,8 +31,8 @@ struct Bracket {
 // its rounding error (|p| <= eps/4 sum |c_k| |x|^k), or when the Newton step is below 1e-8 of x
 // (after that last step: Newton converges quadratically, so the step after it would be below the
 // resolution of doubles and only confirm the root), or when the bracket is below the resolution
-// of x. All brackets advance in lockstep, so that
-// their Horner passes interleave instead of waiting on each other's multiply latency.
+// of x. All brackets advance in lockstep, so that their Horner passes interleave instead of
+// waiting on each other's multiply latency.
 void refine_roots(const double *c, int degree, const Bracket *brackets, int n, double *roots) {
     constexpr double kEpsilon = 2.220446049250313e-16;
     // Slots 0..active-1 hold the brackets still refining; a finished one is replaced by the last.
