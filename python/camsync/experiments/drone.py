@@ -58,6 +58,7 @@ def ground_truth_spread(ds, a: int, b: int, frames: np.ndarray, fits) -> np.ndar
 
 def pair_rows(ds, net) -> list[dict]:
     rows = []
+    checked = []  # (row, a, b, frames) of the pairs with ground truth, for their GT spread
     undistorted = [c.undistort(t) for c, t in zip(ds.cameras, ds.tracks)]
     for link in net.pairs:
         a, b, r = link.a, link.b, link.result
@@ -71,15 +72,13 @@ def pair_rows(ds, net) -> list[dict]:
                        gt_fit=refit_ratio(undistorted[a], undistorted[b], *truth),
                        our_fit=refit_ratio(undistorted[a], undistorted[b], r.rho, r.beta) if r.matrix is not None else 0.0)
             row["fits"] = row["gt_fit"] >= FIT_RATIO
-            row["frames"] = frames
+            checked.append((row, a, b, frames))
         rows.append(row)
-    if ds.alpha is not None:
-        fitting = {tuple(sorted(map(int, r["pair"].split("-")))) for r in rows if r["fits"]}
-        fits = lambda i, j: tuple(sorted((i, j))) in fitting  # noqa: E731
-        for r in rows:
-            a, b = map(int, r["pair"].split("-"))
-            spread = ground_truth_spread(ds, a, b, r.pop("frames"), fits)
-            r.update(gt_spread_start=spread[0], gt_spread_middle=spread[1], gt_spread_end=spread[2])
+    fitting = {(a, b) for row, a, b, _ in checked if row["fits"]}
+    fits = lambda i, j: (min(i, j), max(i, j)) in fitting  # noqa: E731
+    for row, a, b, frames in checked:
+        spread = ground_truth_spread(ds, a, b, frames, fits)
+        row.update(gt_spread_start=spread[0], gt_spread_middle=spread[1], gt_spread_end=spread[2])
     return rows
 
 
