@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
 
 namespace camsync {
 namespace pencil_detail {
@@ -20,39 +21,49 @@ struct ColumnSubsets {
     }
 };
 
-// Row r of the Laplace expansion: for every subset of r + 1 columns, the minor of rows 0..r on
-// those columns (degree r + 1) from the minors of rows 0..r-1 (degree r) on its subsets. Both sit
-// in one table indexed by subset: subsets of size r + 1 never overlap those of size r.
-template <int R, int C, int r>
-inline void expand_row(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
-                       double (*minors)[R + 1]) {
-    constexpr ColumnSubsets<C> subsets{};
-    for (int i = 0; i < subsets.count[r + 1]; ++i) {
-        const int mask = subsets.masks[r + 1][i];
-        double minor[r + 2] = {};
-        int position = 0;  // index of column c among the columns of the mask
-        for (int c = 0; c < C; ++c) {
-            if (!(mask & (1 << c))) continue;
-            const double sign = ((r + position) % 2 == 0) ? 1.0 : -1.0;
-            const double a = sign * P0(r, c), b = sign * P1(r, c);
-            const double *sub = minors[mask ^ (1 << c)];
-            for (int k = 0; k <= r; ++k) {
-                minor[k] += a * sub[k];
-                minor[k + 1] += b * sub[k];
-            }
-            ++position;
+template <int C>
+inline constexpr ColumnSubsets<C> kColumnSubsets{};
+
+// Column c's term of the Laplace expansion of rows 0..r on the columns of mask, along row r:
+// +-P(beta)(r, c) times the minor of rows 0..r-1 on the other columns (nothing when c is not in
+// mask). Everything that depends on the mask is a compile-time constant.
+template <int R, int C, int r, int mask, int c>
+inline void add_column_term(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
+                            const double (*minors)[R + 1], double *minor) {
+    if constexpr ((mask >> c) & 1) {
+        constexpr int position = __builtin_popcount(mask & ((1 << c) - 1));  // c's index in the mask
+        constexpr double sign = (r + position) % 2 == 0 ? 1.0 : -1.0;
+        const double a = sign * P0(r, c), b = sign * P1(r, c);
+        const double *sub = minors[mask ^ (1 << c)];
+        for (int k = 0; k <= r; ++k) {
+            minor[k] += a * sub[k];
+            minor[k + 1] += b * sub[k];
         }
-        for (int k = 0; k <= r + 1; ++k) minors[mask][k] = minor[k];
     }
 }
 
-template <int R, int C, int r>
+// The minor of rows 0..r on subset i of r + 1 columns (degree r + 1) from the minors of rows
+// 0..r-1 on its subsets (degree r). Both sit in one table indexed by subset: subsets of size
+// r + 1 never overlap those of size r.
+template <int R, int C, int r, int i, int... c>
+inline void expand_subset(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
+                          double (*minors)[R + 1], std::integer_sequence<int, c...>) {
+    constexpr int mask = kColumnSubsets<C>.masks[r + 1][i];
+    double minor[r + 2] = {};
+    (add_column_term<R, C, r, mask, c>(P0, P1, minors, minor), ...);
+    for (int k = 0; k <= r + 1; ++k) minors[mask][k] = minor[k];
+}
+
+// Row r of the expansion for every subset of r + 1 columns, then the rows after it. Unrolled at
+// compile time down to the products: with the subsets as constants, the table stays addressed by
+// constants and the compiler schedules the whole expansion as straight-line code.
+template <int R, int C, int r, int... i>
 inline void expand_rows(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<double, R, C> &P1,
-                        double (*minors)[R + 1]) {
-    if constexpr (r < R) {
-        expand_row<R, C, r>(P0, P1, minors);
-        expand_rows<R, C, r + 1>(P0, P1, minors);
-    }
+                        double (*minors)[R + 1], std::integer_sequence<int, i...>) {
+    (expand_subset<R, C, r, i>(P0, P1, minors, std::make_integer_sequence<int, C>{}), ...);
+    if constexpr (r + 1 < R)
+        expand_rows<R, C, r + 1>(P0, P1, minors,
+                                 std::make_integer_sequence<int, kColumnSubsets<C>.count[r + 2]>{});
 }
 
 }  // namespace pencil_detail
@@ -72,7 +83,8 @@ void pencil_minors(const Eigen::Matrix<double, R, C> &P0, const Eigen::Matrix<do
         minors[1 << c][0] = P0(0, c);
         minors[1 << c][1] = P1(0, c);
     }
-    pencil_detail::expand_rows<R, C, 1>(P0, P1, minors);
+    pencil_detail::expand_rows<R, C, 1>(P0, P1, minors,
+                                        std::make_integer_sequence<int, pencil_detail::kColumnSubsets<C>.count[2]>{});
     constexpr int full = (1 << C) - 1;
     if constexpr (C == R) {
         for (int k = 0; k <= R; ++k) out[k] = minors[full][k];

@@ -106,9 +106,16 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
 // independent: the pass runs at the speed of one polynomial, not of seventeen). kMembers is the
 // room for the degree + 1 members, a fixed even size so that the pass vectorizes; a chain sized
 // to the degree keeps the cubics and sextics of the other solvers from paying for degree 16.
+//
+// Member m has degree n - m (n = deg p). Outside [-1, 1] the chain is read through its reversed
+// members y^(n-m) p_m(1 / y) at y = 1 / x, which have the signs of p_m(x) up to the sign of
+// y^(n-m): |y| <= 1 keeps every evaluation in range, and one chain counts the roots on the whole
+// line, consistently.
 template <int kMembers>
 struct SturmChain {
     double by_power[kMembers][kMembers] = {};
+    double reversed_by_power[kMembers][kMembers] = {};
+    double odd_sign[kMembers];  // -1 for the members of odd degree: the sign of y^(n-m) for y < 0
     int degree, length = 0;
 
     SturmChain(const double *c, int degree_of_p) : degree(degree_of_p) {
@@ -137,6 +144,7 @@ struct SturmChain {
             d_previous = d_current;
             d_current = d_remainder;
         }
+        for (int m = 0; m < kMembers; ++m) odd_sign[m] = (degree - m) % 2 == 1 ? -1.0 : 1.0;
     }
 
     // Appends the member c (degree d) scaled to a largest coefficient of 1, and scales c alike.
@@ -147,84 +155,138 @@ struct SturmChain {
         for (int k = 0; k <= d; ++k) {
             c[k] *= inverse;
             by_power[k][length] = c[k];
+            reversed_by_power[d - k][length] = c[k];
         }
         ++length;
     }
 
     // The number of sign changes along the chain at x (zeros skipped), and p(x).
     int sign_changes(double x, double *p) const {
-        // Fully unrolled over the members, so that the values stay in registers through the pass.
         double values[kMembers];
+        evaluate(by_power, x, values);
+        *p = values[0];
+        return count_changes(values);
+    }
+
+    // The number of sign changes along the chain at x = 1 / y, for y in [-1, 0) (negative) or
+    // (0, 1]; y = 0 stands for x = -infinity or +infinity. Also y^n p(1 / y).
+    int sign_changes_reversed(double y, bool negative, double *reversed_p) const {
+        double values[kMembers];
+        evaluate(reversed_by_power, y, values);
+        *reversed_p = values[0];
+        if (negative)
+            for (int m = 0; m < kMembers; ++m) values[m] *= odd_sign[m];
+        return count_changes(values);
+    }
+
+  private:
+    void evaluate(const double (&table)[kMembers][kMembers], double x, double *values) const {
+        // Fully unrolled over the members, so that the values stay in registers through the pass.
 #pragma GCC unroll 32
-        for (int m = 0; m < kMembers; ++m) values[m] = by_power[degree][m];
+        for (int m = 0; m < kMembers; ++m) values[m] = table[degree][m];
         for (int k = degree - 1; k >= 0; --k)
 #pragma GCC unroll 32
-            for (int m = 0; m < kMembers; ++m) values[m] = values[m] * x + by_power[k][m];
+            for (int m = 0; m < kMembers; ++m) values[m] = values[m] * x + table[k][m];
+    }
+
+    int count_changes(const double *values) const {
         // A branch-free count when no member vanishes (the usual case); zeros are skipped otherwise.
         int changes = 0;
         bool any_zero = false;
         for (int m = 0; m < length; ++m) any_zero |= values[m] == 0.0;
         if (!any_zero) {
             for (int m = 1; m < length; ++m) changes += (values[m] < 0.0) != (values[m - 1] < 0.0);
-        } else {
-            double last = 0.0;
-            for (int m = 0; m < length; ++m) {
-                if (values[m] == 0.0) continue;
-                if (last != 0.0 && (values[m] < 0.0) != (last < 0.0)) ++changes;
-                last = values[m];
-            }
+            return changes;
         }
-        *p = values[0];
+        double last = 0.0;
+        for (int m = 0; m < length; ++m) {
+            if (values[m] == 0.0) continue;
+            if (last != 0.0 && (values[m] < 0.0) != (last < 0.0)) ++changes;
+            last = values[m];
+        }
         return changes;
     }
 };
 
-// The distinct real roots of p in (lo, hi], by bisection until each interval holds one root, then
-// refine_roots; at most max_roots of them (rounding can make the sign counts of nested intervals
-// inconsistent, and they must never overrun the caller's buffer).
-template <int kMembers>
-int isolate_and_refine(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
-    const SturmChain<kMembers> chain(c, degree);
-    struct Interval {
-        double lo, hi, p_lo, p_hi;
-        int changes_lo, changes_hi;
-    };
+// An interval of the search with the chain's sign changes and the polynomial's value at its ends.
+struct Interval {
+    double lo, hi, p_lo, p_hi;
+    int changes_lo, changes_hi;
+};
+
+// Bisects the interval until each part holds one distinct real root of the polynomial that
+// sign_changes(t, &p) evaluates: a bracket for each, or the root itself when it is hit exactly.
+// The roots in (lo, hi] are changes_lo - changes_hi, or the opposite when `decreasing` (the
+// reversed chain, where x = 1 / y runs backwards). At most max_roots of them: rounding can make
+// the counts of nested intervals inconsistent, and they must never overrun the caller's buffer.
+template <class SignChanges>
+void isolate(const SignChanges &sign_changes, const Interval &initial, bool decreasing, int max_roots,
+             double *roots, int *n_roots, Bracket *brackets, int *n_brackets) {
     Interval stack[4 * kMaxPolynomialDegree + 8];
-    Bracket brackets[kMaxPolynomialDegree];
-    int top = 0, n_roots = 0, n_brackets = 0;
-    double p_lo, p_hi;
-    const int changes_lo = chain.sign_changes(lo, &p_lo), changes_hi = chain.sign_changes(hi, &p_hi);
-    stack[top++] = {lo, hi, p_lo, p_hi, changes_lo, changes_hi};
-    while (top > 0 && n_roots + n_brackets < max_roots) {
+    int top = 0;
+    stack[top++] = initial;
+    while (top > 0 && *n_roots + *n_brackets < max_roots) {
         const Interval interval = stack[--top];
-        const int count = interval.changes_lo - interval.changes_hi;
+        const int difference = interval.changes_lo - interval.changes_hi;
+        const int count = decreasing ? -difference : difference;
         if (count <= 0) continue;
         if (count == 1) {
             if (interval.p_hi == 0.0) {
-                roots[n_roots++] = interval.hi;
+                roots[(*n_roots)++] = interval.hi;
             } else if ((interval.p_lo < 0.0) != (interval.p_hi < 0.0)) {
-                brackets[n_brackets++] = {interval.lo, interval.hi, interval.p_lo, interval.p_hi};
+                brackets[(*n_brackets)++] = {interval.lo, interval.hi, interval.p_lo, interval.p_hi};
             }
             continue;
         }
         const double middle = 0.5 * (interval.lo + interval.hi);
         if (interval.hi - interval.lo < 1e-14 || top + 2 > static_cast<int>(sizeof(stack) / sizeof(stack[0]))) {
-            roots[n_roots++] = middle;  // a cluster below the resolution of doubles: one root for all
+            roots[(*n_roots)++] = middle;  // a cluster below the resolution of doubles: one root for all
             continue;
         }
         double p_middle;
-        const int changes_middle = chain.sign_changes(middle, &p_middle);
+        const int changes_middle = sign_changes(middle, &p_middle);
         stack[top++] = {interval.lo, middle, interval.p_lo, p_middle, interval.changes_lo, changes_middle};
         stack[top++] = {middle, interval.hi, p_middle, interval.p_hi, changes_middle, interval.changes_hi};
     }
-    refine_roots(c, degree, brackets, n_brackets, roots + n_roots);
-    return n_roots + n_brackets;
 }
 
-int roots_in_interval(const double *c, int degree, double lo, double hi, double *roots, int max_roots) {
-    if (degree <= 3) return isolate_and_refine<4>(c, degree, lo, hi, roots, max_roots);
-    if (degree <= 7) return isolate_and_refine<8>(c, degree, lo, hi, roots, max_roots);
-    return isolate_and_refine<kMaxPolynomialDegree + 2>(c, degree, lo, hi, roots, max_roots);
+// Every distinct real root of p (degree n, leading coefficient nonzero), unsorted: those in
+// (-1, 1] from p, the others as 1 / y for the roots y in [-1, 0) and (0, 1) of the reversed
+// polynomial y^n p(1 / y). Both searches stay on [-1, 1], where Horner's rule is accurate and
+// brackets are short.
+template <int kMembers>
+int chain_roots(const double *c, int degree, double *roots) {
+    const SturmChain<kMembers> chain(c, degree);
+    double p_minus, p_plus, reversed_at_zero = c[degree];
+    const int changes_minus = chain.sign_changes(-1.0, &p_minus), changes_plus = chain.sign_changes(1.0, &p_plus);
+    Bracket brackets[kMaxPolynomialDegree];
+    int n_roots = 0, n_brackets = 0;
+    isolate([&](double x, double *p) { return chain.sign_changes(x, p); },
+            Interval{-1.0, 1.0, p_minus, p_plus, changes_minus, changes_plus}, false, degree, roots, &n_roots,
+            brackets, &n_brackets);
+    refine_roots(c, degree, brackets, n_brackets, roots + n_roots);
+    n_roots += n_brackets;
+
+    double reversed[kMaxPolynomialDegree + 1], inverse_roots[kMaxPolynomialDegree];
+    for (int k = 0; k <= degree; ++k) reversed[k] = c[degree - k];
+    int n_inverse = 0;
+    n_brackets = 0;
+    double unused;
+    const int at_minus_infinity = chain.sign_changes_reversed(0.0, true, &unused);
+    const int at_plus_infinity = chain.sign_changes_reversed(0.0, false, &unused);
+    const double reversed_at_minus_one = degree % 2 == 0 ? p_minus : -p_minus;  // (-1)^n p(-1)
+    isolate([&](double y, double *p) { return chain.sign_changes_reversed(y, true, p); },
+            Interval{-1.0, -0.0, reversed_at_minus_one, reversed_at_zero, changes_minus, at_minus_infinity}, true,
+            degree - n_roots, inverse_roots, &n_inverse, brackets, &n_brackets);
+    isolate([&](double y, double *p) { return chain.sign_changes_reversed(y, false, p); },
+            Interval{0.0, 1.0, reversed_at_zero, p_plus, at_plus_infinity, changes_plus}, true,
+            degree - n_roots, inverse_roots, &n_inverse, brackets, &n_brackets);
+    refine_roots(reversed, degree, brackets, n_brackets, inverse_roots + n_inverse);
+    n_inverse += n_brackets;
+    for (int k = 0; k < n_inverse; ++k)
+        if (std::abs(inverse_roots[k]) < 1.0 && inverse_roots[k] != 0.0 && n_roots < degree)
+            roots[n_roots++] = 1.0 / inverse_roots[k];
+    return n_roots;
 }
 
 }  // namespace
@@ -238,19 +300,9 @@ double evaluate_polynomial(const double *c, int degree, double x) {
 int real_roots(const double *c, int degree, double *roots) {
     degree = effective_degree(c, degree);
     if (degree <= 0) return 0;
-    // Roots in [-1, 1] from p, the others as 1 / y for the roots y in (-1, 1) of the reversed
-    // polynomial y^n p(1 / y): both searches stay on [-1, 1], where Horner's rule is accurate and
-    // brackets are short.
-    int n_roots = roots_in_interval(c, degree, -1.0, 1.0, roots, degree);
-    double reversed[kMaxPolynomialDegree + 1], inverse_roots[kMaxPolynomialDegree];
-    for (int k = 0; k <= degree; ++k) reversed[k] = c[degree - k];
-    const int reversed_degree = effective_degree(reversed, degree);
-    const int n_inverse = reversed_degree > 0
-                              ? roots_in_interval(reversed, reversed_degree, -1.0, 1.0, inverse_roots, reversed_degree)
-                              : 0;
-    for (int k = 0; k < n_inverse; ++k)
-        if (std::abs(inverse_roots[k]) < 1.0 && inverse_roots[k] != 0.0 && n_roots < degree)
-            roots[n_roots++] = 1.0 / inverse_roots[k];
+    const int n_roots = degree <= 3   ? chain_roots<4>(c, degree, roots)
+                        : degree <= 7 ? chain_roots<8>(c, degree, roots)
+                                      : chain_roots<kMaxPolynomialDegree + 2>(c, degree, roots);
     std::sort(roots, roots + n_roots);
     return n_roots;
 }
