@@ -25,34 +25,78 @@ struct Bracket {
     double lo, hi, p_lo, p_hi;
 };
 
-// Refines the root in every bracket to the accuracy of double arithmetic: Newton steps from the
-// secant point, a bisection instead whenever a step would leave the bracket or |p| fails to halve
-// (Newton creeps on high-degree polynomials far from a root). A root is done when |p| is down to
-// its rounding error (|p| <= eps/4 sum |c_k| |x|^k), or when the Newton step is below 1e-8 of x
-// (after that last step: Newton converges quadratically, so the step after it would be below the
-// resolution of doubles and only confirm the root), or when the bracket is below the resolution
-// of x. All brackets advance in lockstep, so that their Horner passes interleave instead of
-// waiting on each other's multiply latency.
+// One root's refinement, a step per evaluation of p: Newton steps from the secant point, a
+// bisection instead whenever a step would leave the bracket or |p| fails to halve (Newton creeps
+// on high-degree polynomials far from a root). A root is done when |p| is down to its rounding
+// error (|p| <= eps/4 sum |c_k| |x|^k), or when the Newton step is below 1e-8 of x (after that
+// last step: Newton converges quadratically, so the step after it would be below the resolution
+// of doubles and only confirm the root), or when the bracket is below the resolution of x.
+struct RootRefinement {
+    double lo, hi, p_lo, x, previous_residual;
+
+    static RootRefinement start(const Bracket &b) {
+        double x = b.lo - b.p_lo * (b.hi - b.lo) / (b.p_hi - b.p_lo);
+        if (!(x > b.lo && x < b.hi)) x = 0.5 * (b.lo + b.hi);
+        return {b.lo, b.hi, b.p_lo, x, std::numeric_limits<double>::infinity()};
+    }
+
+    // Moves x on from p(x), p'(x) and the rounding bound sum |c_k| |x|^k; true when x is the root.
+    bool step(double p, double derivative, double bound) {
+        constexpr double kEpsilon = 2.220446049250313e-16;
+        const bool below = (p < 0.0) == (p_lo < 0.0);
+        lo = below ? x : lo;
+        p_lo = below ? p : p_lo;
+        hi = below ? hi : x;
+        const double newton = x - p / derivative, middle = 0.5 * (lo + hi);
+        const bool inside = newton > lo && newton < hi;
+        const double scale = std::max(std::abs(x), 1e-2);
+        if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound || std::abs(newton - x) <= 1e-8 * scale) {
+            x = (p != 0.0 && inside) ? newton : x;
+            return true;
+        }
+        const double next = (inside && std::abs(p) <= 0.5 * previous_residual) ? newton : middle;
+        const bool finished = std::abs(next - x) <= 1e-15 * scale || hi - lo <= 1e-15 * scale;
+        previous_residual = std::abs(p);
+        x = next;
+        return finished;
+    }
+};
+
+// Refines the root in every bracket to the accuracy of double arithmetic. For high degrees all
+// brackets advance in lockstep, so that their Horner passes interleave instead of waiting on each
+// other's multiply latency; for low degrees that bookkeeping costs more than the latency it hides.
 void refine_roots(const double *c, int degree, const Bracket *brackets, int n, double *roots) {
-    constexpr double kEpsilon = 2.220446049250313e-16;
+    constexpr int kMaxIterations = 100;
+    if (degree <= 7) {
+        for (int r = 0; r < n; ++r) {
+            RootRefinement root = RootRefinement::start(brackets[r]);
+            for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+                // p, p' and the rounding bound by one Horner pass (the lockstep loop below, for one x)
+                double value = c[degree], derivative = 0.0, bound = std::abs(c[degree]);
+                for (int k = degree - 1; k >= 0; --k) {
+                    derivative = derivative * root.x + value;
+                    value = value * root.x + c[k];
+                    bound = bound * std::abs(root.x) + std::abs(c[k]);
+                }
+                if (root.step(value, derivative, bound)) break;
+            }
+            roots[r] = root.x;
+        }
+        return;
+    }
     // Slots 0..active-1 hold the brackets still refining; a finished one is replaced by the last.
-    double lo[kMaxPolynomialDegree], hi[kMaxPolynomialDegree], p_lo[kMaxPolynomialDegree];
-    double x[kMaxPolynomialDegree], previous_residual[kMaxPolynomialDegree];
+    RootRefinement refining[kMaxPolynomialDegree];
     int root_index[kMaxPolynomialDegree];
     for (int r = 0; r < n; ++r) {
-        const Bracket &b = brackets[r];
-        lo[r] = b.lo;
-        hi[r] = b.hi;
-        p_lo[r] = b.p_lo;
-        x[r] = b.lo - b.p_lo * (b.hi - b.lo) / (b.p_hi - b.p_lo);
-        if (!(x[r] > b.lo && x[r] < b.hi)) x[r] = 0.5 * (b.lo + b.hi);
-        previous_residual[r] = std::numeric_limits<double>::infinity();
+        refining[r] = RootRefinement::start(brackets[r]);
         root_index[r] = r;
     }
     int active = n;
-    for (int iteration = 0; iteration < 100 && active > 0; ++iteration) {
-        double value[kMaxPolynomialDegree], derivative[kMaxPolynomialDegree], bound[kMaxPolynomialDegree];
+    for (int iteration = 0; iteration < kMaxIterations && active > 0; ++iteration) {
+        double x[kMaxPolynomialDegree], value[kMaxPolynomialDegree], derivative[kMaxPolynomialDegree];
+        double bound[kMaxPolynomialDegree];
         for (int r = 0; r < active; ++r) {
+            x[r] = refining[r].x;
             value[r] = c[degree];
             derivative[r] = 0.0;
             bound[r] = std::abs(c[degree]);
@@ -64,39 +108,14 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
                 bound[r] = bound[r] * std::abs(x[r]) + std::abs(c[k]);
             }
         for (int r = active - 1; r >= 0; --r) {
-            const double p = value[r];
-            const bool below = (p < 0.0) == (p_lo[r] < 0.0);
-            lo[r] = below ? x[r] : lo[r];
-            p_lo[r] = below ? p : p_lo[r];
-            hi[r] = below ? hi[r] : x[r];
-            const double newton = x[r] - p / derivative[r], middle = 0.5 * (lo[r] + hi[r]);
-            const bool inside = newton > lo[r] && newton < hi[r];
-            const double resolution = 1e-15 * std::max(std::abs(x[r]), 1e-2);
-            double next;
-            bool finished;
-            if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound[r] ||
-                std::abs(newton - x[r]) <= 1e-8 * std::max(std::abs(x[r]), 1e-2)) {
-                next = (p != 0.0 && inside) ? newton : x[r];
-                finished = true;
-            } else {
-                next = (inside && std::abs(p) <= 0.5 * previous_residual[r]) ? newton : middle;
-                finished = std::abs(next - x[r]) <= resolution || hi[r] - lo[r] <= resolution;
-            }
-            previous_residual[r] = std::abs(p);
-            x[r] = next;
-            if (finished) {
-                roots[root_index[r]] = next;
-                --active;
-                lo[r] = lo[active];
-                hi[r] = hi[active];
-                p_lo[r] = p_lo[active];
-                x[r] = x[active];
-                previous_residual[r] = previous_residual[active];
-                root_index[r] = root_index[active];
-            }
+            if (!refining[r].step(value[r], derivative[r], bound[r])) continue;
+            roots[root_index[r]] = refining[r].x;
+            --active;
+            refining[r] = refining[active];
+            root_index[r] = root_index[active];
         }
     }
-    for (int r = 0; r < active; ++r) roots[root_index[r]] = x[r];
+    for (int r = 0; r < active; ++r) roots[root_index[r]] = refining[r].x;
 }
 
 // The Sturm chain p_0 = p, p_1 = p', p_{k+1} = -rem(p_{k-1}, p_k): the number of its sign
