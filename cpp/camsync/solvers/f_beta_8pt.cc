@@ -12,10 +12,12 @@
 namespace camsync {
 namespace {
 
-// c += scale * a * b for polynomials a (degree da) and b (degree db).
-void multiply_add(const double *a, int da, const double *b, int db, double scale, double *c) {
-    for (int i = 0; i <= da; ++i)
-        for (int j = 0; j <= db; ++j) c[i + j] += scale * a[i] * b[j];
+// c += scale * a * b for polynomials a (degree DA) and b (degree DB); the degrees are template
+// arguments so that the products unroll.
+template <int DA, int DB>
+void multiply_add(const double *a, const double *b, double scale, double *c) {
+    for (int i = 0; i <= DA; ++i)
+        for (int j = 0; j <= DB; ++j) c[i + j] += scale * a[i] * b[j];
 }
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
@@ -143,11 +145,11 @@ int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
     double cross[3][11] = {};
     for (int m = 0; m < 3; ++m) {
         const int a = (m + 1) % 3, b = (m + 2) % 3;
-        multiply_add(g[a], 5, g[3 + b], 5, 1.0, cross[m]);
-        multiply_add(g[b], 5, g[3 + a], 5, -1.0, cross[m]);
+        multiply_add<5, 5>(g[a], g[3 + b], 1.0, cross[m]);
+        multiply_add<5, 5>(g[b], g[3 + a], -1.0, cross[m]);
     }
     double det[17] = {};
-    for (int m = 0; m < 3; ++m) multiply_add(h[m], 6, cross[m], 10, 1.0, det);
+    for (int m = 0; m < 3; ++m) multiply_add<6, 10>(h[m], cross[m], 1.0, det);
 
     double roots[16];
     const int n_roots = real_roots(det, 16, roots, root_finder);

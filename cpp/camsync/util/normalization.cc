@@ -44,8 +44,7 @@ Matrix3 times_normalization(const Matrix3 &M, const Normalization &n) {
 
 Matrix3 denormalize_fundamental(const Matrix3 &Fn, const Normalization &n1, const Normalization &n2) {
     // T2^T (Fn T1) = ((Fn T1)^T T2)^T.
-    const Matrix3 F = times_normalization(times_normalization(Fn, n1).transpose(), n2).transpose();
-    return F / F.norm();
+    return times_normalization(times_normalization(Fn, n1).transpose(), n2).transpose();
 }
 
 Matrix3 denormalize_homography(const Matrix3 &Hn, const Normalization &n1, const Normalization &n2) {
@@ -55,7 +54,7 @@ Matrix3 denormalize_homography(const Matrix3 &Hn, const Normalization &n1, const
     H.row(0) = G.row(0) / n2.scale + n2.center.x() * G.row(2);
     H.row(1) = G.row(1) / n2.scale + n2.center.y() * G.row(2);
     H.row(2) = G.row(2);
-    return H / H.norm();
+    return H;
 }
 
 }  // namespace camsync

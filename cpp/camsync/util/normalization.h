@@ -21,10 +21,11 @@ struct Normalization {
 // when the points have no spread, so that solvers can report "no solution" instead of dividing by 0.
 bool hartley_normalization(const Eigen::Vector2d *points, int n, Normalization *normalization);
 
-// Denormalize a fundamental matrix estimated on normalized points: F = T2^T Fn T1, unit Frobenius norm.
+// Denormalize a fundamental matrix estimated on normalized points: F = T2^T Fn T1 (up to scale:
+// the solvers hand it out through append_solution, which scales it to unit norm).
 Matrix3 denormalize_fundamental(const Matrix3 &Fn, const Normalization &n1, const Normalization &n2);
 
-// Denormalize a homography estimated on normalized points: H = T2^-1 Hn T1, unit Frobenius norm.
+// Denormalize a homography estimated on normalized points: H = T2^-1 Hn T1 (up to scale).
 Matrix3 denormalize_homography(const Matrix3 &Hn, const Normalization &n1, const Normalization &n2);
 
 }  // namespace camsync

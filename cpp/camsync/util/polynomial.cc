@@ -25,12 +25,13 @@ struct Bracket {
     double lo, hi, p_lo, p_hi;
 };
 
-// One root's refinement, a step per evaluation of p: Newton steps from the secant point, a
-// bisection instead whenever a step would leave the bracket or |p| fails to halve (Newton creeps
-// on high-degree polynomials far from a root). A root is done when |p| is down to its rounding
-// error (|p| <= eps/4 sum |c_k| |x|^k), or when the Newton step is below 1e-8 of x (after that
-// last step: Newton converges quadratically, so the step after it would be below the resolution
-// of doubles and only confirm the root), or when the bracket is below the resolution of x.
+// One root's refinement, a step per evaluation of p: Newton (or Halley) steps from the secant
+// point, a bisection instead whenever a step would leave the bracket or |p| fails to halve
+// (Newton creeps on high-degree polynomials far from a root). A root is done when |p| is down to
+// its rounding error (|p| <= eps/4 sum |c_k| |x|^k), or when the step is below 1e-8 of x (after
+// that last step: the convergence is quadratic or better, so the step after it would be below the
+// resolution of doubles and only confirm the root), or when the bracket is below the resolution
+// of x.
 struct RootRefinement {
     double lo, hi, p_lo, x, previous_residual;
 
@@ -40,14 +41,17 @@ struct RootRefinement {
         return {b.lo, b.hi, b.p_lo, x, std::numeric_limits<double>::infinity()};
     }
 
-    // Moves x on from p(x), p'(x) and the rounding bound sum |c_k| |x|^k; true when x is the root.
-    bool step(double p, double derivative, double bound) {
+    // Moves x on from p(x), p'(x), p''(x) / 2 and the rounding bound sum |c_k| |x|^k; true when x
+    // is the root. The step is Halley's, x - p p' / (p'^2 - p p'' / 2): Newton's when p'' is
+    // given as 0, one iteration fewer per root otherwise (cubic convergence).
+    bool step(double p, double derivative, double half_second, double bound) {
         constexpr double kEpsilon = 2.220446049250313e-16;
         const bool below = (p < 0.0) == (p_lo < 0.0);
         lo = below ? x : lo;
         p_lo = below ? p : p_lo;
         hi = below ? hi : x;
-        const double newton = x - p / derivative, middle = 0.5 * (lo + hi);
+        const double newton = x - p * derivative / (derivative * derivative - p * half_second);
+        const double middle = 0.5 * (lo + hi);
         const bool inside = newton > lo && newton < hi;
         const double scale = std::max(std::abs(x), 1e-2);
         if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound || std::abs(newton - x) <= 1e-8 * scale) {
@@ -71,14 +75,16 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
         for (int r = 0; r < n; ++r) {
             RootRefinement root = RootRefinement::start(brackets[r]);
             for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-                // p, p' and the rounding bound by one Horner pass (the lockstep loop below, for one x)
-                double value = c[degree], derivative = 0.0, bound = std::abs(c[degree]);
+                // p, p', p'' / 2 and the rounding bound by one Horner pass: the third chain is nearly
+                // free here, where the pass is bound by latency.
+                double value = c[degree], derivative = 0.0, half_second = 0.0, bound = std::abs(c[degree]);
                 for (int k = degree - 1; k >= 0; --k) {
+                    half_second = half_second * root.x + derivative;
                     derivative = derivative * root.x + value;
                     value = value * root.x + c[k];
                     bound = bound * std::abs(root.x) + std::abs(c[k]);
                 }
-                if (root.step(value, derivative, bound)) break;
+                if (root.step(value, derivative, half_second, bound)) break;
             }
             roots[r] = root.x;
         }
@@ -108,7 +114,7 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
                 bound[r] = bound[r] * std::abs(x[r]) + std::abs(c[k]);
             }
         for (int r = active - 1; r >= 0; --r) {
-            if (!refining[r].step(value[r], derivative[r], bound[r])) continue;
+            if (!refining[r].step(value[r], derivative[r], 0.0, bound[r])) continue;
             roots[root_index[r]] = refining[r].x;
             --active;
             refining[r] = refining[active];
@@ -132,12 +138,14 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
 // line, consistently.
 template <int kMembers>
 struct SturmChain {
-    double by_power[kMembers][kMembers] = {};
-    double reversed_by_power[kMembers][kMembers] = {};
+    double by_power[kMembers][kMembers];  // rows 0..degree: a member's powers above its degree are 0
+    double reversed_by_power[kMembers][kMembers];
     double odd_sign[kMembers];  // -1 for the members of odd degree: the sign of y^(n-m) for y < 0
     int degree, length = 0;
 
     SturmChain(const double *c, int degree_of_p) : degree(degree_of_p) {
+        for (int k = 0; k <= degree; ++k)
+            for (int m = 0; m < kMembers; ++m) by_power[k][m] = reversed_by_power[k][m] = 0.0;
         double buffers[2][kMaxPolynomialDegree + 1];
         double *previous = buffers[0], *current = buffers[1];
         for (int k = 0; k <= degree; ++k) previous[k] = c[k];
@@ -309,12 +317,6 @@ int chain_roots(const double *c, int degree, double *roots) {
 }
 
 }  // namespace
-
-double evaluate_polynomial(const double *c, int degree, double x) {
-    double value = c[degree];
-    for (int k = degree - 1; k >= 0; --k) value = value * x + c[k];
-    return value;
-}
 
 int real_roots(const double *c, int degree, double *roots) {
     degree = effective_degree(c, degree);

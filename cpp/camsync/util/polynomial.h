@@ -6,7 +6,12 @@ namespace camsync {
 // The highest degree any camsync solver produces (det F(beta) of the 8-point time-shift problem).
 constexpr int kMaxPolynomialDegree = 16;
 
-double evaluate_polynomial(const double *c, int degree, double x);
+// Horner's rule; inline, because the solvers evaluate short polynomials once per solution.
+inline double evaluate_polynomial(const double *c, int degree, double x) {
+    double value = c[degree];
+    for (int k = degree - 1; k >= 0; --k) value = value * x + c[k];
+    return value;
+}
 
 // Every real root of p, in increasing order, written to roots (room for `degree` values);
 // returns how many. Leading coefficients below 1e-14 of the largest one are dropped (their roots
