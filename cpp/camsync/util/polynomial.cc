@@ -206,6 +206,14 @@ struct SturmChain {
         return count_changes(values);
     }
 
+    // The same at y = 0: x = -infinity (negative) or +infinity, where the reversed members are
+    // the leading coefficients.
+    int sign_changes_at_infinity(bool negative) const {
+        double values[kMembers];
+        for (int m = 0; m < kMembers; ++m) values[m] = negative ? reversed_by_power[0][m] * odd_sign[m] : reversed_by_power[0][m];
+        return count_changes(values);
+    }
+
   private:
     void evaluate(const double (&table)[kMembers][kMembers], double x, double *values) const {
         // Fully unrolled over the members, so that the values stay in registers through the pass.
@@ -298,9 +306,8 @@ int chain_roots(const double *c, int degree, double *roots) {
     for (int k = 0; k <= degree; ++k) reversed[k] = c[degree - k];
     int n_inverse = 0;
     n_brackets = 0;
-    double unused;
-    const int at_minus_infinity = chain.sign_changes_reversed(0.0, true, &unused);
-    const int at_plus_infinity = chain.sign_changes_reversed(0.0, false, &unused);
+    const int at_minus_infinity = chain.sign_changes_at_infinity(true);
+    const int at_plus_infinity = chain.sign_changes_at_infinity(false);
     const double reversed_at_minus_one = degree % 2 == 0 ? p_minus : -p_minus;  // (-1)^n p(-1)
     isolate([&](double y, double *p) { return chain.sign_changes_reversed(y, true, p); },
             Interval{-1.0, -0.0, reversed_at_minus_one, reversed_at_zero, changes_minus, at_minus_infinity}, true,
