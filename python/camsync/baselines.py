@@ -37,14 +37,20 @@ class BaselineResult:
     steps: int = 1
 
 
+def _classical_ransac(cam1, cam2, model: str, rho: float, beta0: float, threshold: float, seed: int):
+    """The classical solver in RANSAC on the correspondences at beta0: (cam1, cam2, data, estimate)."""
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
+    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
+    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold,
+               seed=seed, max_iterations=2000)
+    return cam1, cam2, data, e
+
+
 def classical(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 0.0, threshold: float | None = None,
               seed: int = 0) -> BaselineResult:
     """"T": the classical solver in RANSAC at beta0, the shift unchanged."""
     model = check_model(model)
-    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
-    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0,
-               threshold=threshold or DEFAULT_THRESHOLD[model], seed=seed, max_iterations=2000)
+    e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold or DEFAULT_THRESHOLD[model], seed)[3]
     return BaselineResult(beta0, e.matrix, e.inlier_ratio)
 
 
@@ -59,10 +65,7 @@ def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
     """"T_beta-lin" (spline=False) or "T_beta-spl" (spline=True), initialised by "T" at beta0."""
     model = check_model(model)
     threshold = threshold or DEFAULT_THRESHOLD[model]
-    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
-    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold,
-               seed=seed, max_iterations=2000)
+    cam1, cam2, data, e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold, seed)
     if e.matrix is None:
         return BaselineResult(beta0, None, 0.0)
     r = refine(cam1, cam2, e.matrix, beta0, rho, _inlier_samples(cam1, data, e.inliers), model=model,
