@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // homogeneous()
 #include <Eigen/LU>  // inverse()
 #include <cmath>
 #include <utility>
