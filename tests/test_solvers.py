@@ -216,6 +216,19 @@ def test_f_beta_8pt_recovers_solutions_near_a_rank_drop_of_the_pencil():
         assert best_error(models, betas, p["model"], p["beta"]) < 1e-10, k
 
 
+def test_f_beta_8pt_returns_each_solution_once():
+    # Several roots of a cluster polish or recover to the same solution; it is handed out once, so
+    # there are never more than the 16 that det F(beta) allows (instance 3417 gave 49 before).
+    problems = _core.benchmark.problems("f_beta_8pt", "pixel", 4000, 1)
+    for k, p in enumerate(problems):
+        models, betas = solvers.f_beta_8pt(p["x1"], p["x2"], p["v"])
+        assert len(betas) <= 16, k
+        order = np.argsort(betas)
+        for i, j in zip(order[:-1], order[1:]):
+            same_model = min(np.linalg.norm(models[i] - models[j]), np.linalg.norm(models[i] + models[j])) <= 1e-8
+            assert not (abs(betas[i] - betas[j]) <= 1e-8 * (1 + abs(betas[j])) and same_model), k
+
+
 @pytest.mark.parametrize("scale", ["unit", "pixel"])
 def test_f_beta_8pt_failure_rate_within_target(scale):
     # The target: at most 0.1 % of noise-free instances without a solution within 1e-6.

@@ -22,6 +22,17 @@ void multiply_add(const double *a, const double *b, double scale, double *c) {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
+// append_solution, unless the lists already hold (model, beta) to 1e-8 (model up to sign): the
+// polish and the near-rank-drop recovery can reach one solution from several roots.
+bool append_new_solution(const Matrix3 &model, double beta, std::vector<Matrix3> *models, std::vector<double> *betas) {
+    const Matrix3 unit = model / model.norm();
+    for (size_t k = 0; k < betas->size(); ++k)
+        if (std::abs((*betas)[k] - beta) <= 1e-8 * (1.0 + std::abs(beta)) &&
+            std::min(((*models)[k] - unit).norm(), ((*models)[k] + unit).norm()) <= 1e-8)
+            return false;
+    return append_solution(model, beta, models, betas);
+}
+
 // F(beta) straight from the data (g: the unit null vector of P(beta), oriented along
 // `orientation`), more accurate than the cofactor polynomials near clustered roots.
 Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, const Vector6 &orientation) {
@@ -32,9 +43,11 @@ Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, con
 
 // F at a root of det F(beta). The polynomial's coefficients carry rounding errors that clustered
 // roots amplify; where the root's condition number says so, secant steps on det F(beta) evaluated
-// from the data (starting from the polynomial's slope) polish it. *unresolved is set when even
-// the polished root leaves det F clearly nonzero: the polynomial lacks the solution there
-// (recover_near_rank_drop).
+// from the data (starting from the polynomial's slope) polish it. *unresolved is set where the
+// polynomial may lack solutions (recover_near_rank_drop): when even the polished root leaves
+// det F clearly nonzero, or when the root's condition number is above 1e10. The second catches
+// clusters of solutions a fraction of a frame apart, where the polished root is one of them and
+// its neighbours are missing (it fires in ~3 % of calls).
 double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const double h[3][7], const double *det,
                    double beta, Matrix3 *F, bool *unresolved) {
     Vector6 orientation;
@@ -43,6 +56,7 @@ double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const
     for (int k = 16; k >= 1; --k) slope = slope * beta + k * det[k];
     for (int k = 16; k >= 0; --k) magnitude = magnitude * std::abs(beta) + std::abs(det[k]);
     *unresolved = false;
+    const double condition = magnitude / (std::abs(slope) * std::max(std::abs(beta), 1e-3));  // relative
     if (magnitude < 1e5 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
         *F << orientation(0), orientation(1), orientation(2), orientation(3), orientation(4), orientation(5),
             evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
@@ -63,7 +77,7 @@ double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const
         phi = phi_next;
         residual = std::abs(phi_next);
     }
-    *unresolved = !(residual <= 1e-13 * std::pow(F->norm(), 3));
+    *unresolved = !(residual <= 1e-13 * std::pow(F->norm(), 3)) || condition > 1e10;
     return beta;
 }
 
@@ -101,12 +115,14 @@ bool solve_jointly(const TimeShiftSystem<8> &system, double *beta, Vector6 *g) {
 // polynomial's roots around such a beta scatter by up to 1e-2 and can miss the solution (most of
 // the failures of the polynomial alone). There F is taken from P's two-dimensional near-null space
 // as in the 7-point solver (the real roots of a cubic) and refined by solve_jointly. Returns the
-// number of solutions added.
+// number of solutions added. The near-null space comes from the eigenvectors of P^T P: squaring
+// the condition number costs digits that solve_jointly restores, and it is several times cheaper
+// than an SVD.
 int recover_near_rank_drop(const TimeShiftSystem<8> &system, double beta, std::vector<Matrix3> *models,
                            std::vector<double> *betas) {
-    const Eigen::JacobiSVD<Eigen::Matrix<double, 5, 6>> svd(Eigen::Matrix<double, 5, 6>(system.P0 + beta * system.P1),
-                                                            Eigen::ComputeFullV);
-    const Vector6 a = svd.matrixV().col(4), b = svd.matrixV().col(5);
+    const Eigen::Matrix<double, 5, 6> P = system.P0 + beta * system.P1;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> gram(P.transpose() * P);
+    const Vector6 a = gram.eigenvectors().col(1), b = gram.eigenvectors().col(0);
     // det F(beta, b + t (a - b)) = 0 is a cubic in t.
     const Matrix3 Fb = system.fundamental(beta, b), D = system.fundamental(beta, a) - Fb;
     double cubic[4], roots[3];
@@ -117,8 +133,8 @@ int recover_near_rank_drop(const TimeShiftSystem<8> &system, double beta, std::v
         Vector6 g = (b + roots[k] * (a - b)).normalized();
         double root = beta;
         if (solve_jointly(system, &root, &g))
-            added += append_solution(denormalize_fundamental(system.fundamental(root, g), system.n1, system.n2),
-                                     root / system.v_scale, models, betas);
+            added += append_new_solution(denormalize_fundamental(system.fundamental(root, g), system.n1, system.n2),
+                                         root / system.v_scale, models, betas);
     }
     return added;
 }
@@ -158,7 +174,8 @@ int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::v
         Matrix3 Fn;
         bool unresolved = false;
         const double beta = polish_root(system, g, h, det, roots[r], &Fn, &unresolved);
-        n_solutions += append_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale, models, betas);
+        n_solutions += append_new_solution(denormalize_fundamental(Fn, system.n1, system.n2), beta / system.v_scale,
+                                           models, betas);
         if (unresolved) n_solutions += recover_near_rank_drop(system, beta, models, betas);
     }
     return n_solutions;

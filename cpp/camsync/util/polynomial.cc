@@ -25,9 +25,9 @@ struct Bracket {
     double lo, hi, p_lo, p_hi;
 };
 
-// One root's refinement, a step per evaluation of p: Newton (or Halley) steps from the secant
-// point, a bisection instead whenever a step would leave the bracket or |p| fails to halve
-// (Newton creeps on high-degree polynomials far from a root). A root is done when |p| is down to
+// One root's refinement, a step per evaluation of p: Halley steps from the secant point, a
+// bisection instead whenever a step would leave the bracket or |p| fails to halve (the steps
+// creep on high-degree polynomials far from a root). A root is done when |p| is down to
 // its rounding error (|p| <= eps/4 sum |c_k| |x|^k), or when the step is below 1e-8 of x (after
 // that last step: the convergence is quadratic or better, so the step after it would be below the
 // resolution of doubles and only confirm the root), or when the bracket is below the resolution
@@ -42,23 +42,23 @@ struct RootRefinement {
     }
 
     // Moves x on from p(x), p'(x), p''(x) / 2 and the rounding bound sum |c_k| |x|^k; true when x
-    // is the root. The step is Halley's, x - p p' / (p'^2 - p p'' / 2): Newton's when p'' is
-    // given as 0, one iteration fewer per root otherwise (cubic convergence).
+    // is the root. The step is Halley's, x - p p' / (p'^2 - p p'' / 2): cubic convergence, about
+    // one evaluation fewer per root than Newton's, for one more multiply-add per Horner step.
     bool step(double p, double derivative, double half_second, double bound) {
         constexpr double kEpsilon = 2.220446049250313e-16;
         const bool below = (p < 0.0) == (p_lo < 0.0);
         lo = below ? x : lo;
         p_lo = below ? p : p_lo;
         hi = below ? hi : x;
-        const double newton = x - p * derivative / (derivative * derivative - p * half_second);
+        const double halley = x - p * derivative / (derivative * derivative - p * half_second);
         const double middle = 0.5 * (lo + hi);
-        const bool inside = newton > lo && newton < hi;
+        const bool inside = halley > lo && halley < hi;
         const double scale = std::max(std::abs(x), 1e-2);
-        if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound || std::abs(newton - x) <= 1e-8 * scale) {
-            x = (p != 0.0 && inside) ? newton : x;
+        if (p == 0.0 || std::abs(p) <= 0.25 * kEpsilon * bound || std::abs(halley - x) <= 1e-8 * scale) {
+            x = (p != 0.0 && inside) ? halley : x;
             return true;
         }
-        const double next = (inside && std::abs(p) <= 0.5 * previous_residual) ? newton : middle;
+        const double next = (inside && std::abs(p) <= 0.5 * previous_residual) ? halley : middle;
         const bool finished = std::abs(next - x) <= 1e-15 * scale || hi - lo <= 1e-15 * scale;
         previous_residual = std::abs(p);
         x = next;
@@ -75,8 +75,8 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
         for (int r = 0; r < n; ++r) {
             RootRefinement root = RootRefinement::start(brackets[r]);
             for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-                // p, p', p'' / 2 and the rounding bound by one Horner pass: the third chain is nearly
-                // free here, where the pass is bound by latency.
+                // p, p', p'' / 2 and the rounding bound by one Horner pass (the lockstep loop below,
+                // for one x).
                 double value = c[degree], derivative = 0.0, half_second = 0.0, bound = std::abs(c[degree]);
                 for (int k = degree - 1; k >= 0; --k) {
                     half_second = half_second * root.x + derivative;
@@ -100,21 +100,23 @@ void refine_roots(const double *c, int degree, const Bracket *brackets, int n, d
     int active = n;
     for (int iteration = 0; iteration < kMaxIterations && active > 0; ++iteration) {
         double x[kMaxPolynomialDegree], value[kMaxPolynomialDegree], derivative[kMaxPolynomialDegree];
-        double bound[kMaxPolynomialDegree];
+        double bound[kMaxPolynomialDegree], half_second[kMaxPolynomialDegree];
         for (int r = 0; r < active; ++r) {
             x[r] = refining[r].x;
             value[r] = c[degree];
             derivative[r] = 0.0;
+            half_second[r] = 0.0;
             bound[r] = std::abs(c[degree]);
         }
         for (int k = degree - 1; k >= 0; --k)
             for (int r = 0; r < active; ++r) {
+                half_second[r] = half_second[r] * x[r] + derivative[r];
                 derivative[r] = derivative[r] * x[r] + value[r];
                 value[r] = value[r] * x[r] + c[k];
                 bound[r] = bound[r] * std::abs(x[r]) + std::abs(c[k]);
             }
         for (int r = active - 1; r >= 0; --r) {
-            if (!refining[r].step(value[r], derivative[r], 0.0, bound[r])) continue;
+            if (!refining[r].step(value[r], derivative[r], half_second[r], bound[r])) continue;
             roots[root_index[r]] = refining[r].x;
             --active;
             refining[r] = refining[active];

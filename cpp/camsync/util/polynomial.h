@@ -17,8 +17,8 @@ inline double evaluate_polynomial(const double *c, int degree, double x) {
 // returns how many. Leading coefficients below 1e-14 of the largest one are dropped (their roots
 // are huge and mean nothing here). A zero or non-finite polynomial has none.
 //
-// Method: one Sturm chain isolates the roots by bisection, then a bracketed Newton (degree > 7)
-// or Halley iteration converges. Roots in [-1, 1] come from p itself, the others from the
+// Method: one Sturm chain isolates the roots by bisection, then a bracketed Halley iteration
+// converges. Roots in [-1, 1] come from p itself, the others from the
 // reversed polynomial x^n p(1 / x) on [-1, 1] (the chain read through its reversed members), so
 // that every evaluation stays in range and every bracket is short.
 int real_roots(const double *c, int degree, double *roots);
