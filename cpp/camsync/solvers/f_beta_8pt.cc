@@ -47,7 +47,7 @@ Matrix3 fundamental_from_data(const TimeShiftSystem<8> &system, double beta, con
 // polynomial may lack solutions (recover_near_rank_drop): when even the polished root leaves
 // det F clearly nonzero, or when the root's condition number is above 1e10. The second catches
 // clusters of solutions a fraction of a frame apart, where the polished root is one of them and
-// its neighbours are missing (it fires in ~3 % of calls).
+// its neighbours are missing (it fires about 0.03 times per call).
 double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const double h[3][7], const double *det,
                    double beta, Matrix3 *F, bool *unresolved) {
     Vector6 orientation;
