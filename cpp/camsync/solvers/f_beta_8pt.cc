@@ -56,8 +56,9 @@ double polish_root(const TimeShiftSystem<8> &system, const double g[6][6], const
     for (int k = 16; k >= 1; --k) slope = slope * beta + k * det[k];
     for (int k = 16; k >= 0; --k) magnitude = magnitude * std::abs(beta) + std::abs(det[k]);
     *unresolved = false;
-    const double condition = magnitude / (std::abs(slope) * std::max(std::abs(beta), 1e-3));  // relative
-    if (magnitude < 1e5 * std::abs(slope) * std::max(std::abs(beta), 1e-3)) {
+    // The root's relative condition number (infinite, or NaN for a zero polynomial, where slope is 0).
+    const double condition = magnitude / (std::abs(slope) * std::max(std::abs(beta), 1e-3));
+    if (condition < 1e5) {
         *F << orientation(0), orientation(1), orientation(2), orientation(3), orientation(4), orientation(5),
             evaluate_polynomial(h[0], 6, beta), evaluate_polynomial(h[1], 6, beta), evaluate_polynomial(h[2], 6, beta);
         return beta;
