@@ -18,8 +18,9 @@ namespace camsync {
 // of a 5x6 pencil (degree-5 cofactors), the third row has degree 6, and det F(beta) is one
 // polynomial of degree 16 whose real roots are the solutions (root_finder: see polynomial.h).
 // Where the pencil is close to rank 4 the polynomial's roots scatter; beside a root that stays off
-// after polishing come the solutions from the pencil's near-null space, refined by Newton's method
-// on the joint system in (F, beta).
+// after polishing, or whose condition number is above 1e10, come the solutions from the pencil's
+// near-null space, refined by Newton's method on the joint system in (F, beta). Each solution is
+// handed out once.
 int f_beta_8pt(const Points2D &x1, const Points2D &x2, const Points2D &v, std::vector<Matrix3> *models,
                std::vector<double> *betas, RootFinder root_finder = RootFinder::kBracketing);
 

@@ -203,20 +203,26 @@ struct SturmChain {
         double values[kMembers];
         evaluate(reversed_by_power, y, values);
         *reversed_p = values[0];
-        if (negative)
-            for (int m = 0; m < kMembers; ++m) values[m] *= odd_sign[m];
-        return count_changes(values);
+        return count_reversed_changes(values, negative);
     }
 
     // The same at y = 0: x = -infinity (negative) or +infinity, where the reversed members are
     // the leading coefficients.
     int sign_changes_at_infinity(bool negative) const {
         double values[kMembers];
-        for (int m = 0; m < kMembers; ++m) values[m] = negative ? reversed_by_power[0][m] * odd_sign[m] : reversed_by_power[0][m];
-        return count_changes(values);
+        for (int m = 0; m < kMembers; ++m) values[m] = reversed_by_power[0][m];
+        return count_reversed_changes(values, negative);
     }
 
   private:
+    // Sign changes of the chain from its reversed members' values: for y < 0 the members of odd
+    // degree change sign (y^(n-m) < 0).
+    int count_reversed_changes(double *values, bool negative) const {
+        if (negative)
+            for (int m = 0; m < kMembers; ++m) values[m] *= odd_sign[m];
+        return count_changes(values);
+    }
+
     void evaluate(const double (&table)[kMembers][kMembers], double x, double *values) const {
         // Fully unrolled over the members, so that the values stay in registers through the pass.
 #pragma GCC unroll 32
