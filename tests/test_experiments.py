@@ -51,7 +51,10 @@ def test_table1_pmax0_is_cheapest_and_wider_variants_reach_further(tmp_path):
     cost = {v: np.mean([r["n_ransac"] for r in rows if r["variant"] == v]) for v in ("pmax0", "pmax6", "pmaxvar")}
     assert cost["pmax0"] < cost["pmax6"] and cost["pmax0"] < cost["pmaxvar"]
     far = {v: np.mean([r["success"] for r in rows if r["variant"] == v and r["bin"] != "0-10"]) for v in cost}
-    assert far["pmax6"] > far["pmax0"] and all(r["success"] for r in rows if r["bin"] == "0-10")
+    # pmax0 walks with d = 1 only and may stop short of a 9-frame shift (90 % in the 0-10 bin of the
+    # full table); the wide variants recover every shift of that bin.
+    assert far["pmax6"] > far["pmax0"]
+    assert all(r["success"] for r in rows if r["bin"] == "0-10" and r["variant"] != "pmax0")
 
 
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")

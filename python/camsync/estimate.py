@@ -52,12 +52,13 @@ def check_solver(model: str, solver: str | None) -> str:
 
 
 def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
-           seed: int, error: str | None = None, max_iterations: int = 500, local_optimization: bool = True) -> Estimate:
+           seed: int, error: str | None = None, max_iterations: int = 500, confidence: float = 0.9999,
+           local_optimization: bool = True) -> Estimate:
     """One RANSAC on prepared correspondences (the path every higher level takes)."""
     if len(data) == 0:
         return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
     r = _core.ransac(data.x1, data.u, data.v, solver, error=error or DEFAULT_ERROR[model],
-                     threshold=threshold, max_iterations=max_iterations, seed=seed,
+                     threshold=threshold, max_iterations=max_iterations, confidence=confidence, seed=seed,
                      local_optimization=local_optimization)
     return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
                     len(data), r["iterations"], r["score"], d)

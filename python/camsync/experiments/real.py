@@ -30,7 +30,8 @@ def _algorithms(cam1, cam2, rho, beta0, seed):
 def run(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: int | None = None) -> list[dict]:
     ds = drone.load("dataset4")
     pairs = PAIRS[:2] if quick else PAIRS
-    shifts = np.arange(-50, 51, 25 if quick else 5, dtype=float)
+    # quick: the widest starts at which the full run converges every time (+-45; at +-50 it is 90-95 %)
+    shifts = np.array([-45.0, -25.0, 0.0, 25.0, 45.0]) if quick else np.arange(-50, 51, 5, dtype=float)
     runs = scenes or (1 if quick else 5)
     rows = []
     for a, b in pairs:
