@@ -18,7 +18,7 @@ import numpy as np
 from .estimate import DEFAULT_ERROR, Estimate, errors, ransac
 from .evidence import MIN_SPEED, Evidence, evidence, time_step
 from .timescale import refine_timescale
-from .tracks import Tracks, Trajectory, correspondences, running_median
+from .tracks import Correspondences, Tracks, Trajectory, correspondences, running_median
 
 # Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
 # trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
@@ -28,7 +28,18 @@ MAX_CHORD_DEVIATION = 10.0
 ROUND1_ITERATIONS = 40
 ROUND1_CORRESPONDENCES = 300
 ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
-ROUND2_CANDIDATES = 8
+# Round 1 fits each candidate on its whole overlap, and again on the overlap's central quarter: a
+# nominal time scale that is off drifts the shift along the overlap (0.2 % over 3000 frames: 6
+# frames), and one shift then fits only a narrow band of a long overlap, too few inliers to rank
+# the right candidate above the noise. The quarter holds one shift; its best few candidates join
+# round 2 (where the time scale is refined) beside the best of the whole-overlap ranking, which
+# stays as it is: the quarter's evidence is noisier.
+ROUND1_WINDOWS = (1.0, 0.25)
+ROUND2_CENTRAL_CANDIDATES = 4
+WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed + k * WINDOW_SEEDS
+# Round 1's evidence is a noisy ranking: on dataset2 pair 0-1 the right candidate ranks below 8th
+# in some seeds (18 of 18 seeds right with 12, 16 of 18 with 8).
+ROUND2_CANDIDATES = 12
 ROUND2_ITERATIONS = 300
 ROUND2_CORRESPONDENCES = 1000
 MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
@@ -49,13 +60,15 @@ class Candidate:
     n_overlap: int
     estimate: Estimate | None = None
     evidence_detail: Evidence | None = None  # round 2: inliers that depend on time
+    n_ransac: int = 0  # RANSACs run for this candidate
 
 
 @dataclass
 class SearchResult:
     best: Candidate | None
     runner_up: Candidate | None  # the best confirmed candidate far from the best
-    scan: list[Candidate]  # round 1, every candidate
+    scan: list[Candidate]  # round 1, every candidate, fitted on its whole overlap
+    scan_central: list[Candidate]  # round 1 on the central quarter of each candidate's overlap
     confirmed: list[Candidate]  # round 2
     d: float
     n_ransac: int
@@ -105,22 +118,43 @@ def shift_range(cam1: Tracks, trajectory: list[Trajectory], rho: float) -> tuple
     return first2 - rho * last1, last2 - rho * first1
 
 
-def _evaluate(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed, iterations, max_rows,
-              min_overlap, stride=1, local_optimization=False) -> Candidate:
-    """One candidate's RANSAC; cam1 may be thinned to every stride-th sample, which counts stride times."""
+def central_rows(data: Correspondences, share: float) -> Correspondences:
+    """The rows of the central share of the data's camera-1 frames."""
+    if share >= 1.0:
+        return data
+    order = np.argsort(data.frames, kind="stable")
+    keep = max(1, int(share * len(data)))
+    start = (len(data) - keep) // 2
+    return data.rows(np.sort(order[start:start + keep]))
+
+
+def _evaluate_windows(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed, iterations, max_rows,
+                      min_overlap, stride=1, windows=(1.0,), local_optimization=False) -> list[Candidate]:
+    """One candidate per share in windows: a RANSAC on that central share of the overlap, its
+    evidence scaled to the whole overlap. cam1 may be thinned to every stride-th sample, which
+    counts stride times."""
     data = correspondences(cam1, trajectory, beta0, rho, d, central=True)
     # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
     data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
     n_overlap = len(data) * stride
+    candidates = [Candidate(beta0, rho, beta0, 0.0, n_overlap) for _ in windows]
     if n_overlap < min_overlap:
-        return Candidate(beta0, rho, beta0, 0.0, n_overlap)
-    sample = data.subset(max_rows)
-    e = ransac(sample, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
-               seed=seed, max_iterations=iterations, local_optimization=local_optimization)
-    # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
-    if e.matrix is None or abs(e.dbeta) > REACH * abs(d):
-        return Candidate(beta0, rho, beta0, 0.0, n_overlap)
-    return Candidate(beta0, rho, e.beta, _time_dependent_share(sample, e, model, threshold, d) * n_overlap, n_overlap, e)
+        return candidates
+    for k, (window, c) in enumerate(zip(windows, candidates)):
+        sample = central_rows(data, window).subset(max_rows)
+        e = ransac(sample, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
+                   seed=seed + k * WINDOW_SEEDS, max_iterations=iterations, local_optimization=local_optimization)
+        c.n_ransac = 1
+        # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
+        if e.matrix is not None and abs(e.dbeta) <= REACH * abs(d):
+            c.beta, c.estimate = e.beta, e
+            c.evidence = _time_dependent_share(sample, e, model, threshold, d) * n_overlap
+    return candidates
+
+
+def _evaluate(cam1, trajectory, **kwargs) -> Candidate:
+    """One candidate's RANSAC on its whole overlap."""
+    return _evaluate_windows(cam1, trajectory, **kwargs)[0]
 
 
 def _time_dependent_share(sample, e: Estimate, model: str, threshold: float, d: float) -> float:
@@ -174,7 +208,8 @@ def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: st
     # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
     stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
     thinned = cam1.every(stride)
-    scan, n_ransac = [], 0
+    scan, scan_central, n_ransac = [], [], 0
+    drawn = 0  # seed offset: advances with every whole-overlap candidate that found a model
     grids = []
     for rho in rhos:
         low, high = shift_range(cam1, trajectory, rho)
@@ -182,10 +217,14 @@ def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: st
     total = sum(len(g) for _, g in grids)
     for rho, grid in grids:
         for beta0 in grid:
-            scan.append(_evaluate(thinned, trajectory, beta0=float(beta0), rho=rho, d=d, seed=seed + n_ransac,
-                                  iterations=ROUND1_ITERATIONS, max_rows=ROUND1_CORRESPONDENCES,
-                                  min_overlap=min_overlap, stride=stride, **common))
-            n_ransac += scan[-1].estimate is not None
+            whole, central = _evaluate_windows(thinned, trajectory, beta0=float(beta0), rho=rho, d=d,
+                                               seed=seed + drawn, iterations=ROUND1_ITERATIONS,
+                                               max_rows=ROUND1_CORRESPONDENCES, min_overlap=min_overlap,
+                                               stride=stride, windows=ROUND1_WINDOWS, **common)
+            scan.append(whole)
+            scan_central.append(central)
+            n_ransac += whole.n_ransac + central.n_ransac
+            drawn += whole.estimate is not None
             if progress is not None:
                 progress(len(scan), total)
     # Round 2: the best few distinct candidates, confirmed one by one.
@@ -195,19 +234,21 @@ def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: st
         return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
 
     shortlist = []
-    for c in sorted(scan, key=lambda c: -c.evidence):
-        if c.evidence <= 0 or len(shortlist) == ROUND2_CANDIDATES:
-            break
-        if all(far_apart(c, s) for s in shortlist):
-            shortlist.append(c)
+    for ranking, size in ((scan, ROUND2_CANDIDATES), (scan_central, ROUND2_CANDIDATES + ROUND2_CENTRAL_CANDIDATES)):
+        for c in sorted(ranking, key=lambda c: -c.evidence):
+            if c.evidence <= 0 or len(shortlist) == size:
+                break
+            if all(far_apart(c, s) for s in shortlist):
+                shortlist.append(c)
     confirmed = []
     for c in shortlist:
-        c = _confirm(cam1, trajectory, c, d=d, min_overlap=min_overlap, seed=seed + n_ransac, **common)
+        c = _confirm(cam1, trajectory, c, d=d, min_overlap=min_overlap, seed=seed + drawn, **common)
         n_ransac += 3
+        drawn += 3
         confirmed.append(c)
     confirmed.sort(key=lambda c: -c.evidence)
     best = confirmed[0] if confirmed and confirmed[0].evidence > 0 else None
     runner_up = None
     if best is not None:
         runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
-    return SearchResult(best, runner_up, scan, confirmed, d, n_ransac)
+    return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac)
