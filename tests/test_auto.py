@@ -37,6 +37,21 @@ def test_a_wrong_nominal_rho_is_refined():
     assert np.abs(result.mapping([0, 1500, 2999]) - (1.002 * np.array([0, 1500, 2999]) + 17.2)).max() < 0.1
 
 
+# A nominal rho 0.2-0.3 % off drifts 4-6 frames over the overlap: one shift fits only a narrow band
+# of it. Measured on these scenes: the search before the central-window round 1 found 3 of the 6.
+DRIFTING = [(1.002, 17.2, 2000), (0.997, -8.2, 2000), (1.003, 40.7, 1500), (0.998, -25.5, 2500),
+            (1.0025, 3.3, 2000), (0.9975, 11.9, 2000)]
+
+
+@pytest.mark.parametrize("rho,beta,n", DRIFTING)
+def test_a_drifting_nominal_rho_is_found_and_refined(rho, beta, n):
+    scene = make_scene(n, beta=beta, rho=rho, seed=int(1000 * abs(rho - 1)) + n)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=3)
+    frames = np.array([0, n / 2, n - 1])
+    assert result.reliable, result.reasons
+    assert np.abs(result.mapping(frames) - (rho * frames + beta)).max() < 0.25
+
+
 def test_unknown_rho_is_found_among_the_common_frame_rate_ratios():
     assert all(any(abs(r - target) < 1e-3 for r in common_ratios()) for target in (0.5, 25 / 30, 1.0, 2.0, 0.8))
     scene = make_scene(1200, beta=-12.6, rho=0.5, seed=7)  # 60 fps -> 30 fps, nothing said
