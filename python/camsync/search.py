@@ -3,8 +3,9 @@
 A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
 d away, as long as camera 2's trajectory is close to a line over d frames. The search picks the
 largest such d from the data (scan_distance), tries candidates about d apart over every shift that
-leaves enough overlap, each with a short RANSAC (round 1), and confirms the best few with longer
-RANSACs at a finer linearisation (round 2). Candidates are ranked by evidence: the estimated
+leaves enough overlap, each with a short RANSAC on its whole overlap and one on the overlap's
+central quarter (round 1), and confirms the best few of both rankings with longer RANSACs at a
+finer linearisation, the time scale refined (round 2). Candidates are ranked by evidence: the estimated
 number of inliers over the whole overlap, never by an inlier ratio, which means nothing on a tiny
 overlap. Cost: O(range / d) short RANSACs, against O(range) for an exhaustive search.
 """
