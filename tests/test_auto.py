@@ -38,14 +38,14 @@ def test_a_wrong_nominal_rho_is_refined():
 
 
 # A nominal rho 0.2-0.3 % off drifts 4-6 frames over the overlap: one shift fits only a narrow band
-# of it. Measured on these scenes: the search before the central-window round 1 found 3 of the 6.
-DRIFTING = [(1.002, 17.2, 2000), (0.997, -8.2, 2000), (1.003, 40.7, 1500), (0.998, -25.5, 2500),
-            (1.0025, 3.3, 2000), (0.9975, 11.9, 2000)]
+# of it. Measured on these scenes: the search before the central-window round 1 found 4 of the 6.
+DRIFTING = [(1.002, 17.2, 2000, 61), (0.997, -8.2, 2000, 62), (1.003, 40.7, 1500, 63),
+            (0.998, -25.5, 2500, 64), (1.0025, 3.3, 2000, 65), (0.9975, 11.9, 2000, 66)]
 
 
-@pytest.mark.parametrize("rho,beta,n", DRIFTING)
-def test_a_drifting_nominal_rho_is_found_and_refined(rho, beta, n):
-    scene = make_scene(n, beta=beta, rho=rho, seed=int(1000 * abs(rho - 1)) + n)
+@pytest.mark.parametrize("rho,beta,n,seed", DRIFTING)
+def test_a_drifting_nominal_rho_is_found_and_refined(rho, beta, n, seed):
+    scene = make_scene(n, beta=beta, rho=rho, seed=seed)
     result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=3)
     frames = np.array([0, n / 2, n - 1])
     assert result.reliable, result.reasons
