@@ -3,7 +3,8 @@
     python benchmark/walk.py [--scenes 100] [--samples 10000] [--min-shift 0] [--max-shift 40] [--outliers 0.1]
                              [--settings 500:0.9999 200:0.99]
 
-Each setting is ITERATIONS:CONFIDENCE of every RANSAC of the walk (camsync.iterative). The same
+Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (camsync.iterative;
+SIGMAS: the early-rejection test of the scoring, default the walk's). The same
 synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are walked with each setting in
 turn, in one run; success = the walk ends within 1 frame of the truth (the paper's Table 1).
 """
@@ -16,14 +17,14 @@ import time
 import numpy as np
 
 from camsync.estimate import DEFAULT_THRESHOLD
-from camsync.iterative import iterative_sync
+from camsync.iterative import WALK_REJECTION_SIGMAS, iterative_sync
 from camsync.synthetic import make_scene
 from camsync.tracks import trajectories
 
 
-def setting(text: str) -> tuple[int, float]:
-    iterations, confidence = text.split(":")
-    return int(iterations), float(confidence)
+def setting(text: str) -> tuple[int, float, float]:
+    iterations, confidence, *sigmas = text.split(":")
+    return int(iterations), float(confidence), float(sigmas[0]) if sigmas else WALK_REJECTION_SIGMAS
 
 
 def main() -> None:
@@ -34,25 +35,26 @@ def main() -> None:
     parser.add_argument("--max-shift", type=float, default=40.0)
     parser.add_argument("--outliers", type=float, default=0.1, help="gross outlier share per camera")
     parser.add_argument("--solver", default="f_beta_8pt")
-    parser.add_argument("--settings", nargs="+", type=setting, default=[(500, 0.9999), (200, 0.99)])
+    parser.add_argument("--settings", nargs="+", type=setting,
+                        default=[setting("500:0.9999"), setting("200:0.99")])
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     shifts = rng.uniform(args.min_shift, args.max_shift, args.scenes) * rng.choice([-1, 1], args.scenes)
     scenes = [make_scene(args.samples, beta=float(b), outlier_ratio=args.outliers, seed=100 + k) for k, b in enumerate(shifts)]
     print(f"{args.scenes} scenes, {args.samples} samples, {args.min_shift:g} <= |shift| <= {args.max_shift:g}, "
           f"{100 * args.outliers:g} % outliers, {args.solver}")
-    print(f"{'iterations':>10}{'confidence':>12}{'success':>9}{'median ms':>11}{'RANSACs':>9}")
-    for iterations, confidence in args.settings:
+    print(f"{'iterations':>10}{'confidence':>12}{'sigmas':>8}{'success':>9}{'median ms':>11}{'RANSACs':>9}")
+    for iterations, confidence, sigmas in args.settings:
         ok, seconds, ransacs = [], [], []
         for k, scene in enumerate(scenes):
             start = time.perf_counter()
             walk = iterative_sync(scene.cam1, trajectories(scene.cam2), model="F", solver=args.solver, rho=1.0,
                                   beta0=0.0, p_min=0, p_max=6, k_max=50, threshold=DEFAULT_THRESHOLD["F"], seed=k,
-                                  max_iterations=iterations, confidence=confidence)
+                                  max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas)
             seconds.append(time.perf_counter() - start)
             ok.append(abs(walk.beta - scene.beta) < 1.0)
             ransacs.append(walk.n_ransac)
-        print(f"{iterations:>10}{confidence:>12g}{100 * np.mean(ok):>8.0f}%{1e3 * np.median(seconds):>11.0f}"
+        print(f"{iterations:>10}{confidence:>12g}{sigmas:>8g}{100 * np.mean(ok):>8.0f}%{1e3 * np.median(seconds):>11.0f}"
               f"{np.median(ransacs):>9.0f}")
 
 

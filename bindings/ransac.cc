@@ -49,12 +49,13 @@ void bind_ransac(nb::module_ &m) {
         "ransac",
         [](const InputArray &x1, const InputArray &u, const InputArray &v, const std::string &solver_name,
            const std::string &error_name, double threshold, int max_iterations, int min_iterations, double confidence,
-           std::uint64_t seed, bool local_optimization) {
+           std::uint64_t seed, bool local_optimization, double rejection_sigmas) {
             const MinimalSolver solver = parse_solver(solver_name);
             const ErrorMetric metric = parse_error(error_name, solver);
             if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
             if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
             if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+            if (!(rejection_sigmas > 0.0)) throw nb::value_error("rejection_sigmas must be positive");
             Correspondences data{to_points(x1, "x1", 0, false), to_points(u, "u", 0, false), to_points(v, "v", 0, false)};
             check_same_length(data.x1, data.u, &data.v);
             RansacOptions options;
@@ -64,6 +65,7 @@ void bind_ransac(nb::module_ &m) {
             options.confidence = confidence;
             options.seed = seed;
             options.local_optimization = local_optimization;
+            options.rejection_sigmas = rejection_sigmas;
             TimedModel model;
             std::vector<char> mask;
             RansacStats stats;
@@ -85,7 +87,8 @@ void bind_ransac(nb::module_ &m) {
         },
         nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error"),
         nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
-        nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true);
+        nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true,
+        nb::arg("rejection_sigmas") = 3.0);
 
     m.def(
         "errors",

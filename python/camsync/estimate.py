@@ -53,13 +53,13 @@ def check_solver(model: str, solver: str | None) -> str:
 
 def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
            seed: int, error: str | None = None, max_iterations: int = 500, confidence: float = 0.9999,
-           local_optimization: bool = True) -> Estimate:
+           local_optimization: bool = True, rejection_sigmas: float = 3.0) -> Estimate:
     """One RANSAC on prepared correspondences (the path every higher level takes)."""
     if len(data) == 0:
         return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
     r = _core.ransac(data.x1, data.u, data.v, solver, error=error or DEFAULT_ERROR[model],
                      threshold=threshold, max_iterations=max_iterations, confidence=confidence, seed=seed,
-                     local_optimization=local_optimization)
+                     local_optimization=local_optimization, rejection_sigmas=rejection_sigmas)
     return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
                     len(data), r["iterations"], r["score"], d)
 

@@ -23,14 +23,16 @@ VARIANTS = {
 }
 
 # The walk's RANSACs give an inlier count and a step, not the final model. Far from the true shift
-# (5 % inliers) every one runs to its cap, so the cap sets the walk's time. `python
-# benchmark/walk.py` (the same scenes walked with each setting; 10k samples): 500 iterations at
-# 0.9999 confidence against 200 at 0.99 recover 67 against 65 % of 100 scenes with |shift| <= 40,
-# 38 against 44 % of 50 with 40-50, 60 against 58 % of 50 with 30 % outliers, and 200 takes
-# 0.43-0.49 of the time. On the drone recordings (`camsync experiments real`) both converge in
+# (5 % inliers) every one runs to its cap and scores models about as poor as the best, so the cap
+# and the early-rejection test of the scoring set the walk's time. `python benchmark/walk.py` (the
+# same scenes walked with each setting; 10k samples): 500 iterations at 0.9999 confidence with
+# 3-sigma rejection against 200 at 0.99 with 2 sigmas recover 67 against 66 % of 100 scenes with
+# |shift| <= 40, 38 against 44 % of 50 with 40-50, 60 against 62 % of 50 with 30 % outliers, in
+# 0.34-0.36 of the time. On the drone recordings (`camsync experiments real`) both converge in
 # 418 of 420 runs, and Table 1 is the same within its noise.
 WALK_ITERATIONS = 200
 WALK_CONFIDENCE = 0.99
+WALK_REJECTION_SIGMAS = 2.0
 
 
 @dataclass
@@ -59,6 +61,7 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
                    p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str | None = None,
                    reset_on_accept: bool = False, max_correspondences: int = 2000,
                    max_iterations: int = WALK_ITERATIONS, confidence: float = WALK_CONFIDENCE,
+                   rejection_sigmas: float = WALK_REJECTION_SIGMAS,
                    local_optimization: bool = False, progress=None) -> IterativeResult:
     """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.
 
@@ -80,7 +83,8 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
             data = correspondences(thinned, cam2, j, rho, direction * d)
             runs.append(ransac(data, model=model, solver=solver, beta0=j, d=direction * d, threshold=threshold,
                                seed=seed + result.n_ransac, error=error, max_iterations=max_iterations,
-                               confidence=confidence, local_optimization=local_optimization))
+                               confidence=confidence, rejection_sigmas=rejection_sigmas,
+                               local_optimization=local_optimization))
             result.n_ransac += 1
         chosen = max(runs, key=lambda e: e.n_inliers)
         accepted = chosen.n_inliers > best_inliers and chosen.matrix is not None

@@ -136,7 +136,8 @@ auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) cons
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                    int best_inliers, int *inliers) const {
     return with_error(model.matrix, [&](const auto &error) {
-        return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers, inliers);
+        return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers,
+                         options_.rejection_sigmas, inliers);
     });
 }
 
@@ -231,7 +232,8 @@ double HomographyEstimator::score(const TimedModel &model, double squared_thresh
     const std::optional<TransferError> error = transfer_error(model.matrix);
     *inliers = 0;
     if (!error) return std::numeric_limits<double>::infinity();
-    return msac_cost(layout_, model.beta, *error, squared_threshold, bail_out, best_inliers, inliers);
+    return msac_cost(layout_, model.beta, *error, squared_threshold, bail_out, best_inliers, options_.rejection_sigmas,
+                     inliers);
 }
 
 int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,

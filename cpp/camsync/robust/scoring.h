@@ -38,12 +38,12 @@ void block_errors(const ScoringLayout &p, size_t begin, size_t count, double bet
 constexpr size_t kScoringBlock = 32;
 
 // MSAC cost: sum of min(error^2, threshold^2). Returns infinity once the cost exceeds bail_out or,
-// after every block, the inliers so far fall 3 standard deviations (Poisson) below best_inliers'
-// share: such a model cannot plausibly win, and on data with few inliers this saves most of the
-// scoring (0 disables the latter test).
+// after every block, the inliers so far fall rejection_sigmas standard deviations (Poisson) below
+// best_inliers' share: such a model cannot plausibly win, and on data with few inliers this saves
+// most of the scoring (best_inliers = 0 disables the latter test).
 template <class PointError>
 double msac_cost(const ScoringLayout &p, double beta, const PointError &error, double squared_threshold,
-                 double bail_out, int best_inliers, int *inliers) {
+                 double bail_out, int best_inliers, double rejection_sigmas, int *inliers) {
     const size_t n = p.size();
     const double best_share = static_cast<double>(best_inliers) / static_cast<double>(n);
     double errors[kScoringBlock];
@@ -61,7 +61,8 @@ double msac_cost(const ScoringLayout &p, double beta, const PointError &error, d
         if (cost > bail_out) return std::numeric_limits<double>::infinity();
         if (m == kScoringBlock && best_inliers > 0) {
             const double expected = best_share * static_cast<double>(begin + m);
-            if (count < expected - 3.0 * std::sqrt(expected)) return std::numeric_limits<double>::infinity();
+            if (count < expected - rejection_sigmas * std::sqrt(expected))
+                return std::numeric_limits<double>::infinity();
         }
     }
     *inliers = count;

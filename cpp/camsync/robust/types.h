@@ -34,6 +34,10 @@ struct RansacOptions {
     // Each model is first checked on this many random correspondences and scored in full only when
     // its inlier share there reaches half the best share so far (0 disables the pretest).
     int pretest_points = 64;
+    // Scoring stops once a model's inliers so far fall this many standard deviations (Poisson)
+    // below the best model's share: fewer waste less time on hopeless models, and keep fewer of
+    // the near-ties.
+    double rejection_sigmas = 3.0;
 };
 
 struct RansacStats {
