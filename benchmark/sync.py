@@ -22,7 +22,7 @@ import numpy as np
 import camsync
 from camsync.baselines import exhaustive_search
 from camsync.estimate import ransac
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
 from camsync.synthetic import make_scene
 from camsync.tracks import correspondences, trajectories
 
@@ -73,14 +73,14 @@ def main() -> None:
         seconds, (F, mask) = timed(lambda: cv2.findFundamentalMat(data.x1, data.u, cv2.USAC_DEFAULT, 2.0, 0.9999),
                                    args.repeats)
         print(f"{f'OpenCV USAC_DEFAULT, {n} correspondences':<52}{1e3 * seconds:>10.1f}{int(mask.sum()):>10}{'':>9}")
-    # What the walk pays far from the truth: a RANSAC of Algorithm 1 (its iteration cap and
-    # confidence, no local optimisation, 2000 correspondences) linearised 17.3 frames off, where few
-    # points fit.
+    # What the walk pays far from the truth: a RANSAC of Algorithm 1 (its iteration cap, confidence
+    # and rejection test, no local optimisation, 2000 correspondences) linearised 17.3 frames off,
+    # where few points fit.
     scene = make_scene(10_000, beta=17.3, seed=1)
     data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
     seconds, e = timed(lambda: ransac(data, model="F", solver="f_beta_8pt", beta0=0.0, d=1.0, threshold=2.0, seed=1,
                                       max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
-                                      local_optimization=False), args.repeats)
+                                      rejection_sigmas=WALK_REJECTION_SIGMAS, local_optimization=False), args.repeats)
     print(f"{f'camsync f_beta_8pt, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
           f"{e.iterations:>9}")
 
