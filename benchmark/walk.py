@@ -1,12 +1,14 @@
 """What the RANSACs inside Algorithm 1 cost and buy: success and time of the walk per setting.
 
-    python benchmark/walk.py [--scenes 100] [--samples 10000] [--min-shift 0] [--max-shift 40] [--outliers 0.1]
-                             [--settings 500:0.9999 200:0.99]
+    python benchmark/walk.py [--scenes 100] [--samples 10000] [--min-shift 0] [--max-shift 40]
+                             [--outliers 0.1] [--settings 500:0.9999:3 200:0.99:2]
 
-Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (camsync.iterative;
-SIGMAS: the early-rejection test of the scoring, default the walk's). The same
-synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are walked with each setting in
-turn, in one run; success = the walk ends within 1 frame of the truth (the paper's Table 1).
+Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (SIGMAS: the scoring's
+early-rejection test; default the walk's). By default the setting before this benchmark existed
+(500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.iterative WALK_*). The same
+synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are
+walked with each setting in turn, in one run; success = the walk ends within 1 frame of the truth
+(the paper's Table 1).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import time
 import numpy as np
 
 from camsync.estimate import DEFAULT_THRESHOLD
-from camsync.iterative import WALK_REJECTION_SIGMAS, iterative_sync
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
 from camsync.synthetic import make_scene
 from camsync.tracks import trajectories
 
@@ -36,11 +38,12 @@ def main() -> None:
     parser.add_argument("--outliers", type=float, default=0.1, help="gross outlier share per camera")
     parser.add_argument("--solver", default="f_beta_8pt")
     parser.add_argument("--settings", nargs="+", type=setting,
-                        default=[setting("500:0.9999"), setting("200:0.99")])
+                        default=[(500, 0.9999, 3.0), (WALK_ITERATIONS, WALK_CONFIDENCE, WALK_REJECTION_SIGMAS)])
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     shifts = rng.uniform(args.min_shift, args.max_shift, args.scenes) * rng.choice([-1, 1], args.scenes)
-    scenes = [make_scene(args.samples, beta=float(b), outlier_ratio=args.outliers, seed=100 + k) for k, b in enumerate(shifts)]
+    scenes = [make_scene(args.samples, beta=float(b), outlier_ratio=args.outliers, seed=100 + k)
+              for k, b in enumerate(shifts)]
     print(f"{args.scenes} scenes, {args.samples} samples, {args.min_shift:g} <= |shift| <= {args.max_shift:g}, "
           f"{100 * args.outliers:g} % outliers, {args.solver}")
     print(f"{'iterations':>10}{'confidence':>12}{'sigmas':>8}{'success':>9}{'median ms':>11}{'RANSACs':>9}")
