@@ -28,6 +28,20 @@ from ..tracks import correspondences, trajectories
 
 FIT_RATIO = 0.4
 THRESHOLD = 2.0
+PLACES = ("start", "middle", "end")  # of the overlap: its first, middle and last inlier frame
+
+
+def at_places(prefix: str, values) -> dict:
+    """{prefix_start: values[0], prefix_middle: values[1], prefix_end: values[2]}."""
+    return {f"{prefix}_{place}": float(v) for place, v in zip(PLACES, values)}
+
+
+def _places(row: dict, prefix: str) -> list[float]:
+    return [row[f"{prefix}_{place}"] for place in PLACES]
+
+
+def _fmt_places(row: dict, prefix: str = "err") -> str:
+    return " ".join(f"{v:+8.2f}" for v in _places(row, prefix))
 
 
 def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> float:
@@ -68,7 +82,7 @@ def pair_rows(ds, net) -> list[dict]:
         if truth is not None:
             frames = _overlap_frames(link, ds.tracks[a])
             errors = r.mapping(frames) - (truth[0] * frames + truth[1])
-            row.update(err_start=errors[0], err_middle=errors[1], err_end=errors[2],
+            row.update(**at_places("err", errors),
                        gt_fit=refit_ratio(undistorted[a], undistorted[b], *truth),
                        our_fit=refit_ratio(undistorted[a], undistorted[b], r.rho, r.beta) if r.matrix is not None else 0.0)
             row["fits"] = row["gt_fit"] >= FIT_RATIO
@@ -78,7 +92,7 @@ def pair_rows(ds, net) -> list[dict]:
     fits = lambda i, j: (min(i, j), max(i, j)) in fitting  # noqa: E731
     for row, a, b, frames in checked:
         spread = ground_truth_spread(ds, a, b, frames, fits)
-        row.update(gt_spread_start=spread[0], gt_spread_middle=spread[1], gt_spread_end=spread[2])
+        row.update(at_places("gt_spread", spread))
     return rows
 
 
@@ -96,7 +110,7 @@ def camera_rows(ds, net) -> list[dict]:
                 frames = (frames - truth[1]) / truth[0]
             rho, beta = net.mapping(ref, k)
             e = rho * frames + beta - (truth[0] * frames + truth[1])
-            row.update(err_start=e[0], err_middle=e[1], err_end=e[2])
+            row.update(at_places("err", e))
         rows.append(row)
     return rows
 
@@ -133,27 +147,26 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
             line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
                     f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9}")
             if has_truth:
-                spread = max(row[f"gt_spread_{k}"] for k in ("start", "middle", "end"))
-                line += (f"  {row['err_start']:+8.2f} {row['err_middle']:+8.2f} {row['err_end']:+8.2f}     "
+                spread = max(_places(row, "gt_spread"))
+                line += (f"  {_fmt_places(row)}     "
                          f"{spread:6.2f}     {row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
             echo(line)
         if has_truth:
             fitting = [r for r in pairs if r["fits"]]
-            within = [r for r in fitting if r["reliable"] and max(abs(r[k]) for k in ("err_start", "err_middle", "err_end")) <= 2.0]
+            worst_error = {r["pair"]: max(abs(e) for e in _places(r, "err")) for r in fitting}
+            within = [r for r in fitting if r["reliable"] and worst_error[r["pair"]] <= 2.0]
             wrong_but_reliable = [r for r in pairs if not r["fits"] and r["reliable"]]
-            worst = max((max(abs(r[k]) for k in ("err_start", "err_middle", "err_end")) for r in fitting if r["reliable"]),
-                        default=float("nan"))
+            worst = max((worst_error[r["pair"]] for r in fitting if r["reliable"]), default=float("nan"))
             within_spread = [r for r in fitting if r["reliable"] and all(
-                abs(r[f"err_{k}"]) <= 2.0 + r[f"gt_spread_{k}"] for k in ("start", "middle", "end"))]
+                abs(e) <= 2.0 + s for e, s in zip(_places(r, "err"), _places(r, "gt_spread")))]
             echo(f"fitting pairs: {len(fitting)}; reliable and within 2 frames: {len(within)}; "
                  f"worst error {worst:.2f} frames; non-fitting pairs marked reliable: {len(wrong_but_reliable)}")
             echo(f"reliable and within 2 frames plus the GT spread at each frame: {len(within_spread)} of {len(fitting)}; "
                  f"largest GT spread over fitting pairs "
-                 f"{max(r[f'gt_spread_{k}'] for r in fitting for k in ('start', 'middle', 'end')):.2f} frames")
+                 f"{max(max(_places(r, 'gt_spread')) for r in fitting):.2f} frames")
             echo("camera  device              reliable  network err start/middle/end vs ground truth")
             for row in cameras:
-                errs = "reference" if row["camera"] == net.reference else (
-                    f"{row['err_start']:+8.2f} {row['err_middle']:+8.2f} {row['err_end']:+8.2f}")
+                errs = "reference" if row["camera"] == net.reference else _fmt_places(row)
                 echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
         echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
         if out is not None:
