@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 import camsync
+from camsync.estimate import DEFAULT_ERROR, DEFAULT_THRESHOLD, errors
 from camsync.synthetic import make_scene
+from camsync.tracks import correspondences, trajectories
 
 
 def model_error(A, B):
@@ -39,6 +41,19 @@ def test_estimate_is_deterministic_with_a_seed():
     a = camsync.estimate(scene.cam1, scene.cam2, seed=7)
     b = camsync.estimate(scene.cam1, scene.cam2, seed=7)
     assert a.beta == b.beta and np.array_equal(a.matrix, b.matrix) and np.array_equal(a.inliers, b.inliers)
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+def test_inliers_scored_in_float_agree_with_the_errors_in_double(model):
+    # RANSAC scores in float; away from the threshold its inliers are those of the double errors.
+    scene = make_scene(3000, model=model, beta=3.3, noise=1.0, seed=13)
+    e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1)
+    data = correspondences(scene.cam1, trajectories(scene.cam2), 3.0, 1.0, 1)
+    error = errors(e.matrix, data.x1, data.u + e.dbeta * data.v, DEFAULT_ERROR[model])
+    threshold = DEFAULT_THRESHOLD[model]
+    clear = np.abs(error - threshold) > 1e-3
+    assert clear.mean() > 0.99 and e.n_inliers == e.inliers.sum() > 0.5 * len(data)
+    assert np.array_equal(e.inliers[clear], error[clear] < threshold)
 
 
 def test_estimate_recovers_the_fundamental_matrix_of_a_noise_free_scene():

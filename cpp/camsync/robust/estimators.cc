@@ -82,15 +82,18 @@ TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
     return model;
 }
 
-// Inliers among a subset of the correspondences, read in place (the pretest).
+// Inliers among a subset of the correspondences, read in place (the pretest), in float like the
+// scoring.
 template <class PointError>
 int count_below(const Correspondences &data, const std::vector<int> &subset, double beta, const PointError &error,
                 double squared_threshold) {
+    const float threshold = static_cast<float>(squared_threshold), shift = static_cast<float>(beta);
     int inliers = 0;
     for (const int k : subset) {
         const size_t i = static_cast<size_t>(k);
-        const Eigen::Vector2d y = data.u[i] + beta * data.v[i];
-        inliers += error(data.x1[i].x(), data.x1[i].y(), y.x(), y.y()) < squared_threshold;
+        const Eigen::Vector2f x = data.x1[i].cast<float>();
+        const Eigen::Vector2f y = data.u[i].cast<float>() + shift * data.v[i].cast<float>();
+        inliers += error(x.x(), x.y(), y.x(), y.y()) < threshold;
     }
     return inliers;
 }
@@ -125,12 +128,12 @@ void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<
 
 template <class Visit>
 auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) const {
-    const Entries3 f(F);
+    const Entries3<float> f(F);
     if (metric_ == ErrorMetric::kSymmetricEpipolar)
-        return visit([f](double x, double y, double yx, double yy) {
+        return visit([f](float x, float y, float yx, float yy) {
             return squared_symmetric_epipolar_error(f, x, y, yx, yy);
         });
-    return visit([f](double x, double y, double yx, double yy) { return squared_sampson_error(f, x, y, yx, yy); });
+    return visit([f](float x, float y, float yx, float yy) { return squared_sampson_error(f, x, y, yx, yy); });
 }
 
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
@@ -214,8 +217,8 @@ void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<T
 namespace {
 // The transfer error of H at the shifted points, or none when H is singular (no inliers then).
 struct TransferError {
-    Entries3 H, H_inverse;
-    double operator()(double x, double y, double yx, double yy) const {
+    Entries3<float> H, H_inverse;
+    float operator()(float x, float y, float yx, float yy) const {
         return squared_transfer_error(H, H_inverse, x, y, yx, yy);
     }
 };
@@ -223,7 +226,7 @@ struct TransferError {
 std::optional<TransferError> transfer_error(const Matrix3 &H) {
     const Eigen::FullPivLU<Matrix3> lu(H);
     if (!lu.isInvertible()) return std::nullopt;
-    return TransferError{Entries3(H), Entries3(lu.inverse())};
+    return TransferError{Entries3<float>(H), Entries3<float>(lu.inverse())};
 }
 }  // namespace
 

@@ -22,12 +22,12 @@ ScoringLayout::ScoringLayout(const Correspondences &data) {
     index.reserve(n);
     for (size_t k = 0, i = 0; k < n; ++k) {
         index.push_back(static_cast<int>(i));
-        x.push_back(data.x1[i].x());
-        y.push_back(data.x1[i].y());
-        ux.push_back(data.u[i].x());
-        uy.push_back(data.u[i].y());
-        vx.push_back(data.v[i].x());
-        vy.push_back(data.v[i].y());
+        x.push_back(static_cast<float>(data.x1[i].x()));
+        y.push_back(static_cast<float>(data.x1[i].y()));
+        ux.push_back(static_cast<float>(data.u[i].x()));
+        uy.push_back(static_cast<float>(data.u[i].y()));
+        vx.push_back(static_cast<float>(data.v[i].x()));
+        vy.push_back(static_cast<float>(data.v[i].y()));
         i += step;
         if (i >= n) i -= n;
     }

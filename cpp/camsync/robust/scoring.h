@@ -3,7 +3,8 @@
 // A model's MSAC cost visits the correspondences in a scattered order (every index once, spread
 // over the whole range from the start) so that the inlier count so far estimates the count over
 // all and a hopeless model can be stopped early. The layout stores the data in that order as a
-// structure of arrays: the visit becomes a contiguous sweep in blocks that the compiler vectorizes.
+// structure of arrays in float: the visit becomes a contiguous sweep in blocks that the compiler
+// vectorizes, four points to a 128-bit register (errors.h says what float costs in precision).
 #pragma once
 
 #include <algorithm>
@@ -20,18 +21,18 @@ class ScoringLayout {
     explicit ScoringLayout(const Correspondences &data);
     size_t size() const { return index.size(); }
 
-    std::vector<double> x, y, ux, uy, vx, vy;  // camera-1 point (x, y), camera-2 point u, velocity v
+    std::vector<float> x, y, ux, uy, vx, vy;  // camera-1 point (x, y), camera-2 point u, velocity v
     std::vector<int> index;                    // position k holds correspondence index[k]
 };
 
-// Squared errors error(x, y, yx, yy) at the shifted points y = u + beta v of positions
+// Squared errors error(x, y, yx, yy) (float) at the shifted points y = u + beta v of positions
 // [begin, begin + count); error is copied so that its captures stay in registers.
 template <class PointError>
-void block_errors(const ScoringLayout &p, size_t begin, size_t count, double beta, const PointError &point_error,
-                  double *out) {
+void block_errors(const ScoringLayout &p, size_t begin, size_t count, float beta, const PointError &point_error,
+                  float *out) {
     const PointError error = point_error;
-    const double *x = p.x.data() + begin, *y = p.y.data() + begin, *ux = p.ux.data() + begin,
-                 *uy = p.uy.data() + begin, *vx = p.vx.data() + begin, *vy = p.vy.data() + begin;
+    const float *x = p.x.data() + begin, *y = p.y.data() + begin, *ux = p.ux.data() + begin,
+                *uy = p.uy.data() + begin, *vx = p.vx.data() + begin, *vy = p.vy.data() + begin;
     for (size_t t = 0; t < count; ++t) out[t] = error(x[t], y[t], ux[t] + beta * vx[t], uy[t] + beta * vy[t]);
 }
 
@@ -46,16 +47,17 @@ double msac_cost(const ScoringLayout &p, double beta, const PointError &error, d
                  double bail_out, int best_inliers, double rejection_sigmas, int *inliers) {
     const size_t n = p.size();
     const double best_share = static_cast<double>(best_inliers) / static_cast<double>(n);
-    double errors[kScoringBlock];
+    const float threshold = static_cast<float>(squared_threshold);
+    float errors[kScoringBlock];
     double cost = 0.0;
     int count = 0;
     *inliers = 0;
     for (size_t begin = 0; begin < n; begin += kScoringBlock) {
         const size_t m = std::min(kScoringBlock, n - begin);
-        block_errors(p, begin, m, beta, error, errors);
+        block_errors(p, begin, m, static_cast<float>(beta), error, errors);
         for (size_t t = 0; t < m; ++t) {
-            const bool inlier = errors[t] < squared_threshold;
-            cost += inlier ? errors[t] : squared_threshold;
+            const bool inlier = errors[t] < threshold;
+            cost += inlier ? errors[t] : threshold;
             count += inlier;
         }
         if (cost > bail_out) return std::numeric_limits<double>::infinity();
@@ -74,11 +76,12 @@ template <class PointError>
 void inlier_mask(const ScoringLayout &p, double beta, const PointError &error, double squared_threshold,
                  std::vector<char> *mask) {
     mask->assign(p.size(), 0);
-    double errors[kScoringBlock];
+    const float threshold = static_cast<float>(squared_threshold);
+    float errors[kScoringBlock];
     for (size_t begin = 0; begin < p.size(); begin += kScoringBlock) {
         const size_t m = std::min(kScoringBlock, p.size() - begin);
-        block_errors(p, begin, m, beta, error, errors);
-        for (size_t t = 0; t < m; ++t) (*mask)[static_cast<size_t>(p.index[begin + t])] = errors[t] < squared_threshold;
+        block_errors(p, begin, m, static_cast<float>(beta), error, errors);
+        for (size_t t = 0; t < m; ++t) (*mask)[static_cast<size_t>(p.index[begin + t])] = errors[t] < threshold;
     }
 }
 
