@@ -57,6 +57,10 @@ void append_models(const std::vector<Matrix3> &matrices, const std::vector<doubl
     for (size_t k = 0; k < matrices.size(); ++k) models->push_back({matrices[k], betas.empty() ? 0.0 : betas[k]});
 }
 
+EarlyRejection rejection(const RansacOptions &options, double bail_out, int best_inliers) {
+    return {bail_out, best_inliers, static_cast<size_t>(std::max(options.pretest_points, 0)), options.rejection_sigmas};
+}
+
 // At most max_points of the inliers, evenly spaced, so that refinement cost stays bounded.
 std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_points) {
     if (static_cast<int>(inliers.size()) <= max_points) return inliers;
@@ -82,22 +86,6 @@ TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
     return model;
 }
 
-// Inliers among a subset of the correspondences, read in place (the pretest), in float like the
-// scoring.
-template <class PointError>
-int count_below(const Correspondences &data, const std::vector<int> &subset, double beta, const PointError &error,
-                double squared_threshold) {
-    const float threshold = static_cast<float>(squared_threshold), shift = static_cast<float>(beta);
-    int inliers = 0;
-    for (const int k : subset) {
-        const size_t i = static_cast<size_t>(k);
-        const Eigen::Vector2f x = data.x1[i].cast<float>();
-        const Eigen::Vector2f y = data.u[i].cast<float>() + shift * data.v[i].cast<float>();
-        inliers += error(x.x(), x.y(), y.x(), y.y()) < threshold;
-    }
-    return inliers;
-}
-
 }  // namespace
 
 bool has_time_shift(MinimalSolver solver) {
@@ -115,6 +103,8 @@ FundamentalEstimator::FundamentalEstimator(const Correspondences &data, MinimalS
     : data_(data), layout_(data), solver_(solver), metric_(metric), options_(options) {}
 
 int FundamentalEstimator::sample_size() const { return minimal_sample_size(solver_); }
+
+void FundamentalEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
 
 void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
     gather(data_, sample, &x1_, &u_, &v_);
@@ -139,15 +129,8 @@ auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) cons
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                    int best_inliers, int *inliers) const {
     return with_error(model.matrix, [&](const auto &error) {
-        return msac_cost(layout_, model.beta, error, squared_threshold, bail_out, best_inliers,
-                         options_.rejection_sigmas, inliers);
-    });
-}
-
-int FundamentalEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
-                                        double squared_threshold) const {
-    return with_error(model.matrix, [&](const auto &error) {
-        return count_below(data_, subset, model.beta, error, squared_threshold);
+        return msac_cost(layout_, model.beta, error, squared_threshold, rejection(options_, bail_out, best_inliers),
+                         inliers);
     });
 }
 
@@ -205,6 +188,8 @@ HomographyEstimator::HomographyEstimator(const Correspondences &data, MinimalSol
 
 int HomographyEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
+void HomographyEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
+
 void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
     gather(data_, sample, &x1_, &u_, &v_);
     matrices_.clear();
@@ -235,14 +220,8 @@ double HomographyEstimator::score(const TimedModel &model, double squared_thresh
     const std::optional<TransferError> error = transfer_error(model.matrix);
     *inliers = 0;
     if (!error) return std::numeric_limits<double>::infinity();
-    return msac_cost(layout_, model.beta, *error, squared_threshold, bail_out, best_inliers, options_.rejection_sigmas,
+    return msac_cost(layout_, model.beta, *error, squared_threshold, rejection(options_, bail_out, best_inliers),
                      inliers);
-}
-
-int HomographyEstimator::count_inliers(const TimedModel &model, const std::vector<int> &subset,
-                                       double squared_threshold) const {
-    const std::optional<TransferError> error = transfer_error(model.matrix);
-    return error ? count_below(data_, subset, model.beta, *error, squared_threshold) : 0;
 }
 
 void HomographyEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {

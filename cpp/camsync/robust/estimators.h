@@ -18,10 +18,10 @@ class FundamentalEstimator {
                          const RansacOptions &options);
     int sample_size() const;
     size_t num_data() const { return data_.x1.size(); }
+    void score_first(const std::vector<int> &subset);
     void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
     double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
                  int *inliers) const;
-    int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
     void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
     // Refit by the normalized 8-point algorithm on the shifted inliers, then Levenberg-Marquardt
     // on the Sampson errors over F and beta; F is returned with rank 2.
@@ -47,10 +47,10 @@ class HomographyEstimator {
     HomographyEstimator(const Correspondences &data, MinimalSolver solver, const RansacOptions &options);
     int sample_size() const;
     size_t num_data() const { return data_.x1.size(); }
+    void score_first(const std::vector<int> &subset);
     void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
     double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
                  int *inliers) const;
-    int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
     void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
     // Refit by the DLT on the shifted inliers, then Levenberg-Marquardt on the transfer errors
     // over H and beta.

@@ -1,12 +1,12 @@
 // One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of the best model) over
 // any estimator with the verbs
 //   int sample_size() const;  size_t num_data() const;
+//   void score_first(const std::vector<int> &subset);  (the pretest points, scored before all others)
 //   void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
 //   double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
 //                int *inliers) const;
 //     (MSAC cost; may stop early, returning infinity, once the model cannot plausibly beat the best
 //      one: cost above bail_out, or too few inliers against best_inliers; 0 disables the latter)
-//   int count_inliers(const TimedModel &model, const std::vector<int> &subset, double squared_threshold) const;
 //   void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
 //   void refine(const std::vector<int> &inliers, TimedModel *model) const;
 #pragma once
@@ -42,12 +42,12 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
     std::vector<int> indices(static_cast<size_t>(n)), sample(static_cast<size_t>(s));
     for (int i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
     std::vector<TimedModel> models;
-    // The pretest subset: a random selection, fixed for the run.
-    std::vector<int> pretest;
+    // The pretest: a random selection, fixed for the run, that every model is scored on first.
     if (options.pretest_points > 0 && n > 2 * options.pretest_points) {
-        std::vector<int> shuffled = indices;
-        std::shuffle(shuffled.begin(), shuffled.end(), rng);
-        pretest.assign(shuffled.begin(), shuffled.begin() + options.pretest_points);
+        std::vector<int> pretest = indices;
+        std::shuffle(pretest.begin(), pretest.end(), rng);
+        pretest.resize(static_cast<size_t>(options.pretest_points));
+        estimator.score_first(pretest);
     }
 
     double best_score = std::numeric_limits<double>::infinity();
@@ -64,10 +64,6 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
         models.clear();
         estimator.generate(sample, &models);
         for (const TimedModel &model : models) {
-            if (!pretest.empty() && best_inliers > 0 &&
-                2.0 * estimator.count_inliers(model, pretest, squared_threshold) * n <
-                    static_cast<double>(best_inliers) * static_cast<double>(pretest.size()))
-                continue;
             int inliers = 0;
             const double score = estimator.score(model, squared_threshold, best_score, best_inliers, &inliers);
             ++stats.models_scored;

@@ -16,11 +16,13 @@ size_t scattered_step(size_t n) {
 
 }  // namespace
 
-ScoringLayout::ScoringLayout(const Correspondences &data) {
+ScoringLayout::ScoringLayout(const Correspondences &data, const std::vector<int> &first) {
     const size_t n = data.x1.size(), step = scattered_step(n);
     for (auto *column : {&x, &y, &ux, &uy, &vx, &vy}) column->reserve(n);
     index.reserve(n);
-    for (size_t k = 0, i = 0; k < n; ++k) {
+    std::vector<char> placed(n, 0);
+    const auto place = [&](size_t i) {
+        placed[i] = 1;
         index.push_back(static_cast<int>(i));
         x.push_back(static_cast<float>(data.x1[i].x()));
         y.push_back(static_cast<float>(data.x1[i].y()));
@@ -28,6 +30,10 @@ ScoringLayout::ScoringLayout(const Correspondences &data) {
         uy.push_back(static_cast<float>(data.u[i].y()));
         vx.push_back(static_cast<float>(data.v[i].x()));
         vy.push_back(static_cast<float>(data.v[i].y()));
+    };
+    for (const int i : first) place(static_cast<size_t>(i));
+    for (size_t k = 0, i = 0; k < n; ++k) {
+        if (!placed[i]) place(i);
         i += step;
         if (i >= n) i -= n;
     }

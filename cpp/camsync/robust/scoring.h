@@ -2,7 +2,7 @@
 //
 // A model's MSAC cost visits the correspondences in a scattered order (every index once, spread
 // over the whole range from the start) so that the inlier count so far estimates the count over
-// all and a hopeless model can be stopped early. The layout stores the data in that order as a
+// all and a hopeless model can be stopped early. The RANSAC's pretest points come first. The layout stores the data in that order as a
 // structure of arrays in float: the visit becomes a contiguous sweep in blocks that the compiler
 // vectorizes, four points to a 128-bit register (errors.h says what float costs in precision).
 #pragma once
@@ -18,7 +18,8 @@ namespace camsync {
 
 class ScoringLayout {
    public:
-    explicit ScoringLayout(const Correspondences &data);
+    // first: correspondences to visit before all others (the pretest), in that order.
+    explicit ScoringLayout(const Correspondences &data, const std::vector<int> &first = {});
     size_t size() const { return index.size(); }
 
     std::vector<float> x, y, ux, uy, vx, vy;  // camera-1 point (x, y), camera-2 point u, velocity v
@@ -38,15 +39,25 @@ void block_errors(const ScoringLayout &p, size_t begin, size_t count, float beta
 
 constexpr size_t kScoringBlock = 32;
 
-// MSAC cost: sum of min(error^2, threshold^2). Returns infinity once the cost exceeds bail_out or,
-// after every block, the inliers so far fall rejection_sigmas standard deviations (Poisson) below
-// best_inliers' share: such a model cannot plausibly win, and on data with few inliers this saves
-// most of the scoring (best_inliers = 0 disables the latter test).
+// When the scoring of a model stops early, returning infinity: it cannot plausibly beat the best
+// model so far, and on data with few inliers this saves most of the scoring.
+struct EarlyRejection {
+    double bail_out;        // the cost so far exceeds this (the best cost)
+    int best_inliers;       // the best model's inliers; 0 disables the two tests below
+    size_t pretest_points;  // the pretest (on more than twice this many correspondences): at the
+                            // block that completes this many, the inliers so far fall below half
+                            // the best's share (0: no pretest)
+    double sigmas;          // after every block, the inliers so far fall this many standard
+                            // deviations (Poisson) below the best's share
+};
+
+// MSAC cost: sum of min(error^2, threshold^2), or infinity when rejected early. The layout's
+// scattered order makes every prefix a spread sample, so the tests see a fair share of inliers.
 template <class PointError>
 double msac_cost(const ScoringLayout &p, double beta, const PointError &error, double squared_threshold,
-                 double bail_out, int best_inliers, double rejection_sigmas, int *inliers) {
+                 const EarlyRejection &rejection, int *inliers) {
     const size_t n = p.size();
-    const double best_share = static_cast<double>(best_inliers) / static_cast<double>(n);
+    const double best_share = static_cast<double>(rejection.best_inliers) / static_cast<double>(n);
     const float threshold = static_cast<float>(squared_threshold);
     float errors[kScoringBlock];
     double cost = 0.0;
@@ -60,10 +71,12 @@ double msac_cost(const ScoringLayout &p, double beta, const PointError &error, d
             cost += inlier ? errors[t] : threshold;
             count += inlier;
         }
-        if (cost > bail_out) return std::numeric_limits<double>::infinity();
-        if (m == kScoringBlock && best_inliers > 0) {
+        if (cost > rejection.bail_out) return std::numeric_limits<double>::infinity();
+        if (m == kScoringBlock && rejection.best_inliers > 0) {
             const double expected = best_share * static_cast<double>(begin + m);
-            if (count < expected - rejection_sigmas * std::sqrt(expected))
+            const bool pretest = n > 2 * rejection.pretest_points && begin < rejection.pretest_points &&
+                                 begin + m >= rejection.pretest_points;
+            if (count < expected - rejection.sigmas * std::sqrt(expected) || (pretest && 2 * count < expected))
                 return std::numeric_limits<double>::infinity();
         }
     }

@@ -31,8 +31,8 @@ struct RansacOptions {
     bool local_optimization = true;  // refit + Levenberg-Marquardt of the best model on its inliers
     int refinement_iterations = 10;
     int max_refinement_points = 2000;  // LO uses an evenly spaced subset of the inliers beyond this
-    // Each model is first checked on this many random correspondences and scored in full only when
-    // its inlier share there reaches half the best share so far (0 disables the pretest).
+    // Each model is first scored on this many random correspondences, and further only when its
+    // inlier share there reaches half the best share so far (0 disables the pretest).
     int pretest_points = 64;
     // Scoring stops once a model's inliers so far fall this many standard deviations (Poisson)
     // below the best model's share: fewer waste less time on hopeless models, and keep fewer of
