@@ -19,6 +19,8 @@ def test_loader_reads_cameras_detections_and_ground_truth(dataset4):
     assert dataset4.devices[0] == "gopro3" and dataset4.cameras[0].fps == pytest.approx(59.94, abs=0.01)
     rho, beta = dataset4.ground_truth(0, 1)
     assert rho == pytest.approx(0.4983) and beta == pytest.approx(1156.29)
+    # The tables print alpha to 4 decimals and beta to 2.
+    assert dataset4.alpha_rounding == pytest.approx(5e-5) and dataset4.beta_rounding == pytest.approx(5e-3)
     # The detections' "0 0" rows (not visible) are gone.
     assert all((np.abs(t[:, 1:3]).sum(axis=1) > 0).all() for tracks in dataset4.tracks for t in tracks)
 

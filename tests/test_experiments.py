@@ -92,3 +92,17 @@ def test_ground_truth_spread_measures_how_far_the_table_disagrees_with_itself():
     # With no third camera usable (no pair fits), only the inverted entry of (1, 0) is left.
     spread = ground_truth_spread(SimpleNamespace(alpha=alpha_off, beta=shift), 0, 1, frames, lambda i, j: False)
     assert np.allclose(spread, 1e-3 * frames)
+
+
+def test_rounding_error_is_what_the_rounding_of_the_table_cannot_explain():
+    from camsync.experiments.drone import rounding_error
+
+    frames = np.array([0.0, 500.0, 1000.0])
+    # An error the rounding allows (alpha off by 4e-5, beta by 3e-3) is no error.
+    assert rounding_error(4e-5 * frames + 3e-3, frames, 5e-5, 5e-3) == pytest.approx(0.0, abs=1e-9)
+    # 2e-4 per frame against 1e-4 of rounding: 0.1 frame at frame 1000 is left, 0.09 once beta's
+    # 0.01 centres it.
+    assert rounding_error(2e-4 * frames, frames, 1e-4, 0.0) == pytest.approx(0.1)
+    assert rounding_error(2e-4 * frames, frames, 1e-4, 0.01) == pytest.approx(0.09)
+    # No rounding: the largest error.
+    assert rounding_error([0.5, -1.5, 1.0], frames, 0.0, 0.0) == pytest.approx(1.5)

@@ -45,21 +45,27 @@ class DroneDataset:
     tracks: list[Tracks]  # raw (distorted) detections
     alpha: np.ndarray | None = None  # ground truth, (n, n)
     beta: np.ndarray | None = None
+    # Half a unit of the last digit the ground-truth tables print: the true alpha and beta of an
+    # entry lie within this of it.
+    alpha_rounding: float = 0.0
+    beta_rounding: float = 0.0
 
     def ground_truth(self, a: int, b: int) -> tuple[float, float] | None:
         """(rho, beta) of camera a -> camera b, or None without ground truth."""
         return None if self.alpha is None else (float(self.alpha[a, b]), float(self.beta[a, b]))
 
 
-def _table(text: str, heading: str, n: int) -> np.ndarray:
-    """The n x n markdown table under a heading of the ground-truth README."""
+def _table(text: str, heading: str, n: int) -> tuple[np.ndarray, float]:
+    """The n x n markdown table under a heading of the ground-truth README, and half a unit of its
+    last printed digit."""
     section = text[text.index(heading):]
     rows = [line for line in section.splitlines() if re.match(r"^\|\s*\d+\s*\|", line)][:n]
-    values = [[float(x) for x in row.strip().strip("|").split("|")[1:n + 1]] for row in rows]
-    table = np.array(values)
+    cells = [[x.strip() for x in row.strip().strip("|").split("|")[1:n + 1]] for row in rows]
+    table = np.array([[float(x) for x in row] for row in cells])
     if table.shape != (n, n):
         raise ValueError(f"ground-truth table {heading!r}: expected {n}x{n}, got {table.shape}")
-    return table
+    decimals = max(len(x.partition(".")[2]) for row in cells for x in row)
+    return table, 0.5 * 10.0**-decimals
 
 
 def _calibration(root: Path, dataset: str, device: str) -> Path:
@@ -90,9 +96,11 @@ def load(dataset: str = "dataset4", root=None) -> DroneDataset:
     for k, (camera, device) in enumerate(zip(cameras, devices)):
         camera.name = f"cam{k} ({device})"
     tracks = [read_tracks(folder / "detections" / f"cam{k}.txt", "text") for k in range(len(devices))]
-    alpha = beta = None
+    truth = {}
     readme = folder / "README.md"
     if readme.is_file() and "### Time shift" in readme.read_text():
         text = readme.read_text()
-        alpha, beta = _table(text, "### Time scale", len(devices)), _table(text, "### Time shift", len(devices))
-    return DroneDataset(dataset, devices, cameras, tracks, alpha, beta)
+        (alpha, alpha_rounding), (beta, beta_rounding) = (_table(text, heading, len(devices))
+                                                          for heading in ("### Time scale", "### Time shift"))
+        truth = dict(alpha=alpha, beta=beta, alpha_rounding=alpha_rounding, beta_rounding=beta_rounding)
+    return DroneDataset(dataset, devices, cameras, tracks, **truth)

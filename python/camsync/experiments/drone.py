@@ -9,7 +9,10 @@ frame, it tells which mapping the detections support.
 The ground truth is itself a table of rounded, separately estimated entries: the entry of (b, a)
 inverted, or the entries through a third camera c, give other mappings for (a, b). Their largest
 distance from the direct entry at the same frames, the GT spread, is how far the ground truth
-disagrees with itself (through cameras c whose pairs with a and b both fit).
+disagrees with itself (through cameras c whose pairs with a and b both fit). Its tables print
+alpha to 4 decimals and beta to 2, so the true entry is only known to within half a unit of those
+(alpha +-5e-5: up to 1.3 frames at frame 26 000): "in rounding" is the error against the ground
+truth mapping within that rounding that comes closest to camsync's.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import linprog
 
 from .. import drone
 from ..estimate import ransac
@@ -52,6 +56,21 @@ def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> flo
     return e.inlier_ratio
 
 
+def rounding_error(errors, frames, alpha_rounding: float, beta_rounding: float) -> float:
+    """The smallest largest |error| at the frames over the ground-truth mappings the table's
+    rounding allows: errors - (d_alpha * frames + d_beta) with |d_alpha| <= alpha_rounding and
+    |d_beta| <= beta_rounding (a linear program in d_alpha, d_beta and the bound t)."""
+    errors, frames = np.asarray(errors, float), np.asarray(frames, float)
+    scale = max(np.abs(frames).max(), 1.0)  # d_alpha * scale keeps the program well scaled
+    ones = np.ones_like(frames)
+    # -t <= errors - a * frames / scale - b <= t, minimise t
+    A = np.block([[-frames[:, None] / scale, -ones[:, None], -ones[:, None]],
+                  [frames[:, None] / scale, ones[:, None], -ones[:, None]]])
+    bounds = [(-alpha_rounding * scale, alpha_rounding * scale), (-beta_rounding, beta_rounding), (0, None)]
+    result = linprog([0, 0, 1], A_ub=A, b_ub=np.concatenate([-errors, errors]), bounds=bounds)
+    return float(result.x[2]) if result.success else float(np.abs(errors).max())
+
+
 def _overlap_frames(link, tracks_a) -> np.ndarray:
     """First, middle and last inlier frame of camera a."""
     frames = inlier_frames(link.result, tracks_a)
@@ -83,6 +102,7 @@ def pair_rows(ds, net) -> list[dict]:
             frames = _overlap_frames(link, ds.tracks[a])
             errors = r.mapping(frames) - (truth[0] * frames + truth[1])
             row.update(**at_places("err", errors),
+                       err_rounded=rounding_error(errors, frames, ds.alpha_rounding, ds.beta_rounding),
                        gt_fit=refit_ratio(undistorted[a], undistorted[b], *truth),
                        our_fit=refit_ratio(undistorted[a], undistorted[b], r.rho, r.beta) if r.matrix is not None else 0.0)
             row["fits"] = row["gt_fit"] >= FIT_RATIO
@@ -110,7 +130,7 @@ def camera_rows(ds, net) -> list[dict]:
                 frames = (frames - truth[1]) / truth[0]
             rho, beta = net.mapping(ref, k)
             e = rho * frames + beta - (truth[0] * frames + truth[1])
-            row.update(at_places("err", e))
+            row.update(at_places("err", e), err_rounded=rounding_error(e, frames, ds.alpha_rounding, ds.beta_rounding))
         rows.append(row)
     return rows
 
@@ -141,14 +161,14 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         has_truth = ds.alpha is not None
         header = "pair  reliable   beta        rho        beta_std"
         if has_truth:
-            header += "  err start/middle/end (frames)  GT spread  GT fit  our fit  fits"
+            header += "  err start/middle/end (frames)  in rounding  GT spread  GT fit  our fit  fits"
         echo(header)
         for row in pairs:
             line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
                     f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9}")
             if has_truth:
                 spread = max(_places(row, "gt_spread"))
-                line += (f"  {_fmt_places(row)}     "
+                line += (f"  {_fmt_places(row)}     {row['err_rounded']:8.2f}     "
                          f"{spread:6.2f}     {row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
             echo(line)
         if has_truth:
@@ -164,9 +184,14 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
             echo(f"reliable and within 2 frames plus the GT spread at each frame: {len(within_spread)} of {len(fitting)}; "
                  f"largest GT spread over fitting pairs "
                  f"{max(max(_places(r, 'gt_spread')) for r in fitting):.2f} frames")
-            echo("camera  device              reliable  network err start/middle/end vs ground truth")
+            within_rounding = [r for r in fitting if r["reliable"] and r["err_rounded"] <= 2.0]
+            echo(f"reliable and within 2 frames of a mapping the rounded ground truth allows (alpha +-{ds.alpha_rounding:g}, "
+                 f"beta +-{ds.beta_rounding:g}): {len(within_rounding)} of {len(fitting)}; worst "
+                 f"{max(r['err_rounded'] for r in fitting if r['reliable']):.2f} frames")
+            echo("camera  device              reliable  network err start/middle/end vs ground truth  in rounding")
             for row in cameras:
-                errs = "reference" if row["camera"] == net.reference else _fmt_places(row)
+                errs = ("reference" if row["camera"] == net.reference
+                        else f"{_fmt_places(row)}     {_fmt(row.get('err_rounded'), '8.2f')}")
                 echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
         echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
         if out is not None:
