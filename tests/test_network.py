@@ -32,6 +32,7 @@ def test_every_camera_lands_on_the_timeline(scene, local):
     true_rho, true_beta = scene.mapping(2, 3)
     assert abs(rho - true_rho) < 1e-4 and abs(rho * 300 + beta - (true_rho * 300 + true_beta)) < 0.1
     assert all(p.used for p in local.pairs) and max(e for _, e in local.cycle_errors) < 0.2
+    assert all(0 < p.seconds < 60 for p in local.pairs)  # each pair's own wall time, from its worker
 
 
 def _link(a, b, rho, beta, middle=500.0):
@@ -80,6 +81,7 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     assert result.exit_code == 0, result.output
     timeline = json.loads(out.read_text())
     assert timeline["schema_version"] == 1 and len(timeline["pairs"]) == 3
+    assert all(pair["seconds"] > 0 for pair in timeline["pairs"])
     betas = [c["beta"] for c in timeline["cameras"]]
     assert np.allclose(betas, scene.beta[:3], atol=0.1)
 

@@ -214,7 +214,8 @@ def network_json(net, names) -> dict:
         "time_model": "camera k frame = rho * t + beta, t in frames of the reference camera",
         "cameras": [{"name": name, "rho": float(net.rho[k]), "beta": float(net.beta[k]), "reliable": bool(net.reliable[k])}
                     for k, name in enumerate(names)],
-        "pairs": [dict(result_json(p.result), a=p.a, b=p.b, used=p.used, residual=_finite_or_none(p.residual))
+        "pairs": [dict(result_json(p.result), a=p.a, b=p.b, used=p.used, residual=_finite_or_none(p.residual),
+                       seconds=_finite_or_none(p.seconds))
                   for p in net.pairs],
         "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in net.cycle_errors],
     }

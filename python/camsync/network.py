@@ -11,6 +11,7 @@ a -> c) are reported for every triangle of used pairs.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from itertools import combinations
 
@@ -33,6 +34,7 @@ class PairLink:
     middle: float  # camera-a frame at the middle of the overlap
     used: bool = False  # in the final global solve
     residual: float = float("nan")  # frames of camera b, global timeline minus pair estimate, at middle
+    seconds: float = float("nan")  # wall time of the pair's synchronize, in the process that ran it
 
 
 @dataclass
@@ -161,10 +163,12 @@ def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], floa
     return errors
 
 
-def _sync_pair(job):
-    """One pair's synchronize (top level, so that process pools and Dask can ship it)."""
+def _sync_pair(job) -> tuple[SyncResult, float]:
+    """One pair's synchronize and its wall time (top level, so that process pools and Dask can ship it)."""
     tracks_a, tracks_b, camera_a, camera_b, options = job
-    return synchronize(tracks_a, tracks_b, camera1=camera_a, camera2=camera_b, **options)
+    start = time.perf_counter()
+    result = synchronize(tracks_a, tracks_b, camera1=camera_a, camera2=camera_b, **options)
+    return result, time.perf_counter() - start
 
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
@@ -199,7 +203,8 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
             pair_options.update(fps1=fps[a], fps2=fps[b])
         jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
     results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
-    links = [PairLink(a, b, r, float(np.median(inlier_frames(r, cams[a])))) for (a, b), r in zip(pairs, results)]
+    links = [PairLink(a, b, r, float(np.median(inlier_frames(r, cams[a]))), seconds=seconds)
+             for (a, b), (r, seconds) in zip(pairs, results)]
     reference = choose_reference(n, links) if reference is None else reference
     rho, beta, reliable = solve_timeline(n, links, reference)
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),

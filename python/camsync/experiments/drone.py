@@ -96,7 +96,7 @@ def pair_rows(ds, net) -> list[dict]:
     for link in net.pairs:
         a, b, r = link.a, link.b, link.result
         row = dict(pair=f"{a}-{b}", reliable=r.reliable, beta=r.beta, rho=r.rho, beta_std=r.beta_std,
-                   seconds=getattr(r, "seconds", float("nan")), reasons="; ".join(r.reasons))
+                   seconds=link.seconds, reasons="; ".join(r.reasons))
         truth = ds.ground_truth(a, b)
         if truth is not None:
             frames = _overlap_frames(link, ds.tracks[a])
@@ -159,13 +159,13 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         echo(f"\n{name}: {len(ds.tracks)} cameras, {len(pairs)} pairs, network wall time {wall:.1f} s "
              f"(workers={workers or 'all cores'}), seed {seed}")
         has_truth = ds.alpha is not None
-        header = "pair  reliable   beta        rho        beta_std"
+        header = "pair  reliable   beta        rho        beta_std  time s"
         if has_truth:
             header += "  err start/middle/end (frames)  in rounding  GT spread  GT fit  our fit  fits"
         echo(header)
         for row in pairs:
             line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
-                    f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9}")
+                    f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9} {row['seconds']:7.1f}")
             if has_truth:
                 spread = max(_places(row, "gt_spread"))
                 line += (f"  {_fmt_places(row)}     {row['err_rounded']:8.2f}     "
@@ -194,6 +194,9 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
                         else f"{_fmt_places(row)}     {_fmt(row.get('err_rounded'), '8.2f')}")
                 echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
         echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
+        times = [row["seconds"] for row in pairs]
+        echo(f"pair times: median {np.median(times):.1f} s, longest {max(times):.1f} s, "
+             f"sum {sum(times):.1f} s in {wall:.1f} s wall")
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             for kind, rows in (("pairs", pairs), ("cameras", cameras)):
