@@ -2,9 +2,10 @@
 //
 // A model's MSAC cost visits the correspondences in a scattered order (every index once, spread
 // over the whole range from the start) so that the inlier count so far estimates the count over
-// all and a hopeless model can be stopped early. The RANSAC's pretest points come first. The layout stores the data in that order as a
-// structure of arrays in float: the visit becomes a contiguous sweep in blocks that the compiler
-// vectorizes, four points to a 128-bit register (errors.h says what float costs in precision).
+// all and a hopeless model can be stopped early; the RANSAC's pretest points come first. The
+// layout stores the data in that order as a structure of arrays in float: the visit becomes a
+// contiguous sweep in blocks that the compiler vectorizes, four points to a 128-bit register
+// (errors.h says what float costs in precision).
 #pragma once
 
 #include <algorithm>
@@ -23,7 +24,7 @@ class ScoringLayout {
     size_t size() const { return index.size(); }
 
     std::vector<float> x, y, ux, uy, vx, vy;  // camera-1 point (x, y), camera-2 point u, velocity v
-    std::vector<int> index;                    // position k holds correspondence index[k]
+    std::vector<int> index;                   // position k holds correspondence index[k]
 };
 
 // Squared errors error(x, y, yx, yy) (float) at the shifted points y = u + beta v of positions
