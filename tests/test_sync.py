@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import camsync
-from camsync.estimate import DEFAULT_ERROR, DEFAULT_THRESHOLD, errors
+from camsync.estimate import errors
 from camsync.synthetic import make_scene
 from camsync.tracks import correspondences, trajectories
 
@@ -43,14 +43,15 @@ def test_estimate_is_deterministic_with_a_seed():
     assert a.beta == b.beta and np.array_equal(a.matrix, b.matrix) and np.array_equal(a.inliers, b.inliers)
 
 
-@pytest.mark.parametrize("model", ["F", "H"])
-def test_inliers_scored_in_float_agree_with_the_errors_in_double(model):
+@pytest.mark.parametrize("model,metric,threshold", [("F", "sampson", 2.0), ("F", "symmetric_epipolar", 3.0),
+                                                    ("H", "transfer", 4.0)])
+def test_inliers_scored_in_float_agree_with_the_errors_in_double(model, metric, threshold):
     # RANSAC scores in float; away from the threshold its inliers are those of the double errors.
     scene = make_scene(3000, model=model, beta=3.3, noise=1.0, seed=13)
-    e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1)
+    e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1, error=metric,
+                         threshold=threshold)
     data = correspondences(scene.cam1, trajectories(scene.cam2), 3.0, 1.0, 1)
-    error = errors(e.matrix, data.x1, data.u + e.dbeta * data.v, DEFAULT_ERROR[model])
-    threshold = DEFAULT_THRESHOLD[model]
+    error = errors(e.matrix, data.x1, data.u + e.dbeta * data.v, metric)
     clear = np.abs(error - threshold) > 1e-3
     assert clear.mean() > 0.99 and e.n_inliers == e.inliers.sum() > 0.5 * len(data)
     assert np.array_equal(e.inliers[clear], error[clear] < threshold)
