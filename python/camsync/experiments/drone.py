@@ -187,7 +187,7 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
             within_rounding = [r for r in fitting if r["reliable"] and r["err_rounded"] <= 2.0]
             echo(f"reliable and within 2 frames of a mapping the rounded ground truth allows (alpha +-{ds.alpha_rounding:g}, "
                  f"beta +-{ds.beta_rounding:g}): {len(within_rounding)} of {len(fitting)}; worst "
-                 f"{max(r['err_rounded'] for r in fitting if r['reliable']):.2f} frames")
+                 f"{max((r['err_rounded'] for r in fitting if r['reliable']), default=float('nan')):.2f} frames")
             echo("camera  device              reliable  network err start/middle/end vs ground truth  in rounding")
             for row in cameras:
                 errs = ("reference" if row["camera"] == net.reference
