@@ -35,6 +35,10 @@ add_library(camsync
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(camsync PUBLIC Eigen3::Eigen)
 target_compile_options(camsync PRIVATE -Wall -Wextra)
+# The scoring's `omp simd` reductions (vector lanes only: no OpenMP runtime, no threads).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(camsync PUBLIC -fopenmp-simd)
+endif()
 
 # Random exact problem instances and the solver benchmark (stability and runtime).
 add_library(camsync_benchmark

@@ -4,8 +4,9 @@
 // over the whole range from the start) so that the inlier count so far estimates the count over
 // all and a hopeless model can be stopped early; the RANSAC's pretest points come first. The
 // layout stores the data in that order as a structure of arrays in float: the visit becomes a
-// contiguous sweep in blocks that the compiler vectorizes, four points to a 128-bit register
-// (errors.h says what float costs in precision).
+// contiguous sweep in blocks that the compiler vectorizes, cost and inlier count included: four
+// points to a 128-bit register, eight where the estimators' AVX2 clones run (estimators.cc;
+// errors.h says what float costs in precision).
 #pragma once
 
 #include <algorithm>
@@ -40,6 +41,33 @@ void block_errors(const ScoringLayout &p, size_t begin, size_t count, float beta
 
 constexpr size_t kScoringBlock = 32;
 
+// The truncated cost sum(min(error^2, threshold^2)) and the inliers (error^2 < threshold^2) of
+// positions [begin, begin + count). The sums are reductions in float that `omp simd` lets the
+// compiler split over vector lanes (a single running sum is a chain of dependent scalar
+// additions, which would bound the scoring); 32 terms of at most threshold^2 lose nothing that
+// matters in float.
+struct BlockCost {
+    float cost;
+    float inliers;
+};
+
+template <class PointError>
+BlockCost block_cost(const ScoringLayout &p, size_t begin, size_t count, float beta, const PointError &point_error,
+                     float squared_threshold) {
+    const PointError error = point_error;
+    const float *x = p.x.data() + begin, *y = p.y.data() + begin, *ux = p.ux.data() + begin,
+                *uy = p.uy.data() + begin, *vx = p.vx.data() + begin, *vy = p.vy.data() + begin;
+    float cost = 0.0f, inliers = 0.0f;
+#pragma omp simd reduction(+ : cost, inliers)
+    for (size_t t = 0; t < count; ++t) {
+        const float e = error(x[t], y[t], ux[t] + beta * vx[t], uy[t] + beta * vy[t]);
+        // This order of min vectorizes; a NaN error makes the cost NaN, and such a model never wins.
+        cost += std::min(e, squared_threshold);
+        inliers += static_cast<float>(e < squared_threshold);
+    }
+    return {cost, inliers};
+}
+
 // When the scoring of a model stops early, returning infinity: it cannot plausibly beat the best
 // model so far, and on data with few inliers this saves most of the scoring.
 struct EarlyRejection {
@@ -60,18 +88,14 @@ double msac_cost(const ScoringLayout &p, double beta, const PointError &error, d
     const size_t n = p.size();
     const double best_share = static_cast<double>(rejection.best_inliers) / static_cast<double>(n);
     const float threshold = static_cast<float>(squared_threshold);
-    float errors[kScoringBlock];
     double cost = 0.0;
     int count = 0;
     *inliers = 0;
     for (size_t begin = 0; begin < n; begin += kScoringBlock) {
         const size_t m = std::min(kScoringBlock, n - begin);
-        block_errors(p, begin, m, static_cast<float>(beta), error, errors);
-        for (size_t t = 0; t < m; ++t) {
-            const bool inlier = errors[t] < threshold;
-            cost += inlier ? errors[t] : threshold;
-            count += inlier;
-        }
+        const BlockCost block = block_cost(p, begin, m, static_cast<float>(beta), error, threshold);
+        cost += block.cost;
+        count += static_cast<int>(block.inliers);
         if (cost > rejection.bail_out) return std::numeric_limits<double>::infinity();
         if (m == kScoringBlock && rejection.best_inliers > 0) {
             const double expected = best_share * static_cast<double>(begin + m);
