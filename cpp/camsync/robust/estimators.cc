@@ -15,6 +15,7 @@
 #include "camsync/solvers/h_4pt.h"
 #include "camsync/solvers/h_beta_5pt.h"
 #include "camsync/util/rank2.h"
+#include "camsync/util/vector_clones.h"
 
 namespace camsync {
 namespace {
@@ -56,15 +57,6 @@ void append_models(const std::vector<Matrix3> &matrices, const std::vector<doubl
                    std::vector<TimedModel> *models) {
     for (size_t k = 0; k < matrices.size(); ++k) models->push_back({matrices[k], betas.empty() ? 0.0 : betas[k]});
 }
-
-// The scoring (everything it calls inlined) is compiled twice, for the baseline x86-64 and for
-// x86-64-v3 (AVX2 and FMA: 8 floats to a register), and the dynamic loader picks the one the CPU
-// runs (GNU ifunc). Elsewhere the baseline only.
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-#define CAMSYNC_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
-#else
-#define CAMSYNC_VECTOR_CLONES
-#endif
 
 EarlyRejection rejection(const RansacOptions &options, double bail_out, int best_inliers) {
     return {bail_out, best_inliers, static_cast<size_t>(std::max(options.pretest_points, 0)), options.rejection_sigmas};
@@ -135,6 +127,7 @@ auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) cons
     return visit([f](float x, float y, float yx, float yy) { return squared_sampson_error(f, x, y, yx, yy); });
 }
 
+// The scoring is the hot path of every RANSAC: cloned for AVX2 (util/vector_clones.h).
 CAMSYNC_VECTOR_CLONES
 double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                    int best_inliers, int *inliers) const {
