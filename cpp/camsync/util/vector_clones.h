@@ -4,7 +4,8 @@
 //
 // Only the RANSAC scoring is cloned. The solvers are not: FMA changes their rounding, and the
 // 8-point F+beta solver's instances near a rank drop of its pencil are sensitive to it (one of
-// tests/test_solvers.py's loses its solution), for 9 % fewer instructions.
+// tests/test_solvers.py's loses its solution); a clone with AVX2 but no FMA keeps the rounding
+// but saves only 9 % of that solver's instructions (callgrind).
 #pragma once
 
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
