@@ -61,6 +61,14 @@ nb::object to_betas(const std::vector<double> &betas) {
     return owned_array(betas.data(), betas.size(), shape);
 }
 
+nb::object to_mask(const std::vector<char> &mask) {
+    bool *data = new bool[mask.size() + 1];
+    for (size_t k = 0; k < mask.size(); ++k) data[k] = mask[k] != 0;
+    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<bool *>(p); });
+    const size_t shape[1] = {mask.size()};
+    return nb::cast(nb::ndarray<nb::numpy, bool>(data, 1, shape, owner));
+}
+
 nb::object to_points_array(const Points2D &points) {
     std::vector<double> values;
     values.reserve(2 * points.size());

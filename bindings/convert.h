@@ -29,6 +29,7 @@ void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v
 nb::object to_models(const std::vector<Matrix3> &models);
 nb::object to_betas(const std::vector<double> &betas);
 nb::object to_points_array(const Points2D &points);  // (n, 2)
+nb::object to_mask(const std::vector<char> &mask);   // (n,) bool
 
 // The value named `name` among `choices`, or ValueError "<what> must be 'a' or 'b', got 'x'"
 // ("must be one of 'a', 'b', 'c'" for more choices).

@@ -77,8 +77,7 @@ void bind_ransac(nb::module_ &m) {
             const bool found = stats.inliers > 0;
             result["matrix"] = found ? to_models({model.matrix}).attr("reshape")(3, 3) : nb::none();
             result["beta"] = found ? model.beta : 0.0;
-            std::vector<double> mask_values(mask.begin(), mask.end());
-            result["inliers"] = to_betas(mask_values).attr("astype")("bool");
+            result["inliers"] = to_mask(mask);
             result["n_inliers"] = stats.inliers;
             result["inlier_ratio"] = stats.inlier_ratio;
             result["score"] = stats.score;

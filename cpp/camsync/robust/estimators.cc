@@ -101,7 +101,7 @@ bool is_homography(MinimalSolver solver) {
 // ---------------------------------------------------------------------------------------------
 FundamentalEstimator::FundamentalEstimator(const Correspondences &data, MinimalSolver solver, ErrorMetric metric,
                                            const RansacOptions &options)
-    : data_(data), layout_(data), solver_(solver), metric_(metric), options_(options) {}
+    : data_(data), solver_(solver), metric_(metric), options_(options) {}
 
 int FundamentalEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
@@ -187,7 +187,7 @@ void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *m
 // ---------------------------------------------------------------------------------------------
 HomographyEstimator::HomographyEstimator(const Correspondences &data, MinimalSolver solver,
                                          const RansacOptions &options)
-    : data_(data), layout_(data), solver_(solver), options_(options) {}
+    : data_(data), solver_(solver), options_(options) {}
 
 int HomographyEstimator::sample_size() const { return minimal_sample_size(solver_); }
 

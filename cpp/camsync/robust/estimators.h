@@ -32,7 +32,7 @@ class FundamentalEstimator {
     template <class Visit>
     auto with_error(const Matrix3 &F, const Visit &visit) const;
     const Correspondences &data_;
-    ScoringLayout layout_;
+    ScoringLayout layout_;  // built by score_first
     MinimalSolver solver_;
     ErrorMetric metric_;
     RansacOptions options_;
@@ -58,7 +58,7 @@ class HomographyEstimator {
 
    private:
     const Correspondences &data_;
-    ScoringLayout layout_;
+    ScoringLayout layout_;  // built by score_first
     MinimalSolver solver_;
     RansacOptions options_;
     Points2D x1_, u_, v_;

@@ -1,7 +1,8 @@
 // One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of the best model) over
 // any estimator with the verbs
 //   int sample_size() const;  size_t num_data() const;
-//   void score_first(const std::vector<int> &subset);  (the pretest points, scored before all others)
+//   void score_first(const std::vector<int> &subset);  (lays out the data for scoring, the pretest
+//                                                       points first; called once, before scoring)
 //   void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
 //   double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
 //                int *inliers) const;
@@ -43,12 +44,13 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
     for (int i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
     std::vector<TimedModel> models;
     // The pretest: a random selection, fixed for the run, that every model is scored on first.
+    std::vector<int> pretest;
     if (options.pretest_points > 0 && n > 2 * options.pretest_points) {
-        std::vector<int> pretest = indices;
+        pretest = indices;
         std::shuffle(pretest.begin(), pretest.end(), rng);
         pretest.resize(static_cast<size_t>(options.pretest_points));
-        estimator.score_first(pretest);
     }
+    estimator.score_first(pretest);
 
     double best_score = std::numeric_limits<double>::infinity();
     int best_inliers = 0, needed = options.max_iterations;

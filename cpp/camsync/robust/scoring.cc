@@ -18,24 +18,26 @@ size_t scattered_step(size_t n) {
 
 ScoringLayout::ScoringLayout(const Correspondences &data, const std::vector<int> &first) {
     const size_t n = data.x1.size(), step = scattered_step(n);
-    for (auto *column : {&x, &y, &ux, &uy, &vx, &vy}) column->reserve(n);
     index.reserve(n);
     std::vector<char> placed(n, 0);
-    const auto place = [&](size_t i) {
-        placed[i] = 1;
-        index.push_back(static_cast<int>(i));
-        x.push_back(static_cast<float>(data.x1[i].x()));
-        y.push_back(static_cast<float>(data.x1[i].y()));
-        ux.push_back(static_cast<float>(data.u[i].x()));
-        uy.push_back(static_cast<float>(data.u[i].y()));
-        vx.push_back(static_cast<float>(data.v[i].x()));
-        vy.push_back(static_cast<float>(data.v[i].y()));
-    };
-    for (const int i : first) place(static_cast<size_t>(i));
+    for (const int i : first) {
+        placed[static_cast<size_t>(i)] = 1;
+        index.push_back(i);
+    }
     for (size_t k = 0, i = 0; k < n; ++k) {
-        if (!placed[i]) place(i);
+        if (!placed[i]) index.push_back(static_cast<int>(i));
         i += step;
         if (i >= n) i -= n;
+    }
+    for (auto *column : {&x, &y, &ux, &uy, &vx, &vy}) column->resize(n);
+    for (size_t k = 0; k < n; ++k) {
+        const size_t i = static_cast<size_t>(index[k]);
+        x[k] = static_cast<float>(data.x1[i].x());
+        y[k] = static_cast<float>(data.x1[i].y());
+        ux[k] = static_cast<float>(data.u[i].x());
+        uy[k] = static_cast<float>(data.u[i].y());
+        vx[k] = static_cast<float>(data.v[i].x());
+        vy[k] = static_cast<float>(data.v[i].y());
     }
 }
 

@@ -20,6 +20,7 @@ namespace camsync {
 
 class ScoringLayout {
    public:
+    ScoringLayout() = default;
     // first: correspondences to visit before all others (the pretest), in that order.
     explicit ScoringLayout(const Correspondences &data, const std::vector<int> &first = {});
     size_t size() const { return index.size(); }
