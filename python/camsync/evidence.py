@@ -70,8 +70,11 @@ def time_step(speed: float, threshold: float, max_delta: float) -> float:
 
 
 def evidence(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
-             threshold: float, max_delta: float = 16.0, error: str | None = None) -> Evidence:
-    delta = time_step(median_speed(cam1, trajectory, beta, rho), threshold, max_delta)
+             threshold: float, max_delta: float = 16.0, error: str | None = None,
+             speed: float | None = None) -> Evidence:
+    """speed: camera 2's median_speed at (beta, rho) when the caller has it."""
+    speed = median_speed(cam1, trajectory, beta, rho) if speed is None else speed
+    delta = time_step(speed, threshold, max_delta)
     inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, model, threshold, error)
     shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, model, threshold, error)[0]
                   for s in (-1.0, 1.0))

@@ -204,6 +204,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
                     matrix, beta, rho, beta_std, rho_std = r.matrix, r.beta, r.rho, r.beta_std, r.rho_std
         if search.contrast < MIN_RUNNER_UP_CONTRAST:
             reasons.append(f"no clear optimum: evidence only {search.contrast:.2f}x that of the runner-up")
+    speed = median_speed(cam1, trajectory, beta, rho)
     if matrix is None:
         reasons.insert(0, "no model found")
         rho = 1.0 if rho is None else rho
@@ -211,9 +212,8 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         overlap, ev = 0, None
     else:
         mask, valid = sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)
-        ev = evidence(cam1, trajectory, matrix, beta, rho, model=model, threshold=threshold, error=error)
+        ev = evidence(cam1, trajectory, matrix, beta, rho, model=model, threshold=threshold, error=error, speed=speed)
         overlap = int(valid.sum())
-    speed = median_speed(cam1, trajectory, beta, rho)
     n_inliers = int(mask.sum())
     ratio = n_inliers / overlap if overlap else 0.0
     shorter = min(cam1.n_samples, cam2.n_samples / rho)
