@@ -1,15 +1,15 @@
 """Synchronization benchmark: camsync.synchronize on synthetic pairs, the exhaustive-search
 baseline, and one RANSAC beside OpenCV.
 
-    python benchmark/sync.py [--repeats 3]
+    python benchmark/sync.py [--repeats 3] [--scenes 20]
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
 integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
 ("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift (and
-"auto" on that pair); then one RANSAC on the same correspondences (beta = 0 data, 10 % outliers per
-camera) with camsync's F+beta 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT),
-and one RANSAC of the walk linearised far from the truth (where its time goes). Everything in one
-run, medians of --repeats.
+"auto" on that pair); Algorithm 1 over --scenes pairs of 10k with shifts of 45-50 frames; then one
+RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's F+beta
+8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT), and one RANSAC of the walk
+linearised far from the truth (where its time goes). Everything in one run, medians of --repeats.
 """
 
 from __future__ import annotations
@@ -40,9 +40,27 @@ def row(case, seconds, error, ransacs, reliable=""):
     print(f"{case:<52}{1e3 * seconds:>10.1f}{error:>+10.3f}{ransacs:>9}{str(reliable):>9}")
 
 
+def target_scenes(count: int) -> None:
+    """The target's case over many scenes rather than one: Algorithm 1 on 10k samples per camera
+    with |shift| in [45, 50] frames (either sign, from beta0 = 0), each synchronized once."""
+    rng = np.random.default_rng(7)
+    shifts = rng.uniform(45.0, 50.0, count) * rng.choice([-1, 1], count)
+    seconds, found = [], []
+    for k, beta in enumerate(shifts):
+        scene = make_scene(10_000, beta=float(beta), seed=200 + k)
+        s, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=k), 1)
+        seconds.append(s)
+        found.append(abs(r.beta - beta) < 1.0)
+    seconds, found = np.array(seconds), np.array(found)
+    print(f"{'':<4}{count} scenes, 10000 samples, |beta| 45-50, iterative: median {1e3 * np.median(seconds):.1f} ms "
+          f"(walks within 1 frame: {100 * found.mean():.0f} %, median {1e3 * np.median(seconds[found]):.1f} ms; "
+          f"the others: median {1e3 * np.median(seconds[~found]):.1f} ms)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--scenes", type=int, default=20, help="scenes of the 45-50 frame row")
     args = parser.parse_args()
     print(f"{'case':<52}{'median ms':>10}{'beta err':>10}{'RANSACs':>9}{'reliable':>9}")
     for n, beta in ((1_000, -46.2), (3_000, -903.4)):
@@ -59,6 +77,7 @@ def main() -> None:
         row(f"iterative (Algorithm 1), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
     seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1), 1)
     row(f"auto (1 run), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
+    target_scenes(args.scenes)
 
     import cv2
 
