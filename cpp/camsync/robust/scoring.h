@@ -40,12 +40,14 @@ void block_errors(const ScoringLayout &p, size_t begin, size_t count, float beta
     for (size_t t = 0; t < count; ++t) out[t] = error(x[t], y[t], ux[t] + beta * vx[t], uy[t] + beta * vy[t]);
 }
 
-constexpr size_t kScoringBlock = 32;
+// The early-rejection tests run after each block: 64 points (the pretest's size) measured 3-5 %
+// faster per walk than 32, with the same success, once the block's sums were vectorized.
+constexpr size_t kScoringBlock = 64;
 
 // The truncated cost sum(min(error^2, threshold^2)) and the inliers (error^2 < threshold^2) of
 // positions [begin, begin + count). The sums are reductions in float that `omp simd` lets the
 // compiler split over vector lanes (a single running sum is a chain of dependent scalar
-// additions, which would bound the scoring); 32 terms of at most threshold^2 lose nothing that
+// additions, which would bound the scoring); 64 terms of at most threshold^2 lose nothing that
 // matters in float.
 struct BlockCost {
     float cost;
