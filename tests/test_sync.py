@@ -132,11 +132,12 @@ def test_pmax0_stops_after_the_first_step_without_improvement():
 
 @pytest.mark.parametrize("method", ["iterative", "auto"])
 @pytest.mark.parametrize("rows", [1, 5])
-def test_tiny_tracks_give_an_unreliable_finite_result(method, rows):
+@pytest.mark.parametrize("rho", [1.0, None])  # None: no frame rates either
+def test_tiny_tracks_give_an_unreliable_finite_result(method, rows, rho):
     track = make_scene(100, beta=0.0, seed=0).cam1.tracks[0][:rows]
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no division by zero on the way either
-        result = camsync.synchronize(track, track, method=method, rho=1.0, seed=1)
+        result = camsync.synchronize(track, track, method=method, rho=rho, seed=1)
     assert not result.reliable and np.isfinite(result.beta) and result.matrix is None
 
 

@@ -204,10 +204,10 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
                     matrix, beta, rho, beta_std, rho_std = r.matrix, r.beta, r.rho, r.beta_std, r.rho_std
         if search.contrast < MIN_RUNNER_UP_CONTRAST:
             reasons.append(f"no clear optimum: evidence only {search.contrast:.2f}x that of the runner-up")
+    rho = 1.0 if rho is None else rho  # no model and no frame rates: report the nominal 1
     speed = median_speed(cam1, trajectory, beta, rho)
     if matrix is None:
         reasons.insert(0, "no model found")
-        rho = 1.0 if rho is None else rho
         mask = np.zeros(cam1.n_samples, bool)
         overlap, ev = 0, None
     else:
