@@ -1,7 +1,7 @@
 #include "convert.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 namespace camsync::bindings {
@@ -36,12 +36,13 @@ void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v
 
 namespace {
 
-template <size_t N>
-nb::object owned_array(const double *values, size_t count, const size_t (&shape)[N]) {
-    double *data = new double[count > 0 ? count : 1];
-    if (count > 0) std::memcpy(data, values, count * sizeof(double));
-    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<double *>(p); });
-    return nb::cast(nb::ndarray<nb::numpy, double>(data, N, shape, owner));
+// A numpy array of T that owns a copy of values (converted to T).
+template <class T, class Source, size_t N>
+nb::object owned_array(const Source *values, size_t count, const size_t (&shape)[N]) {
+    T *data = new T[count > 0 ? count : 1];
+    std::copy(values, values + count, data);
+    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<T *>(p); });
+    return nb::cast(nb::ndarray<nb::numpy, T>(data, N, shape, owner));
 }
 
 }  // namespace
@@ -53,20 +54,17 @@ nb::object to_models(const std::vector<Matrix3> &models) {
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) values.push_back(M(r, c));
     const size_t shape[3] = {models.size(), 3, 3};
-    return owned_array(values.data(), values.size(), shape);
+    return owned_array<double>(values.data(), values.size(), shape);
 }
 
 nb::object to_betas(const std::vector<double> &betas) {
     const size_t shape[1] = {betas.size()};
-    return owned_array(betas.data(), betas.size(), shape);
+    return owned_array<double>(betas.data(), betas.size(), shape);
 }
 
 nb::object to_mask(const std::vector<char> &mask) {
-    bool *data = new bool[mask.size() + 1];
-    for (size_t k = 0; k < mask.size(); ++k) data[k] = mask[k] != 0;
-    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<bool *>(p); });
     const size_t shape[1] = {mask.size()};
-    return nb::cast(nb::ndarray<nb::numpy, bool>(data, 1, shape, owner));
+    return owned_array<bool>(mask.data(), mask.size(), shape);
 }
 
 nb::object to_points_array(const Points2D &points) {
@@ -74,7 +72,7 @@ nb::object to_points_array(const Points2D &points) {
     values.reserve(2 * points.size());
     for (const auto &p : points) values.insert(values.end(), {p.x(), p.y()});
     const size_t shape[2] = {points.size(), 2};
-    return owned_array(values.data(), values.size(), shape);
+    return owned_array<double>(values.data(), values.size(), shape);
 }
 
 }  // namespace camsync::bindings
