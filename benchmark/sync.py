@@ -52,9 +52,13 @@ def target_scenes(count: int) -> None:
         seconds.append(s)
         found.append(abs(r.beta - beta) < 1.0)
     seconds, found = np.array(seconds), np.array(found)
-    print(f"{'':<4}{count} scenes, 10000 samples, |beta| 45-50, iterative: median {1e3 * np.median(seconds):.1f} ms "
-          f"(walks within 1 frame: {100 * found.mean():.0f} %, median {1e3 * np.median(seconds[found]):.1f} ms; "
-          f"the others: median {1e3 * np.median(seconds[~found]):.1f} ms)")
+
+    def median(values):
+        return f"{1e3 * np.median(values):.1f} ms" if len(values) else "none"
+
+    print(f"{'':<4}{count} scenes, 10000 samples, |beta| 45-50, iterative: median {median(seconds)} "
+          f"(walks within 1 frame: {100 * found.mean():.0f} %, median {median(seconds[found])}; "
+          f"the others: median {median(seconds[~found])})")
 
 
 def main() -> None:
