@@ -28,7 +28,7 @@ VARIANTS = {
 # same scenes walked with each setting; 10k samples): 500 iterations at 0.9999 confidence with
 # 3-sigma rejection against 200 at 0.99 with 2 sigmas recover 67 against 66 % of 100 scenes with
 # |shift| <= 40, 40 against 46 % of 50 with 40-50, 60 against 56 % of 50 with 30 % outliers, in
-# 0.38-0.41 of the time. On the drone recordings (`camsync experiments real`) both converge in
+# 0.35-0.43 of the time. On the drone recordings (`camsync experiments real`) both converge in
 # 418 of 420 runs, and Table 1 is the same within its noise but for pmax0 at 0-10 frames (90
 # against 100 %).
 WALK_ITERATIONS = 200
