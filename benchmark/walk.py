@@ -2,11 +2,12 @@
 
     python benchmark/walk.py [--scenes 100] [--samples 10000] [--min-shift 0] [--max-shift 40]
                              [--outliers 0.1] [--settings 500:0.9999:3 200:0.99:2]
+                             [--solver f_beta_8pt f_beta_9pt]
 
 Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (SIGMAS: the scoring's
 early-rejection test; default the walk's). By default the setting before this benchmark existed
-(500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.iterative WALK_*). The same
-synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are
+(500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.iterative WALK_*), with the
+walk's solver (WALK_SOLVER) or each --solver in turn. The same synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are
 walked with each setting in turn, in one run; success = the walk ends within 1 frame of the truth
 (the paper's Table 1).
 """
@@ -14,12 +15,13 @@ walked with each setting in turn, in one run; success = the walk ends within 1 f
 from __future__ import annotations
 
 import argparse
+import itertools
 import time
 
 import numpy as np
 
 from camsync.estimate import DEFAULT_THRESHOLD
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, WALK_SOLVER, iterative_sync
 from camsync.synthetic import make_scene
 from camsync.tracks import trajectories
 
@@ -36,7 +38,7 @@ def main() -> None:
     parser.add_argument("--min-shift", type=float, default=0.0)
     parser.add_argument("--max-shift", type=float, default=40.0)
     parser.add_argument("--outliers", type=float, default=0.1, help="gross outlier share per camera")
-    parser.add_argument("--solver", default="f_beta_8pt")
+    parser.add_argument("--solver", nargs="+", default=[WALK_SOLVER["F"]])
     parser.add_argument("--settings", nargs="+", type=setting,
                         default=[(500, 0.9999, 3.0), (WALK_ITERATIONS, WALK_CONFIDENCE, WALK_REJECTION_SIGMAS)])
     args = parser.parse_args()
@@ -45,20 +47,21 @@ def main() -> None:
     scenes = [make_scene(args.samples, beta=float(b), outlier_ratio=args.outliers, seed=100 + k)
               for k, b in enumerate(shifts)]
     print(f"{args.scenes} scenes, {args.samples} samples, {args.min_shift:g} <= |shift| <= {args.max_shift:g}, "
-          f"{100 * args.outliers:g} % outliers, {args.solver}")
-    print(f"{'iterations':>10}{'confidence':>12}{'sigmas':>8}{'success':>9}{'median ms':>11}{'RANSACs':>9}")
-    for iterations, confidence, sigmas in args.settings:
+          f"{100 * args.outliers:g} % outliers")
+    print(f"{'solver':>12}{'iterations':>11}{'confidence':>12}{'sigmas':>8}{'success':>9}{'median ms':>11}"
+          f"{'RANSACs':>9}")
+    for solver, (iterations, confidence, sigmas) in itertools.product(args.solver, args.settings):
         ok, seconds, ransacs = [], [], []
         for k, scene in enumerate(scenes):
             start = time.perf_counter()
-            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), model="F", solver=args.solver, rho=1.0,
+            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), model="F", solver=solver, rho=1.0,
                                   beta0=0.0, p_min=0, p_max=6, k_max=50, threshold=DEFAULT_THRESHOLD["F"], seed=k,
                                   max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas)
             seconds.append(time.perf_counter() - start)
             ok.append(abs(walk.beta - scene.beta) < 1.0)
             ransacs.append(walk.n_ransac)
-        print(f"{iterations:>10}{confidence:>12g}{sigmas:>8g}{100 * np.mean(ok):>8.0f}%{1e3 * np.median(seconds):>11.0f}"
-              f"{np.median(ransacs):>9.0f}")
+        print(f"{solver:>12}{iterations:>11}{confidence:>12g}{sigmas:>8g}{100 * np.mean(ok):>8.0f}%"
+              f"{1e3 * np.median(seconds):>11.0f}{np.median(ransacs):>9.0f}")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from camsync import Tracks
-from camsync.tracks import Trajectory, correspondences, trajectories
+from camsync.tracks import Trajectory, correspondences, sampled_correspondences, trajectories
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
@@ -52,6 +52,23 @@ def test_correspondences_follow_the_time_model_with_rho_and_backward_d():
     assert np.allclose(data.v, [2.0, 0.5])  # per frame, whatever the sign of d
     assert np.allclose(data.x1, data.frames[:, None] * [1, 1])
     assert len(data) == 40
+
+
+@pytest.mark.parametrize("central", [False, True])
+def test_linear_correspondences_in_the_core_equal_the_sampled_ones(central):
+    # The core's one-pass path against the same correspondences from the trajectory's points: equal
+    # to the last bit, on tracks with gaps, strided camera-1 rows, rho != 1 and either sign of d.
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        frames = np.sort(rng.choice(300, size=200, replace=False)).astype(float)
+        trajectory = Trajectory(np.column_stack([frames, rng.normal(size=(200, 2)) * 50]), "linear")
+        track = np.column_stack([np.arange(0.0, 400.0), rng.normal(size=(400, 2))])[:: int(rng.integers(1, 4))]
+        beta0, rho, d = rng.uniform(-50, 50), rng.choice([0.5, 1.0, 1.3]), rng.choice([-8.0, -1.0, 2.0, 16.0])
+        fast = trajectory.correspondences(track, beta0, rho, d, central)
+        sampled = sampled_correspondences(trajectory, track, beta0, rho, d, central)
+        assert 0 < len(fast[0]) < len(track)
+        for a, b in zip(fast, sampled):
+            assert a.shape == b.shape and np.array_equal(a, b)
 
 
 def test_correspondences_skip_samples_outside_camera_2():

@@ -34,6 +34,12 @@ VARIANTS = {
 WALK_ITERATIONS = 200
 WALK_CONFIDENCE = 0.99
 WALK_REJECTION_SIGMAS = 2.0
+# The walk's default solver per model. For F the linear 9-point solver (a generalized eigenproblem:
+# a degree-6 polynomial, ~4 solutions) rather than the minimal 8-point one (degree 16, ~9
+# solutions): a third of the solver's time and half the models to score. `python benchmark/walk.py
+# --solver f_beta_8pt f_beta_9pt`: the same success within the noise of the scenes (40-50 frames:
+# 37 against 39 % of 150 scenes; 30 % outliers: 56 against 56 %) in 0.53 of the time.
+WALK_SOLVER = {"F": "f_beta_9pt", "H": "h_beta_5pt"}
 
 
 @dataclass

@@ -10,7 +10,7 @@ import numpy as np
 from .camera import Camera
 from .estimate import DEFAULT_THRESHOLD, check_model, check_solver, ransac
 from .evidence import MIN_SPEED, Evidence, evidence, median_speed, sample_masks
-from .iterative import VARIANTS, TraceStep, iterative_sync
+from .iterative import VARIANTS, WALK_SOLVER, TraceStep, iterative_sync
 from .refine import refine_mapping
 from .search import Candidate, SearchResult, global_search
 from .timescale import common_ratios
@@ -133,10 +133,12 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     method="iterative": the paper's Algorithm 1 from beta0 at a fixed rho (default 1; variant
     "pmax0", "pmax6" or "pmaxvar" sets p_min/p_max as in the paper), then, with refine=True, one
     more RANSAC with local optimisation linearised at the estimate for the sub-frame shift.
+    solver: the time-shift solver of every RANSAC; by default f_beta_8pt (F) for method="auto" and
+    camsync.iterative.WALK_SOLVER for method="iterative" (f_beta_9pt for F), h_beta_5pt for H.
     progress: called as progress(done, total) while the search or the walk runs.
     """
     model = check_model(model)
-    solver = check_solver(model, solver)
+    solver = check_solver(model, solver or (WALK_SOLVER[model] if method == "iterative" else None))
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if rho is not None and not (np.isfinite(rho) and rho > 0):

@@ -114,6 +114,25 @@ class Trajectory:
             points[valid] = self.spline(j[valid])
         return points, valid
 
+    def correspondences(self, track: np.ndarray, beta0: float, rho: float, d: float, central: bool):
+        """(x1, u, v, frames) of camera 1's track against this trajectory: see `correspondences`."""
+        if self.spline is None:  # linear: one pass in the C++ core
+            return _core.linear_correspondences(self.frames, self.points, self.max_gap, track, beta0, rho, d, central)
+        return sampled_correspondences(self, track, beta0, rho, d, central)
+
+
+def sampled_correspondences(trajectory: Trajectory, track: np.ndarray, beta0: float, rho: float, d: float,
+                            central: bool):
+    """Trajectory.correspondences from the trajectory's points at the frames it needs, for any
+    interpolation."""
+    j0 = rho * track[:, 0] + beta0
+    u, ok = trajectory(j0)
+    back, ahead = (-d / 2, d / 2) if central else (0.0, d)
+    ub, ok_back = trajectory(j0 + back) if central else (u, ok)
+    ua, ok_ahead = trajectory(j0 + ahead)
+    pick = _row_picker(ok & ok_back & ok_ahead)
+    return np.ascontiguousarray(pick(track[:, 1:3])), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0])
+
 
 def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPoly | None:
     """One piecewise cubic over the whole track: a cubic spline through each run of at least 4
@@ -215,17 +234,11 @@ def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: flo
     shifts of either sign equally far (the global search uses it)."""
     if d == 0:
         raise ValueError("interpolation distance d must be non-zero")
-    parts = []
-    for k, (track, trajectory) in enumerate(zip(cam1, cam2)):
-        j0 = rho * track[:, 0] + beta0
-        u, ok = trajectory(j0)
-        back, ahead = (-d / 2, d / 2) if central else (0.0, d)
-        ub, ok_back = trajectory(j0 + back) if central else (u, ok)
-        ua, ok_ahead = trajectory(j0 + ahead)
-        ok = ok & ok_back & ok_ahead
-        pick = _row_picker(ok)
-        parts.append((pick(track[:, 1:3]), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0]),
-                      np.full(int(ok.sum()), k)))
-    x1, u, v, frames, track = (np.concatenate([p[m] for p in parts]) if parts else np.zeros((0, 2)) for m in range(5))
-    return Correspondences(np.ascontiguousarray(x1.reshape(-1, 2)), np.ascontiguousarray(u.reshape(-1, 2)),
-                           np.ascontiguousarray(v.reshape(-1, 2)), frames, track.astype(int))
+    parts = [trajectory.correspondences(track, beta0, rho, d, central) for track, trajectory in zip(cam1, cam2)]
+    if len(parts) == 1:  # the common case, without copies
+        x1, u, v, frames = parts[0]
+        return Correspondences(x1, u, v, frames, np.zeros(len(frames), int))
+    x1, u, v, frames = (np.concatenate([p[m] for p in parts]) if parts else np.zeros((0, 2)) for m in range(4))
+    track = np.concatenate([np.full(len(p[3]), k) for k, p in enumerate(parts)]) if parts else np.zeros(0)
+    return Correspondences(x1.reshape(-1, 2), u.reshape(-1, 2), v.reshape(-1, 2), frames.reshape(-1),
+                           track.astype(int))
