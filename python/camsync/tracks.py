@@ -215,6 +215,8 @@ def without_spikes(tracks: Tracks, max_deviation: float) -> Tracks:
 
 def trajectory_points(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray):
     """Camera 2's points at frames j, one per sample of track track_ids[k]: ((m, 2) points, valid mask)."""
+    if len(trajectory) == 1:  # the common case, without selecting rows
+        return trajectory[0](j)
     points, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
     for k, t in enumerate(trajectory):
         rows = track_ids == k
