@@ -9,7 +9,8 @@ integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the 
 "auto" on that pair); Algorithm 1 over --scenes pairs of 10k with shifts of 45-50 frames; then one
 RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's F+beta
 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT), and one RANSAC of the walk
-linearised far from the truth (where its time goes). Everything in one run, medians of --repeats.
+linearised far from the truth (where its time goes) with the 8-point solver and the walk's own.
+Everything in one run, medians of --repeats.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 import camsync
 from camsync.baselines import exhaustive_search
 from camsync.estimate import ransac
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, WALK_SOLVER
 from camsync.synthetic import make_scene
 from camsync.tracks import correspondences, trajectories
 
@@ -101,11 +102,13 @@ def main() -> None:
     # where few points fit.
     scene = make_scene(10_000, beta=17.3, seed=1)
     data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
-    seconds, e = timed(lambda: ransac(data, model="F", solver="f_beta_8pt", beta0=0.0, d=1.0, threshold=2.0, seed=1,
-                                      max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
-                                      rejection_sigmas=WALK_REJECTION_SIGMAS, local_optimization=False), args.repeats)
-    print(f"{f'camsync f_beta_8pt, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
-          f"{e.iterations:>9}")
+    for solver in ("f_beta_8pt", WALK_SOLVER["F"]):  # the 8-point solver and the walk's
+        seconds, e = timed(lambda: ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0, seed=1,
+                                          max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
+                                          rejection_sigmas=WALK_REJECTION_SIGMAS, local_optimization=False),
+                           args.repeats)
+        print(f"{f'camsync {solver}, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
+              f"{e.iterations:>9}")
 
 
 if __name__ == "__main__":

@@ -25,20 +25,19 @@ VARIANTS = {
 # The walk's RANSACs give an inlier count and a step, not the final model. Far from the true shift
 # (5 % inliers) every one runs to its cap and scores models about as poor as the best, so the cap
 # and the early-rejection test of the scoring set the walk's time. `python benchmark/walk.py` (the
-# same scenes walked with each setting; 10k samples): 500 iterations at 0.9999 confidence with
-# 3-sigma rejection against 200 at 0.99 with 2 sigmas recover 67 against 66 % of 100 scenes with
-# |shift| <= 40, 40 against 46 % of 50 with 40-50, 60 against 56 % of 50 with 30 % outliers, in
-# 0.35-0.43 of the time. On the drone recordings (`camsync experiments real`) both converge in
-# 418 of 420 runs, and Table 1 is the same within its noise but for pmax0 at 0-10 frames (90
-# against 100 %).
+# same scenes walked with each setting; 10k samples; the 9-point solver): 500 iterations at 0.9999
+# confidence with 3-sigma rejection against 200 at 0.99 with 2 sigmas recover 70 against 71 % of
+# 100 scenes with |shift| <= 40, 30 against 30 % of 50 with 40-50, 66 against 56 % of 50 with
+# 30 % outliers, in 0.35-0.38 of the time.
 WALK_ITERATIONS = 200
 WALK_CONFIDENCE = 0.99
 WALK_REJECTION_SIGMAS = 2.0
 # The walk's default solver per model. For F the linear 9-point solver (a generalized eigenproblem:
 # a degree-6 polynomial, ~4 solutions) rather than the minimal 8-point one (degree 16, ~9
 # solutions): a third of the solver's time and half the models to score. `python benchmark/walk.py
-# --solver f_beta_8pt f_beta_9pt`: the same success within the noise of the scenes (40-50 frames:
-# 37 against 39 % of 150 scenes; 30 % outliers: 56 against 56 %) in 0.53 of the time.
+# --settings 200:0.99:2 --solver f_beta_8pt f_beta_9pt`: the same success within the noise of the
+# scenes (150 scenes at 40-50 frames: 37 against 39 %; 50 with 30 % outliers: 56 against 56 %) in
+# 0.28-0.41 of the time. (method="auto" keeps the 8-point solver its search was tuned on.)
 WALK_SOLVER = {"F": "f_beta_9pt", "H": "h_beta_5pt"}
 
 

@@ -133,12 +133,13 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     method="iterative": the paper's Algorithm 1 from beta0 at a fixed rho (default 1; variant
     "pmax0", "pmax6" or "pmaxvar" sets p_min/p_max as in the paper), then, with refine=True, one
     more RANSAC with local optimisation linearised at the estimate for the sub-frame shift.
-    solver: the time-shift solver of every RANSAC; by default f_beta_8pt (F) for method="auto" and
-    camsync.iterative.WALK_SOLVER for method="iterative" (f_beta_9pt for F), h_beta_5pt for H.
+    solver: the time-shift solver of every RANSAC; by default f_beta_8pt for F (h_beta_5pt for H),
+    except in the walk of method="iterative": camsync.iterative.WALK_SOLVER (f_beta_9pt for F).
     progress: called as progress(done, total) while the search or the walk runs.
     """
     model = check_model(model)
-    solver = check_solver(model, solver or (WALK_SOLVER[model] if method == "iterative" else None))
+    walk_solver = check_solver(model, solver or WALK_SOLVER[model])
+    solver = check_solver(model, solver)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if rho is not None and not (np.isfinite(rho) and rho > 0):
@@ -176,7 +177,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     walk, search, reasons = None, None, []
     if method == "iterative":
         rho = 1.0 if rho is None else rho
-        walk = iterative_sync(cam1, trajectory, model=model, solver=solver, rho=rho, beta0=beta0, p_min=p_min,
+        walk = iterative_sync(cam1, trajectory, model=model, solver=walk_solver, rho=rho, beta0=beta0, p_min=p_min,
                               p_max=p_max, k_max=k_max, threshold=threshold, seed=seed, error=error,
                               reset_on_accept=reset_on_accept,
                               progress=None if progress is None else lambda k, _: progress(k + 1, k_max))
@@ -185,9 +186,11 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
             refined = ransac(correspondences(cam1, trajectory, beta, rho, 1.0), model=model, solver=solver, beta0=beta,
                              d=1.0, threshold=threshold, seed=seed + n_ransac, error=error)
             n_ransac += 1
-            # The refinement linearises at the estimate; a correction beyond a frame means the walk
-            # had not converged, and the walk's own answer stands.
-            if refined.matrix is not None and abs(refined.dbeta) < 1.0 and refined.n_inliers >= final.n_inliers * 0.9:
+            # The refinement linearises at the estimate; a correction beyond a frame, or a tenth fewer
+            # inliers, means the walk had not converged, and the walk's own answer stands. (Ratios:
+            # the walk saw every k-th sample, the refinement sees them all.)
+            if (refined.matrix is not None and abs(refined.dbeta) < 1.0
+                    and refined.inlier_ratio >= final.inlier_ratio * 0.9):
                 beta, final = refined.beta, refined
         matrix = None if final is None else final.matrix
         if not walk.converged:
