@@ -7,9 +7,9 @@
 Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (SIGMAS: the scoring's
 early-rejection test; default the walk's). By default the setting before this benchmark existed
 (500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.iterative WALK_*), with the
-walk's solver (WALK_SOLVER) or each --solver in turn. The same synthetic scenes (|shift| uniform in [min-shift, max-shift], either sign, from beta0 = 0) are
-walked with each setting in turn, in one run; success = the walk ends within 1 frame of the truth
-(the paper's Table 1).
+walk's solver (WALK_SOLVER) or each --solver in turn. The same synthetic scenes (|shift| uniform in
+[min-shift, max-shift], either sign, from beta0 = 0) are walked with each setting in turn, in one
+run; success = the walk ends within 1 frame of the truth (the paper's Table 1).
 """
 
 from __future__ import annotations

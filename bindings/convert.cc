@@ -36,13 +36,12 @@ void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v
 
 namespace {
 
-// A numpy array of T that owns a copy of values (converted to T).
+// A numpy array of T that owns a copy of values (converted to T); count is the product of shape.
 template <class T, class Source, size_t N>
 nb::object owned_array(const Source *values, size_t count, const size_t (&shape)[N]) {
-    T *data = new T[count > 0 ? count : 1];
+    auto [array, data] = new_array<T>(shape);
     std::copy(values, values + count, data);
-    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<T *>(p); });
-    return nb::cast(nb::ndarray<nb::numpy, T>(data, N, shape, owner));
+    return nb::cast(array);
 }
 
 }  // namespace

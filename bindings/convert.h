@@ -25,6 +25,17 @@ Points2D to_points(const InputArray &array, const char *name, size_t min_points,
 // Checks that x1, x2 (and v when given) have the same number of rows.
 void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v);
 
+// A new numpy array of T of the given shape that owns its (uninitialised) data, with a pointer to
+// that data for the core to fill.
+template <class T, size_t N>
+std::pair<nb::ndarray<nb::numpy, T>, T *> new_array(const size_t (&shape)[N]) {
+    size_t count = 1;
+    for (const size_t extent : shape) count *= extent;
+    T *data = new T[count > 0 ? count : 1];
+    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<T *>(p); });
+    return {nb::ndarray<nb::numpy, T>(data, N, shape, owner), data};
+}
+
 // Solutions as numpy arrays: models (k, 3, 3) and betas (k,).
 nb::object to_models(const std::vector<Matrix3> &models);
 nb::object to_betas(const std::vector<double> &betas);

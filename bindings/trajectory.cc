@@ -16,16 +16,6 @@ TrajectorySamples trajectory_samples(const InputArray &frames, const InputArray 
     return {frames.data(), points.data(), n, max_gap};
 }
 
-// An uninitialised float64 numpy array of the given shape, with its data pointer.
-template <size_t N>
-std::pair<nb::ndarray<nb::numpy, double>, double *> new_array(const size_t (&shape)[N]) {
-    size_t count = 1;
-    for (const size_t extent : shape) count *= extent;
-    double *data = new double[count > 0 ? count : 1];
-    nb::capsule owner(data, [](void *p) noexcept { delete[] static_cast<double *>(p); });
-    return {nb::ndarray<nb::numpy, double>(data, N, shape, owner), data};
-}
-
 }  // namespace
 
 void bind_trajectory(nb::module_ &m) {
@@ -36,15 +26,14 @@ void bind_trajectory(nb::module_ &m) {
             if (j.ndim() != 1) throw nb::value_error("j must have shape (m,)");
             const size_t m_count = j.shape(0);
             const size_t xy_shape[2] = {m_count, 2};
-            auto [xy, xy_data] = new_array(xy_shape);
-            bool *valid = new bool[m_count + 1];
-            nb::capsule valid_owner(valid, [](void *p) noexcept { delete[] static_cast<bool *>(p); });
+            const size_t valid_shape[1] = {m_count};
+            auto [xy, xy_data] = new_array<double>(xy_shape);
+            auto [valid, valid_data] = new_array<bool>(valid_shape);
             {
                 nb::gil_scoped_release release;
-                interpolate_linear(samples, j.data(), m_count, xy_data, valid);
+                interpolate_linear(samples, j.data(), m_count, xy_data, valid_data);
             }
-            const size_t valid_shape[1] = {m_count};
-            return nb::make_tuple(xy, nb::ndarray<nb::numpy, bool>(valid, 1, valid_shape, valid_owner));
+            return nb::make_tuple(xy, valid);
         },
         nb::arg("frames"), nb::arg("points"), nb::arg("j"), nb::arg("max_gap"),
         "Camera 2's points at real frames j, linearly interpolated inside runs of samples whose gaps are "
@@ -59,10 +48,10 @@ void bind_trajectory(nb::module_ &m) {
             const size_t n = track.shape(0);
             const TrackRows rows{track.data(), n, track.stride(0), track.stride(1)};
             const size_t point_shape[2] = {n, 2}, frame_shape[1] = {n};
-            auto [x1, x1_data] = new_array(point_shape);
-            auto [u, u_data] = new_array(point_shape);
-            auto [v, v_data] = new_array(point_shape);
-            auto [kept_frames, frames_data] = new_array(frame_shape);
+            auto [x1, x1_data] = new_array<double>(point_shape);
+            auto [u, u_data] = new_array<double>(point_shape);
+            auto [v, v_data] = new_array<double>(point_shape);
+            auto [kept_frames, frames_data] = new_array<double>(frame_shape);
             size_t kept = 0;
             {
                 nb::gil_scoped_release release;
