@@ -17,6 +17,7 @@ else()
 endif()
 option(CAMSYNC_BUILD_PYTHON "Build the Python extension (on under scikit-build-core)" ${camsync_python_default})
 option(CAMSYNC_BUILD_EXAMPLES "Build the C++ example and benchmark programs" ON)
+option(CAMSYNC_BUILD_TESTS "Build the C++ tests (CTest)" ON)
 
 # The core library: solvers and their numerical utilities, usable without Python.
 add_library(camsync
@@ -29,7 +30,9 @@ add_library(camsync
   cpp/camsync/solvers/f_beta_9pt.cc
   cpp/camsync/solvers/h_4pt.cc
   cpp/camsync/solvers/h_beta_5pt.cc
+  cpp/camsync/solvers/registry.cc
   cpp/camsync/robust/estimators.cc
+  cpp/camsync/robust/refinement.cc
   cpp/camsync/robust/scoring.cc
 )
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
@@ -55,12 +58,27 @@ if(CAMSYNC_BUILD_EXAMPLES AND NOT CAMSYNC_BUILD_PYTHON)
   target_link_libraries(camsync_benchmark_solvers PRIVATE camsync_benchmark)
 endif()
 
+# The core's own tests: each solver on exact data, the generic RANSAC with a mock estimator, the
+# error functions and the refiner.
+if(CAMSYNC_BUILD_TESTS AND NOT CAMSYNC_BUILD_PYTHON)
+  enable_testing()
+  foreach(name solvers errors ransac refinement)
+    add_executable(camsync_test_${name} tests/cpp/test_${name}.cc)
+    target_link_libraries(camsync_test_${name} PRIVATE camsync_benchmark)
+    target_include_directories(camsync_test_${name} PRIVATE tests/cpp)
+    add_test(NAME ${name} COMMAND camsync_test_${name})
+  endforeach()
+endif()
+
 if(CAMSYNC_BUILD_PYTHON)
   find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc bindings/benchmark.cc)
-  target_link_libraries(_core PRIVATE camsync camsync_benchmark)
-  install(TARGETS _core LIBRARY DESTINATION camsync)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc)
+  target_link_libraries(_core PRIVATE camsync)
+  # The problem generator and the solver benchmark: a module of their own, apart from the core's.
+  nanobind_add_module(_benchmark NB_STATIC bindings/benchmark.cc bindings/convert.cc)
+  target_link_libraries(_benchmark PRIVATE camsync_benchmark)
+  install(TARGETS _core _benchmark LIBRARY DESTINATION camsync)
 endif()

@@ -1,12 +1,13 @@
 """Two builds of camsync side by side on the iterative-sync target, interleaved in one process.
 
-    python benchmark/compare_builds.py OLD_DIR NEW_DIR [--scenes 20]
+    python benchmark/compare_builds.py OLD_DIR NEW_DIR [--scenes 20] [--method iterative|auto]
 
 OLD_DIR and NEW_DIR each hold a `camsync` package with its built `_core` (for example a checkout's
-`python/` folder after copying the extension in). Both synchronize the same pairs (10k samples per
-camera, shifts of 45-50 frames, method="iterative" from beta0 = 0), alternating which goes first,
-so that the machine's drifting speed affects both alike: the medians and their ratio are what to
-quote, not the absolute times.
+`python/` folder after copying the extension in). Both synchronize the same pairs, alternating
+which goes first, so that the machine's drifting speed affects both alike: the medians and their
+ratio are what to quote, not the absolute times. --method iterative (default): 10k samples per
+camera, shifts of 45-50 frames, Algorithm 1 from beta0 = 0. --method auto: 3k samples per camera,
+shifts anywhere in +-1000 frames, no prior; the answers of both builds are compared too.
 """
 
 from __future__ import annotations
@@ -35,24 +36,29 @@ def main() -> None:
     parser.add_argument("old")
     parser.add_argument("new")
     parser.add_argument("--scenes", type=int, default=20)
+    parser.add_argument("--method", choices=("iterative", "auto"), default="iterative")
     args = parser.parse_args()
     builds = {"old": load(args.old), "new": load(args.new)}
     make_scene = builds["new"].synthetic.make_scene
     rng = np.random.default_rng(7)
-    shifts = rng.uniform(45.0, 50.0, args.scenes) * rng.choice([-1, 1], args.scenes)
+    if args.method == "iterative":
+        samples, shifts = 10_000, rng.uniform(45.0, 50.0, args.scenes) * rng.choice([-1, 1], args.scenes)
+    else:
+        samples, shifts = 3000, rng.uniform(-1000.0, 1000.0, args.scenes)
     seconds = {name: [] for name in builds}
-    found = {name: [] for name in builds}
+    errors = {name: [] for name in builds}
     for k, beta in enumerate(shifts):
-        scene = make_scene(10_000, beta=float(beta), seed=200 + k)
+        scene = make_scene(samples, beta=float(beta), seed=200 + k)
         for name in (("old", "new") if k % 2 == 0 else ("new", "old")):
             start = time.perf_counter()
-            r = builds[name].synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=k)
+            r = builds[name].synchronize(scene.cam1, scene.cam2, rho=1.0, method=args.method, seed=k)
             seconds[name].append(time.perf_counter() - start)
-            found[name].append(abs(r.beta - beta) < 1.0)
-    print(f"{args.scenes} pairs, 10000 samples, |beta| 45-50, iterative, interleaved")
+            errors[name].append(abs(r.beta - beta))
+    print(f"{args.scenes} pairs, {samples} samples, {args.method}, interleaved")
     for name, directory in (("old", args.old), ("new", args.new)):
+        e = np.array(errors[name])
         print(f"{name} ({directory}): median {1e3 * np.median(seconds[name]):.1f} ms, "
-              f"within 1 frame {100 * np.mean(found[name]):.0f} %")
+              f"within 1 frame {100 * np.mean(e < 1.0):.0f} %, median error {np.median(e):.4f} frames")
     print(f"new / old median time: {np.median(seconds['new']) / np.median(seconds['old']):.2f}")
 
 

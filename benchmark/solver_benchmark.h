@@ -20,8 +20,7 @@ struct SolverBenchmarkRow {
     double microseconds_per_call = 0.0;
 };
 
-// The solvers measured, by name: f_beta_8pt, f_beta_8pt[companion], f_beta_9pt, h_beta_5pt,
-// h_beta_5pt_gep, f_7pt, f_8pt, h_4pt.
+// The solvers measured, by name: every solver of the registry (solvers/registry.h).
 std::vector<std::string> benchmarked_solvers();
 
 // Runs one solver on `instances` random instances of one scale; the instances are generated

@@ -16,15 +16,16 @@ import time
 
 import numpy as np
 
-from camsync import _core, solvers
+from camsync import _benchmark, solvers
 
 PYTHON_CALLS = {
     "f_beta_8pt": lambda p: solvers.f_beta_8pt(p["x1"], p["x2"], p["v"]),
     "f_beta_8pt[companion]": lambda p: solvers.f_beta_8pt(p["x1"], p["x2"], p["v"], root_finder="companion"),
-    "f_beta_9pt": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"]),
-    "f_beta_9pt[shift-invert]": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"], method="shift-invert"),
+    "f_beta_9pt": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"], enforce_rank2=True),
+    "f_beta_9pt[shift-invert]": lambda p: solvers.f_beta_9pt(p["x1"], p["x2"], p["v"], enforce_rank2=True,
+                                                              method="shift-invert"),
     "h_beta_5pt": lambda p: solvers.h_beta_5pt(p["x1"], p["x2"], p["v"]),
-    "h_beta_5pt_gep": lambda p: solvers.h_beta_5pt(p["x1"], p["x2"], p["v"], method="gep"),
+    "h_beta_5pt[gep]": lambda p: solvers.h_beta_5pt(p["x1"], p["x2"], p["v"], method="gep"),
     "f_7pt": lambda p: solvers.f_7pt(p["x1"], p["x2"]),
     "f_8pt": lambda p: solvers.f_8pt(p["x1"], p["x2"]),
     "h_4pt": lambda p: solvers.h_4pt(p["x1"], p["x2"]),
@@ -58,10 +59,10 @@ def main() -> None:
     header = f"{'solver':<26}{'scale':<7}{'med log10':>10}{'p99 log10':>10}{'fail %':>8}{'sols':>6}{'C++ us':>8}{'Py us':>8}"
     print(header)
     print("-" * len(header))
-    for solver in _core.benchmark.solvers():
+    for solver in _benchmark.solvers():
         for scale in ("unit", "pixel"):
-            row = _core.benchmark.run(solver, scale, args.instances, args.seed)
-            problems = _core.benchmark.problems(solver, scale, args.python_instances, args.seed)
+            row = _benchmark.run(solver, scale, args.instances, args.seed)
+            problems = _benchmark.problems(solver, scale, args.python_instances, args.seed)
             python_us = microseconds_per_call(PYTHON_CALLS[solver], problems)
             print(
                 f"{solver:<26}{scale:<7}{row['median_log10_error']:>10.2f}{row['p99_log10_error']:>10.2f}"

@@ -22,8 +22,9 @@ import numpy as np
 
 import camsync
 from camsync.baselines import exhaustive_search
-from camsync.estimate import ransac
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, WALK_SOLVER
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
+from camsync.options import WALK_SOLVER
+from camsync.robust import ransac
 from camsync.synthetic import make_scene
 from camsync.tracks import correspondences, trajectories
 
@@ -92,7 +93,7 @@ def main() -> None:
         data = correspondences(scene.cam1, trajectories(scene.cam2), 0.0, 1.0, 1.0)
         for solver in ("f_beta_8pt", "f_7pt"):
             seconds, e = timed(lambda: ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0,
-                                              seed=1), args.repeats)
+                                              seed=1, error="sampson"), args.repeats)
             print(f"{f'camsync {solver}, {n} correspondences':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}{e.iterations:>9}")
         seconds, (F, mask) = timed(lambda: cv2.findFundamentalMat(data.x1, data.u, cv2.USAC_DEFAULT, 2.0, 0.9999),
                                    args.repeats)
@@ -104,7 +105,7 @@ def main() -> None:
     data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
     for solver in ("f_beta_8pt", WALK_SOLVER["F"]):  # the 8-point solver and the walk's
         seconds, e = timed(lambda: ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0, seed=1,
-                                          max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
+                                          error="sampson", max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
                                           rejection_sigmas=WALK_REJECTION_SIGMAS, local_optimization=False),
                            args.repeats)
         print(f"{f'camsync {solver}, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"

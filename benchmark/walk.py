@@ -20,8 +20,9 @@ import time
 
 import numpy as np
 
-from camsync.estimate import DEFAULT_THRESHOLD
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, WALK_SOLVER, iterative_sync
+from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
+from camsync.models import DEFAULT_THRESHOLD
+from camsync.options import WALK_SOLVER, WalkOptions
 from camsync.synthetic import make_scene
 from camsync.tracks import trajectories
 
@@ -54,8 +55,8 @@ def main() -> None:
         ok, seconds, ransacs = [], [], []
         for k, scene in enumerate(scenes):
             start = time.perf_counter()
-            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), model="F", solver=solver, rho=1.0,
-                                  beta0=0.0, p_min=0, p_max=6, k_max=50, threshold=DEFAULT_THRESHOLD["F"], seed=k,
+            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), WalkOptions(solver=solver), model="F",
+                                  rho=1.0, threshold=DEFAULT_THRESHOLD["F"], error="sampson", seed=k,
                                   max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas)
             seconds.append(time.perf_counter() - start)
             ok.append(abs(walk.beta - scene.beta) < 1.0)

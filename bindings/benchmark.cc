@@ -1,4 +1,4 @@
-// Bindings of the benchmark's problem generator and solver benchmark (camsync._core.benchmark).
+// camsync._benchmark: the benchmark's problem generator and solver benchmark, apart from the core.
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -16,8 +16,7 @@ benchmark::ProblemScale parse_scale(const std::string &scale) {
 
 }  // namespace
 
-void bind_benchmark(nb::module_ &m) {
-    nb::module_ b = m.def_submodule("benchmark", "Random exact instances and the solver benchmark");
+void bind_benchmark(nb::module_ &b) {
     b.def("solvers", &benchmark::benchmarked_solvers);
     b.def(
         "run",
@@ -57,3 +56,8 @@ void bind_benchmark(nb::module_ &m) {
 }
 
 }  // namespace camsync::bindings
+
+NB_MODULE(_benchmark, m) {
+    m.doc() = "camsync's solver benchmark: random exact instances and stability/runtime rows";
+    camsync::bindings::bind_benchmark(m);
+}

@@ -77,14 +77,13 @@ def test_residual_correlation_is_the_lag_one_autocorrelation_within_tracks():
     for k in range(1, len(ar)):
         ar[k] = 0.7 * ar[k - 1] + rng.normal()
     one_track = np.zeros(20_000, int)
-    assert residual_correlation(white, one_track, 1) < 0.03
-    assert abs(residual_correlation(ar, one_track, 1) - 0.7) < 0.03
-    # H: forward (x, y) then backward (x, y) per sample, one AR(1) series each.
-    series = np.stack([np.roll(ar, 5000 * k) for k in range(4)])
-    h_layout = np.concatenate([series[:2].T.ravel(), series[2:].T.ravel()])
-    assert abs(residual_correlation(h_layout, one_track, 4) - 0.7) < 0.05
+    assert residual_correlation(white[:, None], one_track) < 0.03
+    assert abs(residual_correlation(ar[:, None], one_track) - 0.7) < 0.03
+    # H: forward x, y and backward x, y per sample, one AR(1) series each.
+    series = np.stack([np.roll(ar, 5000 * k) for k in range(4)], axis=1)
+    assert abs(residual_correlation(series, one_track) - 0.7) < 0.05
     # Pairs across a track boundary do not count: alternating tracks of a smooth series see none.
-    assert residual_correlation(ar, np.arange(20_000), 1) == 0.0
+    assert residual_correlation(ar[:, None], np.arange(20_000)) == 0.0
 
 
 def test_scan_distance_follows_the_trajectory():

@@ -33,10 +33,10 @@ def test_fig3_summary_lists_the_recovered_shifts_as_ranges_of_the_grid():
     assert paper.recovered_shifts(rows, solver="f_7pt") == "none"
 
 
-def test_fig5_sub_frame_accuracy_grows_with_noise(tmp_path):
+def test_fig5_sub_frame_accuracy_at_every_noise_level(tmp_path):
     rows = paper.fig5(tmp_path, quick=True)
-    median = {n: np.median([r["error"] for r in rows if r["noise"] == n]) for n in (0.0, 2.0)}
-    assert median[0.0] < 0.05 and median[0.0] < median[2.0] < 0.5
+    median = {n: np.median([r["error"] for r in rows if r["noise"] == n]) for n in {r["noise"] for r in rows}}
+    assert median[0.0] < 0.05 and max(median.values()) < 0.25
 
 
 def test_fig8_pose_from_the_time_shift_solver_beats_the_7pt_away_from_zero(tmp_path):

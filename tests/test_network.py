@@ -1,6 +1,7 @@
 """Camera networks: pairwise sync, the global timeline, outlier pairs, Dask, the CLI."""
 
 import json
+from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
@@ -10,7 +11,6 @@ from click.testing import CliRunner
 from camsync.cli import main
 from camsync.io import write_tracks
 from camsync.network import PairLink, solve_timeline, synchronize_network
-from camsync.sync import SyncResult
 from camsync.synthetic import make_network
 
 
@@ -35,10 +35,22 @@ def test_every_camera_lands_on_the_timeline(scene, local):
     assert all(0 < p.seconds < 60 for p in local.pairs)  # each pair's own wall time, from its worker
 
 
+@dataclass
+class PairOutcome:
+    """What the timeline reads of a pair's SyncResult: its mapping, standard error and reliability."""
+
+    beta: float
+    rho: float
+    reliable: bool = True
+    beta_std: float = 0.05
+    reasons: list = field(default_factory=list)
+
+    def mapping(self, i):
+        return self.rho * np.asarray(i, dtype=float) + self.beta
+
+
 def _link(a, b, rho, beta, middle=500.0):
-    result = SyncResult(beta=beta, rho=rho, model="F", matrix=np.eye(3), inlier_ratio=0.9, n_inliers=900,
-                        n_correspondences=1000, n_ransac=1, reliable=True, beta_std=0.05)
-    return PairLink(a, b, result, middle)
+    return PairLink(a, b, PairOutcome(beta, rho), middle)
 
 
 def test_a_wrong_pair_is_rejected_by_the_others():

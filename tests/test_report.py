@@ -56,13 +56,13 @@ def test_sync_report_of_the_demo_scene_through_the_cli(tmp_path):
 def test_iterative_report_shows_the_trace(tmp_path):
     scene = make_scene(600, beta=6.0, seed=4)
     r = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=1)
-    check_report(write_sync_report(tmp_path, r, scene.cam1, scene.cam2), {"trace.png", "trajectories.png"})
+    check_report(write_sync_report(tmp_path, r), {"trace.png", "trajectories.png"})
 
 
 def test_homography_report(tmp_path):
     scene = make_scene(600, model="H", beta=-9.0, seed=4)
     r = camsync.synchronize(scene.cam1, scene.cam2, model="H", rho=1.0, seed=1)
-    check_report(write_sync_report(tmp_path, r, scene.cam1, scene.cam2), {"trajectories.png"})
+    check_report(write_sync_report(tmp_path, r), {"trajectories.png"})
 
 
 def test_network_report(tmp_path):
@@ -76,6 +76,6 @@ def test_network_report(tmp_path):
 def test_sync_report_of_a_dataset4_pair(tmp_path):
     ds = drone.load("dataset4")
     r = camsync.synchronize(ds.tracks[4], ds.tracks[6], camera1=ds.cameras[4], camera2=ds.cameras[6], seed=1)
-    path = write_sync_report(tmp_path, r, ds.tracks[4], ds.tracks[6], camera1=ds.cameras[4], camera2=ds.cameras[6])
+    path = write_sync_report(tmp_path, r)
     assert np.isfinite(r.beta)
     check_report(path, {"trajectories.png", "search.png", "residuals.png"})

@@ -4,7 +4,7 @@ import cv2
 import numpy as np
 import pytest
 
-from camsync import _core, solvers
+from camsync import _benchmark, _core, solvers
 from instances import best_error, fundamental_instance, homography_instance, model_distance
 
 SEEDS = range(40)
@@ -209,7 +209,7 @@ NEAR_RANK_DROP = (245, 3417, 8327, 9719, 11870, 13114)
 
 
 def test_f_beta_8pt_recovers_solutions_near_a_rank_drop_of_the_pencil():
-    problems = _core.benchmark.problems("f_beta_8pt", "pixel", max(NEAR_RANK_DROP) + 1, 1)
+    problems = _benchmark.problems("f_beta_8pt", "pixel", max(NEAR_RANK_DROP) + 1, 1)
     for k in NEAR_RANK_DROP:
         p = problems[k]
         models, betas = solvers.f_beta_8pt(p["x1"], p["x2"], p["v"])
@@ -219,7 +219,7 @@ def test_f_beta_8pt_recovers_solutions_near_a_rank_drop_of_the_pencil():
 def test_f_beta_8pt_returns_each_solution_once():
     # Several roots of a cluster polish or recover to the same solution; it is handed out once, so
     # there are never more than the 16 that det F(beta) allows (instance 3417 gave 49 before).
-    problems = _core.benchmark.problems("f_beta_8pt", "pixel", 4000, 1)
+    problems = _benchmark.problems("f_beta_8pt", "pixel", 4000, 1)
     for k, p in enumerate(problems):
         models, betas = solvers.f_beta_8pt(p["x1"], p["x2"], p["v"])
         assert len(betas) <= 16, k
@@ -232,6 +232,6 @@ def test_f_beta_8pt_returns_each_solution_once():
 @pytest.mark.parametrize("scale", ["unit", "pixel"])
 def test_f_beta_8pt_failure_rate_within_target(scale):
     # The target: at most 0.1 % of noise-free instances without a solution within 1e-6.
-    row = _core.benchmark.run("f_beta_8pt", scale, 100_000, 1)
+    row = _benchmark.run("f_beta_8pt", scale, 100_000, 1)
     assert row["failure_rate"] <= 1e-3
     assert row["median_log10_error"] <= -11

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import camsync
-from camsync.estimate import errors
+from camsync.models import errors
 from camsync.synthetic import make_scene
 from camsync.tracks import correspondences, trajectories
 
@@ -89,9 +89,9 @@ def test_auto_finds_large_shifts_with_no_prior(model, seed):
     result = camsync.synchronize(scene.cam1, scene.cam2, model=model, rho=1.0, seed=seed)
     assert abs(result.beta - scene.beta) < 0.2 and result.reliable
     assert abs(result.rho - 1.0) < 1e-3 and 0 < result.beta_std < 0.2
-    best = max(result.scan, key=lambda c: c.evidence)
+    best = max(result.scan, key=lambda c: c.support)
     assert abs(best.beta - scene.beta) <= result.search.d  # the winner of round 1 was near already
-    assert result.runner_up_contrast > 3 and result.evidence.contrast > 2
+    assert result.runner_up_contrast > 3 and result.assessment.contrast.ratio > 2
 
 
 def test_synchronize_with_rho_one_half():

@@ -10,7 +10,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from . import solvers, synthetic
 from .camera import Camera
-from .estimate import Estimate, estimate
+from .robust import Estimate, estimate
 from .network import NetworkResult, synchronize_network
 from .sync import SyncResult, synchronize
 from .tracks import Tracks

@@ -18,14 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .estimate import CLASSICAL_SOLVER, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model, ransac
+from .models import CLASSICAL_SOLVER, DEFAULT_ERROR, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model
+from .robust import ransac
 from .refine import refine
 from .search import shift_range
 from .tracks import Tracks, correspondences, trajectories
 
 
 BASELINES = ("T", "T_beta-lin", "T_beta-spl", "T_beta-new-lin-iter", "exhaustive")
-NONLINEAR_ITERATIONS = 100
 
 
 @dataclass
@@ -41,7 +41,7 @@ def _classical_ransac(cam1, cam2, model: str, rho: float, beta0: float, threshol
     """The classical solver in RANSAC on the correspondences at beta0: (cam1, cam2, data, estimate)."""
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
-    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold,
+    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold, error=DEFAULT_ERROR[model],
                seed=seed, max_iterations=2000)
     return cam1, cam2, data, e
 
@@ -50,7 +50,7 @@ def classical(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
               seed: int = 0) -> BaselineResult:
     """"T": the classical solver in RANSAC at beta0, the shift unchanged."""
     model = check_model(model)
-    e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold or DEFAULT_THRESHOLD[model], seed)[3]
+    e = _classical_ransac(cam1, cam2, model, rho, beta0, DEFAULT_THRESHOLD[model] if threshold is None else threshold, seed)[3]
     return BaselineResult(beta0, e.matrix, e.inlier_ratio)
 
 
@@ -64,13 +64,12 @@ def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
               threshold: float | None = None, seed: int = 0) -> BaselineResult:
     """"T_beta-lin" (spline=False) or "T_beta-spl" (spline=True), initialised by "T" at beta0."""
     model = check_model(model)
-    threshold = threshold or DEFAULT_THRESHOLD[model]
+    threshold = DEFAULT_THRESHOLD[model] if threshold is None else threshold
     cam1, cam2, data, e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold, seed)
     if e.matrix is None:
         return BaselineResult(beta0, None, 0.0)
-    r = refine(cam1, cam2, e.matrix, beta0, rho, _inlier_samples(cam1, data, e.inliers), model=model,
-               threshold=threshold, interpolation="cubic" if spline else "linear", fix_rho=True, loss="linear",
-               max_evaluations=NONLINEAR_ITERATIONS)
+    r = refine(cam1, trajectories(cam2, "cubic" if spline else "linear"), e.matrix, beta0, rho,
+               _inlier_samples(cam1, data, e.inliers), model=model, threshold=threshold, fix_rho=True, robust=False)
     if r is None:
         return BaselineResult(beta0, e.matrix, e.inlier_ratio)
     return BaselineResult(r.beta, r.matrix, e.inlier_ratio, r.rms)
@@ -106,7 +105,7 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
                       min_overlap: int = 30, seed: int = 0) -> ExhaustiveResult:
     """Best shift on a grid of `step` frames by the inliers of a classical RANSAC, refined with d = 1."""
     model = check_model(model)
-    threshold = threshold or DEFAULT_THRESHOLD[model]
+    threshold = DEFAULT_THRESHOLD[model] if threshold is None else threshold
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     trajectory = trajectories(cam2)
     low, high = shift_range(cam1, trajectory, rho)
@@ -116,7 +115,8 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
         if len(data) < min_overlap:
             continue
         e = ransac(data.subset(max_correspondences), model=model, solver=CLASSICAL_SOLVER[model], beta0=float(shift),
-                   d=1.0, threshold=threshold, seed=seed + k, max_iterations=iterations, local_optimization=False)
+                   d=1.0, threshold=threshold, seed=seed + k, error=DEFAULT_ERROR[model], max_iterations=iterations,
+                   local_optimization=False)
         n_ransac += 1
         # Inliers over the whole overlap, as the subset saw them.
         inliers = e.inlier_ratio * len(data)
@@ -127,7 +127,7 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
         return ExhaustiveResult(0.0, None, 0, np.zeros((0, 2)), n_ransac)
     data = correspondences(cam1, trajectory, best[0], rho, 1.0)
     refined = ransac(data, model=model, solver=DEFAULT_SOLVER[model], beta0=best[0], d=1.0, threshold=threshold,
-                     seed=seed, max_iterations=2000)
+                     seed=seed, error=DEFAULT_ERROR[model], max_iterations=2000)
     n_ransac += 1
     beta = refined.beta if refined.matrix is not None and abs(refined.dbeta) <= step else best[0]
     return ExhaustiveResult(beta, refined.matrix, refined.n_inliers, np.array(scores), n_ransac)

@@ -15,43 +15,16 @@ from .config import read_config
 from .io import read_tracks, write_tracks
 from .network import synchronize_network
 from .progress import progress_bar
+from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .sync import synchronize
 from .synthetic import make_scene
 
-JSON_SCHEMA_VERSION = 1
 EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
-
-
-def result_json(result) -> dict:
-    return {
-        "schema_version": JSON_SCHEMA_VERSION,
-        "beta": result.beta,
-        "rho": result.rho,
-        "offset_seconds": result.offset_seconds,
-        "fps1": result.fps1,
-        "fps2": result.fps2,
-        "model": result.model,
-        "matrix": None if result.matrix is None else np.asarray(result.matrix).tolist(),
-        "inlier_ratio": result.inlier_ratio,
-        "n_inliers": result.n_inliers,
-        "n_correspondences": result.n_correspondences,
-        "reliable": result.reliable,
-        "reasons": result.reasons,
-        "n_ransac": result.n_ransac,
-        "method": result.method,
-        "beta_std": _finite_or_none(result.beta_std),
-        "rho_std": _finite_or_none(result.rho_std),
-        "score": result.score(),
-    }
 
 
 def _write_json(path, data: dict) -> None:
     with open(path, "w") as f:
         json.dump(data, f, indent=2)
-
-
-def _finite_or_none(value):
-    return float(value) if value is not None and np.isfinite(value) else None
 
 
 class _Group(click.Group):
@@ -161,12 +134,11 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     if not quiet:
         click.echo(result.summary())
     if json_path:
-        _write_json(json_path, result_json(result))
+        _write_json(json_path, result.to_dict())
     if report_dir:
         from .report import write_sync_report
 
-        path = write_sync_report(report_dir, result, tracks1, tracks2, camera1=camera1, camera2=camera2,
-                                 threshold=threshold)
+        path = write_sync_report(report_dir, result)
         if not quiet:
             click.echo(f"report  {path}")
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
@@ -214,8 +186,8 @@ def network_json(net, names) -> dict:
         "time_model": "camera k frame = rho * t + beta, t in frames of the reference camera",
         "cameras": [{"name": name, "rho": float(net.rho[k]), "beta": float(net.beta[k]), "reliable": bool(net.reliable[k])}
                     for k, name in enumerate(names)],
-        "pairs": [dict(result_json(p.result), a=p.a, b=p.b, used=p.used, residual=_finite_or_none(p.residual),
-                       seconds=_finite_or_none(p.seconds))
+        "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
+                       seconds=finite_or_none(p.seconds))
                   for p in net.pairs],
         "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in net.cycle_errors],
     }

@@ -11,16 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .estimate import Estimate, ransac
+from .estimation import Estimation
+from .options import SyncOptions, WalkOptions
+from .prepare import PreparedPair
+from .robust import Estimate, ransac
 from .tracks import Tracks, Trajectory, correspondences
-
-# The paper's variants (Table 1). pmaxvar is our reading of the variable-p_max variant: widen as
-# pmax6 does, but return to d = 2^p_min after every accepted step.
-VARIANTS = {
-    "pmax0": dict(p_min=0, p_max=0, reset_on_accept=False),
-    "pmax6": dict(p_min=0, p_max=6, reset_on_accept=False),
-    "pmaxvar": dict(p_min=0, p_max=6, reset_on_accept=True),
-}
 
 # The walk's RANSACs give an inlier count and a step, not the final model. Far from the true shift
 # (5 % inliers) every one runs to its cap and scores models about as poor as the best, so the cap
@@ -32,13 +27,6 @@ VARIANTS = {
 WALK_ITERATIONS = 200
 WALK_CONFIDENCE = 0.99
 WALK_REJECTION_SIGMAS = 2.0
-# The walk's default solver per model. For F the linear 9-point solver (a generalized eigenproblem:
-# a degree-6 polynomial, ~4 solutions) rather than the minimal 8-point one (degree 16, ~9
-# solutions): a third of the solver's time and half the models to score. `python benchmark/walk.py
-# --settings 200:0.99:2 --solver f_beta_8pt f_beta_9pt`: the same success within the noise of the
-# scenes (150 scenes at 40-50 frames: 37 against 39 %; 50 with 30 % outliers: 56 against 56 %) in
-# 0.28-0.41 of the time. (method="auto" keeps the 8-point solver its search was tuned on.)
-WALK_SOLVER = {"F": "f_beta_9pt", "H": "h_beta_5pt"}
 
 
 @dataclass
@@ -63,21 +51,18 @@ class IterativeResult:
     converged: bool = False  # stopped by skipped > p_max rather than k_max
 
 
-def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: str, rho: float, beta0: float,
-                   p_min: int, p_max: int, k_max: int, threshold: float, seed: int, error: str | None = None,
-                   reset_on_accept: bool = False, max_correspondences: int = 2000,
+def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], walk: WalkOptions, *, model: str, rho: float,
+                   threshold: float, error: str, seed: int, max_correspondences: int = 2000,
                    max_iterations: int = WALK_ITERATIONS, confidence: float = WALK_CONFIDENCE,
-                   rejection_sigmas: float = WALK_REJECTION_SIGMAS,
-                   local_optimization: bool = False, progress=None) -> IterativeResult:
-    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectories.
+                   rejection_sigmas: float = WALK_REJECTION_SIGMAS, local_optimization: bool = False,
+                   progress=None) -> IterativeResult:
+    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectory.
 
     Each RANSAC sees every k-th sample of camera 1, k fixed for the walk so that camera 1 gives at
     most max_correspondences: inlier counts stay proportional to the overlap, as in the paper. The
-    walk's RANSACs are plain (local_optimization=False), as published; synchronize refines the end."""
-    if not 0 <= p_min <= p_max:
-        raise ValueError(f"need 0 <= p_min <= p_max, got p_min={p_min}, p_max={p_max}")
-    if k_max < 1:
-        raise ValueError(f"k_max must be at least 1, got {k_max}")
+    walk's RANSACs are plain (local_optimization=False), as published; the Walk strategy refines
+    the end."""
+    p_min, p_max, k_max, beta0 = walk.p_min, walk.p_max, walk.k_max, walk.beta0
     thinned = cam1.every(max(1, -(-cam1.n_samples // max_correspondences)))
     j = int(round(beta0))
     result = IterativeResult(beta=float(beta0), estimate=None)
@@ -86,8 +71,8 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
         d = 2.0**p
         runs = []
         for direction in (1, -1):
-            data = correspondences(thinned, cam2, j, rho, direction * d)
-            runs.append(ransac(data, model=model, solver=solver, beta0=j, d=direction * d, threshold=threshold,
+            data = correspondences(thinned, trajectory, j, rho, direction * d)
+            runs.append(ransac(data, model=model, solver=walk.solver, beta0=j, d=direction * d, threshold=threshold,
                                seed=seed + result.n_ransac, error=error, max_iterations=max_iterations,
                                confidence=confidence, rejection_sigmas=rejection_sigmas,
                                local_optimization=local_optimization))
@@ -104,7 +89,7 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
             result.estimate = chosen
             j += int(round(chosen.dbeta))
             skipped = 0
-            if reset_on_accept:
+            if walk.reset_on_accept:
                 p = p_min
         else:
             skipped += 1
@@ -113,3 +98,38 @@ def iterative_sync(cam1: Tracks, cam2: list[Trajectory], *, model: str, solver: 
                 break
             p = p + 1 if p < p_max else p_min
     return result
+
+
+class Walk:
+    """method="iterative": Algorithm 1 from beta0 at the fixed rho, then one RANSAC with local
+    optimisation linearised at the estimate for the sub-frame shift."""
+
+    def __init__(self, pair: PreparedPair, options: SyncOptions):
+        self.pair, self.options = pair, options
+        self.result: IterativeResult | None = None
+
+    def estimate(self, progress=None) -> tuple[Estimation, IterativeResult]:
+        o = self.options
+        walk = iterative_sync(self.pair.cam1, self.pair.trajectory, o.walk, model=o.model, rho=o.rho,
+                              threshold=o.threshold, error=o.error, seed=o.seed,
+                              progress=None if progress is None else lambda k, _: progress(k + 1, o.walk.k_max))
+        self.result = walk
+        reasons = [] if walk.converged else [f"the walk did not converge within k_max={o.walk.k_max} steps"]
+        matrix = None if walk.estimate is None else walk.estimate.matrix
+        return Estimation(matrix, walk.beta, o.rho, walk.n_ransac, reasons=reasons), walk
+
+    def refine(self, estimation: Estimation) -> Estimation:
+        o, final = self.options, self.result.estimate
+        if final is None:
+            return estimation
+        data = correspondences(self.pair.cam1, self.pair.trajectory, estimation.beta, o.rho, 1.0)
+        refined = ransac(data, model=o.model, solver=o.solver, beta0=estimation.beta, d=1.0, threshold=o.threshold,
+                         seed=o.seed + estimation.n_ransac, error=o.error)
+        n_ransac = estimation.n_ransac + 1
+        # The refinement linearises at the estimate; a correction beyond a frame, or a tenth fewer
+        # inliers, means the walk had not converged, and the walk's own answer stands. (Ratios:
+        # the walk saw every k-th sample, the refinement sees them all.)
+        if (refined.matrix is not None and abs(refined.dbeta) < 1.0
+                and refined.inlier_ratio >= final.inlier_ratio * 0.9):
+            return Estimation(refined.matrix, refined.beta, o.rho, n_ransac, reasons=estimation.reasons)
+        return Estimation(estimation.matrix, estimation.beta, o.rho, n_ransac, reasons=estimation.reasons)

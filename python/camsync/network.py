@@ -72,10 +72,10 @@ class NetworkResult:
         return "\n".join(lines)
 
 
-def inlier_frames(result: SyncResult, cam1: Tracks) -> np.ndarray:
+def inlier_frames(result: SyncResult) -> np.ndarray:
     """Camera 1's frames of the result's inliers (all its frames when there are none)."""
-    frames = cam1.frames
-    return frames[result.inliers] if result.inliers is not None and result.inliers.any() else frames
+    frames = result.pair.cam1.frames
+    return frames[result.inliers] if result.inliers.any() else frames
 
 
 def _solve(n: int, links: list[PairLink], reference: int):
@@ -203,7 +203,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
             pair_options.update(fps1=fps[a], fps2=fps[b])
         jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
     results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
-    links = [PairLink(a, b, r, float(np.median(inlier_frames(r, cams[a]))), seconds=seconds)
+    links = [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
              for (a, b), (r, seconds) in zip(pairs, results)]
     reference = choose_reference(n, links) if reference is None else reference
     rho, beta, reliable = solve_timeline(n, links, reference)

@@ -18,8 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .estimate import DEFAULT_ERROR, DEFAULT_THRESHOLD, errors  # noqa: E402
-from .tracks import Tracks, trajectories, trajectory_points  # noqa: E402
+from .models import errors  # noqa: E402
+from .tracks import Tracks, trajectory_points  # noqa: E402
 
 DPI = 110
 
@@ -31,14 +31,16 @@ def _save(fig, out: Path, name: str) -> str:
     return name
 
 
-def _synced(result, cam1: Tracks, cam2: Tracks):
-    """Camera-1 frames and points, camera 2 at rho * i + beta, and where camera 2 has a point."""
-    frames = cam1.frames
-    x2, valid = trajectory_points(trajectories(cam2), cam1.track_ids, result.mapping(frames))
+def _synced(result):
+    """Camera-1 frames and points, camera 2 at rho * i + beta (the trajectory the estimate saw),
+    and where camera 2 has a point."""
+    cam1, frames = result.pair.cam1, result.pair.cam1.frames
+    x2, valid = trajectory_points(result.pair.trajectory, cam1.track_ids, result.mapping(frames))
     return frames, cam1.points, x2, valid
 
 
-def figure_trajectories(result, cam1, cam2, out) -> str:
+def figure_trajectories(result, out) -> str:
+    cam1, cam2 = result.pair.cam1, result.pair.cam2
     frames1, x1 = cam1.frames, cam1.points
     frames2, x2 = cam2.frames, cam2.points
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
@@ -52,7 +54,7 @@ def figure_trajectories(result, cam1, cam2, out) -> str:
         ax.set_aspect("equal", adjustable="datalim")
     fig.colorbar(sc, ax=axes[1], label="camera-1 frame")
     ax = axes[2]
-    frames, p1, p2, valid = _synced(result, cam1, cam2)
+    frames, p1, p2, valid = _synced(result)
     if result.matrix is None or not valid.any():
         ax.text(0.5, 0.5, "no model", ha="center", va="center", transform=ax.transAxes)
     elif result.model == "H":
@@ -85,13 +87,13 @@ def figure_search(result, out) -> str | None:
         return None
     fig, ax = plt.subplots(figsize=(10, 3.6))
     scan = sorted(result.scan, key=lambda c: c.beta0)
-    ax.plot([c.beta0 for c in scan], [c.evidence for c in scan], ".-", lw=0.6, ms=3, label="round 1: time-dependent inliers (linearised)")
+    ax.plot([c.beta0 for c in scan], [c.support for c in scan], ".-", lw=0.6, ms=3, label="round 1: time-dependent inliers (linearised)")
     confirmed = result.search.confirmed
-    ax.plot([c.beta for c in confirmed], [c.evidence for c in confirmed], "s", color="C1",
+    ax.plot([c.beta for c in confirmed], [c.support for c in confirmed], "s", color="C1",
             label="round 2: time-dependent inliers")
     ax.axvline(result.beta, color="C3", lw=1, label=f"chosen beta {result.beta:+.2f}")
     ax.set_xlabel("candidate shift (frames of camera 2)")
-    ax.set_ylabel("evidence")
+    ax.set_ylabel("support: time-dependent inliers")
     ax.set_title(f"global search over every shift (d = {result.search.d:g}); "
                  f"best / runner-up = {result.runner_up_contrast:.1f}")
     ax.legend(fontsize=8)
@@ -118,15 +120,16 @@ def figure_trace(result, out) -> str | None:
     return _save(fig, out, "trace.png")
 
 
-def figure_residuals(result, cam1, cam2, threshold, out) -> str | None:
+def figure_residuals(result, out) -> str | None:
     if result.matrix is None:
         return None
-    frames, p1, p2, valid = _synced(result, cam1, cam2)
-    e = errors(result.matrix, p1[valid], p2[valid], DEFAULT_ERROR[result.model])
+    threshold, error = result.options.threshold, result.options.error
+    frames, p1, p2, valid = _synced(result)
+    e = errors(result.matrix, p1[valid], p2[valid], error)
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
     axes[0].hist(np.minimum(e, 5 * threshold), bins=60, color="C0")
     axes[0].axvline(threshold, color="C3", label=f"threshold {threshold:g} px")
-    axes[0].set_xlabel(f"{DEFAULT_ERROR[result.model]} error, px (clipped at {5 * threshold:g})")
+    axes[0].set_xlabel(f"{error} error, px (clipped at {5 * threshold:g})")
     axes[0].legend()
     order = np.argsort(frames[valid])
     inlier = (e < threshold)[order]
@@ -150,28 +153,21 @@ def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: s
             f"<p>{html.escape(note)}</p>\n{figures}\n</body></html>\n")
 
 
-def write_sync_report(out, result, cam1, cam2, *, camera1=None, camera2=None, threshold=None,
-                      title="camsync: two-camera synchronization") -> Path:
-    """DIR/report.html for a SyncResult and the tracks it came from (raw; undistorted here with
-    the same cameras as the sync)."""
+def write_sync_report(out, result, title="camsync: two-camera synchronization") -> Path:
+    """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
+    from (result.pair: undistorted, cleaned)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    if camera1 is not None:
-        cam1 = camera1.undistort(cam1)
-    if camera2 is not None:
-        cam2 = camera2.undistort(cam2)
-    threshold = threshold or DEFAULT_THRESHOLD[result.model]
     std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
     summary = [("beta", f"{result.beta:+.3f}{std} frames of camera 2"),
                ("offset", "unknown (no fps2)" if result.offset_seconds is None else f"{result.offset_seconds:+.4f} s"),
                ("rho", f"{result.rho:.6f}" + ("" if not np.isfinite(result.rho_std) else f" +- {result.rho_std:.2g}")),
                ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_correspondences} ({100 * result.inlier_ratio:.1f} %)"),
-               ("method", f"{result.method}, {result.n_ransac} RANSACs"),
+               ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
     summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
-    images = [figure_trajectories(result, cam1, cam2, out), figure_search(result, out), figure_trace(result, out),
-              figure_residuals(result, cam1, cam2, threshold, out)]
+    images = [figure_trajectories(result, out), figure_search(result, out), figure_trace(result, out),
+              figure_residuals(result, out)]
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
     (out / "report.html").write_text(_page(title, summary, [i for i in images if i], note))
     return out / "report.html"

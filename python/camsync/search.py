@@ -5,8 +5,8 @@ d away, as long as camera 2's trajectory is close to a line over d frames. The s
 largest such d from the data (scan_distance), tries candidates about d apart over every shift that
 leaves enough overlap, each with a short RANSAC on its whole overlap and one on the overlap's
 central quarter (round 1), and confirms the best few of both rankings with longer RANSACs at a
-finer linearisation, the time scale refined (round 2). Candidates are ranked by evidence: the estimated
-number of inliers over the whole overlap, never by an inlier ratio, which means nothing on a tiny
+finer linearisation, the time scale refined (round 2). Candidates are ranked by support: the estimated
+number of inliers over the whole overlap that depend on time, never by an inlier ratio, which means nothing on a tiny
 overlap. Cost: O(range / d) short RANSACs, against O(range) for an exhaustive search.
 """
 
@@ -16,8 +16,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .estimate import DEFAULT_ERROR, Estimate, errors, ransac
-from .evidence import MIN_SPEED, Evidence, evidence, time_step
+from .assess import MIN_CORRESPONDENCES, MIN_RUNNER_UP_CONTRAST, MIN_SPEED
+from .estimation import Estimation
+from .models import errors
+from .options import SyncOptions
+from .prepare import PreparedPair
+from .refine import refine_mapping
+from .robust import Estimate, ransac
+from .scoring import TimeContrast, time_contrast, time_step
 from .timescale import refine_timescale
 from .tracks import Correspondences, Tracks, Trajectory, correspondences, running_median
 
@@ -26,8 +32,6 @@ from .tracks import Correspondences, Tracks, Trajectory, correspondences, runnin
 # d = 32 on the drone recordings (30 fps), 6-10 px at d = 8 on the paper's synthetic setting.
 SCAN_DISTANCES = (64.0, 32.0, 16.0, 8.0, 4.0, 2.0, 1.0)
 MAX_CHORD_DEVIATION = 10.0
-ROUND1_ITERATIONS = 40
-ROUND1_CORRESPONDENCES = 300
 ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
 # Round 1 fits each candidate on its whole overlap, and again on the overlap's central quarter: a
 # nominal time scale that is off drifts the shift along the overlap (0.2 % over 3000 frames: 6
@@ -41,11 +45,21 @@ WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed 
 # Round 1's evidence is a noisy ranking: on dataset2 pair 0-1 the right candidate ranks below 8th
 # in some seeds (18 of 18 seeds right with 12, 16 of 18 with 8).
 ROUND2_CANDIDATES = 12
-ROUND2_ITERATIONS = 300
-ROUND2_CORRESPONDENCES = 1000
 MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
-MIN_OVERLAP = 30  # correspondences, whatever the share
 REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
+
+
+@dataclass(frozen=True)
+class RoundBudget:
+    """The RANSAC of one round: iterations, correspondences kept, local optimisation."""
+
+    iterations: int
+    max_rows: int
+    local_optimization: bool
+
+
+ROUND1 = RoundBudget(iterations=40, max_rows=300, local_optimization=False)
+ROUND2 = RoundBudget(iterations=300, max_rows=1000, local_optimization=True)
 
 
 @dataclass
@@ -56,12 +70,16 @@ class Candidate:
     rho: float
     beta: float
     # Estimated inliers over the whole overlap that depend on time (round 1: along the
-    # linearisation; round 2: camsync.evidence).
-    evidence: float
+    # linearisation; round 2: the time contrast's excess).
+    support: float
     n_overlap: int
     estimate: Estimate | None = None
-    evidence_detail: Evidence | None = None  # round 2: inliers that depend on time
+    contrast: TimeContrast | None = None  # round 2
     n_ransac: int = 0  # RANSACs run for this candidate
+
+    def __repr__(self) -> str:
+        return (f"Candidate(beta0 {self.beta0:+.2f}, rho {self.rho:.6f}, beta {self.beta:+.3f}, "
+                f"support {self.support:.1f}, overlap {self.n_overlap})")
 
 
 @dataclass
@@ -75,13 +93,17 @@ class SearchResult:
     n_ransac: int
 
     @property
-    def contrast(self) -> float:
-        """How many times more evidence the best has than the runner-up (inf: no runner-up)."""
+    def runner_up_contrast(self) -> float:
+        """How many times more support the best has than the runner-up (inf: no runner-up)."""
         if self.best is None:
             return 0.0
-        if self.runner_up is None or self.runner_up.evidence <= 0:
+        if self.runner_up is None or self.runner_up.support <= 0:
             return np.inf
-        return self.best.evidence / self.runner_up.evidence
+        return self.best.support / self.runner_up.support
+
+    def __repr__(self) -> str:
+        return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates, "
+                f"{len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
@@ -129,127 +151,148 @@ def central_rows(data: Correspondences, share: float) -> Correspondences:
     return data.rows(np.sort(order[start:start + keep]))
 
 
-def _evaluate_windows(cam1, trajectory, *, beta0, rho, d, model, solver, threshold, seed, iterations, max_rows,
-                      min_overlap, stride=1, windows=(1.0,), local_optimization=False) -> list[Candidate]:
-    """One candidate per share in windows: a RANSAC on that central share of the overlap, its
-    evidence scaled to the whole overlap. cam1 may be thinned to every stride-th sample, which
-    counts stride times."""
-    data = correspondences(cam1, trajectory, beta0, rho, d, central=True)
-    # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
-    data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
-    n_overlap = len(data) * stride
-    candidates = [Candidate(beta0, rho, beta0, 0.0, n_overlap) for _ in windows]
-    if n_overlap < min_overlap:
+class GlobalSearch:
+    """method="auto": every shift with enough overlap, for each time scale of options.search."""
+
+    def __init__(self, pair: PreparedPair, options: SyncOptions):
+        self.pair, self.options = pair, options
+        self.cam1, self.trajectory = pair.cam1, pair.trajectory
+        self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * pair.cam1.n_samples)
+
+    def estimate(self, progress=None) -> tuple[Estimation, SearchResult]:
+        search = self.search(progress)
+        reasons = []
+        if search.runner_up_contrast < MIN_RUNNER_UP_CONTRAST:
+            reasons.append(f"no clear optimum: evidence only {search.runner_up_contrast:.2f}x that of the runner-up")
+        best = search.best
+        if best is None:
+            return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, reasons=reasons,
+                              runner_up_contrast=search.runner_up_contrast), search
+        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac, reasons=reasons,
+                          runner_up_contrast=search.runner_up_contrast), search
+
+    def refine(self, estimation: Estimation) -> Estimation:
+        """Levenberg-Marquardt over (model, beta, rho) on camera 2's spline (camsync.refine)."""
+        if estimation.matrix is None:
+            return estimation
+        r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
+                           threshold=self.options.threshold, error=self.options.error)
+        if r is None:
+            return estimation
+        return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.beta_std, r.rho_std, estimation.reasons,
+                          estimation.runner_up_contrast)
+
+    def search(self, progress=None) -> SearchResult:
+        cam1, seed = self.cam1, self.options.seed
+        d = scan_distance(self.trajectory)
+        # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
+        stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
+        thinned = cam1.every(stride)
+        scan, scan_central, n_ransac = [], [], 0
+        drawn = 0  # seed offset: advances with every whole-overlap candidate that found a model
+        grids = []
+        for rho in self.options.search.rhos:
+            low, high = shift_range(cam1, self.trajectory, rho)
+            grids.append((rho, np.arange(low + d / 2, high, d)))
+        total = sum(len(g) for _, g in grids)
+        for rho, grid in grids:
+            for beta0 in grid:
+                whole, central = self._candidates(thinned, float(beta0), rho, d, seed + drawn, ROUND1, stride=stride,
+                                                  windows=ROUND1_WINDOWS)
+                scan.append(whole)
+                scan_central.append(central)
+                n_ransac += whole.n_ransac + central.n_ransac
+                drawn += whole.estimate is not None
+                if progress is not None:
+                    progress(len(scan), total)
+        # Round 2: the best few distinct candidates, confirmed one by one.
+        middle = float(np.mean(cam1.frame_range))
+
+        def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
+            return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
+
+        shortlist = []
+        for ranking, size in ((scan, ROUND2_CANDIDATES),
+                              (scan_central, ROUND2_CANDIDATES + ROUND2_CENTRAL_CANDIDATES)):
+            for c in sorted(ranking, key=lambda c: -c.support):
+                if c.support <= 0 or len(shortlist) == size:
+                    break
+                if all(far_apart(c, s) for s in shortlist):
+                    shortlist.append(c)
+        confirmed = []
+        for c in shortlist:
+            confirmed.append(self._confirm(c, d, seed + drawn))
+            n_ransac += 3
+            drawn += 3
+        confirmed.sort(key=lambda c: -c.support)
+        best = confirmed[0] if confirmed and confirmed[0].support > 0 else None
+        runner_up = None
+        if best is not None:
+            runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
+        return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac)
+
+    def _candidates(self, cam1: Tracks, beta0: float, rho: float, d: float, seed: int, budget: RoundBudget, *,
+                    stride: int = 1, windows=(1.0,)) -> list[Candidate]:
+        """One candidate per share in windows: a RANSAC on that central share of the overlap, its
+        support scaled to the whole overlap. cam1 may be thinned to every stride-th sample, which
+        counts stride times."""
+        o = self.options
+        data = correspondences(cam1, self.trajectory, beta0, rho, d, central=True)
+        # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
+        data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
+        n_overlap = len(data) * stride
+        candidates = [Candidate(beta0, rho, beta0, 0.0, n_overlap) for _ in windows]
+        if n_overlap < self.min_overlap:
+            return candidates
+        for k, (window, c) in enumerate(zip(windows, candidates)):
+            sample = central_rows(data, window).subset(budget.max_rows)
+            e = ransac(sample, model=o.model, solver=o.solver, beta0=beta0, d=d, threshold=o.threshold,
+                       seed=seed + k * WINDOW_SEEDS, error=o.error, max_iterations=budget.iterations,
+                       local_optimization=budget.local_optimization)
+            c.n_ransac = 1
+            # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
+            if e.matrix is not None and abs(e.dbeta) <= REACH * abs(d):
+                c.beta, c.estimate = e.beta, e
+                c.support = _time_dependent_share(sample, e, o.threshold, o.error, d) * n_overlap
         return candidates
-    for k, (window, c) in enumerate(zip(windows, candidates)):
-        sample = central_rows(data, window).subset(max_rows)
-        e = ransac(sample, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold,
-                   seed=seed + k * WINDOW_SEEDS, max_iterations=iterations, local_optimization=local_optimization)
-        c.n_ransac = 1
-        # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
-        if e.matrix is not None and abs(e.dbeta) <= REACH * abs(d):
-            c.beta, c.estimate = e.beta, e
-            c.evidence = _time_dependent_share(sample, e, model, threshold, d) * n_overlap
-    return candidates
 
+    def _confirm(self, c: Candidate, d: float, seed: int) -> Candidate:
+        """Round 2 for one candidate: RANSACs at the scan's d and a finer one, the time scale
+        refined from the better of the two, RANSAC again at the refined mapping; the result with
+        the most support over the whole overlap (time steps up to d: one footing for all three,
+        where round 1's share along the linearisation depends on d)."""
+        o = self.options
 
-def _evaluate(cam1, trajectory, **kwargs) -> Candidate:
-    """One candidate's RANSAC on its whole overlap."""
-    return _evaluate_windows(cam1, trajectory, **kwargs)[0]
+        def with_contrast(r: Candidate) -> Candidate:
+            r.contrast = time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+                                       threshold=o.threshold, error=o.error, max_delta=d)
+            r.support = float(r.contrast.excess)
+            return r
 
-
-def _time_dependent_share(sample, e: Estimate, model: str, threshold: float, d: float) -> float:
-    """Share of the rows that are inliers at the estimate but not delta frames away, along the
-    linearisation (camsync.evidence, cheaply): degenerate stretches fit any shift and score 0."""
-    delta = time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0))
-    counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, DEFAULT_ERROR[model])
-                   < threshold).sum()) for s in (0.0, -delta, delta)]
-    return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)
-
-
-def _confirm(cam1, trajectory, c: Candidate, *, d, model, solver, threshold, min_overlap, seed) -> Candidate:
-    """Round 2 for one candidate: RANSACs at the scan's d and a finer one, the time scale refined
-    from the better of the two, RANSAC again at the refined mapping; the result with the most
-    evidence over the whole overlap (time steps up to d: one footing for all three, where round 1's
-    share along the linearisation depends on d)."""
-    common = dict(model=model, solver=solver, threshold=threshold, iterations=ROUND2_ITERATIONS,
-                  max_rows=ROUND2_CORRESPONDENCES, min_overlap=min_overlap, local_optimization=True)
-
-    def with_evidence(r: Candidate) -> Candidate:
-        r.evidence_detail = evidence(cam1, trajectory, r.estimate.matrix, r.beta, r.rho, model=model,
-                                     threshold=threshold, max_delta=d)
-        r.evidence = float(r.evidence_detail.value)
-        return r
-
-    # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
-    # be d/2 off), then finer.
-    results = []
-    for k, step in enumerate((d, max(d / 4, 1.0))):
-        c = _evaluate(cam1, trajectory, beta0=c.beta, rho=c.rho, d=step, seed=seed + 2 + k, **common)
-        if c.estimate is None:
-            break
-        results.append(with_evidence(c))
-    if not results:
-        return c
-    best = max(results, key=lambda r: r.evidence)
-    rho, beta, _ = refine_timescale(cam1, trajectory, best.estimate.matrix, best.beta, best.rho, model=model,
-                                    threshold=threshold, max_offset=d)
-    refined = _evaluate(cam1, trajectory, beta0=beta, rho=rho, d=1.0, seed=seed + 1, **common)
-    if refined.estimate is not None:
-        results.append(with_evidence(refined))
-    return max(results, key=lambda r: r.evidence)
-
-
-def global_search(cam1: Tracks, trajectory: list[Trajectory], *, rhos, model: str, solver: str,
-                  threshold: float, seed: int, progress=None) -> SearchResult:
-    """Search every shift with enough overlap, for each time scale in rhos."""
-    d = scan_distance(trajectory)
-    min_overlap = max(MIN_OVERLAP, MIN_CANDIDATE_OVERLAP * cam1.n_samples)
-    common = dict(model=model, solver=solver, threshold=threshold)
-    # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
-    stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
-    thinned = cam1.every(stride)
-    scan, scan_central, n_ransac = [], [], 0
-    drawn = 0  # seed offset: advances with every whole-overlap candidate that found a model
-    grids = []
-    for rho in rhos:
-        low, high = shift_range(cam1, trajectory, rho)
-        grids.append((rho, np.arange(low + d / 2, high, d)))
-    total = sum(len(g) for _, g in grids)
-    for rho, grid in grids:
-        for beta0 in grid:
-            whole, central = _evaluate_windows(thinned, trajectory, beta0=float(beta0), rho=rho, d=d,
-                                               seed=seed + drawn, iterations=ROUND1_ITERATIONS,
-                                               max_rows=ROUND1_CORRESPONDENCES, min_overlap=min_overlap,
-                                               stride=stride, windows=ROUND1_WINDOWS, **common)
-            scan.append(whole)
-            scan_central.append(central)
-            n_ransac += whole.n_ransac + central.n_ransac
-            drawn += whole.estimate is not None
-            if progress is not None:
-                progress(len(scan), total)
-    # Round 2: the best few distinct candidates, confirmed one by one.
-    middle = float(np.mean(cam1.frame_range))
-
-    def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
-        return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
-
-    shortlist = []
-    for ranking, size in ((scan, ROUND2_CANDIDATES), (scan_central, ROUND2_CANDIDATES + ROUND2_CENTRAL_CANDIDATES)):
-        for c in sorted(ranking, key=lambda c: -c.evidence):
-            if c.evidence <= 0 or len(shortlist) == size:
+        # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
+        # be d/2 off), then finer.
+        results = []
+        for k, step in enumerate((d, max(d / 4, 1.0))):
+            c = self._candidates(self.cam1, c.beta, c.rho, step, seed + 2 + k, ROUND2)[0]
+            if c.estimate is None:
                 break
-            if all(far_apart(c, s) for s in shortlist):
-                shortlist.append(c)
-    confirmed = []
-    for c in shortlist:
-        c = _confirm(cam1, trajectory, c, d=d, min_overlap=min_overlap, seed=seed + drawn, **common)
-        n_ransac += 3
-        drawn += 3
-        confirmed.append(c)
-    confirmed.sort(key=lambda c: -c.evidence)
-    best = confirmed[0] if confirmed and confirmed[0].evidence > 0 else None
-    runner_up = None
-    if best is not None:
-        runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
-    return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac)
+            results.append(with_contrast(c))
+        if not results:
+            return c
+        best = max(results, key=lambda r: r.support)
+        rho, beta, _ = refine_timescale(self.cam1, self.trajectory, best.estimate.matrix, best.beta, best.rho,
+                                        threshold=o.threshold, error=o.error, max_offset=d)
+        refined = self._candidates(self.cam1, beta, rho, 1.0, seed + 1, ROUND2)[0]
+        if refined.estimate is not None:
+            results.append(with_contrast(refined))
+        return max(results, key=lambda r: r.support)
+
+
+def _time_dependent_share(sample: Correspondences, e: Estimate, threshold: float, error: str, d: float) -> float:
+    """Share of the rows that are inliers at the estimate but not delta frames away, along the
+    linearisation (camsync.scoring's time contrast, cheaply): degenerate stretches fit any shift
+    and score 0."""
+    delta = time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0))
+    counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, error) < threshold).sum())
+              for s in (0.0, -delta, delta)]
+    return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)

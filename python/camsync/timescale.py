@@ -12,7 +12,7 @@ from itertools import product
 
 import numpy as np
 
-from .estimate import DEFAULT_ERROR, errors
+from .models import errors
 from .tracks import Tracks, Trajectory, correspondences
 
 COMMON_FPS = (24.0, 25.0, 29.97, 30.0, 50.0, 59.94, 60.0)
@@ -35,8 +35,8 @@ def common_ratios(tolerance: float = 3e-3) -> list[float]:
     return [float(np.mean(c)) for c in clusters]
 
 
-def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
-                 threshold: float, max_offset: float, n_windows: int = N_WINDOWS, error: str | None = None):
+def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
+                 error: str, max_offset: float, n_windows: int = N_WINDOWS):
     """Best offset of beta in each window of camera 1's overlap, with the model fixed.
 
     Returns (window centres i, offsets, inlier counts at the best offset)."""
@@ -54,7 +54,7 @@ def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float
         j = (rho * base.frames[rows] + beta)[:, None] + offsets[None, :]
         points, valid = trajectory[k](j.ravel())
         x1 = np.repeat(base.x1[rows], len(offsets), axis=0)
-        e = errors(matrix, x1, points, error or DEFAULT_ERROR[model]).reshape(j.shape)
+        e = errors(matrix, x1, points, error).reshape(j.shape)
         inlier[rows] = valid.reshape(j.shape) & (e < threshold)
     counts = np.stack([inlier[window == w].sum(axis=0) for w in range(n_windows)])
     # Smooth over neighbouring offsets: the peak of a noisy count is better centred.
@@ -81,14 +81,14 @@ def fit_line(x: np.ndarray, y: np.ndarray, weights: np.ndarray, scale: float, it
     return float(a), float(b), np.abs(r) < scale
 
 
-def refine_timescale(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
-                     threshold: float, max_offset: float, error: str | None = None) -> tuple[float, float, int]:
+def refine_timescale(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *,
+                     threshold: float, error: str, max_offset: float) -> tuple[float, float, int]:
     """(rho, beta) from the line through the local shifts, and the number of windows that agree.
 
     Unchanged when fewer than 3 windows agree (too little to tell a drift), or when the line asks
     for more than MAX_RELATIVE_CHANGE: clocks drift by far less, such a line fits noise."""
-    centres, offsets, counts = local_shifts(cam1, trajectory, matrix, beta, rho, model=model, threshold=threshold,
-                                            max_offset=max_offset, error=error)
+    centres, offsets, counts = local_shifts(cam1, trajectory, matrix, beta, rho, threshold=threshold, error=error,
+                                            max_offset=max_offset)
     if len(centres) < 3:
         return rho, beta, len(centres)
     middle = float(np.median(centres))

@@ -16,6 +16,7 @@ from scipy.ndimage import median_filter
 from . import _core
 
 INTERPOLATIONS = ("linear", "cubic")
+VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points this far on either side
 
 
 class Tracks:
@@ -104,6 +105,7 @@ class Trajectory:
         self.max_gap = max_gap
         self.interpolation = interpolation
         self.spline = _runs_spline(self.frames, self.points, max_gap) if interpolation == "cubic" else None
+        self._spline_derivative = None
 
     def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
@@ -113,6 +115,25 @@ class Trajectory:
         if self.spline is not None and valid.any():
             points[valid] = self.spline(j[valid])
         return points, valid
+
+    def velocity(self, j: np.ndarray) -> np.ndarray:
+        """ds'/dj at real frames j, px per frame, shape (m, 2) (where __call__ says valid): the
+        spline's derivative, or for linear interpolation the slope of the segment."""
+        j = np.ascontiguousarray(j, dtype=np.float64).reshape(-1)
+        if self.spline is not None:
+            if self._spline_derivative is None:
+                self._spline_derivative = self.spline.derivative()
+            out = self._spline_derivative(j)
+            return np.nan_to_num(out, nan=0.0)
+        step = VELOCITY_STEP
+        ahead, ok_ahead = self(j + step)
+        back, ok_back = self(j - step)
+        # At a run's ends one side is missing: the one-sided slope.
+        here, _ = self(j)
+        ahead = np.where(ok_ahead[:, None], ahead, here)
+        back = np.where(ok_back[:, None], back, here)
+        span = step * (ok_ahead.astype(float) + ok_back.astype(float))
+        return (ahead - back) / np.where(span > 0, span, 1.0)[:, None]
 
     def correspondences(self, track: np.ndarray, beta0: float, rho: float, d: float, central: bool):
         """(x1, u, v, frames) of camera 1's track against this trajectory: see `correspondences`."""
@@ -222,6 +243,17 @@ def trajectory_points(trajectory: list[Trajectory], track_ids: np.ndarray, j: np
         rows = track_ids == k
         points[rows], valid[rows] = t(j[rows])
     return points, valid
+
+
+def trajectory_velocities(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Camera 2's velocities ds'/dj at frames j, one per sample of track track_ids[k]: (m, 2)."""
+    if len(trajectory) == 1:
+        return trajectory[0].velocity(j)
+    out = np.zeros((len(j), 2))
+    for k, t in enumerate(trajectory):
+        rows = track_ids == k
+        out[rows] = t.velocity(j[rows])
+    return out
 
 
 def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:

@@ -1,4 +1,5 @@
-// Geometric errors in pixels, evaluated at camera 2's shifted point y = u + beta v.
+// Geometric errors in pixels, evaluated at camera 2's shifted point y = u + beta v: the one source
+// of every error function (RANSAC scoring, refinement, and Python through the bindings).
 //
 // Each error has a scalar form on a matrix's entries held by value, in float or double, which
 // loops over many points keep in registers and vectorize (RANSAC scoring, in float: twice the
@@ -7,6 +8,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // homogeneous(), hnormalized()
+#include <cmath>
 #include <limits>
 
 #include "camsync/robust/types.h"
@@ -71,6 +74,71 @@ inline double squared_symmetric_epipolar_error(const Matrix3 &F, const Eigen::Ve
 inline double squared_transfer_error(const Matrix3 &H, const Matrix3 &H_inverse, const Eigen::Vector2d &x1,
                                      const Eigen::Vector2d &y) {
     return squared_transfer_error(Entries3<double>(H), Entries3<double>(H_inverse), x1.x(), x1.y(), y.x(), y.y());
+}
+
+// Residuals with their derivatives, for refinement: r (k values), dr/dM (k x 9, M's entries
+// row-major) and dr/dy (k x 2) at camera 2's point y.
+template <int K>
+struct ResidualJacobian {
+    Eigen::Matrix<double, K, 1> r;
+    Eigen::Matrix<double, K, 9> d_matrix;
+    Eigen::Matrix<double, K, 2> d_point;
+};
+
+// The signed Sampson residual, r^2 = squared_sampson_error: y^T F x / sqrt(|(F x)_12|^2 + |(F^T y)_12|^2).
+inline ResidualJacobian<1> sampson_residual(const Matrix3 &F, const Eigen::Vector2d &x1, const Eigen::Vector2d &y) {
+    const Eigen::Vector3d a = x1.homogeneous(), b = y.homogeneous();
+    const Eigen::Vector3d Fa = F * a, Ftb = F.transpose() * b;
+    const double n = Fa.head<2>().squaredNorm() + Ftb.head<2>().squaredNorm();
+    ResidualJacobian<1> out;
+    if (!(n > 0.0)) {
+        out.r.setZero();
+        out.d_matrix.setZero();
+        out.d_point.setZero();
+        return out;
+    }
+    const double s = 1.0 / std::sqrt(n), e = b.dot(Fa), r = e * s;
+    out.r(0) = r;
+    // dn/dF_ij = 2 a_j (Fa)_i [i < 2] + 2 b_i (F^T b)_j [j < 2]
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double dn = (i < 2 ? 2.0 * a(j) * Fa(i) : 0.0) + (j < 2 ? 2.0 * b(i) * Ftb(j) : 0.0);
+            out.d_matrix(0, 3 * i + j) = b(i) * a(j) * s - 0.5 * r / n * dn;
+        }
+    for (int i = 0; i < 2; ++i) {
+        const double dn = 2.0 * (Ftb(0) * F(i, 0) + Ftb(1) * F(i, 1));
+        out.d_point(0, i) = Fa(i) * s - 0.5 * r / n * dn;
+    }
+    return out;
+}
+
+// The symmetric transfer residuals (H x1 - y, H^-1 y - x1), inhomogeneous; their squared norm is
+// squared_transfer_error. H_inverse must be H's inverse.
+inline ResidualJacobian<4> transfer_residuals(const Matrix3 &H, const Matrix3 &H_inverse, const Eigen::Vector2d &x1,
+                                              const Eigen::Vector2d &y) {
+    const Eigen::Vector3d a = x1.homogeneous(), b = y.homogeneous();
+    const Eigen::Vector3d p = H * a, q = H_inverse * b;
+    // d(pi)/dp of the projection pi(p) = p_12 / p_3.
+    const auto projection_jacobian = [](const Eigen::Vector3d &h) {
+        Eigen::Matrix<double, 2, 3> D;
+        D << 1.0 / h(2), 0.0, -h(0) / (h(2) * h(2)), 0.0, 1.0 / h(2), -h(1) / (h(2) * h(2));
+        return D;
+    };
+    ResidualJacobian<4> out;
+    out.r.head<2>() = p.hnormalized() - y;
+    out.r.tail<2>() = q.hnormalized() - x1;
+    const Eigen::Matrix<double, 2, 3> Dp = projection_jacobian(p), Dq = projection_jacobian(q);
+    // Forward: d(pi(H a))/dH_ij = Dp e_i a_j. Backward: d(H^-1) = -H^-1 dH H^-1, so
+    // d(H^-1 b)/dH_ij = -H^-1 e_i q_j.
+    const Eigen::Matrix<double, 2, 3> DqG = Dq * H_inverse;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            out.d_matrix.block<2, 1>(0, 3 * i + j) = Dp.col(i) * a(j);
+            out.d_matrix.block<2, 1>(2, 3 * i + j) = -DqG.col(i) * q(j);
+        }
+    out.d_point.topRows<2>() = -Eigen::Matrix2d::Identity();
+    out.d_point.bottomRows<2>() = DqG.leftCols<2>();
+    return out;
 }
 
 }  // namespace camsync

@@ -6,57 +6,14 @@
 #include <optional>
 
 #include "camsync/robust/errors.h"
-#include "camsync/robust/levenberg_marquardt.h"
 #include "camsync/robust/ransac.h"
-#include "camsync/solvers/f_7pt.h"
+#include "camsync/robust/refinement.h"
 #include "camsync/solvers/f_8pt.h"
-#include "camsync/solvers/f_beta_8pt.h"
-#include "camsync/solvers/f_beta_9pt.h"
 #include "camsync/solvers/h_4pt.h"
-#include "camsync/solvers/h_beta_5pt.h"
-#include "camsync/util/rank2.h"
 #include "camsync/util/vector_clones.h"
 
 namespace camsync {
 namespace {
-
-int minimal_sample_size(MinimalSolver solver) {
-    switch (solver) {
-        case MinimalSolver::kFBeta8pt: return 8;
-        case MinimalSolver::kFBeta9pt: return 9;
-        case MinimalSolver::kF7pt: return 7;
-        case MinimalSolver::kHBeta5pt: return 5;
-        case MinimalSolver::kH4pt: return 4;
-    }
-    return 0;
-}
-
-void gather(const Correspondences &data, const std::vector<int> &indices, Points2D *x1, Points2D *u, Points2D *v) {
-    x1->clear();
-    u->clear();
-    v->clear();
-    for (const int i : indices) {
-        x1->push_back(data.x1[static_cast<size_t>(i)]);
-        u->push_back(data.u[static_cast<size_t>(i)]);
-        v->push_back(data.v[static_cast<size_t>(i)]);
-    }
-}
-
-// Camera-1 points and camera 2's shifted points u + beta v of the given correspondences: the
-// input of the non-minimal refits.
-void shifted_points(const Correspondences &data, const std::vector<int> &indices, double beta, Points2D *x1,
-                    Points2D *y) {
-    for (const int i : indices) {
-        x1->push_back(data.x1[static_cast<size_t>(i)]);
-        y->push_back(data.u[static_cast<size_t>(i)] + beta * data.v[static_cast<size_t>(i)]);
-    }
-}
-
-// Solver output as models; solvers without time shift leave betas empty (beta = 0).
-void append_models(const std::vector<Matrix3> &matrices, const std::vector<double> &betas,
-                   std::vector<TimedModel> *models) {
-    for (size_t k = 0; k < matrices.size(); ++k) models->push_back({matrices[k], betas.empty() ? 0.0 : betas[k]});
-}
 
 EarlyRejection rejection(const RansacOptions &options, double bail_out, int best_inliers) {
     return {bail_out, best_inliers, static_cast<size_t>(std::max(options.pretest_points, 0)), options.rejection_sigmas};
@@ -71,50 +28,77 @@ std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_poin
     return subset;
 }
 
-// Parameters of LM: the 9 entries of the matrix (scale fixed by a penalty) and beta if estimated.
-Eigen::VectorXd pack(const TimedModel &model, bool time_shift) {
-    Eigen::VectorXd p(time_shift ? 10 : 9);
-    for (int k = 0; k < 9; ++k) p(k) = model.matrix(k / 3, k % 3);
-    if (time_shift) p(9) = model.beta;
-    return p;
+// The squared error of a model over rows at its shifted points: Sampson for F, symmetric transfer
+// for H (infinite for a singular H).
+double squared_error_sum(const Correspondences &data, const std::vector<int> &rows, Geometry geometry,
+                         const TimedModel &model) {
+    Matrix3 inverse = Matrix3::Zero();
+    if (geometry == Geometry::kHomography) {
+        const Eigen::FullPivLU<Matrix3> lu(model.matrix);
+        if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();
+        inverse = lu.inverse();
+    }
+    double cost = 0.0;
+    for (const int r : rows) {
+        const size_t i = static_cast<size_t>(r);
+        const Eigen::Vector2d y = data.u[i] + model.beta * data.v[i];
+        cost += geometry == Geometry::kHomography ? squared_transfer_error(model.matrix, inverse, data.x1[i], y)
+                                                  : squared_sampson_error(model.matrix, data.x1[i], y);
+    }
+    return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
 }
 
-TimedModel unpack(const Eigen::VectorXd &p, bool time_shift) {
-    TimedModel model;
-    for (int k = 0; k < 9; ++k) model.matrix(k / 3, k % 3) = p(k);
-    model.matrix /= model.matrix.norm();
-    model.beta = time_shift ? p(9) : 0.0;
-    return model;
+// Local optimisation of both geometries: the non-minimal refit (8-point F, DLT H) at the current
+// shift where it fits better, then the refiner over the model and, with a time-shift solver, beta.
+void refine_on_inliers(const Correspondences &data, const std::vector<int> &inliers, Geometry geometry,
+                       bool time_shift, const RansacOptions &options, TimedModel *model) {
+    const std::vector<int> subset = refinement_subset(inliers, options.max_refinement_points);
+    if (subset.size() < (geometry == Geometry::kHomography ? 5u : 9u)) return;
+    Points2D x1, y;
+    for (const int r : subset) {
+        const size_t i = static_cast<size_t>(r);
+        x1.push_back(data.x1[i]);
+        y.push_back(data.u[i] + model->beta * data.v[i]);
+    }
+    std::vector<Matrix3> refit;
+    if (geometry == Geometry::kHomography) h_4pt(x1, y, &refit);
+    else f_8pt(x1, y, &refit);
+    if (!refit.empty() && squared_error_sum(data, subset, geometry, {refit[0], model->beta}) <
+                              squared_error_sum(data, subset, geometry, *model))
+        model->matrix = refit[0];
+    RefinementOptions refinement;
+    refinement.max_iterations = options.refinement_iterations;
+    refinement.refine_beta = time_shift;
+    refine_timed_model(data, subset, {}, geometry, refinement, model);
 }
 
 }  // namespace
 
-bool has_time_shift(MinimalSolver solver) {
-    return solver == MinimalSolver::kFBeta8pt || solver == MinimalSolver::kFBeta9pt ||
-           solver == MinimalSolver::kHBeta5pt;
-}
-
-bool is_homography(MinimalSolver solver) {
-    return solver == MinimalSolver::kHBeta5pt || solver == MinimalSolver::kH4pt;
+void SampleSolver::generate(const Correspondences &data, const std::vector<int> &sample,
+                            std::vector<TimedModel> *models) {
+    x1_.clear();
+    u_.clear();
+    v_.clear();
+    for (const int i : sample) {
+        x1_.push_back(data.x1[static_cast<size_t>(i)]);
+        u_.push_back(data.u[static_cast<size_t>(i)]);
+        v_.push_back(data.v[static_cast<size_t>(i)]);
+    }
+    matrices_.clear();
+    betas_.clear();
+    solver_.solve(x1_, u_, v_, &matrices_, &betas_);
+    for (size_t k = 0; k < matrices_.size(); ++k) models->push_back({matrices_[k], betas_.empty() ? 0.0 : betas_[k]});
 }
 
 // ---------------------------------------------------------------------------------------------
-FundamentalEstimator::FundamentalEstimator(const Correspondences &data, MinimalSolver solver, ErrorMetric metric,
+FundamentalEstimator::FundamentalEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
                                            const RansacOptions &options)
     : data_(data), solver_(solver), metric_(metric), options_(options) {}
-
-int FundamentalEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
 void FundamentalEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
 
 void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
-    gather(data_, sample, &x1_, &u_, &v_);
-    matrices_.clear();
-    betas_.clear();
-    if (solver_ == MinimalSolver::kFBeta8pt) f_beta_8pt(x1_, u_, v_, &matrices_, &betas_);
-    else if (solver_ == MinimalSolver::kFBeta9pt) f_beta_9pt(x1_, u_, v_, &matrices_, &betas_, true);
-    else f_7pt(x1_, u_, &matrices_);
-    append_models(matrices_, betas_, models);
+    solver_.generate(data_, sample, models);
 }
 
 template <class Visit>
@@ -142,64 +126,18 @@ void FundamentalEstimator::inliers(const TimedModel &model, double squared_thres
 }
 
 void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
-    const std::vector<int> subset = refinement_subset(inliers, options_.max_refinement_points);
-    if (subset.size() < 9) return;
-    const bool time_shift = has_time_shift(solver_);
-    // Non-minimal refit at the current shift.
-    Points2D x1, y;
-    shifted_points(data_, subset, model->beta, &x1, &y);
-    std::vector<Matrix3> refit;
-    f_8pt(x1, y, &refit);
-    auto subset_cost = [&](const TimedModel &m) {
-        double cost = 0.0;
-        for (const int i : subset) cost += squared_sampson_error(m.matrix, data_.x1[static_cast<size_t>(i)],
-                                                                 data_.u[static_cast<size_t>(i)] + m.beta * data_.v[static_cast<size_t>(i)]);
-        return cost;
-    };
-    if (!refit.empty() && subset_cost({refit[0], model->beta}) < subset_cost(*model)) model->matrix = refit[0];
-
-    // Levenberg-Marquardt on the Sampson residuals (and beta).
-    const Matrix3 start = model->matrix / model->matrix.norm();
-    const auto residuals = [&](const Eigen::VectorXd &p, Eigen::VectorXd *r) {
-        r->resize(static_cast<Eigen::Index>(subset.size()) + 1);
-        Matrix3 F;
-        for (int k = 0; k < 9; ++k) F(k / 3, k % 3) = p(k);
-        const double beta = time_shift ? p(9) : 0.0;
-        for (size_t k = 0; k < subset.size(); ++k) {
-            const size_t i = static_cast<size_t>(subset[k]);
-            const Eigen::Vector3d a = data_.x1[i].homogeneous(), b = (data_.u[i] + beta * data_.v[i]).homogeneous();
-            const Eigen::Vector3d Fa = F * a, Ftb = F.transpose() * b;
-            const double denominator = Fa.head<2>().squaredNorm() + Ftb.head<2>().squaredNorm();
-            (*r)(static_cast<Eigen::Index>(k)) = denominator > 0.0 ? b.dot(Fa) / std::sqrt(denominator) : 0.0;
-        }
-        (*r)(static_cast<Eigen::Index>(subset.size())) = F.squaredNorm() - 1.0;  // fixes the scale
-    };
-    Eigen::VectorXd p = pack({start, model->beta}, time_shift);
-    levenberg_marquardt(residuals, &p, options_.refinement_iterations);
-    TimedModel refined = unpack(p, time_shift);
-    refined.matrix = nearest_rank2(refined.matrix).normalized();
-    if (refined.matrix.allFinite() && std::isfinite(refined.beta) && subset_cost(refined) < subset_cost(*model))
-        *model = refined;
-    else
-        model->matrix = nearest_rank2(model->matrix).normalized();
+    refine_on_inliers(data_, inliers, Geometry::kFundamental, solver_.time_shift(), options_, model);
 }
 
 // ---------------------------------------------------------------------------------------------
-HomographyEstimator::HomographyEstimator(const Correspondences &data, MinimalSolver solver,
+HomographyEstimator::HomographyEstimator(const Correspondences &data, const SolverInfo &solver,
                                          const RansacOptions &options)
     : data_(data), solver_(solver), options_(options) {}
-
-int HomographyEstimator::sample_size() const { return minimal_sample_size(solver_); }
 
 void HomographyEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
 
 void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
-    gather(data_, sample, &x1_, &u_, &v_);
-    matrices_.clear();
-    betas_.clear();
-    if (solver_ == MinimalSolver::kHBeta5pt) h_beta_5pt(x1_, u_, v_, &matrices_, &betas_);
-    else h_4pt(x1_, u_, &matrices_);
-    append_models(matrices_, betas_, models);
+    solver_.generate(data_, sample, models);
 }
 
 namespace {
@@ -235,48 +173,13 @@ void HomographyEstimator::inliers(const TimedModel &model, double squared_thresh
 }
 
 void HomographyEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
-    const std::vector<int> subset = refinement_subset(inliers, options_.max_refinement_points);
-    if (subset.size() < 5) return;
-    const bool time_shift = has_time_shift(solver_);
-    Points2D x1, y;
-    shifted_points(data_, subset, model->beta, &x1, &y);
-    const auto transfer_cost = [&](const TimedModel &m) {
-        double cost = 0.0;
-        for (const int i : subset) {
-            const Eigen::Vector3d forward = m.matrix * data_.x1[static_cast<size_t>(i)].homogeneous();
-            cost += (forward.hnormalized() - (data_.u[static_cast<size_t>(i)] + m.beta * data_.v[static_cast<size_t>(i)]))
-                        .squaredNorm();
-        }
-        return std::isfinite(cost) ? cost : 1e300;
-    };
-    std::vector<Matrix3> refit;
-    h_4pt(x1, y, &refit);
-    if (!refit.empty() && transfer_cost({refit[0], model->beta}) < transfer_cost(*model)) model->matrix = refit[0];
-
-    const auto residuals = [&](const Eigen::VectorXd &p, Eigen::VectorXd *r) {
-        r->resize(2 * static_cast<Eigen::Index>(subset.size()) + 1);
-        Matrix3 H;
-        for (int k = 0; k < 9; ++k) H(k / 3, k % 3) = p(k);
-        const double beta = time_shift ? p(9) : 0.0;
-        for (size_t k = 0; k < subset.size(); ++k) {
-            const size_t i = static_cast<size_t>(subset[k]);
-            const Eigen::Vector3d forward = H * data_.x1[i].homogeneous();
-            const Eigen::Vector2d e = forward.hnormalized() - (data_.u[i] + beta * data_.v[i]);
-            r->segment<2>(2 * static_cast<Eigen::Index>(k)) = e;
-        }
-        (*r)(r->size() - 1) = H.squaredNorm() - 1.0;
-    };
-    Eigen::VectorXd p = pack({model->matrix / model->matrix.norm(), model->beta}, time_shift);
-    levenberg_marquardt(residuals, &p, options_.refinement_iterations);
-    const TimedModel refined = unpack(p, time_shift);
-    if (refined.matrix.allFinite() && std::isfinite(refined.beta) && transfer_cost(refined) < transfer_cost(*model))
-        *model = refined;
+    refine_on_inliers(data_, inliers, Geometry::kHomography, solver_.time_shift(), options_, model);
 }
 
 // ---------------------------------------------------------------------------------------------
-RansacStats estimate_timed_model(const Correspondences &data, MinimalSolver solver, ErrorMetric metric,
+RansacStats estimate_timed_model(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
                                  const RansacOptions &options, TimedModel *model, std::vector<char> *inlier_mask) {
-    if (is_homography(solver)) {
+    if (solver.geometry == Geometry::kHomography) {
         HomographyEstimator estimator(data, solver, options);
         return ransac(estimator, options, model, inlier_mask);
     }

@@ -1,4 +1,5 @@
-// One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of the best model) over
+// One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of each new best model,
+// or of the final one) over
 // any estimator with the verbs
 //   int sample_size() const;  size_t num_data() const;
 //   void score_first(const std::vector<int> &subset);  (lays out the data for scoring, the pretest
@@ -53,7 +54,27 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
     estimator.score_first(pretest);
 
     double best_score = std::numeric_limits<double>::infinity();
-    int best_inliers = 0, needed = options.max_iterations;
+    int best_inliers = 0;
+    // Local optimisation: the best model refined on its inliers, kept where it scores better.
+    const auto optimize_best = [&] {
+        estimator.inliers(*best_model, squared_threshold, inlier_mask);
+        std::vector<int> inliers;
+        for (int i = 0; i < n; ++i)
+            if ((*inlier_mask)[static_cast<size_t>(i)]) inliers.push_back(i);
+        TimedModel refined = *best_model;
+        estimator.refine(inliers, &refined);
+        int refined_inliers = 0;
+        const double refined_score =
+            estimator.score(refined, squared_threshold, std::numeric_limits<double>::infinity(), 0, &refined_inliers);
+        ++stats.local_optimizations;
+        if (refined_score < best_score) {
+            best_score = refined_score;
+            best_inliers = refined_inliers;
+            *best_model = refined;
+        }
+    };
+    const bool optimize_each_best = options.local_optimization && options.optimize_each_best;
+    int needed = options.max_iterations;
     for (stats.iterations = 0; stats.iterations < std::max(needed, options.min_iterations) &&
                                stats.iterations < options.max_iterations;
          ++stats.iterations) {
@@ -65,6 +86,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
         }
         models.clear();
         estimator.generate(sample, &models);
+        bool new_best = false;
         for (const TimedModel &model : models) {
             int inliers = 0;
             const double score = estimator.score(model, squared_threshold, best_score, best_inliers, &inliers);
@@ -73,29 +95,17 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
                 best_score = score;
                 best_inliers = inliers;
                 *best_model = model;
-                needed = required_iterations(static_cast<double>(inliers) / n, s, options.confidence,
-                                             options.max_iterations);
+                new_best = true;
             }
         }
+        if (!new_best) continue;
+        // The stopping rule sees the refined inlier count where every new best is optimised.
+        if (optimize_each_best) optimize_best();
+        needed = required_iterations(static_cast<double>(best_inliers) / n, s, options.confidence,
+                                     options.max_iterations);
     }
     if (!std::isfinite(best_score)) return stats;
-
-    if (options.local_optimization) {
-        estimator.inliers(*best_model, squared_threshold, inlier_mask);
-        std::vector<int> inliers;
-        for (int i = 0; i < n; ++i)
-            if ((*inlier_mask)[static_cast<size_t>(i)]) inliers.push_back(i);
-        TimedModel refined = *best_model;
-        estimator.refine(inliers, &refined);
-        int refined_inliers = 0;
-        const double refined_score =
-            estimator.score(refined, squared_threshold, std::numeric_limits<double>::infinity(), 0, &refined_inliers);
-        if (refined_score < best_score) {
-            best_score = refined_score;
-            best_inliers = refined_inliers;
-            *best_model = refined;
-        }
-    }
+    if (options.local_optimization && !optimize_each_best) optimize_best();
     estimator.inliers(*best_model, squared_threshold, inlier_mask);
     stats.inliers = best_inliers;
     stats.inlier_ratio = static_cast<double>(best_inliers) / n;

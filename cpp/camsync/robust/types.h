@@ -28,7 +28,10 @@ struct RansacOptions {
     double confidence = 0.9999;
     double threshold = 2.0;  // inlier threshold on the error, in pixels
     std::uint64_t seed = 0;
-    bool local_optimization = true;  // refit + Levenberg-Marquardt of the best model on its inliers
+    bool local_optimization = true;  // refit + the refiner (refinement.h) of the best model on its inliers
+    // Optimise every new best model as it is found (LO-RANSAC), so that the stopping rule sees the
+    // refined inlier counts; false: only the final best model.
+    bool optimize_each_best = true;
     int refinement_iterations = 10;
     int max_refinement_points = 2000;  // LO uses an evenly spaced subset of the inliers beyond this
     // Each model is first scored on this many random correspondences, and further only when its
@@ -46,6 +49,7 @@ struct RansacStats {
     double inlier_ratio = 0.0;
     double score = 0.0;  // MSAC cost: sum of min(error^2, threshold^2), lower is better
     int models_scored = 0;
+    int local_optimizations = 0;
 };
 
 }  // namespace camsync

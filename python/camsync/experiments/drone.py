@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from .. import drone
-from ..estimate import ransac
+from ..robust import ransac
 from ..network import inlier_frames, synchronize_network
 from ..progress import progress_bar
 from ..tracks import correspondences, trajectories
@@ -51,7 +51,7 @@ def _fmt_places(row: dict, prefix: str = "err") -> str:
 def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> float:
     """Inlier ratio of F refitted (7-point RANSAC, no time shift) with camera 2 at rho * i + beta."""
     data = correspondences(tracks1, trajectories(tracks2), beta, rho, 1.0)
-    e = ransac(data, model="F", solver="f_7pt", beta0=beta, d=1.0, threshold=THRESHOLD, seed=seed,
+    e = ransac(data, model="F", solver="f_7pt", beta0=beta, d=1.0, threshold=THRESHOLD, seed=seed, error="sampson",
                max_iterations=2000)
     return e.inlier_ratio
 
@@ -73,7 +73,7 @@ def rounding_error(errors, frames, alpha_rounding: float, beta_rounding: float) 
 
 def _overlap_frames(link, tracks_a) -> np.ndarray:
     """First, middle and last inlier frame of camera a."""
-    frames = inlier_frames(link.result, tracks_a)
+    frames = inlier_frames(link.result)
     return np.array([frames.min(), np.median(frames), frames.max()])
 
 

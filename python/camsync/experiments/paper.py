@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..estimate import CLASSICAL_SOLVER, errors, estimate
+from ..models import CLASSICAL_SOLVER, errors
+from ..robust import estimate
 from ..sync import synchronize
 from ..synthetic import make_scene
 

@@ -1,10 +1,10 @@
-"""Evidence for a shift: inliers that depend on time.
+"""A fixed model scored against camera 2 at a mapping j = rho * i + beta, and the time contrast.
 
 A model fitted at the right shift loses its moving inliers when camera 2's points are taken a few
-frames earlier or later; a hovering or degenerate stretch keeps them at any shift. The evidence of
-(model, beta) is the inlier count at beta minus the larger count at beta +- delta, the same model
-scored on a fixed footing (every camera-1 sample that overlaps, no refit), so a ratio on a tiny
-overlap or a motionless stretch cannot pass for a synchronization.
+frames earlier or later; a hovering or degenerate stretch keeps them at any shift. The time
+contrast of (model, beta) compares the inlier count at beta with the larger count at beta +- delta,
+the same model scored on a fixed footing (every camera-1 sample that overlaps, no refit), so that
+a ratio on a tiny overlap or a motionless stretch cannot pass for a synchronization.
 """
 
 from __future__ import annotations
@@ -13,48 +13,48 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .estimate import DEFAULT_ERROR, errors
+from .models import errors
 from .tracks import Tracks, Trajectory, correspondences, trajectory_points
 
 # delta moves camera 2's median point by this many thresholds (clipped to [1, max_delta] frames).
 DELTA_THRESHOLDS = 4.0
-MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
 
 
 @dataclass
-class Evidence:
+class TimeContrast:
     inliers: int  # at beta
     shifted_inliers: int  # the larger count at beta +- delta
     n_overlap: int
     delta: float
 
     @property
-    def value(self) -> int:
+    def excess(self) -> int:
+        """Inliers that depend on time: at beta minus delta frames away."""
         return self.inliers - self.shifted_inliers
 
     @property
-    def contrast(self) -> float:
+    def ratio(self) -> float:
         """inliers / shifted_inliers: 1 when time does not matter."""
         return self.inliers / max(self.shifted_inliers, 1)
 
 
-def sample_masks(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
-                 threshold: float, error: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+def sample_masks(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, threshold: float,
+                 error: str) -> tuple[np.ndarray, np.ndarray]:
     """Over camera 1's samples (tracks concatenated): (inlier of a fixed model with camera 2 at
     j = rho * i + beta, camera 2 has a trajectory at j)."""
     points, valid = trajectory_points(trajectory, cam1.track_ids, rho * cam1.frames + beta)
-    return valid & (errors(matrix, cam1.points, points, error or DEFAULT_ERROR[model]) < threshold), valid
+    return valid & (errors(matrix, cam1.points, points, error) < threshold), valid
 
 
-def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
-                threshold: float, error: str | None = None) -> np.ndarray:
-    return sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)[0]
+def inlier_mask(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, threshold: float,
+                error: str) -> np.ndarray:
+    return sample_masks(cam1, trajectory, matrix, beta, rho, threshold, error)[0]
 
 
-def inliers_at(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, model: str,
-               threshold: float, error: str | None = None) -> tuple[int, int]:
+def inliers_at(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, threshold: float,
+               error: str) -> tuple[int, int]:
     """(inliers, overlap) of a fixed model with camera 2 taken at j = rho * i + beta."""
-    inliers, overlap = sample_masks(cam1, trajectory, matrix, beta, rho, model, threshold, error)
+    inliers, overlap = sample_masks(cam1, trajectory, matrix, beta, rho, threshold, error)
     return int(inliers.sum()), int(overlap.sum())
 
 
@@ -69,13 +69,12 @@ def time_step(speed: float, threshold: float, max_delta: float) -> float:
     return float(np.clip(DELTA_THRESHOLDS * threshold / max(speed, 1e-9), 1.0, max_delta))
 
 
-def evidence(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, model: str,
-             threshold: float, max_delta: float = 16.0, error: str | None = None,
-             speed: float | None = None) -> Evidence:
+def time_contrast(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
+                  error: str, max_delta: float = 16.0, speed: float | None = None) -> TimeContrast:
     """speed: camera 2's median_speed at (beta, rho) when the caller has it."""
     speed = median_speed(cam1, trajectory, beta, rho) if speed is None else speed
     delta = time_step(speed, threshold, max_delta)
-    inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, model, threshold, error)
-    shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, model, threshold, error)[0]
+    inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, threshold, error)
+    shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, threshold, error)[0]
                   for s in (-1.0, 1.0))
-    return Evidence(inliers, shifted, n, delta)
+    return TimeContrast(inliers, shifted, n, delta)

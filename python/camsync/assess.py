@@ -1,0 +1,74 @@
+"""The assess stage: every reliability rule and its threshold, each with the reason it prints.
+
+Measured on the synthetic scenes and the drone recordings (docs/EVALUATION.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .scoring import TimeContrast, median_speed, sample_masks, time_contrast
+
+MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
+MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
+MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.scoring)
+MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": support of the best over the best elsewhere
+MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
+MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
+
+
+@dataclass
+class Assessment:
+    """The evidence at the estimate and the reasons it is not reliable (none: reliable)."""
+
+    inliers: np.ndarray  # over camera 1's samples, tracks concatenated
+    n_overlap: int
+    overlap_share: float
+    median_speed: float
+    contrast: TimeContrast | None
+    reasons: list[str] = field(default_factory=list)
+
+    @property
+    def n_inliers(self) -> int:
+        return int(self.inliers.sum())
+
+    @property
+    def inlier_ratio(self) -> float:
+        return self.n_inliers / self.n_overlap if self.n_overlap else 0.0
+
+    @property
+    def reliable(self) -> bool:
+        return not self.reasons
+
+
+def assess(pair, estimation, options) -> Assessment:
+    """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
+    reasons (estimation.reasons)."""
+    cam1, trajectory = pair.cam1, pair.trajectory
+    beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
+    speed = median_speed(cam1, trajectory, beta, rho)
+    reasons = list(estimation.reasons)
+    if matrix is None:
+        reasons.insert(0, "no model found")
+        mask, contrast, overlap = np.zeros(cam1.n_samples, bool), None, 0
+    else:
+        mask, valid = sample_masks(cam1, trajectory, matrix, beta, rho, options.threshold, options.error)
+        contrast = time_contrast(cam1, trajectory, matrix, beta, rho, threshold=options.threshold,
+                                 error=options.error, speed=speed)
+        overlap = int(valid.sum())
+    shorter = min(cam1.n_samples, pair.cam2.n_samples / rho)
+    share = overlap / shorter if shorter > 0 else 0.0
+    result = Assessment(mask, overlap, share, speed, contrast, reasons)
+    if overlap < MIN_CORRESPONDENCES:
+        reasons.append(f"only {overlap} correspondences at the estimate (need {MIN_CORRESPONDENCES})")
+    elif share < MIN_OVERLAP_SHARE:
+        reasons.append(f"the overlap holds only {100 * share:.0f} % of the shorter recording")
+    if speed < MIN_SPEED:
+        reasons.append(f"too little motion: median {speed:.2f} px/frame")
+    if result.inlier_ratio < MIN_INLIER_RATIO:
+        reasons.append(f"inlier ratio {result.inlier_ratio:.2f} below {MIN_INLIER_RATIO}")
+    if contrast is not None and contrast.ratio < MIN_TIME_CONTRAST:
+        reasons.append(f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
+                       f"{contrast.delta:.1f} frames away")
+    return result

@@ -1,0 +1,169 @@
+"""SyncResult: what camsync.synchronize returns, with the options, seed, version and prepared pair
+it was computed from (the report, the network and the CLI read them and recompute nothing)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assess import Assessment
+from .iterative import TraceStep
+from .options import SyncOptions
+from .prepare import PreparedPair
+from .search import Candidate, SearchResult
+
+JSON_SCHEMA_VERSION = 1
+
+
+def finite_or_none(value):
+    return float(value) if value is not None and np.isfinite(value) else None
+
+
+@dataclass(repr=False)
+class SyncResult:
+    """Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta.
+
+    beta: shift in frames of camera 2; offset_seconds = beta / fps2 when fps2 is known (positive:
+    camera 2 started earlier). matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
+    undistorted pixels when cameras were given. beta_std, rho_std: standard errors of the final
+    refinement (NaN when there was none). reliable is False when the evidence is too weak;
+    reasons says why and score() gives the numbers behind it. options (with the seed), version
+    and pair (the prepared tracks and trajectories) say what it was computed from."""
+
+    beta: float
+    rho: float
+    model: str
+    matrix: np.ndarray | None
+    n_ransac: int
+    assessment: Assessment
+    options: SyncOptions
+    pair: PreparedPair
+    version: str
+    beta_std: float = float("nan")
+    rho_std: float = float("nan")
+    runner_up_contrast: float = float("nan")  # method="auto"
+    search: SearchResult | None = None  # method="auto"
+    trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk
+
+    @property
+    def method(self) -> str:
+        return self.options.method
+
+    @property
+    def seed(self) -> int:
+        return self.options.seed
+
+    @property
+    def fps1(self) -> float | None:
+        return self.options.fps1
+
+    @property
+    def fps2(self) -> float | None:
+        return self.options.fps2
+
+    @property
+    def reliable(self) -> bool:
+        return self.assessment.reliable
+
+    @property
+    def reasons(self) -> list[str]:
+        return self.assessment.reasons
+
+    @property
+    def inliers(self) -> np.ndarray:
+        """Over camera 1's samples (tracks concatenated): inliers at the estimate."""
+        return self.assessment.inliers
+
+    @property
+    def n_inliers(self) -> int:
+        return self.assessment.n_inliers
+
+    @property
+    def n_correspondences(self) -> int:
+        """The overlap: camera-1 samples with camera 2's trajectory at rho * i + beta."""
+        return self.assessment.n_overlap
+
+    @property
+    def inlier_ratio(self) -> float:
+        return self.assessment.inlier_ratio
+
+    @property
+    def overlap_share(self) -> float:
+        return self.assessment.overlap_share
+
+    @property
+    def median_speed(self) -> float:
+        return self.assessment.median_speed
+
+    @property
+    def offset_seconds(self) -> float | None:
+        return None if self.fps2 is None else self.beta / self.fps2
+
+    @property
+    def scan(self) -> list[Candidate]:
+        """method="auto": every candidate of the global search."""
+        return [] if self.search is None else self.search.scan
+
+    def mapping(self, i):
+        """Camera-2 frame(s) j for camera-1 frame(s) i."""
+        return self.rho * np.asarray(i, dtype=float) + self.beta
+
+    def score(self) -> dict:
+        """The evidence behind `reliable`."""
+        contrast = self.assessment.contrast
+        return {
+            "inliers": self.n_inliers,
+            "overlap": self.n_correspondences,
+            "overlap_share": self.overlap_share,
+            "inlier_ratio": self.inlier_ratio,
+            "median_speed": self.median_speed,
+            "time_contrast": None if contrast is None else contrast.ratio,
+            "runner_up_contrast": finite_or_none(self.runner_up_contrast),
+        }
+
+    def to_dict(self) -> dict:
+        """The documented JSON object (docs/JSON.md): numbers that do not exist are None."""
+        return {
+            "schema_version": JSON_SCHEMA_VERSION,
+            "beta": self.beta,
+            "rho": self.rho,
+            "offset_seconds": self.offset_seconds,
+            "fps1": self.fps1,
+            "fps2": self.fps2,
+            "model": self.model,
+            "matrix": None if self.matrix is None else np.asarray(self.matrix).tolist(),
+            "inlier_ratio": self.inlier_ratio,
+            "n_inliers": self.n_inliers,
+            "n_correspondences": self.n_correspondences,
+            "reliable": self.reliable,
+            "reasons": list(self.reasons),
+            "n_ransac": self.n_ransac,
+            "method": self.method,
+            "beta_std": finite_or_none(self.beta_std),
+            "rho_std": finite_or_none(self.rho_std),
+            "score": self.score(),
+            "seed": self.seed,
+            "version": self.version,
+            "options": self.options.to_dict(),
+        }
+
+    def summary(self) -> str:
+        std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
+        lines = [f"beta    {self.beta:+.3f}{std} frames of camera 2"]
+        if self.offset_seconds is not None:
+            lines.append(f"offset  {self.offset_seconds:+.4f} s (positive: camera 2 started earlier)")
+        rho_std = "" if not np.isfinite(self.rho_std) else f" +- {self.rho_std:.2g}"
+        lines += [
+            f"rho     {self.rho:.6f}{rho_std}",
+            f"model   {self.model}, inliers {self.n_inliers}/{self.n_correspondences} ({100 * self.inlier_ratio:.1f} %)",
+            f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
+            f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
+        ]
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
+        state = "reliable" if self.reliable else "unreliable: " + "; ".join(self.reasons)
+        return (f"SyncResult(beta {self.beta:+.3f}{std}, rho {self.rho:.6f}, {self.model}, "
+                f"{self.n_inliers}/{self.n_correspondences} inliers, {self.method}, seed {self.seed}, {state})")

@@ -1,0 +1,99 @@
+// The refiner: exact recovery from a perturbed start, F kept at rank 2, the rate correction, and
+// robustness to outliers with the soft-L1 loss.
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "benchmark/problem_generator.h"
+#include "camsync/robust/refinement.h"
+#include "check.h"
+
+using namespace camsync;
+
+namespace {
+
+Matrix3 perturbed(const Matrix3 &M, double size, std::mt19937_64 &rng) {
+    std::normal_distribution<double> noise(0.0, size);
+    Matrix3 P = M;
+    for (int k = 0; k < 9; ++k) P(k / 3, k % 3) += noise(rng) * M.norm();
+    return P / P.norm();
+}
+
+double sign_free_distance(const Matrix3 &A, const Matrix3 &B) {
+    return std::min((A / A.norm() - B / B.norm()).norm(), (A / A.norm() + B / B.norm()).norm());
+}
+
+}  // namespace
+
+TEST(refining_f_and_beta_from_a_perturbed_start_recovers_them_exactly) {
+    std::mt19937_64 rng(1);
+    const benchmark::Problem p = benchmark::random_fundamental_problem(200, benchmark::ProblemScale::kUnit, 2.0, rng);
+    TimedModel model{perturbed(p.model, 1e-3, rng), p.beta + 0.05};
+    RefinementOptions options;
+    options.max_iterations = 50;
+    const RefinementReport report = refine_timed_model({p.x1, p.x2, p.v}, {}, {}, Geometry::kFundamental, options, &model);
+    CHECK(report.cost < 1e-16);
+    CHECK_NEAR(model.beta, p.beta, 1e-7);
+    CHECK(sign_free_distance(model.matrix, p.model) < 1e-7);
+    const Eigen::Vector3d s = Eigen::JacobiSVD<Matrix3>(model.matrix).singularValues();
+    CHECK(s(2) < 1e-12 * s(0));
+}
+
+TEST(refining_h_and_beta_from_a_perturbed_start_recovers_them_exactly) {
+    std::mt19937_64 rng(2);
+    const benchmark::Problem p = benchmark::random_homography_problem(100, benchmark::ProblemScale::kPixel, 2.0, rng);
+    TimedModel model{perturbed(p.model, 1e-6, rng), p.beta - 0.1};
+    RefinementOptions options;
+    options.max_iterations = 50;
+    const RefinementReport report = refine_timed_model({p.x1, p.x2, p.v}, {}, {}, Geometry::kHomography, options, &model);
+    CHECK(report.cost < 1e-12);
+    CHECK_NEAR(model.beta, p.beta, 1e-6);
+    CHECK(sign_free_distance(model.matrix, p.model) < 1e-7);
+}
+
+TEST(the_rate_correction_is_recovered_from_time_offsets) {
+    // Camera 2's point of row k is u + (beta + rate t_k) v: move each u by -rate_true t_k v.
+    std::mt19937_64 rng(3);
+    benchmark::Problem p = benchmark::random_fundamental_problem(300, benchmark::ProblemScale::kPixel, 1.0, rng);
+    std::vector<double> t;
+    const double rate = 2e-3;
+    for (size_t k = 0; k < p.x1.size(); ++k) {
+        t.push_back(-150.0 + static_cast<double>(k));
+        p.x2[k] -= rate * t.back() * p.v[k];
+    }
+    TimedModel model{p.model, p.beta + 0.2};
+    RefinementOptions options;
+    options.max_iterations = 50;
+    options.refine_rate = true;
+    const RefinementReport report = refine_timed_model({p.x1, p.x2, p.v}, {}, t, Geometry::kFundamental, options, &model);
+    CHECK_NEAR(report.rate, rate, 1e-8);
+    CHECK_NEAR(model.beta, p.beta, 1e-6);
+    CHECK(report.time_information_inverse(0, 0) > 0.0 && report.time_information_inverse(1, 1) > 0.0);
+}
+
+TEST(the_soft_l1_loss_keeps_beta_near_the_truth_among_outliers) {
+    std::mt19937_64 rng(4);
+    benchmark::Problem p = benchmark::random_fundamental_problem(400, benchmark::ProblemScale::kPixel, 2.0, rng);
+    std::uniform_real_distribution<double> offset(-30.0, 30.0);
+    for (size_t k = 0; k < 40; ++k) p.x2[k] += Eigen::Vector2d(offset(rng), offset(rng));
+    RefinementOptions options;
+    options.max_iterations = 50;
+    TimedModel squares{p.model, p.beta}, robust{p.model, p.beta};
+    refine_timed_model({p.x1, p.x2, p.v}, {}, {}, Geometry::kFundamental, options, &squares);
+    options.loss_scale = 1.0;
+    refine_timed_model({p.x1, p.x2, p.v}, {}, {}, Geometry::kFundamental, options, &robust);
+    CHECK(std::abs(robust.beta - p.beta) < std::abs(squares.beta - p.beta));
+    CHECK(std::abs(robust.beta - p.beta) < 0.05);
+}
+
+TEST(the_model_is_left_alone_when_no_step_lowers_the_cost) {
+    std::mt19937_64 rng(5);
+    const benchmark::Problem p = benchmark::random_fundamental_problem(50, benchmark::ProblemScale::kUnit, 1.0, rng);
+    TimedModel model{p.model, p.beta};
+    RefinementOptions options;
+    const RefinementReport report = refine_timed_model({p.x1, p.x2, p.v}, {}, {}, Geometry::kFundamental, options, &model);
+    CHECK(report.cost <= report.initial_cost);
+    CHECK(sign_free_distance(model.matrix, p.model) < 1e-9);
+}
+
+TEST_MAIN()
