@@ -94,7 +94,7 @@ void bind_ransac(nb::module_ &m) {
         nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("solver"), nb::arg("error"),
         nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
         nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true,
-        nb::arg("optimize_each_best") = true, nb::arg("rejection_sigmas") = 3.0);
+        nb::arg("optimize_each_best") = false, nb::arg("rejection_sigmas") = 3.0);
 
     m.def(
         "errors",

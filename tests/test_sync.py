@@ -1,5 +1,6 @@
 """One RANSAC (camsync.estimate) and the iterative synchronization (camsync.synchronize)."""
 
+import json
 import warnings
 
 import numpy as np
@@ -175,3 +176,14 @@ def test_synchronize_rejects_bad_tracks():
         camsync.synchronize(good, [good.tracks[0], good.tracks[0]])
     with pytest.raises(ValueError, match="empty"):
         camsync.synchronize(good, np.zeros((0, 3)))
+
+
+def test_a_result_keeps_its_seed_and_options_and_prints_compactly():
+    scene = make_scene(300, beta=2.0, seed=3)
+    first = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0)  # the seed is drawn once and kept
+    again = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=first.seed)
+    assert again.beta == first.beta and np.array_equal(again.matrix, first.matrix)
+    assert len(repr(first)) < 300 and "seed" in repr(first)
+    data = json.loads(json.dumps(first.to_dict()))
+    assert data["seed"] == first.seed and data["options"]["method"] == "auto" and data["version"]
+    assert first.pair.cam1.n_samples == scene.cam1.n_samples and first.options.threshold == 2.0

@@ -38,14 +38,17 @@ class Estimate:
 
 def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
            seed: int, error: str, max_iterations: int = 500, confidence: float = 0.9999,
-           local_optimization: bool = True, rejection_sigmas: float = 3.0) -> Estimate:
+           local_optimization: bool = True, optimize_each_best: bool = False,
+           rejection_sigmas: float = 3.0) -> Estimate:
     """One RANSAC on prepared correspondences (the path every higher level takes; arguments
-    already checked)."""
+    already checked). optimize_each_best: local optimisation of every new best model rather than
+    of the final one (docs/PERFORMANCE.md measures both)."""
     if len(data) == 0:
         return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
     r = _core.ransac(data.x1, data.u, data.v, solver, error=error, threshold=threshold,
                      max_iterations=max_iterations, confidence=confidence, seed=seed % SEED_LIMIT,
-                     local_optimization=local_optimization, rejection_sigmas=rejection_sigmas)
+                     local_optimization=local_optimization, optimize_each_best=optimize_each_best,
+                     rejection_sigmas=rejection_sigmas)
     return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
                     len(data), r["iterations"], r["score"], d)
 

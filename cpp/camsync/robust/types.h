@@ -30,8 +30,9 @@ struct RansacOptions {
     std::uint64_t seed = 0;
     bool local_optimization = true;  // refit + the refiner (refinement.h) of the best model on its inliers
     // Optimise every new best model as it is found (LO-RANSAC), so that the stopping rule sees the
-    // refined inlier counts; false: only the final best model.
-    bool optimize_each_best = true;
+    // refined inlier counts; false: only the final best model. Off by default: on the synthetic
+    // pairs it costs time without gaining accuracy (`python benchmark/local_optimization.py`).
+    bool optimize_each_best = false;
     int refinement_iterations = 10;
     int max_refinement_points = 2000;  // LO uses an evenly spaced subset of the inliers beyond this
     // Each model is first scored on this many random correspondences, and further only when its
