@@ -21,9 +21,10 @@ from .scoring import inlier_mask
 from .timescale import MAX_RELATIVE_CHANGE
 from .tracks import Tracks, Trajectory, trajectory_points, trajectory_velocities
 
-MAX_ROUNDS = 8  # relinearisations of the spline
+MAX_ROUNDS = 20  # relinearisations of the spline
 ROUND_ITERATIONS = 10  # refiner iterations per round
 CONVERGED_FRAMES = 1e-4  # a round that moves the mapping less than this (frames of camera 2) ends them
+MAX_STRETCH = 64.0  # a round's time step is stretched up to this many times while the cost falls
 GATHER_THRESHOLDS = 3.0
 
 
@@ -66,23 +67,55 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     span = float(np.abs(t).max())
     matrix = np.asarray(matrix, float) / np.linalg.norm(matrix)
     at_middle = rho * middle + beta
-    converged, report, rows = False, None, None
-    for _ in range(MAX_ROUNDS):
+    loss_scale = threshold if robust else 0.0
+
+    def linearised(matrix, at_middle, rho, iterations):
+        """The refiner on the spline linearised at the mapping: (its report, the rows inside the
+        trajectory), or None when too few are."""
         j = rho * t + at_middle
         u, valid = trajectory_points(trajectory, track, j)
         if valid.sum() < 2 * (n_model + 2):
             return None
         rows = np.flatnonzero(valid)
-        v = trajectory_velocities(trajectory, track[rows], j[rows])
-        report = _core.refine(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]),
-                              np.ascontiguousarray(v), np.ascontiguousarray(t[rows]), model,
-                              max_iterations=ROUND_ITERATIONS, loss_scale=threshold if robust else 0.0,
-                              refine_rate=not fix_rho)
+        v = trajectory_velocities(trajectory, track[rows], j[rows]) if iterations else np.zeros((len(rows), 2))
+        report = _core.refine(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]), v,
+                              np.ascontiguousarray(t[rows]), model, max_iterations=iterations,
+                              loss_scale=loss_scale, refine_rate=not fix_rho)
+        return report, rows
+
+    def cost(matrix, at_middle, rho) -> float:
+        """The robust cost at a mapping on the spline itself; a sample pushed outside the
+        trajectory costs what a residual of one threshold does (it neither pulls nor helps)."""
+        at = linearised(matrix, at_middle, rho, 0)
+        if at is None:
+            return np.inf
+        report, rows = at
+        outside = (len(frames) - len(rows)) * len(report["residuals"]) / max(len(rows), 1)
+        z = threshold / loss_scale if loss_scale else 1.0
+        per_residual = 2 * loss_scale**2 * (np.sqrt(1 + z * z) - 1) if loss_scale else threshold**2
+        return report["initial_cost"] + outside * per_residual
+
+    converged, report, rows = False, None, None
+    for _ in range(MAX_ROUNDS):
+        at = linearised(matrix, at_middle, rho, ROUND_ITERATIONS)
+        if at is None:
+            return None
+        report, rows = at
         step_beta, step_rate = report["beta"], report["rate"]
         if not (np.isfinite(step_beta) and np.isfinite(step_rate) and np.all(np.isfinite(report["matrix"]))):
             return None
-        matrix, at_middle, rho = report["matrix"], at_middle + step_beta, rho + step_rate
-        if abs(step_beta) + abs(step_rate) * span < CONVERGED_FRAMES:
+        matrix = report["matrix"]
+        # Through a spline of noisy samples the linearisation's steps fall short by a steady
+        # factor (the second-order term it drops is large), so the step is stretched while the
+        # cost on the spline keeps falling.
+        scale, best = 1.0, cost(matrix, at_middle + step_beta, rho + step_rate)
+        while scale < MAX_STRETCH:
+            trial = cost(matrix, at_middle + 2 * scale * step_beta, rho + 2 * scale * step_rate)
+            if not trial < best:
+                break
+            scale, best = 2 * scale, trial
+        at_middle, rho = at_middle + scale * step_beta, rho + scale * step_rate
+        if scale * (abs(step_beta) + abs(step_rate) * span) < CONVERGED_FRAMES:
             converged = True
             break
     r = report["residuals"].reshape(len(rows), -1)

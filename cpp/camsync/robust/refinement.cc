@@ -206,6 +206,11 @@ Eigen::Matrix2d time_block_of_inverse(const Matrix &normal, int beta_index, int 
     return block;
 }
 
+// Damping raised tenfold per rejected step, up to 1e-3 * 10^20: in a narrow valley (a model that
+// nearly absorbs a time shift) only a tiny step along the gradient lowers the cost, and giving up
+// earlier stalls the refinement far from the minimum.
+constexpr int kDampingAttempts = 20;
+
 template <class Model>
 RefinementReport refine(const Problem<Model> &problem, int max_iterations, TimedModel *timed) {
     Model model(timed->matrix);
@@ -219,7 +224,7 @@ RefinementReport refine(const Problem<Model> &problem, int max_iterations, Timed
     const int b = problem.beta_index(), r = problem.rate_index();
     for (; report.iterations < max_iterations && std::isfinite(cost); ++report.iterations) {
         bool improved = false;
-        for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+        for (int attempt = 0; attempt < kDampingAttempts && !improved; ++attempt) {
             Matrix damped = normal;
             damped.diagonal() += lambda * (normal.diagonal().array() + 1e-12).matrix();
             const Vector step = damped.ldlt().solve(-gradient);
