@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <limits>
-#include <optional>
 
 #include "camsync/robust/errors.h"
 #include "camsync/robust/ransac.h"
@@ -91,19 +90,25 @@ void SampleSolver::generate(const Correspondences &data, const std::vector<int> 
 }
 
 // ---------------------------------------------------------------------------------------------
-FundamentalEstimator::FundamentalEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
-                                           const RansacOptions &options)
-    : data_(data), solver_(solver), metric_(metric), options_(options) {}
+TimedModelEstimator::TimedModelEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
+                                         const RansacOptions &options)
+    : data_(data), solver_(solver), geometry_(solver.geometry), metric_(metric), options_(options) {}
 
-void FundamentalEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
+void TimedModelEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
 
-void FundamentalEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
+void TimedModelEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
     solver_.generate(data_, sample, models);
 }
 
-template <class Visit>
-auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) const {
-    const Entries3<float> f(F);
+template <class Visit, class None>
+auto TimedModelEstimator::with_error(const Matrix3 &M, const Visit &visit, const None &none) const {
+    if (geometry_ == Geometry::kHomography) {
+        const Eigen::FullPivLU<Matrix3> lu(M);
+        if (!lu.isInvertible()) return none();
+        const Entries3<float> h(M), g(Matrix3(lu.inverse()));
+        return visit([h, g](float x, float y, float yx, float yy) { return squared_transfer_error(h, g, x, y, yx, yy); });
+    }
+    const Entries3<float> f(M);
     if (metric_ == ErrorMetric::kSymmetricEpipolar)
         return visit([f](float x, float y, float yx, float yy) {
             return squared_symmetric_epipolar_error(f, x, y, yx, yy);
@@ -113,77 +118,32 @@ auto FundamentalEstimator::with_error(const Matrix3 &F, const Visit &visit) cons
 
 // The scoring is the hot path of every RANSAC: cloned for AVX2 (util/vector_clones.h).
 CAMSYNC_VECTOR_CLONES
-double FundamentalEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
-                                   int best_inliers, int *inliers) const {
-    return with_error(model.matrix, [&](const auto &error) {
-        return msac_cost(layout_, model.beta, error, squared_threshold, rejection(options_, bail_out, best_inliers),
-                         inliers);
-    });
-}
-
-void FundamentalEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    with_error(model.matrix, [&](const auto &error) { inlier_mask(layout_, model.beta, error, squared_threshold, mask); });
-}
-
-void FundamentalEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
-    refine_on_inliers(data_, inliers, Geometry::kFundamental, solver_.time_shift(), options_, model);
-}
-
-// ---------------------------------------------------------------------------------------------
-HomographyEstimator::HomographyEstimator(const Correspondences &data, const SolverInfo &solver,
-                                         const RansacOptions &options)
-    : data_(data), solver_(solver), options_(options) {}
-
-void HomographyEstimator::score_first(const std::vector<int> &subset) { layout_ = ScoringLayout(data_, subset); }
-
-void HomographyEstimator::generate(const std::vector<int> &sample, std::vector<TimedModel> *models) {
-    solver_.generate(data_, sample, models);
-}
-
-namespace {
-// The transfer error of H at the shifted points, or none when H is singular (no inliers then).
-struct TransferError {
-    Entries3<float> H, H_inverse;
-    float operator()(float x, float y, float yx, float yy) const {
-        return squared_transfer_error(H, H_inverse, x, y, yx, yy);
-    }
-};
-
-std::optional<TransferError> transfer_error(const Matrix3 &H) {
-    const Eigen::FullPivLU<Matrix3> lu(H);
-    if (!lu.isInvertible()) return std::nullopt;
-    return TransferError{Entries3<float>(H), Entries3<float>(lu.inverse())};
-}
-}  // namespace
-
-CAMSYNC_VECTOR_CLONES
-double HomographyEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
+double TimedModelEstimator::score(const TimedModel &model, double squared_threshold, double bail_out,
                                   int best_inliers, int *inliers) const {
-    const std::optional<TransferError> error = transfer_error(model.matrix);
     *inliers = 0;
-    if (!error) return std::numeric_limits<double>::infinity();
-    return msac_cost(layout_, model.beta, *error, squared_threshold, rejection(options_, bail_out, best_inliers),
-                     inliers);
+    return with_error(
+        model.matrix,
+        [&](const auto &error) {
+            return msac_cost(layout_, model.beta, error, squared_threshold,
+                             rejection(options_, bail_out, best_inliers), inliers);
+        },
+        [] { return std::numeric_limits<double>::infinity(); });
 }
 
-void HomographyEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
-    const std::optional<TransferError> error = transfer_error(model.matrix);
-    if (error) inlier_mask(layout_, model.beta, *error, squared_threshold, mask);
-    else mask->assign(num_data(), 0);
+void TimedModelEstimator::inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const {
+    with_error(
+        model.matrix, [&](const auto &error) { inlier_mask(layout_, model.beta, error, squared_threshold, mask); },
+        [&] { mask->assign(num_data(), 0); });
 }
 
-void HomographyEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
-    refine_on_inliers(data_, inliers, Geometry::kHomography, solver_.time_shift(), options_, model);
+void TimedModelEstimator::refine(const std::vector<int> &inliers, TimedModel *model) const {
+    refine_on_inliers(data_, inliers, geometry_, solver_.time_shift(), options_, model);
 }
 
 // ---------------------------------------------------------------------------------------------
 RansacStats estimate_timed_model(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
                                  const RansacOptions &options, TimedModel *model, std::vector<char> *inlier_mask) {
-    if (solver.geometry == Geometry::kHomography) {
-        HomographyEstimator estimator(data, solver, options);
-        return ransac(estimator, options, model, inlier_mask);
-    }
-    FundamentalEstimator estimator(data, solver, metric, options);
+    TimedModelEstimator estimator(data, solver, metric, options);
     return ransac(estimator, options, model, inlier_mask);
 }
 

@@ -27,11 +27,14 @@ class SampleSolver {
     std::vector<double> betas_;
 };
 
-// F (with or without time shift): Sampson or symmetric epipolar error at the shifted point.
-class FundamentalEstimator {
+// F or H, with or without time shift, for the generic RANSAC: the solver's models of a sample,
+// scored by the metric's error at the shifted points (F: Sampson or symmetric epipolar; H:
+// symmetric transfer, no inliers for a singular H); refine is the non-minimal refit (8-point F,
+// DLT H) on the shifted inliers, then the refiner over the model and beta.
+class TimedModelEstimator {
    public:
-    FundamentalEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
-                         const RansacOptions &options);
+    TimedModelEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
+                        const RansacOptions &options);
     int sample_size() const { return solver_.sample_size(); }
     size_t num_data() const { return data_.x1.size(); }
     void score_first(const std::vector<int> &subset);
@@ -39,40 +42,18 @@ class FundamentalEstimator {
     double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
                  int *inliers) const;
     void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
-    // Refit by the normalized 8-point algorithm on the shifted inliers, then the refiner on the
-    // Sampson residuals over F (rank 2) and beta.
     void refine(const std::vector<int> &inliers, TimedModel *model) const;
 
    private:
-    // visit(error) with the metric's scalar error for F (see errors.h).
-    template <class Visit>
-    auto with_error(const Matrix3 &F, const Visit &visit) const;
+    // visit(error) with the metric's scalar error for the matrix (see errors.h), or none() when
+    // it has no error (a singular H).
+    template <class Visit, class None>
+    auto with_error(const Matrix3 &M, const Visit &visit, const None &none) const;
     const Correspondences &data_;
     ScoringLayout layout_;  // built by score_first
     SampleSolver solver_;
+    Geometry geometry_;
     ErrorMetric metric_;
-    RansacOptions options_;
-};
-
-// H (with or without time shift): symmetric transfer error at the shifted point.
-class HomographyEstimator {
-   public:
-    HomographyEstimator(const Correspondences &data, const SolverInfo &solver, const RansacOptions &options);
-    int sample_size() const { return solver_.sample_size(); }
-    size_t num_data() const { return data_.x1.size(); }
-    void score_first(const std::vector<int> &subset);
-    void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
-    double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
-                 int *inliers) const;
-    void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
-    // Refit by the DLT on the shifted inliers, then the refiner on the symmetric transfer
-    // residuals over H and beta.
-    void refine(const std::vector<int> &inliers, TimedModel *model) const;
-
-   private:
-    const Correspondences &data_;
-    ScoringLayout layout_;  // built by score_first
-    SampleSolver solver_;
     RansacOptions options_;
 };
 
