@@ -71,6 +71,32 @@ TEST(the_rate_correction_is_recovered_from_time_offsets) {
     CHECK(report.time_information_inverse(0, 0) > 0.0 && report.time_information_inverse(1, 1) > 0.0);
 }
 
+TEST(the_time_covariance_does_not_depend_on_the_units_of_the_time_offsets) {
+    // Offsets in frames or in thousands of frames describe the same fit: beta's variance must be
+    // the same, the rate's scale by the square of the unit (a tolerance on the raw eigenvalues of
+    // the normal matrix drops beta's direction when the offsets are large).
+    std::mt19937_64 rng(7);
+    benchmark::Problem p = benchmark::random_fundamental_problem(400, benchmark::ProblemScale::kPixel, 1.0, rng);
+    std::normal_distribution<double> noise(0.0, 0.5);
+    for (auto &x : p.x2) x += Eigen::Vector2d(noise(rng), noise(rng));
+    std::vector<double> frames, thousands;
+    for (size_t k = 0; k < p.x1.size(); ++k) {
+        frames.push_back(10.0 * static_cast<double>(k) - 2000.0);
+        thousands.push_back(frames.back() * 1000.0);
+    }
+    RefinementOptions options;
+    options.refine_rate = true;
+    options.loss_scale = 2.0;
+    TimedModel a{p.model, p.beta}, b{p.model, p.beta};
+    const Eigen::Matrix2d in_frames =
+        refine_timed_model({p.x1, p.x2, p.v}, {}, frames, Geometry::kFundamental, options, &a).time_information_inverse;
+    const Eigen::Matrix2d in_thousands =
+        refine_timed_model({p.x1, p.x2, p.v}, {}, thousands, Geometry::kFundamental, options, &b).time_information_inverse;
+    CHECK(in_frames(0, 0) > 0.0);
+    CHECK_NEAR(in_thousands(0, 0) / in_frames(0, 0), 1.0, 1e-3);
+    CHECK_NEAR(in_thousands(1, 1) * 1e6 / in_frames(1, 1), 1.0, 1e-3);
+}
+
 TEST(the_soft_l1_loss_keeps_beta_near_the_truth_among_outliers) {
     std::mt19937_64 rng(4);
     benchmark::Problem p = benchmark::random_fundamental_problem(400, benchmark::ProblemScale::kPixel, 2.0, rng);

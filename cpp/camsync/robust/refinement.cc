@@ -129,6 +129,11 @@ struct Loss {
         const double z = r / scale;
         return 1.0 / std::sqrt(1.0 + z * z);
     }
+    double curvature(double r) const {  // (d^2 cost / dr^2) / 2: the Gauss-Newton weight of the covariance
+        if (scale <= 0.0) return 1.0;
+        const double z = r / scale, s = 1.0 + z * z;
+        return 1.0 / (s * std::sqrt(s));
+    }
 };
 
 // The time parameters (beta, rate) follow the model's in the parameter vector.
@@ -146,9 +151,10 @@ class Problem {
     int beta_index() const { return beta_index_; }
     int rate_index() const { return rate_index_; }
 
-    // The robust cost; with normal != nullptr also J^T W J and J^T W r.
+    // The robust cost; with normal != nullptr also J^T W J and J^T W r, W the IRLS weights (or,
+    // for the covariance, the loss's curvature).
     double evaluate(const Model &model, double beta, double rate, Matrix *normal, Vector *gradient,
-                    std::vector<double> *residuals = nullptr) const {
+                    std::vector<double> *residuals = nullptr, bool curvature = false) const {
         if (!usable(model)) return std::numeric_limits<double>::infinity();
         Eigen::Matrix<double, 9, Model::kParams> dM;
         if (normal) {
@@ -175,8 +181,10 @@ class Problem {
             if (rate_index_ >= 0) J.col(rate_index_) = along * t;
             Eigen::Matrix<double, Model::kResiduals, 1> w;
             for (int c = 0; c < Model::kResiduals; ++c) w(c) = loss_.weight(e.r(c));
-            normal->noalias() += J.transpose() * w.asDiagonal() * J;
             gradient->noalias() += J.transpose() * w.cwiseProduct(e.r);
+            if (curvature)
+                for (int c = 0; c < Model::kResiduals; ++c) w(c) = loss_.curvature(e.r(c));
+            normal->noalias() += J.transpose() * w.asDiagonal() * J;
         }
         return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
     }
@@ -190,14 +198,21 @@ class Problem {
     int beta_index_ = -1, rate_index_ = -1, params_ = 0;
 };
 
-// The pseudo-inverse's block of the time parameters.
+// The time parameters' block of the normal matrix's pseudo-inverse. The matrix is equilibrated
+// first (unit diagonal): its parameters differ in scale by many orders (a rate multiplies frame
+// offsets in the thousands), and a tolerance on the raw eigenvalues would drop well-determined
+// directions along with the truly undetermined ones.
 Eigen::Matrix2d time_block_of_inverse(const Matrix &normal, int beta_index, int rate_index) {
-    const Eigen::SelfAdjointEigenSolver<Matrix> eigen(normal);
+    const Vector d = normal.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse().unaryExpr(
+        [](double x) { return std::isfinite(x) ? x : 0.0; });
+    const Matrix scaled = d.asDiagonal() * normal * d.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Matrix> eigen(scaled);
     const Vector values = eigen.eigenvalues();
     const double tolerance = values.cwiseAbs().maxCoeff() * 1e-12 * static_cast<double>(normal.rows());
     Vector inverse_values = values;
     for (Eigen::Index k = 0; k < values.size(); ++k) inverse_values(k) = values(k) > tolerance ? 1.0 / values(k) : 0.0;
-    const Matrix inverse = eigen.eigenvectors() * inverse_values.asDiagonal() * eigen.eigenvectors().transpose();
+    const Matrix inverse = d.asDiagonal() * eigen.eigenvectors() * inverse_values.asDiagonal() *
+                           eigen.eigenvectors().transpose() * d.asDiagonal();
     Eigen::Matrix2d block = Eigen::Matrix2d::Zero();
     const int index[2] = {beta_index, rate_index};
     for (int a = 0; a < 2; ++a)
@@ -248,7 +263,7 @@ RefinementReport refine(const Problem<Model> &problem, int max_iterations, Timed
         if (!improved || report.converged) break;
         problem.evaluate(model, beta, rate, &normal, &gradient);
     }
-    report.cost = problem.evaluate(model, beta, rate, &normal, &gradient, &report.residuals);
+    report.cost = problem.evaluate(model, beta, rate, &normal, &gradient, &report.residuals, true);
     if (std::isfinite(report.cost) && report.cost <= report.initial_cost) {
         timed->matrix = model.matrix() / model.matrix().norm();
         timed->beta = beta;

@@ -34,8 +34,10 @@ struct RefinementReport {
     double cost = 0.0;
     double rate = 0.0;  // the time-scale correction (refine_rate)
     bool converged = false;
-    // (J^T W J)^-1 of the time parameters (beta, rate) at the end, the model's parameters
-    // marginalised; multiply by the residual variance for their covariance. Zero where fixed.
+    // (J^T W J)^-1 of the time parameters (beta, rate) at the end, W the loss's curvature
+    // (d^2 rho / dr^2 / 2: 1 for least squares, (1 + (r/c)^2)^-3/2 for soft-L1), the model's
+    // parameters marginalised; multiply by the residual variance for their covariance. Zero where
+    // fixed.
     Eigen::Matrix2d time_information_inverse = Eigen::Matrix2d::Zero();
     std::vector<double> residuals;  // at the end, per row: 1 (F) or 4 (H: forward x, y, backward x, y)
 };
