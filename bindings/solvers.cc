@@ -10,6 +10,9 @@ namespace camsync::bindings {
 
 namespace {
 
+// A solver's sample size as the registry states it (the least points it takes).
+size_t sample_size(const char *name) { return static_cast<size_t>(find_solver(name).sample_size); }
+
 nb::tuple solve_time_shift(const InputArray &x1, const InputArray &x2, const InputArray &v, size_t points,
                            const std::function<int(const Points2D &, const Points2D &, const Points2D &,
                                                    std::vector<Matrix3> *, std::vector<double> *)> &solver) {
@@ -44,7 +47,7 @@ void bind_solvers(nb::module_ &m) {
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &root_finder) {
             const RootFinder finder = parse_choice<RootFinder>(
                 root_finder, "root_finder", {{"sturm", RootFinder::kBracketing}, {"companion", RootFinder::kCompanion}});
-            return solve_time_shift(x1, x2, v, 8, [finder](auto &a, auto &b, auto &c, auto *m, auto *t) {
+            return solve_time_shift(x1, x2, v, sample_size("f_beta_8pt"), [finder](auto &a, auto &b, auto &c, auto *m, auto *t) {
                 return f_beta_8pt(a, b, c, m, t, finder);
             });
         },
@@ -57,7 +60,7 @@ void bind_solvers(nb::module_ &m) {
                 method, "method",
                 {{"polynomial", PencilEigenvalues::kCharacteristicPolynomial},
                  {"shift-invert", PencilEigenvalues::kShiftAndInvert}});
-            return solve_time_shift(x1, x2, v, 9, [=](auto &a, auto &b, auto &c, auto *m, auto *t) {
+            return solve_time_shift(x1, x2, v, sample_size("f_beta_9pt"), [=](auto &a, auto &b, auto &c, auto *m, auto *t) {
                 return f_beta_9pt(a, b, c, m, t, enforce_rank2, eigenvalues);
             });
         },
@@ -70,17 +73,17 @@ void bind_solvers(nb::module_ &m) {
                                    std::vector<double> *);
             const Solver solver =
                 parse_choice<Solver>(method, "method", {{"elimination", h_beta_5pt}, {"gep", h_beta_5pt_gep}});
-            return solve_time_shift(x1, x2, v, 5, solver);
+            return solve_time_shift(x1, x2, v, sample_size("h_beta_5pt"), solver);
         },
         nb::arg("x1"), nb::arg("x2"), nb::arg("v"), nb::arg("method") = "elimination");
     m.def(
-        "f_7pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 7, true, f_7pt); },
+        "f_7pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, sample_size("f_7pt"), true, f_7pt); },
         nb::arg("x1"), nb::arg("x2"));
     m.def(
-        "f_8pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 8, false, f_8pt); },
+        "f_8pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, sample_size("f_8pt"), false, f_8pt); },
         nb::arg("x1"), nb::arg("x2"));
     m.def(
-        "h_4pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, 4, false, h_4pt); },
+        "h_4pt", [](const InputArray &x1, const InputArray &x2) { return solve_classical(x1, x2, sample_size("h_4pt"), false, h_4pt); },
         nb::arg("x1"), nb::arg("x2"));
 }
 

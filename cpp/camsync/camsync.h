@@ -4,10 +4,12 @@
 
 #include "camsync/robust/estimators.h"
 #include "camsync/robust/ransac.h"
+#include "camsync/robust/refinement.h"
 #include "camsync/solvers/f_7pt.h"
 #include "camsync/solvers/f_8pt.h"
 #include "camsync/solvers/f_beta_8pt.h"
 #include "camsync/solvers/f_beta_9pt.h"
 #include "camsync/solvers/h_4pt.h"
 #include "camsync/solvers/h_beta_5pt.h"
+#include "camsync/solvers/registry.h"
 #include "camsync/types.h"

@@ -260,7 +260,7 @@ def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2
     return [Trajectory(t, interpolation, max_gap) for t in cam2]
 
 
-def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: float, d: float,
+def correspondences(cam1: Tracks, trajectory: list[Trajectory], beta0: float, rho: float, d: float,
                     central: bool = False) -> Correspondences:
     """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's trajectory.
 
@@ -268,7 +268,7 @@ def correspondences(cam1: Tracks, cam2: list[Trajectory], beta0: float, rho: flo
     shifts of either sign equally far (the global search uses it)."""
     if d == 0:
         raise ValueError("interpolation distance d must be non-zero")
-    parts = [trajectory.correspondences(track, beta0, rho, d, central) for track, trajectory in zip(cam1, cam2)]
+    parts = [t.correspondences(track, beta0, rho, d, central) for track, t in zip(cam1, trajectory)]
     if len(parts) == 1:  # the common case, without copies
         x1, u, v, frames = parts[0]
         return Correspondences(x1, u, v, frames, np.zeros(len(frames), int))
