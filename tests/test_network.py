@@ -2,6 +2,7 @@
 
 import json
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ import yaml
 from click.testing import CliRunner
 
 from camsync.cli import main
+from camsync.config import schema
 from camsync.io import write_tracks
 from camsync.network import PairLink, solve_timeline, synchronize_network
 from camsync.synthetic import make_network
@@ -100,7 +102,13 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
 
 @pytest.mark.parametrize("config,message", [
     ("cameras: [{detections: a.txt}]", "at least 2"),
-    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: needs a 'detections'"),
+    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: detections: is required"),
+    ("cameras:\n  - {detections: a.txt, name: x}\n  - {detections: a.txt, name: x}", "names must be unique, 'x'"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, name: b, fps: .inf}", "camera 1 (b): fps: must be a finite"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, fps: true}", "camera 1: fps: must be a finite"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, fps: x}", "camera 1: fps: must be a finite"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt}\nreference: true", "reference: must be an integer"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, fsp: 30}", "camera 1: fsp: unknown key"),
     ("cameras:\n  - {detections: missing.txt}\n  - {detections: missing.txt}", "missing.txt: no such file"),
     ("cameras: [\n  {detections: a.txt", "net.yaml:2: not valid YAML"),
 ])
@@ -140,3 +148,8 @@ def test_network_cli_on_a_dask_scheduler_address_with_a_report(tmp_path, scene, 
     # The track files hold 6 decimals, so the inputs differ from `local`'s in the last digits.
     assert np.allclose([c["beta"] for c in timeline["cameras"]], local.beta, atol=1e-3)
     assert (tmp_path / "report" / "report.html").exists() and (tmp_path / "report" / "graph.png").exists()
+
+
+def test_the_published_schema_is_the_one_configurations_are_validated_against():
+    published = json.loads((Path(__file__).resolve().parents[1] / "docs" / "network.schema.json").read_text())
+    assert published == schema()  # regenerate with scripts/network_schema.py

@@ -187,3 +187,33 @@ def test_a_result_keeps_its_seed_and_options_and_prints_compactly():
     data = json.loads(json.dumps(first.to_dict()))
     assert data["seed"] == first.seed and data["options"]["method"] == "auto" and data["version"]
     assert first.pair.cam1.n_samples == scene.cam1.n_samples and first.options.threshold == 2.0
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(beta0=np.nan), "beta0 must be finite"),
+    (dict(beta0=np.inf), "beta0 must be finite"),
+    (dict(d=np.nan), "d must be finite"),
+    (dict(rho=np.nan), "rho must be a positive number"),
+    (dict(max_gap=np.inf), "max_gap must be a positive number"),
+    (dict(rho="1"), "rho must be a number"),
+    (dict(beta0="0"), "beta0 must be a number"),
+    (dict(seed=-1), "seed must be"),
+    (dict(threshold=0), "threshold must be a positive number"),
+])
+def test_estimate_rejects_non_finite_and_mistyped_arguments(kwargs, message):
+    scene = make_scene(100, beta=0.0, seed=0)
+    with pytest.raises(ValueError, match=message):
+        camsync.estimate(scene.cam1, scene.cam2, **kwargs)
+
+
+def test_standard_errors_hold_at_large_frame_numbers():
+    # The same pair with every frame number moved by an offset: rho and its error do not change,
+    # and beta (the shift at frame 0, far from the data) carries rho's error over that distance.
+    scene = make_scene(1000, beta=5.5, seed=3)
+    reference = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1)
+    for offset in (1e6, 1e12):
+        moved = [[t + np.array([offset, 0.0, 0.0]) for t in cam.tracks] for cam in (scene.cam1, scene.cam2)]
+        r = camsync.synchronize(*moved, rho=1.0, seed=1)
+        assert r.rho_std == pytest.approx(reference.rho_std, rel=0.01)
+        assert r.beta_std == pytest.approx(offset * r.rho_std, rel=0.05)
+        assert abs(r.mapping(offset + 500) - (offset + 505.5)) < 0.1

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from camsync import Tracks
+from camsync.io import read_tracks
 from camsync.tracks import Trajectory, correspondences, sampled_correspondences, trajectories
 
 
@@ -92,3 +93,17 @@ def test_correspondences_skip_samples_outside_camera_2():
 def test_bad_tracks_raise_value_error(tracks, message):
     with pytest.raises(ValueError, match=message):
         Tracks(tracks, "cam")
+
+
+def test_a_fractional_track_id_is_an_error_naming_the_file_and_line(tmp_path):
+    path = tmp_path / "cam.csv"
+    path.write_text("frame,x,y,track\n0,1,2,1\n1,2,3,1.5\n")
+    with pytest.raises(ValueError, match=r"cam.csv:3: track id must be an integer, got 1.5"):
+        read_tracks(path)
+
+
+def test_a_binary_file_is_an_error_naming_the_file(tmp_path):
+    path = tmp_path / "cam.txt"
+    path.write_bytes(b"\xff\xfe\x00\x01garbage\x9c")
+    with pytest.raises(ValueError, match=r"cam.txt: not a text file"):
+        read_tracks(path)

@@ -15,15 +15,61 @@ Paths may use ~ and $VARIABLES; relative ones are relative to the configuration 
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import yaml
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator
 
 from .camera import Camera
-from .io import read_tracks
+from .io import FORMATS, read_tracks
 from .tracks import Tracks
+
+
+class CameraEntry(BaseModel):
+    """One camera of a network configuration."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str | None = None
+    detections: str = Field(description="a track file (camsync.io formats)")
+    format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
+    fps: float | None = Field(default=None, description="frame rate; optional when the calibration has it")
+    calibration: str | None = Field(default=None, description="a calibration JSON: K-matrix, distCoeff, fps")
+
+    @field_validator("fps", mode="before")
+    @classmethod
+    def _positive_finite(cls, value):
+        if value is None:
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
+            raise ValueError(f"must be a finite number > 0, got {value!r}")
+        return value
+
+
+class NetworkFile(BaseModel):
+    """A network configuration file (JSON or YAML); the published schema is this model's."""
+
+    model_config = ConfigDict(extra="forbid")
+    cameras: list[CameraEntry] = Field(min_length=2)
+    model: Literal["F", "H"] = "F"
+    reference: StrictInt | None = Field(default=None, ge=0, description="camera index of the timeline")
+
+    @field_validator("cameras")
+    @classmethod
+    def _unique_names(cls, cameras):
+        names = [c.name for c in cameras if c.name is not None]
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"camera names must be unique, {', '.join(map(repr, duplicates))} repeat")
+        return cameras
+
+
+def schema() -> dict:
+    """The JSON schema of network configuration files (docs/network.schema.json)."""
+    return NetworkFile.model_json_schema()
 
 
 @dataclass
@@ -44,11 +90,50 @@ def _error(path, message, line=None):
     return ValueError(f"{path}:{line}: {message}" if line else f"{path}: {message}")
 
 
+def _where(data, location) -> str:
+    """A pydantic error location as the file's words: 'camera 1 (cam1): fps'."""
+    parts, location = [], list(location)
+    if len(location) >= 2 and location[0] == "cameras" and isinstance(location[1], int):
+        k = location[1]
+        entry = data["cameras"][k] if isinstance(data.get("cameras"), list) and k < len(data["cameras"]) else None
+        name = entry.get("name") if isinstance(entry, dict) else None
+        parts.append(f"camera {k}" + (f" ({name})" if name is not None else ""))
+        location = location[2:]
+    if location:
+        parts.append(".".join(str(x) for x in location))
+    return ": ".join(parts)
+
+
+def _validated(path: Path, data) -> NetworkFile:
+    if not isinstance(data, dict):
+        raise _error(path, "expected a mapping with a list 'cameras' of at least 2 entries")
+    try:
+        return NetworkFile.model_validate(data)
+    except ValidationError as error:
+        first = error.errors()[0]
+        where = _where(data, first["loc"])
+        message = first["msg"].removeprefix("Value error, ")
+        if first["type"] == "missing":
+            message = "is required"
+        elif first["type"] == "too_short" and first["loc"] == ("cameras",):
+            where, message = "cameras", "expected a list of at least 2 entries"
+        elif first["type"] == "extra_forbidden":
+            message = "unknown key"
+        elif first["type"] == "int_type":
+            message = f"must be an integer, got {first['input']!r}"
+        raise _error(path, f"{where}: {message}" if where else message) from None
+
+
 def read_config(path) -> NetworkConfig:
+    """A network configuration, validated against its schema (ValueError naming the file, the
+    camera and the key), with every track file and calibration read."""
     path = Path(path)
     if not path.is_file():
         raise _error(path, "no such configuration file")
-    text = path.read_text()
+    try:
+        text = path.read_text()
+    except UnicodeDecodeError:
+        raise _error(path, "not a text file") from None
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
     except json.JSONDecodeError as error:
@@ -57,28 +142,15 @@ def read_config(path) -> NetworkConfig:
         mark = getattr(error, "problem_mark", None)
         raise _error(path, f"not valid YAML: {getattr(error, 'problem', error)}",
                      None if mark is None else mark.line + 1) from None
-    if not isinstance(data, dict) or not isinstance(data.get("cameras"), list) or len(data["cameras"]) < 2:
-        raise _error(path, "expected a mapping with a list 'cameras' of at least 2 entries")
-    for k, entry in enumerate(data["cameras"]):  # the whole structure before any file is read
-        if not isinstance(entry, dict) or "detections" not in entry:
-            raise _error(path, f"camera {k}: needs a 'detections' file")
+    config = _validated(path, data)
     names, tracks, cameras, fps = [], [], [], []
-    for k, entry in enumerate(data["cameras"]):
-        where = f"camera {k}"
-        camera = None
-        if entry.get("calibration"):
-            camera = Camera.from_json(_resolve(path.parent, entry["calibration"]))
-        rate = entry.get("fps", None if camera is None else camera.fps)
-        if rate is not None and not (isinstance(rate, (int, float)) and rate > 0):
-            raise _error(path, f"{where}: fps must be a positive number, got {rate!r}")
-        names.append(str(entry.get("name", f"cam{k}")))
-        tracks.append(read_tracks(_resolve(path.parent, entry["detections"]), entry.get("format", "auto")))
+    for k, entry in enumerate(config.cameras):
+        camera = Camera.from_json(_resolve(path.parent, entry.calibration)) if entry.calibration else None
+        rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
+        names.append(entry.name if entry.name is not None else f"cam{k}")
+        tracks.append(read_tracks(_resolve(path.parent, entry.detections), entry.format))
         cameras.append(camera)
         fps.append(None if rate is None else float(rate))
-    model = data.get("model", "F")
-    if model not in ("F", "H"):
-        raise _error(path, f"model must be 'F' or 'H', got {model!r}")
-    reference = data.get("reference")
-    if reference is not None and (not isinstance(reference, int) or not 0 <= reference < len(names)):
-        raise _error(path, f"reference must be a camera index in [0, {len(names)}), got {reference!r}")
-    return NetworkConfig(names, tracks, cameras, fps, model, reference)
+    if config.reference is not None and config.reference >= len(names):
+        raise _error(path, f"reference: must be a camera index in [0, {len(names)}), got {config.reference}")
+    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference)

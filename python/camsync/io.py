@@ -81,48 +81,62 @@ def _tracks_from_rows(rows_by_track, path) -> Tracks:
     return Tracks(tracks, str(path))
 
 
+def _track_id(value: float, path, line: int) -> int:
+    """A track id as written: an integer, never a truncated fraction."""
+    if not value.is_integer():
+        raise TrackFileError(path, line, f"track id must be an integer, got {value:g}")
+    return int(value)
+
+
 def read_tracks(path, format: str = "auto") -> Tracks:
     """A camera's tracks from a file (see the module docstring for the formats)."""
     path = Path(path)
     if not path.is_file():
         raise TrackFileError(path, None, "no such file")
-    format = detect_format(path) if format == "auto" else format
+    try:
+        format = detect_format(path) if format == "auto" else format
+    except UnicodeDecodeError as error:
+        raise TrackFileError(path, None, f"not a text file ({error.reason} at byte {error.start})") from None
     if format not in FORMATS:
         raise TrackFileError(path, None, f"unknown format {format!r} (expected one of {FORMATS})")
     rows = defaultdict(list)  # track id -> [((frame, x, y), line number)]
-    with open(path, newline="") as f:
-        if format == "csv":
-            for number, fields in enumerate(csv.reader(f), start=1):
-                fields = [x.strip() for x in fields]
-                if not fields or not any(fields) or (number == 1 and _is_header(fields)):
-                    continue
-                if len(fields) not in (3, 4):
-                    raise TrackFileError(path, number, f"expected frame,x,y[,track], got {len(fields)} columns")
-                values = _numbers(fields, path, number)
-                rows[int(values[3]) if len(values) == 4 else 0].append(((values[0], values[1], values[2]), number))
-        elif format == "text":
-            for number, line in enumerate(f, start=1):
-                tokens = line.split()
-                if not tokens or (number == 1 and _is_header(tokens)):
-                    continue
-                if len(tokens) != 3:
-                    raise TrackFileError(path, number, f"expected 'frame x y', got {len(tokens)} columns")
-                frame, x, y = _numbers(tokens, path, number)
-                if x == 0 and y == 0:
-                    continue  # not visible
-                rows[0].append(((frame, x, y), number))
-        else:
-            for number, line in enumerate(f, start=1):
-                tokens = line.split()
-                if not tokens:
-                    continue
-                values = _numbers(tokens, path, number)
-                n = values[0]
-                if not n.is_integer() or n < 0 or len(values) != 1 + 3 * int(n):
-                    raise TrackFileError(path, number, f"expected 'n id x y ...' with n points, got {len(values)} numbers")
-                for k in range(int(n)):
-                    track_id, x, y = values[1 + 3 * k: 4 + 3 * k]
-                    rows[int(track_id)].append(((number - 1, x, y), number))
+    try:
+        with open(path, newline="") as f:
+            if format == "csv":
+                for number, fields in enumerate(csv.reader(f), start=1):
+                    fields = [x.strip() for x in fields]
+                    if not fields or not any(fields) or (number == 1 and _is_header(fields)):
+                        continue
+                    if len(fields) not in (3, 4):
+                        raise TrackFileError(path, number, f"expected frame,x,y[,track], got {len(fields)} columns")
+                    values = _numbers(fields, path, number)
+                    rows[_track_id(values[3], path, number) if len(values) == 4 else 0].append(
+                        ((values[0], values[1], values[2]), number))
+            elif format == "text":
+                for number, line in enumerate(f, start=1):
+                    tokens = line.split()
+                    if not tokens or (number == 1 and _is_header(tokens)):
+                        continue
+                    if len(tokens) != 3:
+                        raise TrackFileError(path, number, f"expected 'frame x y', got {len(tokens)} columns")
+                    frame, x, y = _numbers(tokens, path, number)
+                    if x == 0 and y == 0:
+                        continue  # not visible
+                    rows[0].append(((frame, x, y), number))
+            else:
+                for number, line in enumerate(f, start=1):
+                    tokens = line.split()
+                    if not tokens:
+                        continue
+                    values = _numbers(tokens, path, number)
+                    n = values[0]
+                    if not n.is_integer() or n < 0 or len(values) != 1 + 3 * int(n):
+                        raise TrackFileError(path, number, f"expected 'n id x y ...' with n points, got {len(values)} numbers")
+                    for k in range(int(n)):
+                        track_id, x, y = values[1 + 3 * k: 4 + 3 * k]
+                        rows[_track_id(track_id, path, number)].append(((number - 1, x, y), number))
+    except UnicodeDecodeError as error:
+        raise TrackFileError(path, None, f"not a text file ({error.reason} at byte {error.start})") from None
     return _tracks_from_rows(rows, path)
 
 
