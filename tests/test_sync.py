@@ -5,6 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 import camsync
 from camsync.models import errors
@@ -217,3 +218,44 @@ def test_standard_errors_hold_at_large_frame_numbers():
         assert r.rho_std == pytest.approx(reference.rho_std, rel=0.01)
         assert r.beta_std == pytest.approx(offset * r.rho_std, rel=0.05)
         assert abs(r.mapping(offset + 500) - (offset + 505.5)) < 0.1
+
+
+def line_scene(n, beta, seed, model):
+    """A point moving at constant speed along a straight 3D line (on the plane z = 0 for H): any
+    shift along it is absorbed by some model, so the shift cannot be observed."""
+    rng = np.random.default_rng(seed)
+    a, d = rng.uniform(-0.6, 0.6, 3), rng.normal(size=3)
+    if model == "H":
+        a[2] = d[2] = 0.0
+    d /= np.linalg.norm(d)
+    angle = rng.uniform(0.5, 0.9)
+    R2 = Rotation.from_rotvec([0.0, angle, 0.0]).as_matrix()
+
+    def project(R, X):  # a camera 10 units from the origin, looking at it
+        x = (X @ R.T) + np.array([0.0, 0.0, 10.0])
+        return 1000.0 * x[:, :2] / x[:, 2:] + 500.0
+
+    frames = np.arange(n, dtype=float)
+    path = lambda f: a + np.outer((f - n / 2) * 0.03, d)  # noqa: E731 - about 3 px per frame
+    x1, x2 = project(np.eye(3), path(frames)), project(R2, path(frames - beta))
+    x1 += rng.normal(0, 0.5, x1.shape)
+    x2 += rng.normal(0, 0.5, x2.shape)
+    return np.column_stack([frames, x1]), np.column_stack([frames, x2])
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+@pytest.mark.parametrize("method", ["auto", "iterative"])
+def test_a_shift_along_a_straight_line_at_constant_speed_is_not_reliable(model, method):
+    for seed in range(3):
+        cam1, cam2 = line_scene(300, 12.3, seed, model)
+        result = camsync.synchronize(cam1, cam2, model=model, rho=1.0, seed=seed, method=method)
+        assert not result.reliable, result
+
+
+def test_a_time_scale_that_maps_the_recording_onto_one_instant_is_not_reliable():
+    # rho = 1e-6 maps camera 1's 100 frames onto 1e-4 frames of camera 2: one camera-2 point, through
+    # which every epipolar line passes when F's epipole sits there.
+    for seed in range(3):
+        scene = make_scene(100, seed=seed)
+        result = camsync.synchronize(scene.cam1, scene.cam2, rho=1e-6, seed=seed)
+        assert not result.reliable, result

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .scoring import TimeContrast, median_speed, sample_masks, time_contrast
+from .tracks import trajectory_points
 
 MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
 MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
@@ -16,6 +17,10 @@ MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.
 MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": support of the best over the best elsewhere
 MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
 MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
+# The inliers must spread in both directions of both images, by at least this many thresholds
+# (standard deviation across their main axis): points on a line, or all in one place, determine
+# neither F nor H, and any shift along such a trajectory can be absorbed by the model.
+MIN_SPREAD_THRESHOLDS = 5.0
 
 
 @dataclass
@@ -40,6 +45,23 @@ class Assessment:
     @property
     def reliable(self) -> bool:
         return not self.reasons
+
+
+def minor_spread(points: np.ndarray) -> float:
+    """The standard deviation of points across their main axis, px (0 for fewer than 3)."""
+    if len(points) < 3:
+        return 0.0
+    return float(np.sqrt(max(np.linalg.eigvalsh(np.cov(points.T))[0], 0.0)))
+
+
+def degenerate_spreads(cam1, trajectory, inliers, beta, rho, threshold) -> list[tuple[int, float]]:
+    """(camera, spread) for each camera whose inlier points spread less than MIN_SPREAD_THRESHOLDS
+    thresholds across their main axis."""
+    if not inliers.any():
+        return []
+    x2, _ = trajectory_points(trajectory, cam1.track_ids[inliers], rho * cam1.frames[inliers] + beta)
+    spreads = [(1, minor_spread(cam1.points[inliers])), (2, minor_spread(x2))]
+    return [(camera, spread) for camera, spread in spreads if spread < MIN_SPREAD_THRESHOLDS * threshold]
 
 
 def assess(pair, estimation, options) -> Assessment:
@@ -68,6 +90,9 @@ def assess(pair, estimation, options) -> Assessment:
         reasons.append(f"too little motion: median {speed:.2f} px/frame")
     if result.inlier_ratio < MIN_INLIER_RATIO:
         reasons.append(f"inlier ratio {result.inlier_ratio:.2f} below {MIN_INLIER_RATIO}")
+    for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
+        reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
+                       f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None and contrast.ratio < MIN_TIME_CONTRAST:
         reasons.append(f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
                        f"{contrast.delta:.1f} frames away")

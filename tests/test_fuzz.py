@@ -1,0 +1,174 @@
+"""Property-based fuzzing of the public API: whatever comes in, camsync answers with a ValueError
+that says what is wrong, or with a result of finite numbers; and on scenes whose truth is known, a
+result marked reliable is within a frame of it.
+
+The examples per test are bounded by the Hypothesis profile: "ci" (default) keeps the suite
+fast; CAMSYNC_FUZZ_PROFILE=long runs many more.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+import camsync
+from camsync import solvers
+from camsync.config import read_config
+from camsync.io import read_tracks
+from camsync.synthetic import make_scene
+
+settings.register_profile("ci", max_examples=25, deadline=None, derandomize=True,
+                          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+settings.register_profile("long", max_examples=500, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+settings.load_profile(os.environ.get("CAMSYNC_FUZZ_PROFILE", "ci"))
+
+ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, width=64)
+NUMBERS = st.one_of(ANY_FLOAT, st.integers(-10**20, 10**20), st.just(0), st.just(-1.0), st.just(1e300))
+ODD_VALUES = st.one_of(NUMBERS, st.text(max_size=4), st.booleans(), st.none(), st.lists(st.integers(), max_size=3))
+
+
+def finite_result(result) -> None:
+    """What a returned result promises: finite numbers, and a finite matrix or none."""
+    assert np.isfinite(result.beta) and np.isfinite(result.rho) and result.rho > 0
+    assert result.matrix is None or np.all(np.isfinite(result.matrix))
+    for value in (result.beta_std, result.rho_std):
+        assert np.isnan(value) or (np.isfinite(value) and value >= 0)  # NaN: no refinement ran
+    assert 0.0 <= result.inlier_ratio <= 1.0
+    if not result.reliable:
+        assert result.reasons
+
+
+def tracks_arrays():
+    """Arrays of any shape and dtype, finite or not: what a careless caller may pass as a camera."""
+    shapes = hnp.array_shapes(min_dims=1, max_dims=3, min_side=0, max_side=40)
+    return st.one_of(
+        hnp.arrays(np.float64, shapes, elements=ANY_FLOAT),
+        hnp.arrays(np.int64, shapes, elements=st.integers(-1000, 1000)),
+        hnp.arrays(np.float64, st.tuples(st.integers(0, 60), st.just(3)), elements=ANY_FLOAT),
+        st.lists(st.lists(ODD_VALUES, max_size=4), max_size=5),
+    )
+
+
+@given(cam1=tracks_arrays(), cam2=tracks_arrays())
+def test_synchronize_on_arbitrary_arrays_raises_value_error_or_answers_finitely(cam1, cam2):
+    try:
+        result = camsync.synchronize(cam1, cam2, rho=1.0, seed=0)
+    except ValueError as error:
+        assert str(error)
+        return
+    finite_result(result)
+
+
+PARAMETERS = st.fixed_dictionaries({}, optional={
+    "rho": ODD_VALUES, "fps1": ODD_VALUES, "fps2": ODD_VALUES, "threshold": ODD_VALUES, "seed": ODD_VALUES,
+    "beta0": ODD_VALUES, "max_gap": ODD_VALUES, "k_max": ODD_VALUES, "p_max": ODD_VALUES,
+    "model": st.sampled_from(["F", "H", "E", 3]), "method": st.sampled_from(["auto", "iterative", "x"]),
+    "interpolation": st.sampled_from(["linear", "cubic", "quintic"]),
+    "error": st.sampled_from([None, "sampson", "transfer", "l2"]),
+})
+
+
+@given(parameters=PARAMETERS)
+def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
+    scene = make_scene(150, beta=3.0, seed=1)
+    try:
+        result = camsync.synchronize(scene.cam1, scene.cam2, **parameters)
+    except ValueError as error:
+        assert str(error)
+        return
+    finite_result(result)
+
+
+@given(parameters=st.fixed_dictionaries({}, optional={
+    "d": ODD_VALUES, "beta0": ODD_VALUES, "rho": ODD_VALUES, "threshold": ODD_VALUES, "seed": ODD_VALUES,
+    "max_gap": ODD_VALUES, "max_iterations": ODD_VALUES, "model": st.sampled_from(["F", "H", None])}))
+def test_estimate_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
+    scene = make_scene(150, beta=2.0, seed=2)
+    try:
+        e = camsync.estimate(scene.cam1, scene.cam2, **parameters)
+    except ValueError as error:
+        assert str(error)
+        return
+    assert np.isfinite(e.beta) and (e.matrix is None or np.all(np.isfinite(e.matrix)))
+
+
+SOLVERS = {"f_beta_8pt": 3, "f_beta_9pt": 3, "h_beta_5pt": 3, "f_7pt": 2, "f_8pt": 2, "h_4pt": 2}
+
+
+@given(name=st.sampled_from(sorted(SOLVERS)),
+       points=hnp.arrays(np.float64, st.tuples(st.integers(0, 12), st.integers(1, 3)), elements=ANY_FLOAT),
+       degenerate=st.booleans())
+def test_solvers_on_arbitrary_points_raise_value_error_or_return_finite_solutions(name, points, degenerate):
+    if degenerate and len(points):
+        points = np.repeat(points[:1], len(points), axis=0)  # every point the same
+    arguments = [points, points[::-1].copy(), np.ones_like(points)][: SOLVERS[name]]
+    try:
+        out = getattr(solvers, name)(*arguments)
+    except ValueError as error:
+        assert str(error)
+        return
+    for array in out if isinstance(out, tuple) else (out,):
+        assert np.all(np.isfinite(array))
+
+
+@given(content=st.one_of(st.binary(max_size=200), st.text(max_size=200)),
+       suffix=st.sampled_from([".txt", ".csv", ".dat"]))
+def test_track_readers_on_arbitrary_files_raise_value_error_or_give_tracks(tmp_path, content, suffix):
+    path = tmp_path / f"cam{suffix}"
+    path.write_bytes(content if isinstance(content, bytes) else content.encode())
+    try:
+        tracks = read_tracks(path)
+    except ValueError as error:
+        assert str(path) in str(error)
+        return
+    assert tracks.n_samples > 0 and all(np.isfinite(t).all() for t in tracks)
+
+
+CAMERA_ENTRY = st.fixed_dictionaries({"detections": st.sampled_from(["a.txt", "b.txt"])}, optional={
+    "name": ODD_VALUES, "fps": ODD_VALUES, "format": st.sampled_from(["auto", "text", "xml", 1]),
+    "calibration": st.sampled_from([None, 3]), "extra": ODD_VALUES})
+
+
+@given(config=st.one_of(
+    st.fixed_dictionaries({"cameras": st.lists(CAMERA_ENTRY, max_size=4)},
+                          optional={"model": st.sampled_from(["F", "H", "Q"]), "reference": ODD_VALUES}),
+    ODD_VALUES))
+def test_network_configurations_raise_value_error_naming_the_file_or_load(tmp_path, config):
+    (tmp_path / "a.txt").write_text("\n".join(f"{k} {10 + k} {20 + 2 * k}" for k in range(20)))
+    (tmp_path / "b.txt").write_text("\n".join(f"{k} {30 + k} {20 - k}" for k in range(20)))
+    path = tmp_path / "net.yaml"
+    path.write_text(yaml.safe_dump(config))
+    try:
+        loaded = read_config(path)
+    except ValueError as error:
+        assert "net.yaml" in str(error) or "calibration" in str(error) or ".txt" in str(error)
+        return
+    assert len(loaded.tracks) >= 2 and all(f is None or (np.isfinite(f) and f > 0) for f in loaded.fps)
+
+
+def reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed):
+    scene = make_scene(400, model=model, beta=beta, seed=seed, noise=noise, outlier_ratio=outliers, speed=speed)
+    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, rho=1.0, seed=seed)
+    finite_result(result)
+    if result.reliable:
+        assert abs(result.beta - beta) < 1.0, result
+
+
+@pytest.mark.parametrize("model", ["F", "H"])
+@given(seed=st.integers(0, 10**6), beta=st.floats(-60, 60), noise=st.sampled_from([0.0, 0.5, 2.0]),
+       outliers=st.sampled_from([0.0, 0.1, 0.3]), speed=st.sampled_from([0.05, 4.0, 8.0]))
+def test_a_reliable_result_is_within_a_frame_of_the_truth(model, seed, beta, noise, outliers, speed):
+    reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed)
+
+
+@pytest.mark.xfail(strict=True, reason="slow motion (1 px/frame) with 30 % outliers in both cameras: the search "
+                                       "misses the true shift and a wrong one 23 frames off comes out reliable")
+def test_known_confident_wrong_slow_motion_among_many_outliers():
+    reliable_is_within_a_frame("F", seed=0, beta=0.0, noise=0.0, outliers=0.3, speed=1.0)
