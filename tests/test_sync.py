@@ -259,3 +259,12 @@ def test_a_time_scale_that_maps_the_recording_onto_one_instant_is_not_reliable()
         scene = make_scene(100, seed=seed)
         result = camsync.synchronize(scene.cam1, scene.cam2, rho=1e-6, seed=seed)
         assert not result.reliable, result
+
+
+def test_a_runner_up_within_the_noise_of_the_best_is_not_a_clear_optimum():
+    # Found by the fuzz suite: 2 px noise and 30 % outliers in both cameras; the search's best (17
+    # time-dependent inliers, 103 frames off) beat its runner-up (11) by a ratio of 1.5, which for
+    # such counts is noise.
+    scene = make_scene(400, model="F", beta=2.0, seed=1496, noise=2.0, outlier_ratio=0.3, speed=8.0)
+    result = camsync.synchronize(scene.cam1, scene.cam2, model="F", rho=1.0, seed=1496)
+    assert abs(result.beta - 2.0) < 1.0 or not result.reliable, result

@@ -17,6 +17,9 @@ MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.
 MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": support of the best over the best elsewhere
 MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
 MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
+# Counts compared by a ratio must also differ beyond their noise: by this many standard deviations
+# of the smaller (Poisson), so that 17 inliers against 11 cannot pass for a clear optimum.
+MIN_SIGNIFICANCE = 3.0
 # The inliers must spread in both directions of both images, by at least this many thresholds
 # (standard deviation across their main axis): points on a line, or all in one place, determine
 # neither F nor H, and any shift along such a trajectory can be absorbed by the model.
@@ -47,6 +50,11 @@ class Assessment:
         return not self.reasons
 
 
+def significant(larger: float, smaller: float) -> bool:
+    """larger exceeds smaller by MIN_SIGNIFICANCE standard deviations of a Poisson count."""
+    return larger - smaller >= MIN_SIGNIFICANCE * np.sqrt(max(smaller, 0.0) + 1.0)
+
+
 def minor_spread(points: np.ndarray) -> float:
     """The standard deviation of points across their main axis, px (0 for fewer than 3)."""
     if len(points) < 3:
@@ -71,6 +79,13 @@ def assess(pair, estimation, options) -> Assessment:
     beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
     speed = median_speed(cam1, trajectory, beta, rho)
     reasons = list(estimation.reasons)
+    if estimation.supports is not None:
+        best, runner_up = estimation.supports
+        if estimation.runner_up_contrast < MIN_RUNNER_UP_CONTRAST:
+            reasons.append(f"no clear optimum: evidence only {estimation.runner_up_contrast:.2f}x that of the runner-up")
+        elif not significant(best, runner_up):
+            reasons.append(f"no clear optimum: support {best:.0f} against {runner_up:.0f} of the runner-up is "
+                           f"within the noise")
     if matrix is None:
         reasons.insert(0, "no model found")
         mask, contrast, overlap = np.zeros(cam1.n_samples, bool), None, 0
@@ -93,7 +108,8 @@ def assess(pair, estimation, options) -> Assessment:
     for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
-    if contrast is not None and contrast.ratio < MIN_TIME_CONTRAST:
+    if contrast is not None and (contrast.ratio < MIN_TIME_CONTRAST
+                                 or not significant(contrast.inliers, contrast.shifted_inliers)):
         reasons.append(f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
                        f"{contrast.delta:.1f} frames away")
     return result

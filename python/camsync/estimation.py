@@ -20,4 +20,14 @@ class Estimation:
     beta_std: float = float("nan")
     rho_std: float = float("nan")
     reasons: list[str] = field(default_factory=list)
-    runner_up_contrast: float = float("nan")  # method="auto": evidence of the best over the best elsewhere
+    # method="auto": the search's support of the best candidate and of the best one elsewhere
+    # (the runner-up; 0 when there is none), None for the walk.
+    supports: tuple[float, float] | None = None
+
+    @property
+    def runner_up_contrast(self) -> float:
+        """How many times more support the best has than the runner-up (NaN: no search)."""
+        if self.supports is None:
+            return float("nan")
+        best, runner_up = self.supports
+        return 0.0 if best <= 0 else float("inf") if runner_up <= 0 else best / runner_up

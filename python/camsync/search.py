@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assess import MIN_CORRESPONDENCES, MIN_RUNNER_UP_CONTRAST, MIN_SPEED
+from .assess import MIN_CORRESPONDENCES, MIN_SPEED
 from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
@@ -161,15 +161,12 @@ class GlobalSearch:
 
     def estimate(self, progress=None) -> tuple[Estimation, SearchResult]:
         search = self.search(progress)
-        reasons = []
-        if search.runner_up_contrast < MIN_RUNNER_UP_CONTRAST:
-            reasons.append(f"no clear optimum: evidence only {search.runner_up_contrast:.2f}x that of the runner-up")
         best = search.best
         if best is None:
-            return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, reasons=reasons,
-                              runner_up_contrast=search.runner_up_contrast), search
-        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac, reasons=reasons,
-                          runner_up_contrast=search.runner_up_contrast), search
+            return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, supports=(0.0, 0.0)), search
+        runner_up = 0.0 if search.runner_up is None else max(search.runner_up.support, 0.0)
+        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac,
+                          supports=(best.support, runner_up)), search
 
     def refine(self, estimation: Estimation) -> Estimation:
         """Levenberg-Marquardt over (model, beta, rho) on camera 2's spline (camsync.refine)."""
@@ -180,7 +177,7 @@ class GlobalSearch:
         if r is None:
             return estimation
         return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.beta_std, r.rho_std, estimation.reasons,
-                          estimation.runner_up_contrast)
+                          estimation.supports)
 
     def search(self, progress=None) -> SearchResult:
         cam1, seed = self.cam1, self.options.seed
