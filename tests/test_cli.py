@@ -125,3 +125,15 @@ def test_help_and_version_and_verbose():
         assert result.exit_code == 0 and "Usage" in result.output
     assert runner.invoke(main, ["--version"]).output.startswith("camsync, version")
     assert runner.invoke(main, ["--verbose", "convert", "--help"]).exit_code == 0
+
+
+@pytest.mark.parametrize("option", [["--seed", "-1"], ["--threshold", "0"], ["--rho", "-2"]])
+def test_sync_rejects_bad_numbers_in_one_line(tmp_path, option):
+    scene = make_scene(200, beta=3.0, seed=2)
+    paths = []
+    for k, cam in enumerate((scene.cam1, scene.cam2)):
+        paths.append(str(tmp_path / f"cam{k}.txt"))
+        np.savetxt(paths[-1], cam.tracks[0], header="frame x y", comments="")
+    result = CliRunner().invoke(main, ["sync", *paths, *option])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1 and "must be" in result.output

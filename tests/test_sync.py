@@ -268,3 +268,11 @@ def test_a_runner_up_within_the_noise_of_the_best_is_not_a_clear_optimum():
     scene = make_scene(400, model="F", beta=2.0, seed=1496, noise=2.0, outlier_ratio=0.3, speed=8.0)
     result = camsync.synchronize(scene.cam1, scene.cam2, model="F", rho=1.0, seed=1496)
     assert abs(result.beta - 2.0) < 1.0 or not result.reliable, result
+
+
+def test_an_explicit_time_scale_far_from_the_truth_is_not_reliable():
+    # Both cameras run at the same rate; the caller claims 600 and 30 fps (rho 0.05).
+    for seed in range(4):
+        scene = make_scene(3000, seed=seed, max_shift=1500, rho=1.0005)
+        result = camsync.synchronize(scene.cam1, scene.cam2, fps1=600, fps2=30, seed=seed)
+        assert not result.reliable, result
