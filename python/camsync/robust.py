@@ -9,7 +9,9 @@ import numpy as np
 from . import _core
 from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
 from .tracks import Correspondences, Tracks, correspondences, trajectories
-from .validate import SEED_LIMIT, check_finite, check_positive, check_seed
+from .validate import SEED_LIMIT, check_count, check_finite, check_positive, check_seed
+
+MAX_ITERATIONS = 10**7  # a RANSAC's iterations (the core counts them in 32 bits)
 
 
 @dataclass
@@ -76,11 +78,12 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
     max_gap = check_positive(max_gap, "max_gap")
     threshold = DEFAULT_THRESHOLD[model] if threshold is None else check_positive(threshold, "threshold")
     seed = check_seed(seed)
-    if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
-        raise ValueError(f"max_iterations must be a positive integer, got {max_iterations!r}")
+    max_iterations = check_count(max_iterations, "max_iterations", 1)
+    if max_iterations > MAX_ITERATIONS:
+        raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     if len(cam1) != len(cam2):
         raise ValueError(f"cam1 has {len(cam1)} track(s) but cam2 has {len(cam2)}: track k must see the same point")
     data = correspondences(cam1, trajectories(cam2, interpolation, max_gap), beta0, rho, d)
     return ransac(data, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold, seed=seed, error=error,
-                  max_iterations=int(max_iterations))
+                  max_iterations=max_iterations)
