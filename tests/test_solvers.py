@@ -4,7 +4,7 @@ import cv2
 import numpy as np
 import pytest
 
-from camsync import _benchmark, _core, solvers
+from camsync import _benchmark, solvers
 from instances import best_error, fundamental_instance, homography_instance, model_distance
 
 SEEDS = range(40)
