@@ -12,7 +12,7 @@ from click.testing import CliRunner
 from camsync.cli import main
 from camsync.config import schema
 from camsync.io import write_tracks
-from camsync.network import PairLink, solve_timeline, synchronize_network
+from camsync.network import NetworkResult, PairLink, solve_timeline, synchronize_network
 from camsync.synthetic import make_network
 
 
@@ -72,7 +72,12 @@ def test_unconnected_cameras_are_unreliable_not_guessed():
     links = [_link(0, 1, 1.0, 5.0), _link(1, 2, 1.0, 5.0), _link(0, 2, 1.0, 10.0)]
     links[1].result.reliable = links[2].result.reliable = False
     rho, beta, reliable = solve_timeline(3, links)
-    assert list(reliable) == [True, True, False] and np.isfinite(beta).all()
+    assert list(reliable) == [True, True, False]
+    assert np.isfinite(beta[:2]).all() and np.isnan(beta[2]) and np.isnan(rho[2])  # no invented place
+    assert np.isnan(links[1].residual) and np.isnan(links[2].residual)
+    net = NetworkResult(rho, beta, reliable, 0, links, names=["a", "b", "c"])
+    assert net.unplaced_reason(2) == "none of its 2 pairs is reliable" and net.unplaced_reason(0) is None
+    assert "c                        unplaced: none of its 2 pairs is reliable" in net.summary()
 
 
 def test_dask_cluster_gives_the_local_result(scene, local):

@@ -184,7 +184,8 @@ def network_json(net, names) -> dict:
         "kind": "network",
         "reference": net.reference,
         "time_model": "camera k frame = rho * t + beta, t in frames of the reference camera",
-        "cameras": [{"name": name, "rho": float(net.rho[k]), "beta": float(net.beta[k]), "reliable": bool(net.reliable[k])}
+        "cameras": [{"name": name, "rho": finite_or_none(net.rho[k]), "beta": finite_or_none(net.beta[k]),
+                     "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k)}
                     for k, name in enumerate(names)],
         "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
                        seconds=finite_or_none(p.seconds))

@@ -41,9 +41,9 @@ class PairLink:
 class NetworkResult:
     """Camera k's frame = rho[k] * t + beta[k], t in frames of the reference camera."""
 
-    rho: np.ndarray
+    rho: np.ndarray  # NaN for a camera the timeline does not place (see unplaced_reason)
     beta: np.ndarray
-    reliable: np.ndarray  # per camera: connected to the reference through reliable, consistent pairs
+    reliable: np.ndarray  # per camera: placed, connected to the reference through reliable, consistent pairs
     reference: int
     pairs: list[PairLink]
     cycle_errors: list[tuple[tuple[int, int, int], float]] = field(default_factory=list)
@@ -57,12 +57,25 @@ class NetworkResult:
     def pair(self, a: int, b: int) -> PairLink | None:
         return next((p for p in self.pairs if (p.a, p.b) == (a, b)), None)
 
+    def name(self, k: int) -> str:
+        return self.names[k] if k < len(self.names) else f"cam{k}"
+
+    def unplaced_reason(self, k: int) -> str | None:
+        """Why camera k has no place on the timeline (None: it has one)."""
+        if self.reliable[k]:
+            return None
+        pairs = [p for p in self.pairs if k in (p.a, p.b)]
+        if not any(p.result.reliable for p in pairs):
+            return f"none of its {len(pairs)} pairs is reliable"
+        return "its reliable pairs do not reach the reference camera's group, or disagree with the timeline"
+
     def summary(self) -> str:
         lines = [f"reference camera {self.reference}; camera k frame = rho_k * t + beta_k"]
         for k in range(len(self.rho)):
-            name = self.names[k] if k < len(self.names) else f"cam{k}"
-            state = "reliable" if self.reliable[k] else "unreliable"
-            lines.append(f"  {k} {name:<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}  {state}")
+            if self.reliable[k]:
+                lines.append(f"  {k} {self.name(k):<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}  reliable")
+            else:
+                lines.append(f"  {k} {self.name(k):<24} unplaced: {self.unplaced_reason(k)}")
         used = sum(p.used for p in self.pairs)
         lines.append(f"pairs: {used} used of {len(self.pairs)} "
                      f"({sum(p.result.reliable for p in self.pairs)} reliable)")
@@ -147,7 +160,9 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
         active.remove(worst)
     for p in links:
         p.used = p in component
-    rho[~reached], beta[~reached] = 1.0, 0.0
+        if not (reached[p.a] and reached[p.b]):
+            p.residual = float("nan")  # against a camera the timeline does not place
+    rho[~reached], beta[~reached] = np.nan, np.nan  # unplaced: no number to invent
     return rho, beta, reached
 
 

@@ -174,15 +174,19 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization") 
 
 
 def figure_timeline(net, cams, out) -> str:
-    fig, ax = plt.subplots(figsize=(11, 0.6 * len(cams) + 1.5))
-    for k, tracks in enumerate(cams):
-        t = (tracks.frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
-        colour = "C0" if net.reliable[k] else "0.7"
-        ax.barh(k, t.max() - t.min(), left=t.min(), color=colour, height=0.5)
-        ax.plot(t, np.full(len(t), k), "|", color="k", ms=4, alpha=0.05)
-    ax.set_yticks(range(len(cams)), [net.names[k] if k < len(net.names) else f"cam{k}" for k in range(len(cams))])
+    """The placed cameras' recordings on the reference camera's clock (unplaced ones are listed
+    in the report's table, not drawn at invented places)."""
+    placed = [k for k in range(len(cams)) if net.reliable[k]]
+    fig, ax = plt.subplots(figsize=(11, 0.6 * max(len(placed), 1) + 1.5))
+    for row, k in enumerate(placed):
+        t = (cams[k].frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
+        ax.barh(row, t.max() - t.min(), left=t.min(), color="C0", height=0.5)
+        ax.plot(t, np.full(len(t), row), "|", color="k", ms=4, alpha=0.05)
+    ax.set_yticks(range(len(placed)), [net.name(k) for k in placed])
     ax.invert_yaxis()
-    ax.set_xlabel(f"frames of the reference camera {net.reference} (grey: not placed reliably)")
+    unplaced = len(cams) - len(placed)
+    ax.set_xlabel(f"frames of the reference camera {net.name(net.reference)}"
+                  + (f" ({unplaced} camera(s) unplaced: see the table)" if unplaced else ""))
     ax.set_title("recordings on the common clock")
     return _save(fig, out, "timeline.png")
 
@@ -197,7 +201,7 @@ def figure_graph(net, out) -> str:
         style = dict(color="C2", lw=2) if p.used else dict(color="C3", lw=1, ls=":") if p.result.reliable else \
             dict(color="0.8", lw=1, ls="--")
         ax.plot([x0, x1], [y0, y1], **style)
-        if p.used or p.result.reliable:
+        if (p.used or p.result.reliable) and np.isfinite(p.residual):
             ax.text((x0 + x1) / 2, (y0 + y1) / 2, f"{p.residual:+.2f}", fontsize=8, ha="center",
                     bbox=dict(fc="white", ec="none", alpha=0.8))
     for k, (x, y) in enumerate(xy):
@@ -213,9 +217,8 @@ def write_network_report(out, net, cams, title="camsync: camera network") -> Pat
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
-    summary = [(net.names[k] if k < len(net.names) else f"cam{k}",
-                f"rho {net.rho[k]:.6f}, beta {net.beta[k]:+.2f}, {'reliable' if net.reliable[k] else 'NOT reliable'}")
-               for k in range(len(net.rho))]
+    summary = [(net.name(k), f"rho {net.rho[k]:.6f}, beta {net.beta[k]:+.2f}, reliable" if net.reliable[k]
+                else f"unplaced: {net.unplaced_reason(k)}") for k in range(len(net.rho))]
     worst = max((e for _, e in net.cycle_errors), default=float("nan"))
     summary.append(("pairs", f"{sum(p.used for p in net.pairs)} used of {len(net.pairs)}; "
                              f"worst cycle error {worst:.2f} frames over {len(net.cycle_errors)} triangles"))

@@ -123,7 +123,7 @@ def camera_rows(ds, net) -> list[dict]:
     for k in range(len(ds.tracks)):
         row = dict(camera=k, device=ds.devices[k], reliable=bool(net.reliable[k]), rho=net.rho[k], beta=net.beta[k])
         truth = ds.ground_truth(ref, k)
-        if truth is not None and k != ref:
+        if truth is not None and k != ref and net.reliable[k]:  # an unplaced camera has no mapping to judge
             link = net.pair(min(ref, k), max(ref, k))
             frames = ds.tracks[ref].tracks[0][:, 0] if link is None else _overlap_frames(link, ds.tracks[link.a])
             if link is not None and link.a != ref:  # frames of camera k: map them back to the reference
@@ -191,6 +191,7 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
             echo("camera  device              reliable  network err start/middle/end vs ground truth  in rounding")
             for row in cameras:
                 errs = ("reference" if row["camera"] == net.reference
+                        else f"unplaced: {net.unplaced_reason(row['camera'])}" if not row["reliable"]
                         else f"{_fmt_places(row)}     {_fmt(row.get('err_rounded'), '8.2f')}")
                 echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
         echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
