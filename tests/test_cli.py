@@ -137,3 +137,15 @@ def test_sync_rejects_bad_numbers_in_one_line(tmp_path, option):
     result = CliRunner().invoke(main, ["sync", *paths, *option])
     assert result.exit_code == 1 and "Traceback" not in result.output
     assert len(result.output.strip().splitlines()) == 1 and "must be" in result.output
+
+
+def test_json_dash_prints_the_result_to_standard_output(tmp_path):
+    scene = make_scene(300, beta=3.0, seed=2)
+    paths = []
+    for k, cam in enumerate((scene.cam1, scene.cam2)):
+        paths.append(str(tmp_path / f"cam{k}.txt"))
+        np.savetxt(paths[-1], cam.tracks[0], header="frame x y", comments="")
+    result = CliRunner().invoke(main, ["sync", *paths, "--rho", "1", "--json", "-"])
+    assert result.exit_code == 0, result.output
+    assert abs(json.loads(result.stdout)["beta"] - 3.0) < 0.2  # stdout holds the JSON alone
+    assert "beta" in result.stderr and not (tmp_path / "-").exists()

@@ -23,6 +23,10 @@ EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
 
 
 def _write_json(path, data: dict) -> None:
+    """To the file, or to standard output for "-"."""
+    if path == "-":
+        click.echo(json.dumps(data, indent=2))
+        return
     with open(path, "w") as f:
         json.dump(data, f, indent=2)
 
@@ -97,7 +101,8 @@ def convert(source, target, source_format, target_format):
 @click.option("--calib2", type=click.Path(dir_okay=False), help="Calibration JSON of camera 2.")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
               help="F for a general scene, H for points on a plane (or a distant scene).")
-@click.option("--json", "json_path", type=click.Path(dir_okay=False), help="Write the result as JSON here.")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the result as JSON here ('-': standard output, the summary then goes to standard error).")
 @click.option("--method", type=click.Choice(["auto", "iterative"]), default="auto", show_default=True,
               help="auto: global search over every shift, rho refined; iterative: the paper's Algorithm 1 from --beta0.")
 @click.option("--beta0", type=float, default=0.0, show_default=True, help="Start shift in frames of camera 2.")
@@ -132,7 +137,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     finally:
         close()
     if not quiet:
-        click.echo(result.summary())
+        click.echo(result.summary(), err=json_path == "-")
     if json_path:
         _write_json(json_path, result.to_dict())
     if report_dir:
@@ -196,7 +201,8 @@ def network_json(net, names) -> dict:
 
 @main.command()
 @click.argument("config", type=click.Path(dir_okay=False))
-@click.option("--json", "json_path", type=click.Path(dir_okay=False), help="Write the timeline as JSON here.")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the timeline as JSON here ('-': standard output, the summary then goes to standard error).")
 @click.option("--workers", type=int, help="Local processes (default: every core).")
 @click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
@@ -224,7 +230,7 @@ def network(config, json_path, workers, scheduler, seed, report_dir, quiet):
     finally:
         close()
     if not quiet:
-        click.echo(net.summary())
+        click.echo(net.summary(), err=json_path == "-")
     if json_path:
         _write_json(json_path, network_json(net, cfg.names))
     if report_dir:
