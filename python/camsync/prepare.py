@@ -38,9 +38,7 @@ def prepare(cam1, cam2, options: SyncOptions, camera1: Camera | None = None,
             camera2: Camera | None = None) -> PreparedPair:
     """cam1, cam2: camsync.Tracks, (n, 3) arrays of rows [frame, x, y] or lists of them (track k
     of both cameras sees the same point). ValueError on bad tracks."""
-    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    if len(cam1) != len(cam2):
-        raise ValueError(f"cam1 has {len(cam1)} track(s) but cam2 has {len(cam2)}: track k must see the same point")
+    cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
     if camera1 is not None:
         cam1 = camera1.undistort(cam1)
     if camera2 is not None:

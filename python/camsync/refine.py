@@ -68,6 +68,8 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     matrix = np.asarray(matrix, float) / np.linalg.norm(matrix)
     at_middle = rho * middle + beta
     loss_scale = threshold if robust else 0.0
+    # The loss of one residual of one threshold: soft-L1 of scale c at r = c, or least squares.
+    threshold_cost = 2 * threshold**2 * (np.sqrt(2) - 1) if robust else threshold**2
 
     def linearised(matrix, at_middle, rho, iterations):
         """The refiner on the spline linearised at the mapping: (its report, the rows inside the
@@ -91,9 +93,7 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
             return np.inf
         report, rows = at
         outside = (len(frames) - len(rows)) * len(report["residuals"]) / max(len(rows), 1)
-        z = threshold / loss_scale if loss_scale else 1.0
-        per_residual = 2 * loss_scale**2 * (np.sqrt(1 + z * z) - 1) if loss_scale else threshold**2
-        return report["initial_cost"] + outside * per_residual
+        return report["initial_cost"] + outside * threshold_cost
 
     converged, report, rows = False, None, None
     for _ in range(MAX_ROUNDS):

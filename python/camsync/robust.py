@@ -81,9 +81,7 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
     max_iterations = check_count(max_iterations, "max_iterations", 1)
     if max_iterations > MAX_ITERATIONS:
         raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
-    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    if len(cam1) != len(cam2):
-        raise ValueError(f"cam1 has {len(cam1)} track(s) but cam2 has {len(cam2)}: track k must see the same point")
+    cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
     data = correspondences(cam1, trajectories(cam2, interpolation, max_gap), beta0, rho, d)
     return ransac(data, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold, seed=seed, error=error,
                   max_iterations=max_iterations)

@@ -5,9 +5,10 @@ d away, as long as camera 2's trajectory is close to a line over d frames. The s
 largest such d from the data (scan_distance), tries candidates about d apart over every shift that
 leaves enough overlap, each with a short RANSAC on its whole overlap and one on the overlap's
 central quarter (round 1), and confirms the best few of both rankings with longer RANSACs at a
-finer linearisation, the time scale refined (round 2). Candidates are ranked by support: the estimated
-number of inliers over the whole overlap that depend on time, never by an inlier ratio, which means nothing on a tiny
-overlap. Cost: O(range / d) short RANSACs, against O(range) for an exhaustive search.
+finer linearisation, the time scale refined (round 2). Candidates are ranked by support: the
+estimated number of inliers over the whole overlap that depend on time, never by an inlier ratio,
+which means nothing on a tiny overlap. Cost: O(range / d) short RANSACs, against O(range) for an
+exhaustive search.
 """
 
 from __future__ import annotations
@@ -91,15 +92,6 @@ class SearchResult:
     confirmed: list[Candidate]  # round 2
     d: float
     n_ransac: int
-
-    @property
-    def runner_up_contrast(self) -> float:
-        """How many times more support the best has than the runner-up (inf: no runner-up)."""
-        if self.best is None:
-            return 0.0
-        if self.runner_up is None or self.runner_up.support <= 0:
-            return np.inf
-        return self.best.support / self.runner_up.support
 
     def __repr__(self) -> str:
         return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates, "

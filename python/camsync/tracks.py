@@ -55,6 +55,14 @@ class Tracks:
         """Tracks as given, or built from an (n, 3) array or a list of them."""
         return data if isinstance(data, Tracks) else cls(data, name)
 
+    @classmethod
+    def coerce_pair(cls, cam1, cam2) -> tuple["Tracks", "Tracks"]:
+        """Both cameras' tracks, matched by index: track k of both sees the same point."""
+        cam1, cam2 = cls.coerce(cam1, "cam1"), cls.coerce(cam2, "cam2")
+        if len(cam1) != len(cam2):
+            raise ValueError(f"cam1 has {len(cam1)} track(s) but cam2 has {len(cam2)}: track k must see the same point")
+        return cam1, cam2
+
     def __len__(self) -> int:
         return len(self.tracks)
 
