@@ -34,6 +34,17 @@ NUMBERS = st.one_of(ANY_FLOAT, st.integers(-10**20, 10**20), st.just(0), st.just
 ODD_VALUES = st.one_of(NUMBERS, st.text(max_size=4), st.booleans(), st.none(), st.lists(st.integers(), max_size=3))
 
 
+def answer(call, names=()):
+    """call()'s result, or None when it raised a ValueError whose message says something (and,
+    when names are given, names one of them): the only failure the API allows."""
+    try:
+        return call()
+    except ValueError as error:
+        assert str(error)
+        assert not names or any(name in str(error) for name in names), error
+        return None
+
+
 def finite_result(result) -> None:
     """What a returned result promises: finite numbers, and a finite matrix or none."""
     assert np.isfinite(result.beta) and np.isfinite(result.rho) and result.rho > 0
@@ -58,12 +69,9 @@ def tracks_arrays():
 
 @given(cam1=tracks_arrays(), cam2=tracks_arrays())
 def test_synchronize_on_arbitrary_arrays_raises_value_error_or_answers_finitely(cam1, cam2):
-    try:
-        result = camsync.synchronize(cam1, cam2, rho=1.0, seed=0)
-    except ValueError as error:
-        assert str(error)
-        return
-    finite_result(result)
+    result = answer(lambda: camsync.synchronize(cam1, cam2, rho=1.0, seed=0))
+    if result is not None:
+        finite_result(result)
 
 
 PARAMETERS = st.fixed_dictionaries({}, optional={
@@ -78,12 +86,9 @@ PARAMETERS = st.fixed_dictionaries({}, optional={
 @given(parameters=PARAMETERS)
 def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
     scene = make_scene(150, beta=3.0, seed=1)
-    try:
-        result = camsync.synchronize(scene.cam1, scene.cam2, **parameters)
-    except ValueError as error:
-        assert str(error)
-        return
-    finite_result(result)
+    result = answer(lambda: camsync.synchronize(scene.cam1, scene.cam2, **parameters))
+    if result is not None:
+        finite_result(result)
 
 
 @given(parameters=st.fixed_dictionaries({}, optional={
@@ -91,12 +96,9 @@ def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_fin
     "max_gap": ODD_VALUES, "max_iterations": ODD_VALUES, "model": st.sampled_from(["F", "H", None])}))
 def test_estimate_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
     scene = make_scene(150, beta=2.0, seed=2)
-    try:
-        e = camsync.estimate(scene.cam1, scene.cam2, **parameters)
-    except ValueError as error:
-        assert str(error)
-        return
-    assert np.isfinite(e.beta) and (e.matrix is None or np.all(np.isfinite(e.matrix)))
+    e = answer(lambda: camsync.estimate(scene.cam1, scene.cam2, **parameters))
+    if e is not None:
+        assert np.isfinite(e.beta) and (e.matrix is None or np.all(np.isfinite(e.matrix)))
 
 
 SOLVERS = {"f_beta_8pt": 3, "f_beta_9pt": 3, "h_beta_5pt": 3, "f_7pt": 2, "f_8pt": 2, "h_4pt": 2}
@@ -109,12 +111,8 @@ def test_solvers_on_arbitrary_points_raise_value_error_or_return_finite_solution
     if degenerate and len(points):
         points = np.repeat(points[:1], len(points), axis=0)  # every point the same
     arguments = [points, points[::-1].copy(), np.ones_like(points)][: SOLVERS[name]]
-    try:
-        out = getattr(solvers, name)(*arguments)
-    except ValueError as error:
-        assert str(error)
-        return
-    for array in out if isinstance(out, tuple) else (out,):
+    out = answer(lambda: getattr(solvers, name)(*arguments))
+    for array in () if out is None else out if isinstance(out, tuple) else (out,):
         assert np.all(np.isfinite(array))
 
 
@@ -123,12 +121,9 @@ def test_solvers_on_arbitrary_points_raise_value_error_or_return_finite_solution
 def test_track_readers_on_arbitrary_files_raise_value_error_or_give_tracks(tmp_path, content, suffix):
     path = tmp_path / f"cam{suffix}"
     path.write_bytes(content if isinstance(content, bytes) else content.encode())
-    try:
-        tracks = read_tracks(path)
-    except ValueError as error:
-        assert str(path) in str(error)
-        return
-    assert tracks.n_samples > 0 and all(np.isfinite(t).all() for t in tracks)
+    tracks = answer(lambda: read_tracks(path), names=(str(path),))
+    if tracks is not None:
+        assert tracks.n_samples > 0 and all(np.isfinite(t).all() for t in tracks)
 
 
 CAMERA_ENTRY = st.fixed_dictionaries({"detections": st.sampled_from(["a.txt", "b.txt"])}, optional={
@@ -145,12 +140,9 @@ def test_network_configurations_raise_value_error_naming_the_file_or_load(tmp_pa
     (tmp_path / "b.txt").write_text("\n".join(f"{k} {30 + k} {20 - k}" for k in range(20)))
     path = tmp_path / "net.yaml"
     path.write_text(yaml.safe_dump(config))
-    try:
-        loaded = read_config(path)
-    except ValueError as error:
-        assert "net.yaml" in str(error) or "calibration" in str(error) or ".txt" in str(error)
-        return
-    assert len(loaded.tracks) >= 2 and all(f is None or (np.isfinite(f) and f > 0) for f in loaded.fps)
+    loaded = answer(lambda: read_config(path), names=("net.yaml", "calibration", ".txt"))
+    if loaded is not None:
+        assert len(loaded.tracks) >= 2 and all(f is None or (np.isfinite(f) and f > 0) for f in loaded.fps)
 
 
 def reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed):
