@@ -142,12 +142,11 @@ class Problem {
    public:
     Problem(const Correspondences &data, const std::vector<int> &rows, const std::vector<double> &t,
             const RefinementOptions &options)
-        : data_(data), rows_(rows), t_(t), options_(options), loss_{options.loss_scale} {
+        : data_(data), rows_(rows), t_(t), loss_{options.loss_scale} {
         beta_index_ = options.refine_beta ? Model::kParams : -1;
         rate_index_ = options.refine_rate ? Model::kParams + (options.refine_beta ? 1 : 0) : -1;
         params_ = Model::kParams + (beta_index_ >= 0) + (rate_index_ >= 0);
     }
-    int params() const { return params_; }
     int beta_index() const { return beta_index_; }
     int rate_index() const { return rate_index_; }
 
@@ -193,7 +192,6 @@ class Problem {
     const Correspondences &data_;
     const std::vector<int> &rows_;
     const std::vector<double> &t_;
-    RefinementOptions options_;
     Loss loss_;
     int beta_index_ = -1, rate_index_ = -1, params_ = 0;
 };
