@@ -3,7 +3,9 @@
 Formats (one file per camera):
 - "text": whitespace-separated rows ``frame x y``, an optional header line; rows with x = y = 0
   mean "not visible" and are dropped (the drone data set's convention).
-- "csv": rows ``frame,x,y[,track]`` with an optional header line; no track column: one track.
+- "csv": rows ``frame,x,y[,track]``, or ``frame,time,x,y,track`` with each sample's time in seconds
+  (what ``camsync track`` writes); a header line names the columns in any order (frame, x and y
+  required; time and track optional); no track column: one track.
 - "twoview": the TwoViewUnsynch track format, one line per frame (frame = line number, from 0):
   ``n id1 x1 y1 ... idn xn yn``, n points with their track ids.
 """
@@ -66,19 +68,68 @@ def detect_format(path) -> str:
     raise TrackFileError(path, None, "empty file: no track rows")
 
 
-def _tracks_from_rows(rows_by_track, path) -> Tracks:
-    tracks = []
+def _tracks_from_rows(rows_by_track, path, timed: bool = False) -> Tracks:
+    """rows_by_track: track id -> [((frame, x, y[, time]), line number)]."""
+    tracks, times = [], []
     for track_id in sorted(rows_by_track):
         rows = rows_by_track[track_id]
-        frames = [r[0] for r in rows]
-        for k in range(1, len(rows)):
-            if frames[k][0] <= frames[k - 1][0]:
-                raise TrackFileError(path, rows[k][1], f"frames must increase: frame {frames[k][0]:g} after "
-                                                      f"{frames[k - 1][0]:g}")
-        tracks.append(np.array([r[0] for r in rows], dtype=float))
+        values = np.array([r[0] for r in rows], dtype=float)
+        for column, what in ((0, "frames"), (3, "times")) if timed else ((0, "frames"),):
+            bad = np.flatnonzero(np.diff(values[:, column]) <= 0)
+            if len(bad):
+                k = bad[0] + 1
+                raise TrackFileError(path, rows[k][1], f"{what} must increase: {values[k, column]:g} after "
+                                                      f"{values[k - 1, column]:g}")
+        tracks.append(values[:, :3])
+        if timed:
+            times.append(values[:, 3])
     if not tracks:
         raise TrackFileError(path, None, "no visible points")
-    return Tracks(tracks, str(path))
+    return Tracks(tracks, str(path), times if timed else None)
+
+
+CSV_COLUMNS = ("frame", "time", "x", "y", "track")
+CSV_DEFAULT_COLUMNS = {3: ("frame", "x", "y"), 4: ("frame", "x", "y", "track"), 5: CSV_COLUMNS}
+
+
+def _csv_columns(header, path) -> tuple[str, ...] | None:
+    """The columns a CSV header names; None for a header that names none of CSV_COLUMNS (the
+    columns are then taken by position); TrackFileError for unknown or missing ones."""
+    names = tuple(h.lower() for h in header)
+    if not set(names) & set(CSV_COLUMNS):
+        return None
+    unknown = [n for n in names if n not in CSV_COLUMNS]
+    missing = [n for n in ("frame", "x", "y") if n not in names]
+    if unknown or missing or len(set(names)) != len(names):
+        raise TrackFileError(path, 1, f"header {','.join(header)!r}: expected the columns frame,x,y "
+                                      f"and optionally time and track, each once")
+    return names
+
+
+def _read_csv(f, path, rows) -> bool:
+    """CSV rows into rows (track id -> [((frame, x, y[, time]), line)]); whether they carry times."""
+    columns, first = None, True
+    for number, fields in enumerate(csv.reader(f), start=1):
+        fields = [x.strip() for x in fields]
+        if not fields or not any(fields):
+            continue
+        if first and _is_header(fields):
+            columns, first = _csv_columns(fields, path), False
+            continue
+        first = False
+        if columns is None:
+            columns = CSV_DEFAULT_COLUMNS.get(len(fields))
+            if columns is None:
+                raise TrackFileError(path, number, f"expected frame,x,y[,track] or frame,time,x,y,track, "
+                                                   f"got {len(fields)} columns")
+        if len(fields) != len(columns):
+            raise TrackFileError(path, number, f"expected {len(columns)} columns ({','.join(columns)}), "
+                                               f"got {len(fields)}")
+        value = dict(zip(columns, _numbers(fields, path, number)))
+        track = _track_id(value["track"], path, number) if "track" in value else 0
+        sample = (value["frame"], value["x"], value["y"]) + ((value["time"],) if "time" in value else ())
+        rows[track].append((sample, number))
+    return columns is not None and "time" in columns
 
 
 def _track_id(value: float, path, line: int) -> int:
@@ -100,18 +151,11 @@ def read_tracks(path, format: str = "auto") -> Tracks:
     if format not in FORMATS:
         raise TrackFileError(path, None, f"unknown format {format!r} (expected one of {FORMATS})")
     rows = defaultdict(list)  # track id -> [((frame, x, y), line number)]
+    timed = False
     try:
         with open(path, newline="") as f:
             if format == "csv":
-                for number, fields in enumerate(csv.reader(f), start=1):
-                    fields = [x.strip() for x in fields]
-                    if not fields or not any(fields) or (number == 1 and _is_header(fields)):
-                        continue
-                    if len(fields) not in (3, 4):
-                        raise TrackFileError(path, number, f"expected frame,x,y[,track], got {len(fields)} columns")
-                    values = _numbers(fields, path, number)
-                    rows[_track_id(values[3], path, number) if len(values) == 4 else 0].append(
-                        ((values[0], values[1], values[2]), number))
+                timed = _read_csv(f, path, rows)
             elif format == "text":
                 for number, line in enumerate(f, start=1):
                     tokens = line.split()
@@ -137,7 +181,7 @@ def read_tracks(path, format: str = "auto") -> Tracks:
                         rows[_track_id(track_id, path, number)].append(((number - 1, x, y), number))
     except UnicodeDecodeError as error:
         raise TrackFileError(path, None, f"not a text file ({error.reason} at byte {error.start})") from None
-    return _tracks_from_rows(rows, path)
+    return _tracks_from_rows(rows, path, timed)
 
 
 def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
@@ -149,10 +193,16 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
         np.savetxt(path, tracks.tracks[0], fmt=["%.10g", "%.6f", "%.6f"], header="frame x y", comments="")
     elif format == "csv":
         with open(path, "w") as f:
-            f.write("frame,x,y,track\n")
-            for k, t in enumerate(tracks):
-                for frame, x, y in t:
-                    f.write(f"{frame:.10g},{x:.6f},{y:.6f},{k}\n")
+            if tracks.timed:
+                f.write("frame,time,x,y,track\n")
+                for k, (t, seconds) in enumerate(zip(tracks, tracks.times)):
+                    for (frame, x, y), time in zip(t, seconds):
+                        f.write(f"{frame:.10g},{time:.9f},{x:.6f},{y:.6f},{k}\n")
+            else:
+                f.write("frame,x,y,track\n")
+                for k, t in enumerate(tracks):
+                    for frame, x, y in t:
+                        f.write(f"{frame:.10g},{x:.6f},{y:.6f},{k}\n")
     elif format == "twoview":
         by_frame = defaultdict(list)
         for k, t in enumerate(tracks):

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assess import Assessment
+from .clock import Clock
 from .iterative import TraceStep
 from .options import SyncOptions
 from .prepare import PreparedPair
@@ -25,7 +26,8 @@ class SyncResult:
     """Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta.
 
     beta: shift in frames of camera 2; offset_seconds = beta / fps2 when fps2 is known (positive:
-    camera 2 started earlier). matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
+    camera 2 started earlier). For timed tracks, frames are clock frames (camsync.clock) and
+    clocks holds both cameras' clocks: t2 = rate * t1 + offset_seconds in seconds. matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
     undistorted pixels when cameras were given. beta_std, rho_std: standard errors of the final
     refinement (NaN when there was none). reliable is False when the evidence is too weak;
     reasons says why and score() gives the numbers behind it. options (with the seed), version
@@ -40,6 +42,7 @@ class SyncResult:
     options: SyncOptions
     pair: PreparedPair
     version: str
+    clocks: tuple[Clock, Clock] | None = None  # timed tracks: frames are these clocks' frames
     beta_std: float = float("nan")
     rho_std: float = float("nan")
     runner_up_contrast: float = float("nan")  # method="auto"
@@ -97,8 +100,28 @@ class SyncResult:
         return self.assessment.median_speed
 
     @property
+    def timed(self) -> bool:
+        """Whether the pair was synchronized on its samples' times."""
+        return self.clocks is not None
+
+    @property
     def offset_seconds(self) -> float | None:
+        """Camera 2's clock when camera 1's reads 0 s (t2 = rate * t1 + offset_seconds)."""
+        if self.clocks is not None:
+            first, second = self.clocks
+            return float(second.seconds(self.mapping(first.origin)))
         return None if self.fps2 is None else self.beta / self.fps2
+
+    @property
+    def rate(self) -> float | None:
+        """The clocks' rate dt2 / dt1 (1 for true clocks), when both frame rates are known."""
+        return None if self.fps1 is None or self.fps2 is None else self.rho * self.fps1 / self.fps2
+
+    def time_mapping(self, t1):
+        """Camera-2 time(s) t2 in seconds for camera-1 time(s) t1 (needs both frame rates)."""
+        if self.rate is None:
+            raise ValueError("the frame rates are unknown: no mapping in seconds")
+        return self.rate * np.asarray(t1, dtype=float) + self.offset_seconds
 
     @property
     def scan(self) -> list[Candidate]:
@@ -129,6 +152,8 @@ class SyncResult:
             "beta": self.beta,
             "rho": self.rho,
             "offset_seconds": self.offset_seconds,
+            "rate": self.rate,
+            "time_source": "timestamps" if self.timed else "frames",
             "fps1": self.fps1,
             "fps2": self.fps2,
             "model": self.model,
@@ -153,6 +178,8 @@ class SyncResult:
         lines = [f"beta    {self.beta:+.3f}{std} frames of camera 2"]
         if self.offset_seconds is not None:
             lines.append(f"offset  {self.offset_seconds:+.4f} s (positive: camera 2 started earlier)")
+        if self.timed:
+            lines.append(f"rate    {self.rate:.6f} (t2 = rate * t1 + offset, from the timestamps)")
         rho_std = "" if not np.isfinite(self.rho_std) else f" +- {self.rho_std:.2g}"
         lines += [
             f"rho     {self.rho:.6f}{rho_std}",

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from .assess import assess
 from .camera import Camera
+from .clock import on_clock, pair_clocks
 from .iterative import Walk
 from .options import sync_options
 from .prepare import prepare
 from .result import SyncResult
 from .search import GlobalSearch
+from .tracks import Tracks
 
 STRATEGIES = {"auto": GlobalSearch, "iterative": Walk}
 
@@ -31,7 +33,10 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     ----------
     cam1, cam2 : camsync.Tracks, (n, 3) array of rows [frame, x, y], or a list of such arrays
         Track k of both cameras sees the same point. Camera 1's frame i is camera 2's frame
-        j = rho * i + beta.
+        j = rho * i + beta. When both Tracks carry times (camsync.video.track gives them), the
+        pair is synchronized in time, on clock frames (camsync.clock): the result's
+        offset_seconds and rate relate the clocks, t2 = rate * t1 + offset_seconds, exactly for a
+        variable frame rate too.
     model : "F" or "H"
         A fundamental matrix (general scene) or a homography (a plane, or a distant scene).
     rho : float, optional
@@ -75,6 +80,12 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     """
     from . import __version__
 
+    cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
+    clocks = pair_clocks(cam1, cam2, fps1 if fps1 is not None else getattr(camera1, "fps", None),
+                         fps2 if fps2 is not None else getattr(camera2, "fps", None))
+    if clocks is not None:
+        cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])
+        fps1, fps2 = clocks[0].fps, clocks[1].fps
     options = sync_options(model=model, rho=rho, method=method, beta0=beta0, camera1=camera1, camera2=camera2,
                            p_min=p_min, p_max=p_max, k_max=k_max, threshold=threshold, seed=seed, fps1=fps1,
                            fps2=fps2, variant=variant, solver=solver, interpolation=interpolation, max_gap=max_gap,
@@ -87,7 +98,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     assessment = assess(pair, estimation, options)
     return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
                       matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment, options=options,
-                      pair=pair, version=__version__, beta_std=estimation.beta_std, rho_std=estimation.rho_std,
+                      pair=pair, version=__version__, clocks=clocks, beta_std=estimation.beta_std, rho_std=estimation.rho_std,
                       runner_up_contrast=estimation.runner_up_contrast,
                       search=details if options.method == "auto" else None,
                       trace=details.trace if options.method == "iterative" else [])

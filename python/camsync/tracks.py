@@ -1,8 +1,9 @@
 """Tracks of moving points, interpolation of camera 2's trajectory, and correspondences.
 
 A camera's data is one or more tracks; a track is an array of rows ``[frame, x, y]`` with frames
-strictly increasing (gaps allowed). Track k of camera 1 and track k of camera 2 see the same moving
-point. Frames are the ones of the input files (docs/CONVENTIONS.md).
+strictly increasing (gaps allowed), and optionally each sample's time in seconds on the camera's
+own clock (a video's presentation timestamps). Track k of camera 1 and track k of camera 2 see the
+same moving point. Frames are the ones of the input files (docs/CONVENTIONS.md).
 """
 
 from __future__ import annotations
@@ -14,15 +15,19 @@ from scipy.interpolate import CubicSpline, PPoly
 from scipy.ndimage import median_filter
 
 from . import _core
+from .validate import check_positive
 
 INTERPOLATIONS = ("linear", "cubic")
 VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points this far on either side
 
 
 class Tracks:
-    """One camera's observations: a list of (n_k, 3) float arrays of rows [frame, x, y]."""
+    """One camera's observations: a list of (n_k, 3) float arrays of rows [frame, x, y].
 
-    def __init__(self, tracks, name: str = "tracks"):
+    times: optional, one (n_k,) array per track, each sample's time in seconds on the camera's
+    clock, increasing with the frames; fps: the camera's nominal frame rate, when known."""
+
+    def __init__(self, tracks, name: str = "tracks", times=None, fps: float | None = None):
         if isinstance(tracks, np.ndarray) and tracks.ndim == 2:
             tracks = [tracks]
         if isinstance(tracks, np.ndarray) and tracks.ndim != 3:
@@ -49,6 +54,8 @@ class Tracks:
                                  f"after {track[row - 1, 0]:g}")
         self.tracks: list[np.ndarray] = arrays
         self.name = name
+        self.times: list[np.ndarray] | None = None if times is None else _checked_times(times, arrays, name)
+        self.fps = fps if fps is None else check_positive(fps, f"{name} fps")
 
     @classmethod
     def coerce(cls, data, name: str) -> "Tracks":
@@ -92,13 +99,46 @@ class Tracks:
         """Every sample's track index, tracks concatenated."""
         return np.concatenate([np.full(len(t), k) for k, t in enumerate(self.tracks)])
 
+    @property
+    def timed(self) -> bool:
+        """Whether every sample carries its time in seconds."""
+        return self.times is not None
+
+    @property
+    def sample_times(self) -> np.ndarray:
+        """Every sample's time in seconds, tracks concatenated (timed tracks only)."""
+        if self.times is None:
+            raise ValueError(f"{self.name}: the tracks carry no times")
+        return np.concatenate(self.times)
+
     def every(self, stride: int) -> "Tracks":
         """Every stride-th sample of each track."""
-        return self if stride <= 1 else Tracks([t[::stride] for t in self.tracks], self.name)
+        if stride <= 1:
+            return self
+        times = None if self.times is None else [t[::stride] for t in self.times]
+        return Tracks([t[::stride] for t in self.tracks], self.name, times, self.fps)
 
     def __repr__(self) -> str:
         first, last = self.frame_range
         return f"Tracks({self.name!r}, {len(self)} track(s), {self.n_samples} samples, frames {first:g}..{last:g})"
+
+
+def _checked_times(times, tracks: list[np.ndarray], name: str) -> list[np.ndarray]:
+    """One increasing, finite (n_k,) array of seconds per track, or ValueError naming the row."""
+    times = [np.asarray(t, dtype=np.float64).reshape(-1) for t in times]
+    if len(times) != len(tracks):
+        raise ValueError(f"{name}: {len(times)} arrays of times for {len(tracks)} tracks")
+    for k, (t, track) in enumerate(zip(times, tracks)):
+        where = f"{name} track {k}"
+        if len(t) != len(track):
+            raise ValueError(f"{where}: {len(t)} times for {len(track)} samples")
+        if not np.isfinite(t).all():
+            raise ValueError(f"{where}: non-finite time in row {int(np.argmax(~np.isfinite(t)))}")
+        if (np.diff(t) <= 0).any():
+            row = int(np.argmax(np.diff(t) <= 0)) + 1
+            raise ValueError(f"{where}: times must increase with the frames, row {row} has time {t[row]:g} s "
+                             f"after {t[row - 1]:g} s")
+    return times
 
 
 class Trajectory:
@@ -284,3 +324,18 @@ def correspondences(cam1: Tracks, trajectory: list[Trajectory], beta0: float, rh
     track = np.concatenate([np.full(len(p[3]), k) for k, p in enumerate(parts)]) if parts else np.zeros(0)
     return Correspondences(x1.reshape(-1, 2), u.reshape(-1, 2), v.reshape(-1, 2), frames.reshape(-1),
                            track.astype(int))
+
+
+def one_object(tracks: Tracks) -> Tracks:
+    """The tracks of a camera that sees one moving object, joined into one track: the longest
+    tracks first, each kept where it overlaps none kept before (a track that overlaps in time is
+    another object, or clutter)."""
+    kept = []
+    for k in sorted(range(len(tracks)), key=lambda k: -len(tracks.tracks[k])):
+        first, last = tracks.tracks[k][0, 0], tracks.tracks[k][-1, 0]
+        if all(last < tracks.tracks[j][0, 0] or first > tracks.tracks[j][-1, 0] for j in kept):
+            kept.append(k)
+    kept.sort(key=lambda k: tracks.tracks[k][0, 0])
+    rows = np.concatenate([tracks.tracks[k] for k in kept])
+    times = None if tracks.times is None else [np.concatenate([tracks.times[k] for k in kept])]
+    return Tracks([rows], tracks.name, times, tracks.fps)

@@ -1,0 +1,239 @@
+"""Rendered videos: static cameras watching moving objects (a small dark drone-like blob, a ball)
+on smooth 3D paths over a sky with slowly drifting clouds, with sensor noise and motion blur,
+encoded as H.264 (PyAV). Each camera has its own resolution, frame rate and start time; a
+phone-like camera records at a variable frame rate (jittered intervals, dropped frames) written as
+the container's timestamps. The renderer keeps every object's true image position in every frame.
+
+Clocks: camera k's timestamp t reads world time start_k + t, so t_b = t_a + (start_a - start_b)
+(positive: camera b started earlier, docs/CONVENTIONS.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+
+import av
+import cv2
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .scenes import _look_at, _project, _smooth_curve
+
+TIME_BASE = Fraction(1, 90000)  # the container's clock tick, as MPEG streams use
+BLUR_SAMPLES = 5  # positions averaged over the exposure
+NOISE_BANK = 12  # precomputed sensor-noise frames, drawn at random
+SKY_CHROMA = (150, 118)  # U, V of a pale blue sky
+
+
+@dataclass(frozen=True)
+class VideoCamera:
+    """width x height px, nominal fps, start: world time (s) of the camera's first frame;
+    variable: a phone-like variable frame rate (jittered intervals, some dropped frames);
+    rotation: display rotation metadata in degrees counterclockwise (the file stores the coded,
+    unrotated picture; truth is as displayed)."""
+
+    name: str
+    width: int = 640
+    height: int = 360
+    fps: float = 30.0
+    start: float = 0.0
+    variable: bool = False
+    rotation: int = 0
+
+
+@dataclass(frozen=True)
+class MovingObject:
+    """kind: "drone" (small, dark) or "ball" (larger, lighter); size: its diameter in metres."""
+
+    kind: str = "drone"
+    size: float = 0.12
+
+
+@dataclass
+class RenderedVideo:
+    """A rendered file: its timestamps (s, camera clock), and per object the true displayed image
+    position in every frame, (n_frames, 2), NaN where the object is out of the picture."""
+
+    path: Path
+    camera: VideoCamera
+    times: np.ndarray
+    truth: list[np.ndarray]
+    K: np.ndarray
+    R: np.ndarray
+    t: np.ndarray
+
+
+@dataclass
+class VideoScene:
+    videos: list[RenderedVideo]
+    objects: list[MovingObject] = field(default_factory=list)
+
+    def offset(self, a: int = 0, b: int = 1) -> float:
+        """The true offset in seconds: t_b = t_a + offset."""
+        return self.videos[a].camera.start - self.videos[b].camera.start
+
+
+def frame_times(camera: VideoCamera, duration: float, rng: np.random.Generator) -> np.ndarray:
+    """The camera's timestamps over `duration` seconds, on the container's clock ticks."""
+    period = 1.0 / camera.fps
+    n = int(duration * camera.fps)
+    if camera.variable:
+        steps = period * np.clip(1 + 0.15 * rng.standard_normal(n), 0.6, 1.6)
+        steps[rng.random(n) < 0.04] *= 2  # a dropped frame
+        times = np.concatenate([[0.0], np.cumsum(steps)])
+        times = times[times < duration]
+    else:
+        times = np.arange(n) * period
+    ticks = np.unique(np.round(times / float(TIME_BASE)).astype(np.int64))
+    return ticks * float(TIME_BASE)
+
+
+def _texture(rng, shape, scale: float) -> np.ndarray:
+    """Smooth noise of unit spread, features about `scale` px across."""
+    noise = rng.standard_normal(shape).astype(np.float32)
+    smooth = cv2.GaussianBlur(noise, (0, 0), scale)
+    return smooth / (smooth.std() + 1e-9)
+
+
+class _Sky:
+    """A camera's background: a vertical gradient with fixed texture, and clouds drifting slowly."""
+
+    def __init__(self, rng, width: int, height: int):
+        rows = np.linspace(0, 1, height, dtype=np.float32)[:, None]
+        self.static = 200 - 45 * rows + 3 * _texture(rng, (height, width), width / 60)
+        self.small = (max(8, width // 4), max(8, height // 4))
+        self.clouds = _texture(rng, (self.small[1], 2 * self.small[0]), self.small[0] / 12)
+        self.drift = rng.uniform(0.01, 0.03) * self.small[0]  # small px per second
+        self.noise = [rng.normal(0, 2.0, (height, width)).astype(np.float32) for _ in range(NOISE_BANK)]
+        self.size = (width, height)
+
+    def image(self, time: float, rng) -> np.ndarray:
+        shift = (self.drift * time) % self.small[0]
+        moved = cv2.warpAffine(self.clouds, np.float32([[1, 0, -shift], [0, 1, 0]]), self.small,
+                               flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
+        clouds = cv2.resize(np.clip(moved - 0.5, 0, None) * 10, self.size, interpolation=cv2.INTER_LINEAR)
+        return self.static + clouds + self.noise[rng.integers(NOISE_BANK)]
+
+
+def _draw(image: np.ndarray, positions: np.ndarray, radius: float, level: float) -> None:
+    """Blend a disc of `radius` px moving through `positions` (the exposure's samples, (m, 2)) into
+    image, anti-aliased: the average of the discs, in place."""
+    height, width = image.shape
+    reach = radius + 2
+    x0, y0 = np.floor(positions.min(axis=0) - reach).astype(int)
+    x1, y1 = np.ceil(positions.max(axis=0) + reach).astype(int) + 1
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, width), min(y1, height)
+    if x1 <= x0 or y1 <= y0:
+        return
+    ys, xs = np.mgrid[y0:y1, x0:x1].astype(np.float32)
+    cover = np.zeros(xs.shape, np.float32)
+    for x, y in positions:
+        cover += np.clip(radius + 0.5 - np.hypot(xs - x, ys - y), 0, 1)
+    cover /= len(positions)
+    patch = image[y0:y1, x0:x1]
+    image[y0:y1, x0:x1] = patch * (1 - cover) + level * cover
+
+
+def _encoder(path: Path, camera: VideoCamera, coded: tuple[int, int]):
+    container = av.open(str(path), "w")
+    stream = container.add_stream("libx264", rate=Fraction(camera.fps).limit_denominator(1001))
+    stream.width, stream.height = coded
+    stream.pix_fmt = "yuv420p"
+    stream.time_base = TIME_BASE
+    stream.codec_context.time_base = TIME_BASE
+    stream.options = {"crf": "16", "preset": "veryfast"}
+    if camera.rotation:
+        stream.set_display_rotation(camera.rotation)
+    return container, stream
+
+
+def _yuv(luma: np.ndarray) -> np.ndarray:
+    """A yuv420p frame array (rows: Y, then U and V at half resolution) of a pale blue picture."""
+    height, width = luma.shape
+    chroma = np.empty((height // 2, width), np.uint8)
+    chroma[: height // 4].fill(SKY_CHROMA[0])
+    chroma[height // 4:].fill(SKY_CHROMA[1])
+    return np.concatenate([luma, chroma])
+
+
+def render_video(path, camera: VideoCamera, paths, objects: list[MovingObject], K, R, t, duration: float,
+                 rng: np.random.Generator) -> RenderedVideo:
+    """Render one camera watching objects moving along paths[k](world time) -> (m, 3) points."""
+    path = Path(path)
+    times = frame_times(camera, duration, rng)
+    exposure = 0.5 / camera.fps
+    offsets = np.linspace(-exposure / 2, exposure / 2, BLUR_SAMPLES)
+    k_turns = camera.rotation // 90
+    coded = (camera.height, camera.width) if k_turns % 2 else (camera.width, camera.height)
+    sky = _Sky(rng, camera.width, camera.height)
+    truth = [np.full((len(times), 2), np.nan) for _ in objects]
+    container, stream = _encoder(path, camera, coded)
+    with container:
+        for n, time in enumerate(times):
+            image = sky.image(time, rng)
+            for k, (moving, obj) in enumerate(zip(paths, objects)):
+                X = moving(camera.start + time + offsets)
+                depth = (X @ R.T + t)[:, 2]
+                positions = _project(K, R, t, X)
+                radius = max(1.5, 0.5 * obj.size * K[0, 0] / float(np.mean(depth)))
+                _draw(image, positions, radius, 40.0 if obj.kind == "drone" else 120.0)
+                centre = positions.mean(axis=0)
+                if (0 <= centre[0] <= camera.width - 1) and (0 <= centre[1] <= camera.height - 1):
+                    truth[k][n] = centre
+            luma = np.clip(image + 0.5, 0, 255).astype(np.uint8)
+            luma = np.ascontiguousarray(np.rot90(luma, -k_turns))  # stored coded: the display turns it back
+            frame = av.VideoFrame.from_ndarray(_yuv(luma), format="yuv420p")
+            frame.pts = int(round(time / float(TIME_BASE)))
+            frame.time_base = TIME_BASE
+            container.mux(stream.encode(frame))
+        container.mux(stream.encode(None))
+    return RenderedVideo(path, camera, times, truth, K, R, t)
+
+
+def _intrinsics(camera: VideoCamera) -> np.ndarray:
+    focal = 1.2 * camera.width
+    return np.array([[focal, 0, (camera.width - 1) / 2], [0, focal, (camera.height - 1) / 2], [0, 0, 1]])
+
+
+def _object_path(rng, speed: float, height: float):
+    """A smooth 3D path in world time (s), moving about `speed` m/s, around `height` m up."""
+    curve = _smooth_curve(rng)
+    probe = np.linspace(0, 60, 6001)
+    metres_per_unit = np.median(np.linalg.norm(np.diff(curve(probe), axis=0), axis=1)) / 0.01
+    scale = speed / metres_per_unit
+    lift = np.array([0.0, -height, 0.0])
+    return lambda world_time: curve(np.asarray(world_time) * scale) + lift
+
+
+def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, objects=None, speed: float = 1.5,
+                 seed: int | None = None) -> VideoScene:
+    """Render every camera (files folder/<name>.mp4) watching the objects (default: one drone)
+    for `duration` seconds of each camera's clock. Cameras stand 10-12 m from the scene, spread
+    over about 60 degrees around it; speed: the objects' speed in m/s."""
+    rng = np.random.default_rng(seed)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    objects = [MovingObject()] if objects is None else list(objects)
+    paths = [_object_path(rng, speed, 0.5 * k) for k in range(len(objects))]
+    videos = []
+    for k, camera in enumerate(cameras):
+        angle = (k - (len(cameras) - 1) / 2) * 1.0 / max(1, len(cameras) - 1) + rng.uniform(-0.1, 0.1)
+        centre = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -11.0]) + rng.uniform(-1, 1, 3)
+        R, t = _look_at(centre, np.array([0.0, -0.25 * len(objects), 0.0]))
+        videos.append(render_video(folder / f"{camera.name}.mp4", camera, paths, objects, _intrinsics(camera), R, t,
+                                   duration, rng))
+    return VideoScene(videos, objects)
+
+
+def render_pair(folder, *, seed: int | None = None, duration: float = 10.0, size=(640, 360), fps=(30.0, 25.0),
+                offset: float | None = None, variable: bool = False) -> VideoScene:
+    """Two cameras of `size` at frame rates `fps` watching one drone; camera 2 starts `offset`
+    seconds before camera 1 (default: a draw in [-1.5, 1.5] s); variable: camera 2 is phone-like."""
+    rng = np.random.default_rng(seed)
+    offset = float(rng.uniform(-1.5, 1.5)) if offset is None else float(offset)
+    width, height = size
+    cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0)),
+               VideoCamera("cam2", width, height, fps[1], start=max(-offset, 0.0), variable=variable)]
+    return render_scene(folder, cameras, duration=duration, seed=int(rng.integers(2**31)))

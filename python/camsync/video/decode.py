@@ -1,0 +1,145 @@
+"""Decoding with exact timestamps (PyAV): probe a file, stream its frames' luma one at a time.
+
+Times are the container's presentation timestamps in seconds, exact for variable-frame-rate
+files; a frame's index is its place in presentation order, counted over the whole file (from the
+packet table, so that it holds after a seek too).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator
+
+import av
+import numpy as np
+
+IRREGULAR_TOLERANCE = 0.01  # relative spread of the frame intervals above which timestamps are irregular
+
+
+class VideoError(ValueError):
+    """A file that cannot be read as a video; the message names the file."""
+
+    def __init__(self, path, message: str):
+        super().__init__(f"{path}: {message}")
+
+
+@dataclass(frozen=True)
+class VideoInfo:
+    """What a video file says of itself. width, height: the picture as displayed (rotation
+    applied); rotation: degrees counterclockwise that the display turns the coded picture;
+    variable_frame_rate: whether the frame intervals are irregular (jitter or dropped frames)."""
+
+    path: str
+    fps: float  # the stream's nominal rate
+    frame_count: int
+    width: int
+    height: int
+    duration: float  # seconds from the first frame to the end of the last
+    rotation: int
+    variable_frame_rate: bool
+    codec: str
+    start_time: float  # the first frame's time, seconds
+
+
+@dataclass
+class Frame:
+    """One decoded frame: luma as coded (before rotation), its index and time in seconds."""
+
+    index: int
+    time: float
+    luma: np.ndarray  # (coded height, coded width) uint8
+
+
+def _open(path):
+    path = Path(path)
+    if not path.is_file():
+        raise VideoError(path, "no such file")
+    try:
+        container = av.open(str(path))
+    except (av.error.FFmpegError, UnicodeDecodeError) as error:
+        raise VideoError(path, f"not a video ({error})") from None
+    if not container.streams.video:
+        container.close()
+        raise VideoError(path, "no video stream")
+    return container
+
+
+def presentation_times(path) -> np.ndarray:
+    """Every frame's presentation timestamp in seconds, in presentation order, from the packets
+    (demuxed, not decoded)."""
+    with _open(path) as container:
+        stream = container.streams.video[0]
+        try:
+            pts = [p.pts for p in container.demux(stream) if p.pts is not None and p.size > 0]
+        except av.error.FFmpegError as error:
+            raise VideoError(path, f"cannot read the packets ({error})") from None
+        if not pts:
+            raise VideoError(path, "no video frames")
+        return np.sort(np.array(pts, dtype=np.int64)) * float(stream.time_base)
+
+
+def _rotation(container, stream) -> int:
+    """The display rotation in degrees counterclockwise (0, 90, 180, 270), from the first frame."""
+    try:
+        frame = next(container.decode(stream))
+    except (StopIteration, av.error.FFmpegError):
+        return 0
+    return int(round(frame.rotation / 90.0)) % 4 * 90
+
+
+def probe(path) -> VideoInfo:
+    """A video's nominal rate, frame count, size as displayed, duration, rotation and whether its
+    timestamps are irregular. VideoError (a ValueError) for a file that is not a readable video."""
+    times = presentation_times(path)
+    with _open(path) as container:
+        stream = container.streams.video[0]
+        rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+        rotation = _rotation(container, stream)
+        width, height = stream.codec_context.width, stream.codec_context.height
+        codec = stream.codec_context.name
+    steps = np.diff(times)
+    fps = float(rate) if rate else (1.0 / float(np.median(steps)) if len(steps) else 0.0)
+    if not fps > 0:
+        raise VideoError(path, "no frame rate")
+    irregular = len(steps) > 0 and bool(np.abs(steps * fps - 1.0).max() > IRREGULAR_TOLERANCE)
+    if rotation in (90, 270):
+        width, height = height, width
+    last = steps[-1] if len(steps) else 1.0 / fps
+    return VideoInfo(str(path), fps, len(times), width, height, float(times[-1] - times[0] + last), rotation,
+                     irregular, codec, float(times[0]))
+
+
+def frames(path, start: float | None = None, end: float | None = None, threads: int = 0) -> Iterator[Frame]:
+    """The frames with start <= time < end (seconds, the container's times), one at a time.
+    threads: decoder threads (0: FFmpeg's choice)."""
+    times = presentation_times(path)
+    with _open(path) as container:
+        stream = container.streams.video[0]
+        stream.thread_type = "AUTO"
+        stream.thread_count = threads
+        time_base = float(stream.time_base)
+        if start is not None and start > times[0]:
+            container.seek(int(start / time_base), stream=stream, backward=True, any_frame=False)
+        try:
+            for frame in container.decode(stream):
+                if frame.pts is None:
+                    continue
+                time = frame.pts * time_base
+                if start is not None and time < start:
+                    continue
+                if end is not None and time >= end:
+                    break
+                index = int(np.searchsorted(times, time - 0.5 * time_base))
+                yield Frame(index, time, _luma(frame))
+        except av.error.FFmpegError as error:
+            raise VideoError(path, f"decoding failed ({error})") from None
+
+
+def _luma(frame) -> np.ndarray:
+    """The Y plane as an (h, w) uint8 array, without a colour conversion where the format has one."""
+    if frame.format.name in ("yuv420p", "yuvj420p", "yuv422p", "yuvj422p", "yuv444p", "yuvj444p", "nv12", "gray"):
+        plane = frame.planes[0]
+        rows = np.frombuffer(plane, np.uint8).reshape(frame.height, plane.line_size)
+        return rows[:, :frame.width]
+    return frame.to_ndarray(format="gray")

@@ -1,0 +1,122 @@
+"""Moving objects in a static camera's frames: OpenCV background subtraction on a downscaled copy,
+cleaned by morphology, blobs by connected components with area limits, each blob's centre refined
+to sub-pixel precision on the full-resolution luma."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+SUBTRACTORS = ("mog2", "knn")
+NOISE_SIGMAS = 3.0  # full-resolution pixels count toward a centre where they differ from the background this much
+
+
+@dataclass(frozen=True)
+class DetectorSettings:
+    """subtractor: "mog2" or "knn"; width: the downscaled copy's width in px (never upscaled);
+    history, var_threshold: the subtractor's (var_threshold is KNN's dist2Threshold for "knn");
+    min_area, max_area: blob area limits in full-resolution px^2; opening: the morphological
+    opening's kernel size on the downscaled mask (0: none); join: downscaled px of dilation after
+    it, which joins the fragments of one object (a slow object's inside fades into the
+    background); margin: full-resolution px around a blob's box where its centre is refined."""
+
+    subtractor: str = "mog2"
+    width: int = 640
+    history: int = 500
+    var_threshold: float = 16.0
+    min_area: float = 4.0
+    max_area: float = 20000.0
+    opening: int = 2
+    join: int = 2
+    margin: int = 4
+
+    def __post_init__(self):
+        if self.subtractor not in SUBTRACTORS:
+            raise ValueError(f"subtractor must be one of {SUBTRACTORS}, got {self.subtractor!r}")
+        if not (self.width >= 16 and self.history >= 1 and self.var_threshold > 0 and 0 <= self.min_area
+                <= self.max_area and self.opening >= 0 and self.join >= 0
+                and self.margin >= 1):
+            raise ValueError(f"detector settings out of range: {self}")
+
+
+@dataclass
+class Detections:
+    """One frame's blobs: centres (n, 2) in full-resolution coded pixels (pixel centres at
+    integers) and areas (n,) in full-resolution px^2."""
+
+    centres: np.ndarray
+    areas: np.ndarray
+
+
+def _subtractor(settings: DetectorSettings):
+    if settings.subtractor == "knn":
+        return cv2.createBackgroundSubtractorKNN(settings.history, settings.var_threshold, False)
+    return cv2.createBackgroundSubtractorMOG2(settings.history, settings.var_threshold, False)
+
+
+class Detector:
+    """Detections frame by frame for one video of coded size (height, width). ignore: an optional
+    (height, width) bool array, True where nothing is detected (in coded orientation)."""
+
+    def __init__(self, settings: DetectorSettings, shape: tuple[int, int], ignore: np.ndarray | None = None):
+        self.settings = settings
+        self.shape = shape
+        self.scale = min(1.0, settings.width / shape[1])
+        self.small_size = (max(1, round(shape[1] * self.scale)), max(1, round(shape[0] * self.scale)))
+        self.subtractor = _subtractor(settings)
+        self.kernel = None if settings.opening == 0 else np.ones((settings.opening, settings.opening), np.uint8)
+        self.joiner = None if settings.join == 0 else np.ones((2 * settings.join + 1,) * 2, np.uint8)
+        self.keep = None
+        if ignore is not None:
+            small = cv2.resize(ignore.astype(np.uint8), self.small_size, interpolation=cv2.INTER_NEAREST)
+            self.keep = (small == 0).astype(np.uint8)
+
+    def __call__(self, luma: np.ndarray) -> Detections:
+        small = cv2.resize(luma, self.small_size, interpolation=cv2.INTER_AREA)
+        mask = self.subtractor.apply(small)
+        if self.keep is not None:
+            mask *= self.keep
+        if self.kernel is not None:
+            mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self.kernel)
+        joined = mask if self.joiner is None else cv2.dilate(mask, self.joiner)
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(joined, connectivity=8)
+        # Areas of the foreground itself, not of its dilation.
+        foreground = np.bincount(labels[mask > 0], minlength=count) / self.scale**2
+        centres, areas = [], []
+        for label in range(1, count):
+            area = foreground[label]
+            if not self.settings.min_area <= area <= self.settings.max_area:
+                continue
+            centre = self._refined_centre(luma, labels, label, stats[label])
+            if centre is not None:
+                centres.append(centre)
+                areas.append(area)
+        return Detections(np.array(centres, dtype=float).reshape(-1, 2), np.array(areas, dtype=float))
+
+    def _refined_centre(self, luma, labels, label, stat) -> np.ndarray | None:
+        """The centroid of |luma - background| over the blob's full-resolution box, the
+        background and its noise from the box's border; other blobs' pixels excluded."""
+        x, y, w, h = (int(v) for v in stat[:4])
+        s, m = self.scale, self.settings.margin
+        x0, y0 = max(0, int(np.floor(x / s)) - m), max(0, int(np.floor(y / s)) - m)
+        x1 = min(self.shape[1], int(np.ceil((x + w) / s)) + m)
+        y1 = min(self.shape[0], int(np.ceil((y + h) / s)) + m)
+        patch = luma[y0:y1, x0:x1].astype(np.float32)
+        if patch.shape[0] < 3 or patch.shape[1] < 3:
+            return None
+        ring = np.concatenate([patch[0], patch[-1], patch[1:-1, 0], patch[1:-1, -1]])
+        background = np.median(ring)
+        noise = 1.4826 * np.median(np.abs(ring - background)) + 0.5
+        weight = np.abs(patch - background) - NOISE_SIGMAS * noise
+        rows = np.clip(((np.arange(y0, y1) + 0.5) * s).astype(int), 0, labels.shape[0] - 1)
+        cols = np.clip(((np.arange(x0, x1) + 0.5) * s).astype(int), 0, labels.shape[1] - 1)
+        owner = labels[np.ix_(rows, cols)]
+        weight[(owner != 0) & (owner != label)] = 0
+        np.maximum(weight, 0, out=weight)
+        total = weight.sum()
+        if not total > 0:
+            return None
+        ys, xs = np.mgrid[y0:y1, x0:x1]
+        return np.array([(weight * xs).sum() / total, (weight * ys).sum() / total])

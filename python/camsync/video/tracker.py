@@ -1,0 +1,117 @@
+"""Detections linked across frames into tracks: constant-velocity prediction, gating, optimal
+assignment (scipy's linear_sum_assignment), track birth and end, a minimum length. A track that
+cannot be continued unambiguously (two detections, or two tracks, about equally close: objects
+crossing or merging) ends, so crossing objects never swap tracks silently."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+UNASSIGNED = 1e12  # the assignment's cost outside every gate
+
+
+@dataclass(frozen=True)
+class TrackerSettings:
+    """gate: px between a track's prediction and a detection it may take (twice that for a track
+    of one sample, whose velocity is unknown); ambiguity: a rival (another detection for the track,
+    or another track for the detection) closer than this many times the chosen distance (plus one
+    px) ends the track; max_missed: frames a track coasts without a detection; min_length: samples
+    of a track that is kept."""
+
+    gate: float = 40.0
+    ambiguity: float = 2.0
+    max_missed: int = 3
+    min_length: int = 10
+
+    def __post_init__(self):
+        if not (self.gate > 0 and self.ambiguity >= 1 and self.max_missed >= 0 and self.min_length >= 2):
+            raise ValueError(f"tracker settings out of range: {self}")
+
+
+@dataclass
+class _Track:
+    frames: list[int] = field(default_factory=list)
+    times: list[float] = field(default_factory=list)
+    points: list[np.ndarray] = field(default_factory=list)
+    velocity: np.ndarray | None = None  # px per second
+    missed: int = 0
+
+    def add(self, frame: int, time: float, point: np.ndarray) -> None:
+        if self.points:
+            step = (point - self.points[-1]) / (time - self.times[-1])
+            self.velocity = step if self.velocity is None else 0.7 * step + 0.3 * self.velocity
+        self.frames.append(frame)
+        self.times.append(time)
+        self.points.append(point)
+        self.missed = 0
+
+    def predict(self, time: float) -> np.ndarray:
+        if self.velocity is None:
+            return self.points[-1]
+        return self.points[-1] + self.velocity * (time - self.times[-1])
+
+
+class Tracker:
+    """Feed it each frame's detections in order (update); finish() gives the kept tracks as
+    (frames, times, points) triples, in order of their first frame."""
+
+    def __init__(self, settings: TrackerSettings):
+        self.settings = settings
+        self.active: list[_Track] = []
+        self.done: list[_Track] = []
+
+    def update(self, frame: int, time: float, points: np.ndarray) -> None:
+        distance = self._distances(time, points)
+        taken, continued = set(), []
+        if distance.size:
+            rows, cols = linear_sum_assignment(np.where(np.isfinite(distance), distance, UNASSIGNED))
+            for k, d in zip(rows, cols):
+                if np.isfinite(distance[k, d]) and not self._ambiguous(distance, k, d):
+                    self.active[k].add(frame, time, points[d])
+                    taken.add(d)
+                    continued.append(k)
+                elif np.isfinite(distance[k, d]):
+                    self._end(k)  # neither detection nor track may claim the other: end it here
+        for k, track in enumerate(self.active):
+            if k not in continued and track.missed >= 0:
+                track.missed += 1
+                if track.missed > self.settings.max_missed:
+                    self._end(k)
+        self.active = [t for t in self.active if t.missed >= 0]
+        for d in range(len(points)):
+            if d not in taken:
+                track = _Track()
+                track.add(frame, time, points[d])
+                self.active.append(track)
+
+    def _distances(self, time: float, points: np.ndarray) -> np.ndarray:
+        """Track x detection distances from the predictions, inf outside the gate."""
+        if not self.active or not len(points):
+            return np.zeros((len(self.active), len(points)))
+        predicted = np.array([t.predict(time) for t in self.active])
+        distance = np.linalg.norm(predicted[:, None, :] - points[None, :, :], axis=2)
+        gate = np.array([self.settings.gate * (2 if t.velocity is None else 1) for t in self.active])
+        distance[distance > gate[:, None]] = np.inf
+        return distance
+
+    def _ambiguous(self, distance: np.ndarray, k: int, d: int) -> bool:
+        reach = self.settings.ambiguity * distance[k, d] + 1.0
+        rival_detection = np.delete(distance[k], d) < reach
+        rival_track = np.delete(distance[:, d], k) < reach
+        return bool(rival_detection.any() or rival_track.any())
+
+    def _end(self, k: int) -> None:
+        track = self.active[k]
+        if len(track.frames) >= self.settings.min_length:
+            self.done.append(track)
+        track.missed = -1  # removed from the active list after this update
+
+    def finish(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        for k in range(len(self.active)):
+            self._end(k)
+        self.active = []
+        tracks = sorted(self.done, key=lambda t: t.frames[0])
+        return [(np.array(t.frames, dtype=float), np.array(t.times), np.array(t.points)) for t in tracks]
