@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from pathlib import Path
 
 import click
 import numpy as np
@@ -18,6 +19,7 @@ from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .sync import synchronize
 from .synthetic import make_scene
+from .tracks import one_object
 
 EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
 
@@ -64,6 +66,8 @@ def main(ctx, verbose):
     Examples:
       camsync demo
       camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --report out/sync
+      camsync sync phone.mp4 gopro.mp4 --report out/sync
+      camsync track phone.mp4 -o phone.csv --report out/phone
       camsync network cameras.yaml --json timeline.json
       camsync convert cam0.txt cam0.csv
     """
@@ -91,6 +95,77 @@ def convert(source, target, source_format, target_format):
     write_tracks(tracks, target, target_format)
 
 
+def _cache_options(command):
+    command = click.option("--no-cache", is_flag=True, help="Neither read nor write the track cache of videos.")(command)
+    return click.option("--cache", "cache_dir", type=click.Path(file_okay=False),
+                        help="Track cache folder (default: $CAMSYNC_CACHE, else ~/.cache/camsync).")(command)
+
+
+def _track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
+    """A video's TrackingRun, with a progress bar over its frames."""
+    from .video import run_tracking
+
+    progress, close = progress_bar(not quiet, f"tracking {path}")
+    try:
+        return run_tracking(path, cache_folder=cache_dir, use_cache=not no_cache, progress=progress, **settings)
+    finally:
+        close()
+
+
+def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool):
+    """A camera's tracks from a track file, or from a video (one moving object: its tracks joined)."""
+    from .video import is_video
+
+    if not is_video(path):
+        return read_tracks(path, file_format)
+    tracks = _track_video(path, quiet, cache_dir, no_cache).require_tracks()
+    joined = one_object(tracks)
+    if not quiet and len(tracks) > 1:
+        click.echo(f"{path}: {len(tracks)} tracks, joined as one object's ({joined.n_samples} of "
+                   f"{tracks.n_samples} samples kept)", err=True)
+    return joined
+
+
+@main.command()
+@click.argument("video", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False),
+              help="Track file to write, CSV frame,time,x,y,track (default: VIDEO's name with .tracks.csv).")
+@click.option("--mask", type=click.Path(dir_okay=False),
+              help="Image of the displayed picture, not black where nothing is to be detected.")
+@click.option("--start", type=float, help="First time to process, seconds on the video's clock.")
+@click.option("--end", type=float, help="Time to stop at, seconds on the video's clock.")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html: the tracks over a frame, detections per second, track lengths.")
+@_cache_options
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quiet):
+    """Track the moving objects of one video from a static camera.
+
+    Every sample carries its frame index, its time in seconds (the container's timestamps, exact
+    for variable frame rates) and x, y in the picture as displayed.
+
+    \b
+    Examples:
+      camsync track phone.mp4 -o phone.csv --report out/phone
+      camsync track cam.mov --mask overlay.png --start 10 --end 70
+    """
+    run = _track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask)
+    if report_dir:
+        from .report import write_tracking_report
+
+        path = write_tracking_report(report_dir, run)
+        if not quiet:
+            click.echo(f"report  {path}")
+    tracks = run.require_tracks()
+    output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
+    write_tracks(tracks, output, "csv")
+    if not quiet:
+        info = run.info
+        click.echo(f"{video}: {info.width}x{info.height}, {info.fps:.3f} fps nominal"
+                   f"{' (variable frame rate)' if info.variable_frame_rate else ''}, {len(run.frame_times)} frames")
+        click.echo(f"tracks  {len(tracks)}, {tracks.n_samples} samples -> {output}")
+
+
 @main.command()
 @click.argument("cam1", type=click.Path(dir_okay=False))
 @click.argument("cam2", type=click.Path(dir_okay=False))
@@ -115,20 +190,28 @@ def convert(source, target, source_format, target_format):
               show_default=True, help="Track file format.")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with figures (trajectories, search, residuals).")
+@_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, report_dir, quiet):
-    """Synchronize two cameras from their track files.
+         file_format, report_dir, cache_dir, no_cache, quiet):
+    """Synchronize two cameras from their track files or videos.
+
+    A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached) and is
+    taken to show one moving object. When both cameras' tracks carry times (videos, or CSV
+    files with a time column), the clocks are related in seconds, t2 = rate * t1 + offset,
+    exactly also for variable frame rates.
 
     \b
     Examples:
       camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --json sync.json
       camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json
       camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
+      camsync sync phone.mp4 gopro.mp4 --report out/sync
     """
     camera1 = Camera.from_json(calib1) if calib1 else None
     camera2 = Camera.from_json(calib2) if calib2 else None
-    tracks1, tracks2 = read_tracks(cam1, file_format), read_tracks(cam2, file_format)
+    tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache)
+                        for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
     try:
         result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
@@ -156,7 +239,8 @@ DEMO_DRIFT = 1.0005  # camera 2's true clock against the nominal 30 / 30 fps
 @click.option("--seed", type=int, default=None, help="Scene seed (default: random).")
 @click.option("--frames", type=int, default=3000, show_default=True, help="Frames per camera.")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True)
-def demo(seed, frames, model):
+@click.option("--video", is_flag=True, help="Render two videos of a drone instead, track them and synchronize them.")
+def demo(seed, frames, model, video):
     """Synchronize a synthetic pair with an unknown offset of up to half the recording.
 
     A point moves along a smooth random 3D curve in front of two 1000x1000 px cameras (~8 px per
@@ -164,11 +248,21 @@ def demo(seed, frames, model):
     fast (1.5 frames over 3000). camsync finds the offset with no prior, refines the time scale and
     reports both with standard errors (method "auto").
 
+    With --video: two 640x360 H.264 videos of a small drone over a cloudy sky (10 s; 30 fps, and
+    a phone-like 25 fps camera with a variable frame rate) are rendered, tracked and synchronized
+    in seconds.
+
     \b
-    Example:
+    Examples:
       camsync demo --seed 1
+      camsync demo --video --seed 1
     """
     seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
+    result = _video_demo(seed, model) if video else _trajectory_demo(seed, frames, model)
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _trajectory_demo(seed: int, frames: int, model: str):
     scene = make_scene(frames, model=model, seed=seed, max_shift=frames / 2, rho=DEMO_DRIFT)
     start = time.perf_counter()
     result = synchronize(scene.cam1, scene.cam2, model=model, seed=seed, fps1=30.0, fps2=30.0)
@@ -180,7 +274,33 @@ def demo(seed, frames, model):
     click.echo(f"error   {result.mapping(middle) - (scene.rho * middle + scene.beta):+.3f} frames at the middle, "
                f"beta {result.beta - scene.beta:+.3f}, rho {result.rho - scene.rho:+.1e}")
     click.echo(f"time    {elapsed:.2f} s")
-    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+    return result
+
+
+def _video_demo(seed: int, model: str):
+    import tempfile
+
+    from .synthetic import render_pair
+    from .video import track as track_video
+
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        scene = render_pair(folder, seed=seed, variable=True)
+        rendered = time.perf_counter()
+        tracks = [one_object(track_video(v.path, use_cache=False)) for v in scene.videos]
+        tracked = time.perf_counter()
+        result = synchronize(*tracks, model=model, seed=seed)
+        done = time.perf_counter()
+    fps2 = scene.videos[1].camera.fps
+    click.echo(f"rendered videos: seed {seed}, 640x360, 30 fps and {fps2:g} fps with a variable frame rate, "
+               f"{tracks[0].n_samples} and {tracks[1].n_samples} drone samples tracked")
+    click.echo(f"truth   offset {scene.offset():+.4f} s, rate 1")
+    click.echo(result.summary())
+    click.echo(f"error   offset {result.offset_seconds - scene.offset():+.5f} s "
+               f"({(result.offset_seconds - scene.offset()) * fps2:+.3f} frames of camera 2), "
+               f"rate {result.rate - 1:+.1e}")
+    click.echo(f"time    render {rendered - start:.1f} s, track {tracked - rendered:.1f} s, sync {done - tracked:.1f} s")
+    return result
 
 
 def network_json(net, names) -> dict:

@@ -143,7 +143,7 @@ def _encoder(path: Path, camera: VideoCamera, coded: tuple[int, int]):
     stream.pix_fmt = "yuv420p"
     stream.time_base = TIME_BASE
     stream.codec_context.time_base = TIME_BASE
-    stream.options = {"crf": "16", "preset": "veryfast"}
+    stream.options = {"crf": "23", "preset": "veryfast"}
     if camera.rotation:
         stream.set_display_rotation(camera.rotation)
     return container, stream

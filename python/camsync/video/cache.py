@@ -1,5 +1,5 @@
-"""Tracks of a video cached on disk, keyed by the file's content and the tracking settings, so that
-a second run over the same file does not decode it again."""
+"""Tracking runs cached on disk, keyed by the video's content and the tracking settings, so that a
+second run over the same file does not decode it again."""
 
 from __future__ import annotations
 
@@ -37,23 +37,32 @@ def key(path, settings: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
-def load(folder: Path, name: str, label: str) -> Tracks | None:
+def load(folder: Path, name: str, info):
+    """The TrackingRun stored under name, or None (missing or damaged: it is recomputed)."""
+    from .tracking import TrackingRun
+
     file = Path(folder) / f"{name}.npz"
     if not file.is_file():
         return None
     try:
         with np.load(file) as data:
-            ids, rows, times, fps = data["track"], data["rows"], data["time"], float(data["fps"])
+            ids, rows, times = data["track"], data["rows"], data["time"]
+            run = TrackingRun(info, None, data["frame_time"], data["detections"])
     except (OSError, KeyError, ValueError):
-        return None  # a damaged entry is recomputed
-    groups = [ids == k for k in np.unique(ids)]
-    return Tracks([rows[g] for g in groups], label, [times[g] for g in groups], fps)
+        return None
+    if len(ids):
+        groups = [ids == k for k in np.unique(ids)]
+        run.tracks = Tracks([rows[g] for g in groups], info.path, [times[g] for g in groups], info.fps)
+    return run
 
 
-def store(folder: Path, name: str, tracks: Tracks) -> None:
+def store(folder: Path, name: str, run) -> None:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    tracks = run.tracks
     partial = folder / f"{name}.partial.npz"
-    np.savez(partial, track=tracks.track_ids, rows=np.concatenate(tracks.tracks), time=tracks.sample_times,
-             fps=tracks.fps)
+    np.savez(partial, track=np.zeros(0, int) if tracks is None else tracks.track_ids,
+             rows=np.zeros((0, 3)) if tracks is None else np.concatenate(tracks.tracks),
+             time=np.zeros(0) if tracks is None else tracks.sample_times, frame_time=run.frame_times,
+             detections=run.detections)
     partial.replace(folder / f"{name}.npz")  # whole entries only, also when two runs race

@@ -23,7 +23,7 @@ class DetectorSettings:
     background); margin: full-resolution px around a blob's box where its centre is refined."""
 
     subtractor: str = "mog2"
-    width: int = 640
+    width: int = 400
     history: int = 500
     var_threshold: float = 16.0
     min_area: float = 4.0
@@ -74,28 +74,35 @@ class Detector:
             self.keep = (small == 0).astype(np.uint8)
 
     def __call__(self, luma: np.ndarray) -> Detections:
-        small = cv2.resize(luma, self.small_size, interpolation=cv2.INTER_AREA)
+        # Bilinear at a 1/k scale averages 2x2 pixels: a third of the time of INTER_AREA.
+        small = cv2.resize(luma, self.small_size, interpolation=cv2.INTER_LINEAR)
         mask = self.subtractor.apply(small)
         if self.keep is not None:
             mask *= self.keep
         if self.kernel is not None:
             mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self.kernel)
         joined = mask if self.joiner is None else cv2.dilate(mask, self.joiner)
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(joined, connectivity=8)
+        x, y, w, h = cv2.boundingRect(joined)
+        if w == 0:
+            return Detections(np.zeros((0, 2)), np.zeros(0))
+        # Components inside the foreground's bounding box only: most frames have little foreground.
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(joined[y:y + h, x:x + w], connectivity=8)
         # Areas of the foreground itself, not of its dilation.
-        foreground = np.bincount(labels[mask > 0], minlength=count) / self.scale**2
+        foreground = np.bincount(labels[mask[y:y + h, x:x + w] > 0], minlength=count) / self.scale**2
+        stats[:, 0] += x
+        stats[:, 1] += y
         centres, areas = [], []
         for label in range(1, count):
             area = foreground[label]
             if not self.settings.min_area <= area <= self.settings.max_area:
                 continue
-            centre = self._refined_centre(luma, labels, label, stats[label])
+            centre = self._refined_centre(luma, labels, (x, y), label, stats[label])
             if centre is not None:
                 centres.append(centre)
                 areas.append(area)
         return Detections(np.array(centres, dtype=float).reshape(-1, 2), np.array(areas, dtype=float))
 
-    def _refined_centre(self, luma, labels, label, stat) -> np.ndarray | None:
+    def _refined_centre(self, luma, labels, corner, label, stat) -> np.ndarray | None:
         """The centroid of |luma - background| over the blob's full-resolution box, the
         background and its noise from the box's border; other blobs' pixels excluded."""
         x, y, w, h = (int(v) for v in stat[:4])
@@ -110,9 +117,10 @@ class Detector:
         background = np.median(ring)
         noise = 1.4826 * np.median(np.abs(ring - background)) + 0.5
         weight = np.abs(patch - background) - NOISE_SIGMAS * noise
-        rows = np.clip(((np.arange(y0, y1) + 0.5) * s).astype(int), 0, labels.shape[0] - 1)
-        cols = np.clip(((np.arange(x0, x1) + 0.5) * s).astype(int), 0, labels.shape[1] - 1)
-        owner = labels[np.ix_(rows, cols)]
+        rows = ((np.arange(y0, y1) + 0.5) * s).astype(int) - corner[1]
+        cols = ((np.arange(x0, x1) + 0.5) * s).astype(int) - corner[0]
+        inside = np.outer((rows >= 0) & (rows < labels.shape[0]), (cols >= 0) & (cols < labels.shape[1]))
+        owner = np.where(inside, labels[np.ix_(rows.clip(0, labels.shape[0] - 1), cols.clip(0, labels.shape[1] - 1))], 0)
         weight[(owner != 0) & (owner != label)] = 0
         np.maximum(weight, 0, out=weight)
         total = weight.sum()

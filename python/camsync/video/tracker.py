@@ -19,15 +19,18 @@ class TrackerSettings:
     of one sample, whose velocity is unknown); ambiguity: a rival (another detection for the track,
     or another track for the detection) closer than this many times the chosen distance (plus one
     px) ends the track; max_missed: frames a track coasts without a detection; min_length: samples
-    of a track that is kept."""
+    of a track that is kept; min_travel: px its points must span (the background model's ghosts,
+    where an object stood or passed, stay put)."""
 
     gate: float = 40.0
     ambiguity: float = 2.0
     max_missed: int = 3
     min_length: int = 10
+    min_travel: float = 10.0
 
     def __post_init__(self):
-        if not (self.gate > 0 and self.ambiguity >= 1 and self.max_missed >= 0 and self.min_length >= 2):
+        if not (self.gate > 0 and self.ambiguity >= 1 and self.max_missed >= 0 and self.min_length >= 2
+                and self.min_travel >= 0):
             raise ValueError(f"tracker settings out of range: {self}")
 
 
@@ -105,9 +108,14 @@ class Tracker:
 
     def _end(self, k: int) -> None:
         track = self.active[k]
-        if len(track.frames) >= self.settings.min_length:
+        if len(track.frames) >= self.settings.min_length and self._travel(track) >= self.settings.min_travel:
             self.done.append(track)
         track.missed = -1  # removed from the active list after this update
+
+    @staticmethod
+    def _travel(track: _Track) -> float:
+        points = np.array(track.points)
+        return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
 
     def finish(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         for k in range(len(self.active)):
