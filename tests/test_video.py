@@ -1,0 +1,230 @@
+"""Videos in: decoding timestamps, detection and tracking against the renderer's truth, timed
+synchronization (constant and variable frame rates), the cache, the commands, and bad files.
+Every video is rendered here, at test time."""
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import camsync
+from camsync.cli import main
+from camsync.io import read_tracks, write_tracks
+from camsync.synthetic import VideoCamera, render_pair, render_scene
+from camsync.tracks import Tracks, one_object
+from camsync.video import TrackerSettings, VideoError, frames, probe, track
+from camsync.video.tracker import Tracker
+
+
+@pytest.fixture(scope="module")
+def pair(tmp_path_factory):
+    """Camera 1 at 30 fps, camera 2 phone-like at 25 fps with a variable frame rate."""
+    return render_pair(tmp_path_factory.mktemp("pair"), seed=1, variable=True)
+
+
+@pytest.fixture(scope="module")
+def tracked(pair):
+    return [track(v.path, use_cache=False) for v in pair.videos]
+
+
+def _errors(tracks: Tracks, video) -> np.ndarray:
+    """Distances of every tracked sample to the renderer's truth, px."""
+    rows = np.concatenate(tracks.tracks)
+    return np.linalg.norm(rows[:, 1:3] - video.truth[0][rows[:, 0].astype(int)], axis=1)
+
+
+def test_decoded_timestamps_are_the_written_ones(pair):
+    for video in pair.videos:
+        decoded = [(f.index, f.time) for f in frames(video.path)]
+        assert [i for i, _ in decoded] == list(range(len(video.times)))
+        assert np.abs(np.array([t for _, t in decoded]) - video.times).max() < 1e-9
+
+
+def test_probe(pair):
+    constant, variable = (probe(v.path) for v in pair.videos)
+    assert (constant.fps, constant.frame_count, constant.width, constant.height) == (30.0, 300, 640, 360)
+    assert not constant.variable_frame_rate and constant.rotation == 0 and constant.codec == "h264"
+    assert abs(constant.duration - 10.0) < 1e-6
+    assert variable.variable_frame_rate and variable.frame_count == len(pair.videos[1].times)
+
+
+def test_start_and_end_select_by_time_after_a_seek(pair):
+    video = pair.videos[1]
+    part = [(f.index, f.time) for f in frames(video.path, start=4.0, end=6.0)]
+    inside = np.flatnonzero((video.times >= 4.0) & (video.times < 6.0))
+    assert [i for i, _ in part] == inside.tolist()
+    assert np.allclose([t for _, t in part], video.times[inside])
+
+
+def test_centroids_match_the_truth(pair, tracked):
+    for tracks, video in zip(tracked, pair.videos):
+        errors = _errors(tracks, video)
+        assert np.median(errors) < 0.1 and np.percentile(errors, 95) < 0.3
+        assert tracks.timed and tracks.n_samples > 0.9 * len(video.times)
+        rows = np.concatenate(tracks.tracks)
+        assert np.allclose(np.concatenate(tracks.times), video.times[rows[:, 0].astype(int)])
+
+
+def test_variable_frame_rate_pair_synchronizes_in_seconds(pair, tracked):
+    result = camsync.synchronize(*(one_object(t) for t in tracked), seed=0)
+    fps2 = pair.videos[1].camera.fps
+    assert result.timed and result.reliable
+    assert abs(result.offset_seconds - pair.offset()) * fps2 < 0.1
+    assert abs(result.rate - 1) < 2e-4
+    assert abs(result.time_mapping(5.0) - (5.0 + pair.offset())) * fps2 < 0.1
+
+
+def test_constant_rate_pair_within_a_twentieth_of_a_frame(tmp_path):
+    scene = render_pair(tmp_path, seed=2)
+    tracks = [one_object(track(v.path, use_cache=False)) for v in scene.videos]
+    result = camsync.synchronize(*tracks, seed=0)
+    assert result.reliable
+    assert abs(result.offset_seconds - scene.offset()) * 25.0 < 0.05
+    # Constant rates: clock frames are the files' frames, so beta is the frame mapping too.
+    assert abs(result.beta - (scene.offset() * 25.0 + 0.0)) < 0.05
+    assert abs(result.rho - 25.0 / 30.0) < 1e-4
+
+
+def test_rotation_metadata_is_applied(tmp_path):
+    camera = VideoCamera("turned", 320, 240, 30.0, rotation=90)
+    scene = render_scene(tmp_path, [camera], duration=4.0, seed=3)
+    info = probe(scene.videos[0].path)
+    assert (info.rotation, info.width, info.height) == (90, 320, 240)
+    tracks = track(scene.videos[0].path, use_cache=False)
+    assert np.median(_errors(tracks, scene.videos[0])) < 0.1
+
+
+def test_a_mask_hides_its_region(tmp_path, pair):
+    video = pair.videos[0]
+    mask = np.full((360, 640), 255, np.uint8)
+    path = tmp_path / "mask.png"
+    cv2.imwrite(str(path), mask)
+    with pytest.raises(VideoError, match="no moving object"):
+        track(video.path, mask=path, use_cache=False)
+    cv2.imwrite(str(path), mask[:100])
+    with pytest.raises(ValueError, match="mask is 640x100 px but the video displays 640x360"):
+        track(video.path, mask=path, use_cache=False)
+
+
+def test_the_cache_skips_decoding_on_a_second_run(tmp_path, pair, monkeypatch):
+    video = pair.videos[0]
+    first = track(video.path, cache_folder=tmp_path)
+    from camsync.video import tracking
+
+    def fail(*args, **kwargs):
+        raise AssertionError("decoded again")
+
+    monkeypatch.setattr(tracking, "frames", fail)
+    second = track(video.path, cache_folder=tmp_path)
+    assert all(np.array_equal(a, b) for a, b in zip(first.tracks, second.tracks))
+    assert all(np.array_equal(a, b) for a, b in zip(first.times, second.times)) and second.fps == first.fps
+    with pytest.raises(AssertionError, match="decoded again"):
+        track(video.path, cache_folder=tmp_path, tracker=TrackerSettings(min_length=12))
+
+
+def test_crossing_objects_never_swap_tracks():
+    """Two points cross at the same place and time: every track holds one point's samples only."""
+    tracker = Tracker(TrackerSettings(min_length=3))
+    t = np.arange(60) / 30.0
+    first = np.column_stack([100 + 120 * t, 100 + 60 * t])
+    second = np.column_stack([100 + 120 * t, 160 - 60 * t])
+    for k in range(60):
+        tracker.update(k, t[k], np.array([first[k], second[k]]))
+    tracks = tracker.finish()
+    assert len(tracks) >= 2
+    for frames_, _, points in tracks:
+        rows = frames_.astype(int)
+        on_first = np.allclose(points, first[rows])
+        on_second = np.allclose(points, second[rows])
+        assert on_first != on_second
+
+
+def test_timed_csv_round_trip(tmp_path, tracked):
+    path = tmp_path / "tracks.csv"
+    write_tracks(tracked[1], path, "csv")
+    assert path.read_text().splitlines()[0] == "frame,time,x,y,track"
+    back = read_tracks(path)
+    assert back.timed and np.allclose(back.sample_times, tracked[1].sample_times, atol=1e-9)
+    assert np.allclose(np.concatenate(back.tracks), np.concatenate(tracked[1].tracks), atol=1e-6)
+
+
+def test_csv_columns_by_header(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_text("x,y,frame,time\n1,2,0,0.0\n2,3,1,0.04\n")
+    tracks = read_tracks(path)
+    assert tracks.tracks[0].tolist() == [[0, 1, 2], [1, 2, 3]] and tracks.times[0].tolist() == [0.0, 0.04]
+    path.write_text("frame,time,x,y\n0,0.5,1,2\n1,0.4,2,3\n")
+    with pytest.raises(ValueError, match=r"t.csv:3: times must increase"):
+        read_tracks(path)
+    path.write_text("frame,seconds,x,y\n0,0.5,1,2\n")
+    with pytest.raises(ValueError, match=r"t.csv:1: header"):
+        read_tracks(path)
+
+
+def test_variable_frame_rate_trajectories_synchronize_like_constant_ones():
+    """One scene sampled at jittered times with dropped frames: the offset in seconds as accurate
+    as from regular sampling (no video)."""
+    scene = camsync.synthetic.make_scene(1200, beta=0.0, seed=5, outlier_ratio=0.0, noise=0.3)
+    rng = np.random.default_rng(5)
+    frames2 = np.cumsum(np.clip(1 + 0.15 * rng.standard_normal(1100), 0.6, 1.6))
+    frames2 = frames2[rng.random(len(frames2)) > 0.04]
+    regular = scene.cam2.tracks[0]
+    # Camera 2's point at its real sample times, from the dense regular samples.
+    points = np.column_stack([np.interp(frames2, regular[:, 0], regular[:, c]) for c in (1, 2)])
+    offset = 0.8  # camera 2's clock reads 0.8 s more
+    cam1 = Tracks(scene.cam1.tracks[0], times=[scene.cam1.tracks[0][:, 0] / 30.0], fps=30.0)
+    cam2 = Tracks(np.column_stack([np.arange(len(frames2)), points]), times=[frames2 / 30.0 + offset], fps=30.0)
+    result = camsync.synchronize(cam1, cam2, seed=0)
+    assert result.timed and result.reliable
+    assert abs(result.offset_seconds - offset) * 30 < 0.1
+
+
+def test_not_a_video(tmp_path):
+    path = tmp_path / "notes.mp4"
+    path.write_text("no video here\n")
+    with pytest.raises(VideoError, match=r"notes.mp4: not a video"):
+        probe(path)
+    result = CliRunner().invoke(main, ["sync", str(path), str(path)])
+    assert result.exit_code == 1 and result.output.count("\n") == 1 and "notes.mp4" in result.output
+
+
+def test_truncated_video(tmp_path, pair):
+    data = pair.videos[0].path.read_bytes()
+    path = tmp_path / "cut.mp4"
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match="cut.mp4"):
+        track(path, use_cache=False)
+
+
+def test_a_video_without_motion(tmp_path):
+    path = tmp_path / "still.mp4"
+    scene = render_scene(tmp_path, [VideoCamera("still", 320, 180, 30.0)], duration=2.0, speed=0.0, seed=4)
+    scene.videos[0].path.rename(path)
+    with pytest.raises(VideoError, match="still.mp4: no moving object tracked"):
+        track(path, use_cache=False)
+    result = CliRunner().invoke(main, ["track", str(path), "--no-cache"])
+    assert result.exit_code == 1 and "no moving object tracked" in result.output
+
+
+def test_track_and_sync_commands(tmp_path, pair):
+    out = tmp_path / "cam2.csv"
+    cache = str(tmp_path / "cache")
+    result = CliRunner().invoke(main, ["track", str(pair.videos[1].path), "-o", str(out), "--report",
+                                       str(tmp_path / "report"), "--cache", cache])
+    assert result.exit_code == 0, result.output
+    assert read_tracks(out).timed and (tmp_path / "report" / "report.html").is_file()
+    assert (tmp_path / "report" / "tracks.png").is_file()
+    result = CliRunner().invoke(main, ["sync", *(str(v.path) for v in pair.videos), "--json", "-", "-q",
+                                       "--cache", cache])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["time_source"] == "timestamps"
+    assert abs(data["offset_seconds"] - pair.offset()) * 25 < 0.1 and abs(data["rate"] - 1) < 2e-4
+
+
+def test_video_demo():
+    result = CliRunner().invoke(main, ["demo", "--video", "--seed", "1"])
+    assert result.exit_code == 0, result.output
+    assert "truth   offset" in result.output and "reliable yes" in result.output
