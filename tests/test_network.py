@@ -107,7 +107,7 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
 
 @pytest.mark.parametrize("config,message", [
     ("cameras: [{detections: a.txt}]", "at least 2"),
-    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: detections: is required"),
+    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: give exactly one of 'detections' (a track file) and 'video'"),
     ("cameras:\n  - {detections: a.txt, name: x}\n  - {detections: a.txt, name: x}", "names must be unique, 'x'"),
     ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, name: b, fps: .inf}", "camera 1 (b): fps: must be a finite"),
     ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, fps: true}", "camera 1: fps: must be a finite"),

@@ -228,3 +228,28 @@ def test_video_demo():
     result = CliRunner().invoke(main, ["demo", "--video", "--seed", "1"])
     assert result.exit_code == 0, result.output
     assert "truth   offset" in result.output and "reliable yes" in result.output
+
+
+def test_network_of_videos(tmp_path):
+    """Three cameras (one phone-like) from a configuration listing videos: one timeline whose
+    offsets in seconds match the truth."""
+    cameras = [VideoCamera("a", 480, 270, 30.0, start=0.4), VideoCamera("b", 480, 270, 25.0, start=0.0),
+               VideoCamera("c", 480, 270, 30.0, start=1.1, variable=True)]
+    scene = render_scene(tmp_path, cameras, duration=15.0, seed=6, speed=2.5)
+    config = tmp_path / "cameras.yaml"
+    config.write_text("cameras:\n" + "".join(f"  - {{name: {c.name}, video: {c.name}.mp4}}\n" for c in cameras))
+    out = tmp_path / "timeline.json"
+    result = CliRunner().invoke(main, ["network", str(config), "--json", str(out), "--workers", "1", "-q",
+                                       "--cache", str(tmp_path / "cache")])
+    assert result.exit_code == 0, result.output
+    pairs = {(p["a"], p["b"]): p for p in json.loads(out.read_text())["pairs"]}
+    for (a, b), p in pairs.items():
+        assert p["time_source"] == "timestamps" and p["reliable"]
+        assert abs(p["offset_seconds"] - scene.offset(a, b)) * cameras[b].fps < 0.1
+
+
+def test_config_needs_one_source(tmp_path):
+    config = tmp_path / "cameras.yaml"
+    config.write_text("cameras:\n  - {video: a.mp4, detections: a.txt}\n  - {video: b.mp4}\n")
+    result = CliRunner().invoke(main, ["network", str(config)])
+    assert result.exit_code == 1 and "camera 0: give exactly one of 'detections'" in result.output

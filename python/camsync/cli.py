@@ -328,20 +328,22 @@ def network_json(net, names) -> dict:
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with the timeline and the pair graph.")
+@_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
-def network(config, json_path, workers, scheduler, seed, report_dir, quiet):
+def network(config, json_path, workers, scheduler, seed, report_dir, cache_dir, no_cache, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
-    The configuration lists per camera its detection file, fps and optional calibration:
+    The configuration lists per camera its detection file (or video), fps and optional calibration:
       cameras:
         - {name: cam0, detections: cam0.txt, calibration: gopro3.json}
         - {name: cam1, detections: cam1.txt, fps: 30}
+        - {name: phone, video: phone.mp4}
     Example:
       camsync network cameras.yaml --json timeline.json
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """
-    cfg = read_config(config)
+    cfg = read_config(config, lambda path, **part: _track_video(path, quiet, cache_dir, no_cache, **part).require_tracks())
     progress, close = progress_bar(not quiet, "pairs")
     try:
         net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,

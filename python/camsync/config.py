@@ -6,6 +6,9 @@
         format: text                    # optional, default: detected
         fps: 59.94                      # optional when the calibration has it
         calibration: gopro3.json        # optional: K-matrix, distCoeff, fps
+      - name: phone
+        video: videos/phone.mp4         # instead of detections: tracked (one moving object)
+        mask: videos/phone_mask.png     # optional, with start and end (seconds)
     model: F                            # optional
     reference: 0                        # optional (default: the best-connected camera)
 
@@ -22,11 +25,11 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator, model_validator
 
 from .camera import Camera
 from .io import FORMATS, read_tracks
-from .tracks import Tracks
+from .tracks import Tracks, one_object
 
 
 class CameraEntry(BaseModel):
@@ -34,7 +37,12 @@ class CameraEntry(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     name: str | None = None
-    detections: str = Field(description="a track file (camsync.io formats)")
+    detections: str | None = Field(default=None, description="a track file (camsync.io formats)")
+    video: str | None = Field(default=None, description="a video, tracked instead of a track file (one moving object)")
+    mask: str | None = Field(default=None, description="video: an image of the displayed picture, not black where "
+                                                       "nothing is to be detected")
+    start: float | None = Field(default=None, description="video: the first time to process, seconds")
+    end: float | None = Field(default=None, description="video: the time to stop at, seconds")
     format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
     fps: float | None = Field(default=None, description="frame rate; optional when the calibration has it")
     calibration: str | None = Field(default=None, description="a calibration JSON: K-matrix, distCoeff, fps")
@@ -47,6 +55,14 @@ class CameraEntry(BaseModel):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
             raise ValueError(f"must be a finite number > 0, got {value!r}")
         return value
+
+    @model_validator(mode="after")
+    def _one_source(self):
+        if (self.detections is None) == (self.video is None):
+            raise ValueError("give exactly one of 'detections' (a track file) and 'video'")
+        if self.video is None and (self.mask, self.start, self.end) != (None, None, None):
+            raise ValueError("mask, start and end are for a 'video'")
+        return self
 
 
 class NetworkFile(BaseModel):
@@ -124,9 +140,17 @@ def _validated(path: Path, data) -> NetworkFile:
         raise _error(path, f"{where}: {message}" if where else message) from None
 
 
-def read_config(path) -> NetworkConfig:
+def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
+    if entry.video is None:
+        return read_tracks(_resolve(base, entry.detections), entry.format)
+    mask = None if entry.mask is None else _resolve(base, entry.mask)
+    return one_object(track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask))
+
+
+def read_config(path, track_video=None) -> NetworkConfig:
     """A network configuration, validated against its schema (ValueError naming the file, the
-    camera and the key), with every track file and calibration read."""
+    camera and the key), with every track file and calibration read and every video tracked by
+    track_video(path, start=, end=, mask=) -> Tracks (default: camsync.video.track, cached)."""
     path = Path(path)
     if not path.is_file():
         raise _error(path, "no such configuration file")
@@ -148,7 +172,9 @@ def read_config(path) -> NetworkConfig:
         camera = Camera.from_json(_resolve(path.parent, entry.calibration)) if entry.calibration else None
         rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
         names.append(entry.name if entry.name is not None else f"cam{k}")
-        tracks.append(read_tracks(_resolve(path.parent, entry.detections), entry.format))
+        if track_video is None and entry.video is not None:
+            from .video import track as track_video
+        tracks.append(_entry_tracks(path.parent, entry, track_video))
         cameras.append(camera)
         fps.append(None if rate is None else float(rate))
     if config.reference is not None and config.reference >= len(names):

@@ -20,6 +20,7 @@ import numpy as np
 from .camera import Camera
 from .parallel import map_pairs
 from .sync import SyncResult, synchronize
+from .clock import Clock, on_clock
 from .tracks import Tracks
 
 MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
@@ -186,12 +187,26 @@ def _sync_pair(job) -> tuple[SyncResult, float]:
     return result, time.perf_counter() - start
 
 
+def _on_clocks(cams: list[Tracks], fps, cameras):
+    """Timed cameras on their clock frames up front, so that every pair, timed or not, sees the
+    same frames of a camera (synchronize keeps clock frames as they are); their fps: the clocks'."""
+    rates = list(fps) if fps is not None else [getattr(c, "fps", None) for c in cameras]
+    out = []
+    for k, tracks in enumerate(cams):
+        if tracks.timed:
+            clock = Clock.of(tracks, rates[k])
+            tracks, rates[k] = on_clock(tracks, clock), clock.fps
+        out.append(tracks)
+    return out, rates if fps is not None or any(r is not None for r in rates) else None
+
+
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
                         reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
                         names: list[str] | None = None, progress=None, **options) -> NetworkResult:
     """Synchronize N cameras on one timeline.
 
     cams: N tracks (camsync.Tracks or arrays); fps: N nominal frame rates (or from cameras);
+    timed tracks (videos) are placed by their clock frames (camsync.clock);
     cameras: N camsync.Camera for undistortion (optional). Every pair (a < b) runs
     camsync.synchronize with seed + pair index, in parallel: scheduler=None uses a local process
     pool of `workers` processes (1: in this process), a Dask scheduler address or a
@@ -210,6 +225,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     if reference is not None and not 0 <= reference < n:
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
     cameras = cameras or [None] * n
+    cams, fps = _on_clocks(cams, fps, cameras)
     pairs = list(combinations(range(n), 2))
     jobs = []
     for index, (a, b) in enumerate(pairs):
