@@ -32,7 +32,8 @@ class VideoCamera:
     """width x height px, nominal fps, start: world time (s) of the camera's first frame;
     variable: a phone-like variable frame rate (jittered intervals, some dropped frames);
     rotation: display rotation metadata in degrees counterclockwise (the file stores the coded,
-    unrotated picture; truth is as displayed)."""
+    unrotated picture; truth is as displayed); crf: x264's constant rate factor (lower: more
+    bits, more of the sensor noise kept)."""
 
     name: str
     width: int = 640
@@ -41,6 +42,7 @@ class VideoCamera:
     start: float = 0.0
     variable: bool = False
     rotation: int = 0
+    crf: int = 23
 
 
 @dataclass(frozen=True)
@@ -143,7 +145,7 @@ def _encoder(path: Path, camera: VideoCamera, coded: tuple[int, int]):
     stream.pix_fmt = "yuv420p"
     stream.time_base = TIME_BASE
     stream.codec_context.time_base = TIME_BASE
-    stream.options = {"crf": "23", "preset": "veryfast"}
+    stream.options = {"crf": str(camera.crf), "preset": "veryfast"}
     if camera.rotation:
         stream.set_display_rotation(camera.rotation)
     return container, stream

@@ -91,6 +91,11 @@ def _rotation(container, stream) -> int:
 def probe(path) -> VideoInfo:
     """A video's nominal rate, frame count, size as displayed, duration, rotation and whether its
     timestamps are irregular. VideoError (a ValueError) for a file that is not a readable video."""
+    return inspect(path)[0]
+
+
+def inspect(path) -> tuple[VideoInfo, np.ndarray]:
+    """probe(path) and presentation_times(path), from one pass over the packets."""
     times = presentation_times(path)
     with _open(path) as container:
         stream = container.streams.video[0]
@@ -106,14 +111,16 @@ def probe(path) -> VideoInfo:
     if rotation in (90, 270):
         width, height = height, width
     last = steps[-1] if len(steps) else 1.0 / fps
-    return VideoInfo(str(path), fps, len(times), width, height, float(times[-1] - times[0] + last), rotation,
+    info = VideoInfo(str(path), fps, len(times), width, height, float(times[-1] - times[0] + last), rotation,
                      irregular, codec, float(times[0]))
+    return info, times
 
 
-def frames(path, start: float | None = None, end: float | None = None, threads: int = 0) -> Iterator[Frame]:
+def frames(path, start: float | None = None, end: float | None = None, threads: int = 0,
+           times: np.ndarray | None = None) -> Iterator[Frame]:
     """The frames with start <= time < end (seconds, the container's times), one at a time.
-    threads: decoder threads (0: FFmpeg's choice)."""
-    times = presentation_times(path)
+    threads: decoder threads (0: FFmpeg's choice); times: presentation_times(path), if known."""
+    times = presentation_times(path) if times is None else times
     with _open(path) as container:
         stream = container.streams.video[0]
         stream.thread_type = "AUTO"

@@ -117,14 +117,19 @@ class Detector:
         background = np.median(ring)
         noise = 1.4826 * np.median(np.abs(ring - background)) + 0.5
         weight = np.abs(patch - background) - NOISE_SIGMAS * noise
-        rows = ((np.arange(y0, y1) + 0.5) * s).astype(int) - corner[1]
-        cols = ((np.arange(x0, x1) + 0.5) * s).astype(int) - corner[0]
-        inside = np.outer((rows >= 0) & (rows < labels.shape[0]), (cols >= 0) & (cols < labels.shape[1]))
-        owner = np.where(inside, labels[np.ix_(rows.clip(0, labels.shape[0] - 1), cols.clip(0, labels.shape[1] - 1))], 0)
-        weight[(owner != 0) & (owner != label)] = 0
+        if labels.max() > 1:  # other blobs may reach into the box
+            weight[self._others(labels, corner, label, (x0, y0, x1, y1))] = 0
         np.maximum(weight, 0, out=weight)
-        total = weight.sum()
-        if not total > 0:
+        moments = cv2.moments(weight)
+        if not moments["m00"] > 0:
             return None
-        ys, xs = np.mgrid[y0:y1, x0:x1]
-        return np.array([(weight * xs).sum() / total, (weight * ys).sum() / total])
+        return np.array([x0 + moments["m10"] / moments["m00"], y0 + moments["m01"] / moments["m00"]])
+
+    def _others(self, labels, corner, label, box) -> np.ndarray:
+        """Over the full-resolution box (x0, y0, x1, y1): pixels of other blobs than label."""
+        x0, y0, x1, y1 = box
+        rows = ((np.arange(y0, y1) + 0.5) * self.scale).astype(int) - corner[1]
+        cols = ((np.arange(x0, x1) + 0.5) * self.scale).astype(int) - corner[0]
+        inside = np.outer((rows >= 0) & (rows < labels.shape[0]), (cols >= 0) & (cols < labels.shape[1]))
+        owner = labels[np.ix_(rows.clip(0, labels.shape[0] - 1), cols.clip(0, labels.shape[1] - 1))]
+        return inside & (owner != 0) & (owner != label)

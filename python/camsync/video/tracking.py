@@ -11,7 +11,7 @@ import numpy as np
 from ..tracks import Tracks
 from ..validate import check_finite
 from . import cache
-from .decode import VideoError, VideoInfo, frames, probe
+from .decode import VideoError, VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
 from .orientation import coded_image, displayed_points
 from .tracker import Tracker, TrackerSettings
@@ -59,29 +59,29 @@ def run_tracking(path, *, start: float | None = None, end: float | None = None, 
     end = None if end is None else check_finite(end, "end")
     if start is not None and end is not None and end <= start:
         raise ValueError(f"end ({end:g} s) must come after start ({start:g} s)")
-    info = probe(path)
+    info, times = inspect(path)
     mask_image = None if mask is None else read_mask(mask, info)
     if not use_cache:
-        return _run(path, info, start, end, mask_image, detector, tracker, threads, progress)
+        return _run(path, info, times, start, end, mask_image, detector, tracker, threads, progress)
     folder = Path(cache_folder) if cache_folder is not None else cache.default_folder()
     settings = {"start": start, "end": end, "mask": None if mask is None else cache.content_hash(mask),
                 "detector": asdict(detector), "tracker": asdict(tracker)}
     name = cache.key(path, settings)
     run = cache.load(folder, name, info)
     if run is None:
-        run = _run(path, info, start, end, mask_image, detector, tracker, threads, progress)
+        run = _run(path, info, times, start, end, mask_image, detector, tracker, threads, progress)
         cache.store(folder, name, run)
     return run
 
 
-def _run(path, info: VideoInfo, start, end, mask_image, detector_settings, tracker_settings, threads,
-         progress) -> TrackingRun:
+def _run(path, info: VideoInfo, presentation, start, end, mask_image, detector_settings, tracker_settings,
+         threads, progress) -> TrackingRun:
     ignore = None if mask_image is None else coded_image(mask_image, info.rotation)
     coded_shape = (info.width, info.height) if info.rotation in (90, 270) else (info.height, info.width)
     detect = Detector(detector_settings, coded_shape, ignore)
     linker = Tracker(tracker_settings)
     times, counts = [], []
-    for frame in frames(path, start, end, threads):
+    for frame in frames(path, start, end, threads, presentation):
         found = detect(frame.luma)
         linker.update(frame.index, frame.time, displayed_points(found.centres, info.rotation, coded_shape))
         times.append(frame.time)
