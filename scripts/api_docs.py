@@ -9,12 +9,18 @@ import inspect
 from pathlib import Path
 
 import camsync
-from camsync import baselines, drone, report
+from camsync import baselines, clock, drone, report, synthetic, tracks, video
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),
+    ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
+                              "TrackerSettings", "TrackingRun"]),
+    ("camsync.clock", clock, ["Clock", "on_clock"]),
+    ("camsync.tracks", tracks, ["one_object"]),
+    ("camsync.synthetic", synthetic, ["make_scene", "make_network", "render_pair", "render_scene", "VideoCamera",
+                                      "MovingObject", "VideoScene"]),
     ("camsync.drone", drone, ["load", "data_root", "DroneDataset"]),
-    ("camsync.report", report, ["write_sync_report", "write_network_report"]),
+    ("camsync.report", report, ["write_sync_report", "write_network_report", "write_tracking_report"]),
     ("camsync.baselines", baselines, ["classical", "nonlinear", "nonlinear_iterative", "exhaustive_search"]),
 ]
 

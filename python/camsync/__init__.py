@@ -1,14 +1,15 @@
 """camsync: two-view geometry of unsynchronized cameras.
 
-Given 2D trajectories of moving points seen by two cameras, camsync estimates the time shift
-beta (and time scale rho) between the streams together with the fundamental matrix F or the
-homography H. Camera 1 samples at integer frames i, camera 2 at frames j; the clocks are related
-by j = rho * i + beta, beta in frames of camera 2. See docs/CONVENTIONS.md.
+Given videos (camsync.video) or 2D trajectories of moving points seen by two cameras, camsync
+estimates the time shift beta (and time scale rho) between the streams together with the
+fundamental matrix F or the homography H. Camera 1 samples at integer frames i, camera 2 at frames
+j; the clocks are related by j = rho * i + beta, beta in frames of camera 2, and for samples with
+timestamps by t2 = rate * t1 + offset_seconds. See docs/CONVENTIONS.md.
 """
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import solvers, synthetic
+from . import solvers, synthetic, video
 from .camera import Camera
 from .robust import Estimate, estimate
 from .network import NetworkResult, synchronize_network
@@ -20,4 +21,4 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "__version__"]
+__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "video", "__version__"]

@@ -79,4 +79,4 @@ class Camera:
         """Tracks with every point undistorted."""
         tracks = Tracks.coerce(tracks, self.name)
         out = [np.column_stack([t[:, 0], self.undistort_points(t[:, 1:3])]) for t in tracks]
-        return Tracks(out, tracks.name)
+        return Tracks(out, tracks.name, tracks.times, tracks.fps)

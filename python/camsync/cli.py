@@ -434,5 +434,25 @@ def experiments_drone(out, datasets, workers, scheduler, seed):
                          scheduler=scheduler, seed=seed, echo=click.echo)
 
 
+@experiments.command("drone-video")
+@click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
+@click.option("--seconds", type=float, default=60.0, show_default=True, help="Length of the excerpt per camera.")
+@click.option("--seed", type=int, default=0, show_default=True)
+def experiments_drone_video(out, seconds, seed):
+    """dataset4's detections replayed as videos at each camera's resolution and frame rate,
+    tracked back and synchronized, beside the detections route and the ground truth. Needs the
+    data ($CAMSYNC_DATA).
+
+    \b
+    Example:
+      CAMSYNC_DATA=/data/drone camsync experiments drone-video --seconds 60 --out out/drone
+    """
+    from pathlib import Path
+
+    from .experiments import drone_video
+
+    drone_video.run(Path(out), seconds=seconds, seed=seed, echo=click.echo)
+
+
 if __name__ == "__main__":
     main()

@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
+from typing import Callable
 
 import av
 import cv2
@@ -62,9 +63,9 @@ class RenderedVideo:
     camera: VideoCamera
     times: np.ndarray
     truth: list[np.ndarray]
-    K: np.ndarray
-    R: np.ndarray
-    t: np.ndarray
+    K: np.ndarray | None = None  # the camera's pose, for scenes of 3D paths: X_cam = R X + t
+    R: np.ndarray | None = None
+    t: np.ndarray | None = None
 
 
 @dataclass
@@ -160,27 +161,64 @@ def _yuv(luma: np.ndarray) -> np.ndarray:
     return np.concatenate([luma, chroma])
 
 
-def render_video(path, camera: VideoCamera, paths, objects: list[MovingObject], K, R, t, duration: float,
-                 rng: np.random.Generator) -> RenderedVideo:
-    """Render one camera watching objects moving along paths[k](world time) -> (m, 3) points."""
-    path = Path(path)
-    times = frame_times(camera, duration, rng)
+@dataclass
+class Sprite:
+    """One object as a camera sees it: positions(camera times, s) -> (m, 2) displayed px (NaN
+    where it is not seen), drawn as a disc of radius px at grey level."""
+
+    positions: Callable[[np.ndarray], np.ndarray]
+    radius: float
+    level: float
+
+
+def projected_sprite(path, obj: MovingObject, camera: VideoCamera, K, R, t) -> Sprite:
+    """A 3D path in world time seen by a posed camera; its radius from the median depth."""
+    def positions(times):
+        return _project(K, R, t, path(camera.start + np.asarray(times)))
+
+    depth = np.median((path(np.linspace(0, 60, 200)) @ R.T + t)[:, 2])
+    radius = max(1.5, 0.5 * obj.size * K[0, 0] / float(depth))
+    return Sprite(positions, radius, 40.0 if obj.kind == "drone" else 120.0)
+
+
+def detections_sprite(track: np.ndarray, first_frame: float, fps: float, radius: float = 4.0,
+                      max_gap: float = 1.5) -> Sprite:
+    """A recorded track (rows [frame, x, y]) replayed: at file time t, frame first_frame + fps * t,
+    interpolated between detections at most max_gap frames apart, unseen elsewhere."""
+    frames, points = track[:, 0], track[:, 1:3]
+
+    def positions(times):
+        f = first_frame + fps * np.asarray(times, dtype=float)
+        after = np.clip(np.searchsorted(frames, f), 1, len(frames) - 1)
+        before = after - 1
+        weight = (f - frames[before]) / (frames[after] - frames[before])
+        out = points[before] + weight[:, None] * (points[after] - points[before])
+        seen = (frames[after] - frames[before] <= max_gap) & (weight >= 0) & (weight <= 1)
+        out[~seen] = np.nan
+        return out
+
+    return Sprite(positions, radius, 40.0)
+
+
+def render_video(path, camera: VideoCamera, sprites: list[Sprite], times: np.ndarray,
+                 rng: np.random.Generator) -> list[np.ndarray]:
+    """Encode the camera's frames at `times` (s) with every sprite drawn, motion-blurred over half
+    a frame period; returns per sprite its true displayed centre per frame (NaN: not seen)."""
     exposure = 0.5 / camera.fps
     offsets = np.linspace(-exposure / 2, exposure / 2, BLUR_SAMPLES)
     k_turns = camera.rotation // 90
     coded = (camera.height, camera.width) if k_turns % 2 else (camera.width, camera.height)
     sky = _Sky(rng, camera.width, camera.height)
-    truth = [np.full((len(times), 2), np.nan) for _ in objects]
-    container, stream = _encoder(path, camera, coded)
+    truth = [np.full((len(times), 2), np.nan) for _ in sprites]
+    container, stream = _encoder(Path(path), camera, coded)
     with container:
         for n, time in enumerate(times):
             image = sky.image(time, rng)
-            for k, (moving, obj) in enumerate(zip(paths, objects)):
-                X = moving(camera.start + time + offsets)
-                depth = (X @ R.T + t)[:, 2]
-                positions = _project(K, R, t, X)
-                radius = max(1.5, 0.5 * obj.size * K[0, 0] / float(np.mean(depth)))
-                _draw(image, positions, radius, 40.0 if obj.kind == "drone" else 120.0)
+            for k, sprite in enumerate(sprites):
+                positions = sprite.positions(time + offsets)
+                if not np.isfinite(positions).all():
+                    continue
+                _draw(image, positions, sprite.radius, sprite.level)
                 centre = positions.mean(axis=0)
                 if (0 <= centre[0] <= camera.width - 1) and (0 <= centre[1] <= camera.height - 1):
                     truth[k][n] = centre
@@ -191,7 +229,18 @@ def render_video(path, camera: VideoCamera, paths, objects: list[MovingObject], 
             frame.time_base = TIME_BASE
             container.mux(stream.encode(frame))
         container.mux(stream.encode(None))
-    return RenderedVideo(path, camera, times, truth, K, R, t)
+    return truth
+
+
+def render_detections(path, camera: VideoCamera, track: np.ndarray, first_frame: int, n_frames: int,
+                      radius: float = 4.0, seed: int | None = None) -> RenderedVideo:
+    """A camera's recorded detections (rows [frame, x, y] at its resolution) replayed as a
+    constant-rate video of n_frames frames from first_frame: the drone as a dark disc wherever it
+    was detected, over the renderer's sky. Frame k of the file is the recording's first_frame + k."""
+    rng = np.random.default_rng(seed)
+    times = np.round(np.arange(n_frames) / camera.fps / float(TIME_BASE)) * float(TIME_BASE)
+    truth = render_video(path, camera, [detections_sprite(track, first_frame, camera.fps, radius)], times, rng)
+    return RenderedVideo(Path(path), camera, times, truth)
 
 
 def _intrinsics(camera: VideoCamera) -> np.ndarray:
@@ -224,8 +273,10 @@ def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, 
         angle = (k - (len(cameras) - 1) / 2) * 1.0 / max(1, len(cameras) - 1) + rng.uniform(-0.1, 0.1)
         centre = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -11.0]) + rng.uniform(-1, 1, 3)
         R, t = _look_at(centre, np.array([0.0, -0.25 * len(objects), 0.0]))
-        videos.append(render_video(folder / f"{camera.name}.mp4", camera, paths, objects, _intrinsics(camera), R, t,
-                                   duration, rng))
+        K, path = _intrinsics(camera), folder / f"{camera.name}.mp4"
+        sprites = [projected_sprite(moving, obj, camera, K, R, t) for moving, obj in zip(paths, objects)]
+        times = frame_times(camera, duration, rng)
+        videos.append(RenderedVideo(path, camera, times, render_video(path, camera, sprites, times, rng), K, R, t))
     return VideoScene(videos, objects)
 
 

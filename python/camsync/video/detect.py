@@ -28,7 +28,7 @@ class DetectorSettings:
     var_threshold: float = 16.0
     min_area: float = 4.0
     max_area: float = 20000.0
-    opening: int = 2
+    opening: int = 0
     join: int = 2
     margin: int = 4
 
