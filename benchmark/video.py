@@ -100,21 +100,25 @@ def throughput(folder: Path, seconds: float) -> None:
 MEMORY_PROBE = """
 import resource, sys
 from camsync.video import track
-track(sys.argv[1], use_cache=False, threads=1)
+if sys.argv[1] != "-":
+    track(sys.argv[1], use_cache=False, threads=1)
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
+
+
+def _peak_mb(path: str) -> float:
+    out = subprocess.run([sys.executable, "-c", MEMORY_PROBE, path], capture_output=True, text=True, check=True)
+    return int(out.stdout.split()[-1]) / 1024
 
 
 def memory(folder: Path, seconds: float) -> None:
     print(f"\nmemory, {HD[0]}x{HD[1]}: peak resident memory of tracking, in a fresh process")
     print(f"{'video':>8} {'frames':>7} {'file MB':>8} {'peak MB':>8}")
+    print(f"{'none':>8} {0:7d} {0:8.1f} {_peak_mb('-'):8.0f}   (camsync imported, nothing tracked)")
     for length in (seconds, 3 * seconds):
         scene = render_scene(folder / f"mem{length:g}", [VideoCamera("hd", *HD, 30.0)], duration=length, seed=8)
         path = scene.videos[0].path
-        out = subprocess.run([sys.executable, "-c", MEMORY_PROBE, str(path)], capture_output=True, text=True,
-                             check=True)
-        peak = int(out.stdout.split()[-1]) / 1024
-        print(f"{length:7g}s {len(scene.videos[0].times):7d} {path.stat().st_size / 1e6:8.1f} {peak:8.0f}")
+        print(f"{length:7g}s {len(scene.videos[0].times):7d} {path.stat().st_size / 1e6:8.1f} {_peak_mb(str(path)):8.0f}")
 
 
 def main() -> None:

@@ -184,7 +184,7 @@ def test_variable_frame_rate_trajectories_synchronize_like_constant_ones():
 def test_not_a_video(tmp_path):
     path = tmp_path / "notes.mp4"
     path.write_text("no video here\n")
-    with pytest.raises(VideoError, match=r"notes.mp4: not a video"):
+    with pytest.raises(VideoError, match=r"notes.mp4: not a readable video"):
         probe(path)
     result = CliRunner().invoke(main, ["sync", str(path), str(path)])
     assert result.exit_code == 1 and result.output.count("\n") == 1 and "notes.mp4" in result.output

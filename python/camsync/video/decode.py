@@ -44,11 +44,13 @@ class VideoInfo:
 
 @dataclass
 class Frame:
-    """One decoded frame: luma as coded (before rotation), its index and time in seconds."""
+    """One decoded frame: luma as coded (before rotation), its index, its time in seconds and the
+    stream's nominal rate."""
 
     index: int
     time: float
     luma: np.ndarray  # (coded height, coded width) uint8
+    fps: float
 
 
 def _open(path):
@@ -58,7 +60,7 @@ def _open(path):
     try:
         container = av.open(str(path))
     except (av.error.FFmpegError, UnicodeDecodeError) as error:
-        raise VideoError(path, f"not a video ({error})") from None
+        raise VideoError(path, f"not a readable video, or a truncated one ({error.strerror or error})") from None
     if not container.streams.video:
         container.close()
         raise VideoError(path, "no video stream")
@@ -126,6 +128,8 @@ def frames(path, start: float | None = None, end: float | None = None, threads: 
         stream.thread_type = "AUTO"
         stream.thread_count = threads
         time_base = float(stream.time_base)
+        rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+        fps = float(rate) if rate else float("nan")
         if start is not None and start > times[0]:
             container.seek(int(start / time_base), stream=stream, backward=True, any_frame=False)
         try:
@@ -138,7 +142,7 @@ def frames(path, start: float | None = None, end: float | None = None, threads: 
                 if end is not None and time >= end:
                     break
                 index = int(np.searchsorted(times, time - 0.5 * time_base))
-                yield Frame(index, time, _luma(frame))
+                yield Frame(index, time, _luma(frame), fps)
         except av.error.FFmpegError as error:
             raise VideoError(path, f"decoding failed ({error})") from None
 
