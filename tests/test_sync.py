@@ -173,8 +173,10 @@ def test_synchronize_rejects_bad_tracks():
     good = make_scene(100, beta=0.0, seed=0).cam1
     with pytest.raises(ValueError, match="frames must increase"):
         camsync.synchronize(good, np.array([[1, 0, 0], [1, 1, 1.0]]))
-    with pytest.raises(ValueError, match="track"):
-        camsync.synchronize(good, [good.tracks[0], good.tracks[0]])
+    with pytest.raises(ValueError, match="cam1 has 1 track"):
+        camsync.synchronize(good, [good.tracks[0], good.tracks[0]], match="given")
+    with pytest.raises(ValueError, match="match must be one of"):
+        camsync.synchronize(good, good, match="by hand")
     with pytest.raises(ValueError, match="empty"):
         camsync.synchronize(good, np.zeros((0, 3)))
 

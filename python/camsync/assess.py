@@ -72,13 +72,28 @@ def degenerate_spreads(cam1, trajectory, inliers, beta, rho, threshold) -> list[
     return [(camera, spread) for camera, spread in spreads if spread < MIN_SPREAD_THRESHOLDS * threshold]
 
 
-def assess(pair, estimation, options) -> Assessment:
+def matching_reasons(matching) -> list[str]:
+    """match="auto": no matched track pair, or a matching that does not clearly beat the best
+    hypothesis of another mapping (the same contrast and significance as the search's runner-up)."""
+    if matching is None:
+        return []
+    if not matching.matches:
+        return ["no track of camera 1 matches a track of camera 2"]
+    if matching.contrast < MIN_RUNNER_UP_CONTRAST:
+        return [f"no clear matching: its inliers only {matching.contrast:.2f}x those of another mapping's"]
+    if not significant(matching.support, matching.runner_up):
+        return [f"no clear matching: {matching.support:.0f} inliers against {matching.runner_up:.0f} of another "
+                f"mapping's are within the noise"]
+    return []
+
+
+def assess(pair, estimation, options, matching=None) -> Assessment:
     """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
-    reasons (estimation.reasons)."""
+    reasons (estimation.reasons) and the matching's (match="auto")."""
     cam1, trajectory = pair.cam1, pair.trajectory
     beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
     speed = median_speed(cam1, trajectory, beta, rho)
-    reasons = list(estimation.reasons)
+    reasons = matching_reasons(matching) + list(estimation.reasons)
     if estimation.supports is not None:
         best, runner_up = estimation.supports
         if estimation.runner_up_contrast < MIN_RUNNER_UP_CONTRAST:

@@ -10,6 +10,7 @@ import numpy as np
 from .assess import Assessment
 from .clock import Clock
 from .iterative import TraceStep
+from .matching import Matching
 from .options import SyncOptions
 from .prepare import PreparedPair
 from .search import Candidate, SearchResult
@@ -48,6 +49,7 @@ class SyncResult:
     runner_up_contrast: float = float("nan")  # method="auto"
     search: SearchResult | None = None  # method="auto"
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk
+    matching: Matching | None = None  # match="auto": which tracks of both cameras see the same object
 
     @property
     def method(self) -> str:
@@ -171,6 +173,7 @@ class SyncResult:
             "seed": self.seed,
             "version": self.version,
             "options": self.options.to_dict(),
+            "matching": None if self.matching is None else self.matching.to_dict(),
         }
 
     def summary(self) -> str:
@@ -185,9 +188,15 @@ class SyncResult:
             f"rho     {self.rho:.6f}{rho_std}",
             f"model   {self.model}, inliers {self.n_inliers}/{self.n_correspondences} ({100 * self.inlier_ratio:.1f} %)",
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
+            *([] if self.matching is None else [self._matching_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]
         return "\n".join(lines)
+
+    def _matching_line(self) -> str:
+        m = self.matching
+        return (f"matches {len(m.matches)} track pairs, unmatched {len(m.unmatched1)} of camera 1 and "
+                f"{len(m.unmatched2)} of camera 2 ({m.hypotheses} hypotheses, contrast {m.contrast:.1f}x)")
 
     def __repr__(self) -> str:
         std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"

@@ -12,6 +12,7 @@ from .assess import assess
 from .camera import Camera
 from .clock import on_clock, pair_clocks
 from .iterative import Walk
+from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
 from .options import sync_options
 from .prepare import prepare
 from .result import SyncResult
@@ -26,13 +27,14 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
                 p_min: int = 0, p_max: int = 6, k_max: int = 50, threshold: float | None = None,
                 seed: int | None = None, fps1: float | None = None, fps2: float | None = None,
                 variant: str | None = None, solver: str | None = None, interpolation: str = "linear",
-                max_gap: float = 2.0, error: str | None = None, refine: bool = True, progress=None) -> SyncResult:
+                max_gap: float = 2.0, error: str | None = None, refine: bool = True, match: str | None = None,
+                progress=None) -> SyncResult:
     """Time shift, time scale and the model F or H between two cameras from their tracks.
 
     Parameters
     ----------
     cam1, cam2 : camsync.Tracks, (n, 3) array of rows [frame, x, y], or a list of such arrays
-        Track k of both cameras sees the same point. Camera 1's frame i is camera 2's frame
+        With match="given", track k of both cameras sees the same point. Camera 1's frame i is camera 2's frame
         j = rho * i + beta. When both Tracks carry times (camsync.video.track gives them), the
         pair is synchronized in time, on clock frames (camsync.clock): the result's
         offset_seconds and rate relate the clocks, t2 = rate * t1 + offset_seconds, exactly for a
@@ -63,6 +65,11 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     interpolation, max_gap, error
         Camera 2's interpolation ("linear" or "cubic") within runs whose gaps are at most max_gap
         frames; the error function ("sampson" or "symmetric_epipolar" for F, "transfer" for H).
+    match : "given", "auto" or None
+        "given": track k of camera 1 sees the same point as track k of camera 2. "auto": which
+        tracks see the same object is found from geometry and time (camsync.matching), with the
+        mapping; result.matching lists the matches and the unmatched tracks. None: "auto" for
+        different numbers of tracks and for tracks with times (videos), else "given".
     progress : callable, optional
         Called as progress(done, total) while the search or the walk runs.
 
@@ -80,7 +87,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     """
     from . import __version__
 
-    cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     clocks = pair_clocks(cam1, cam2, fps1 if fps1 is not None else getattr(camera1, "fps", None),
                          fps2 if fps2 is not None else getattr(camera2, "fps", None))
     if clocks is not None:
@@ -90,15 +97,49 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
                            p_min=p_min, p_max=p_max, k_max=k_max, threshold=threshold, seed=seed, fps1=fps1,
                            fps2=fps2, variant=variant, solver=solver, interpolation=interpolation, max_gap=max_gap,
                            error=error, refine=refine)
-    pair = prepare(cam1, cam2, options, camera1, camera2)
-    strategy = STRATEGIES[options.method](pair, options)
-    estimation, details = strategy.estimate(progress)
-    if options.refine:
-        estimation = strategy.refine(estimation)
-    assessment = assess(pair, estimation, options)
-    return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
-                      matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment, options=options,
-                      pair=pair, version=__version__, clocks=clocks, beta_std=estimation.beta_std, rho_std=estimation.rho_std,
-                      runner_up_contrast=estimation.runner_up_contrast,
-                      search=details if options.method == "auto" else None,
-                      trace=details.trace if options.method == "iterative" else [])
+    run = _Run(options, camera1, camera2, clocks, progress)
+    if resolve_match(match, cam1, cam2) == "given" or len(cam1) == len(cam2) == 1:
+        return run(*Tracks.coerce_pair(cam1, cam2))
+    return _matched(run, cam1, cam2)
+
+
+def _matched(run: "_Run", cam1: Tracks, cam2: Tracks) -> SyncResult:
+    """match="auto": the matching of the best hypothesis, the pipeline on its track pairs, and once
+    more where the refined estimate matches other pairs."""
+    seen1, seen2 = (c.undistort(t) if c is not None else t for c, t in ((run.camera1, cam1), (run.camera2, cam2)))
+    matching, pairs = match_tracks(seen1, seen2, run.options)
+    result = run(*matched_tracks(cam1, cam2, pairs or candidate_pairs(cam1, cam2, 1)), matching)
+    if not pairs or result.matrix is None:
+        return result
+    rematched, new_pairs = rematch(seen1, seen2, matching, result, run.options)
+    if new_pairs and set(new_pairs) != set(pairs):
+        result = run(*matched_tracks(cam1, cam2, new_pairs), rematched)
+        rematched = rematch(seen1, seen2, matching, result, run.options)[0]
+    result.matching = rematched
+    return result
+
+
+class _Run:
+    """The stages for matched tracks: prepare, estimate, refine, assess, SyncResult."""
+
+    def __init__(self, options, camera1, camera2, clocks, progress):
+        self.options, self.camera1, self.camera2 = options, camera1, camera2
+        self.clocks, self.progress = clocks, progress
+
+    def __call__(self, cam1: Tracks, cam2: Tracks, matching: Matching | None = None) -> SyncResult:
+        from . import __version__
+
+        options = self.options
+        pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
+        strategy = STRATEGIES[options.method](pair, options)
+        estimation, details = strategy.estimate(self.progress)
+        if options.refine:
+            estimation = strategy.refine(estimation)
+        assessment = assess(pair, estimation, options, matching)
+        return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
+                          matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
+                          options=options, pair=pair, version=__version__, clocks=self.clocks,
+                          beta_std=estimation.beta_std, rho_std=estimation.rho_std,
+                          runner_up_contrast=estimation.runner_up_contrast,
+                          search=details if options.method == "auto" else None,
+                          trace=details.trace if options.method == "iterative" else [], matching=matching)

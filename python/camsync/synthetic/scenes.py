@@ -84,22 +84,10 @@ def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = N
         raise ValueError(f"model must be 'F' or 'H', got {model!r}")
     rng = np.random.default_rng(seed)
     beta = float(rng.uniform(-max_shift, max_shift)) if beta is None else float(beta)
-    K = np.array([[1000.0, 0, 500], [0, 1000.0, 500], [0, 0, 1]])
-    # Camera 1 at 10 m looking at the origin; camera 2 ~30-50 degrees around it.
-    R1, t1 = _look_at(np.array([0.0, 0.0, -10.0]), np.zeros(3))
-    angle = rng.uniform(0.5, 0.9) * rng.choice([-1, 1])
-    center2 = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -10.0]) + rng.uniform(-1, 1, 3)
-    R2, t2 = _look_at(center2, rng.uniform(-0.3, 0.3, 3))
+    K, (R1, t1), (R2, t2) = _camera_pair(rng)
     curve = _smooth_curve(rng)
-    if model == "H":
-        normal = np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.3, 0.3, 3)
-        normal /= np.linalg.norm(normal)
-
-        def path(t):
-            X = curve(t)
-            return X - np.outer(X @ normal, normal)  # projected onto the plane normal . X = 0
-    else:
-        path = curve
+    normal = _plane_normal(rng) if model == "H" else None
+    path = _on_plane(curve, normal)
 
     def project(R, t, X):
         return _project(K, R, t, X)
@@ -113,21 +101,50 @@ def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = N
     for x in (x1, x2):
         _corrupt(rng, x, noise, outlier_ratio)
 
+    R, t, matrix = _true_model(K, (R1, t1), (R2, t2), normal)
+    cam1 = Tracks(np.column_stack([frames1, x1]), "cam1")
+    cam2 = Tracks(np.column_stack([frames2, x2]), "cam2")
+    return Scene(cam1, cam2, model, matrix, beta, rho, K, R, t)
+
+
+def _camera_pair(rng):
+    """K and the poses (R, t) of camera 1 at 10 m looking at the origin and of camera 2 about
+    30-50 degrees around it."""
+    K = np.array([[1000.0, 0, 500], [0, 1000.0, 500], [0, 0, 1]])
+    R1, t1 = _look_at(np.array([0.0, 0.0, -10.0]), np.zeros(3))
+    angle = rng.uniform(0.5, 0.9) * rng.choice([-1, 1])
+    center2 = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -10.0]) + rng.uniform(-1, 1, 3)
+    R2, t2 = _look_at(center2, rng.uniform(-0.3, 0.3, 3))
+    return K, (R1, t1), (R2, t2)
+
+
+def _plane_normal(rng) -> np.ndarray:
+    normal = np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.3, 0.3, 3)
+    return normal / np.linalg.norm(normal)
+
+
+def _on_plane(curve, normal):
+    """The curve, or (normal given) its projection onto the plane normal . X = 0."""
+    if normal is None:
+        return curve
+    return lambda t: curve(t) - np.outer(curve(t) @ normal, normal)
+
+
+def _true_model(K, pose1, pose2, normal):
+    """(R, t) of camera 2 relative to camera 1 and the unit-norm F, or H of the plane
+    normal . X = 0 when a normal is given (camera 1 -> camera 2)."""
+    (R1, t1), (R2, t2) = pose1, pose2
     R = R2 @ R1.T
     t = t2 - R @ t1
-    if model == "H":
+    if normal is not None:
         # Plane normal . X = 0 in world coordinates is n1 . X1 = d1 in camera 1's.
         n1 = R1 @ normal
-        d1 = n1 @ t1
-        matrix = K @ (R + np.outer(t, n1) / d1) @ np.linalg.inv(K)
+        matrix = K @ (R + np.outer(t, n1) / (n1 @ t1)) @ np.linalg.inv(K)
     else:
         tx = np.array([[0, -t[2], t[1]], [t[2], 0, -t[0]], [-t[1], t[0], 0]])
         Ki = np.linalg.inv(K)
         matrix = Ki.T @ tx @ R @ Ki
-    matrix = matrix / np.linalg.norm(matrix)
-    cam1 = Tracks(np.column_stack([frames1, x1]), "cam1")
-    cam2 = Tracks(np.column_stack([frames2, x2]), "cam2")
-    return Scene(cam1, cam2, model, matrix, beta, rho, K, R, t)
+    return R, t, matrix / np.linalg.norm(matrix)
 
 
 @dataclass
@@ -170,3 +187,90 @@ def make_network(n_cameras: int = 4, n_frames: int = 1000, *, fps=None, max_shif
         _corrupt(rng, x, noise, outlier_ratio)
         cams.append(Tracks(np.column_stack([frames, x]), f"cam{k}"))
     return NetworkScene(cams, rho, beta, fps)
+
+
+@dataclass
+class MultiScene:
+    """Several objects seen by two cameras as unmatched tracks: objects1[k] (objects2[k]) is the
+    object that track k of camera 1 (2) sees, -1 for a clutter track."""
+
+    cam1: Tracks
+    cam2: Tracks
+    objects1: np.ndarray
+    objects2: np.ndarray
+    model: str
+    matrix: np.ndarray
+    beta: float
+    rho: float
+
+    @property
+    def covisible(self) -> set[int]:
+        return set(self.objects1[self.objects1 >= 0]) & set(self.objects2[self.objects2 >= 0])
+
+
+def _fragments(rng, frames: np.ndarray, mean_length: float) -> list[np.ndarray]:
+    """Index arrays of the pieces of a run of frames, cut at random with gaps of 3-30 frames."""
+    pieces, start = [], 0
+    while start < len(frames):
+        length = int(rng.exponential(mean_length)) + 20
+        pieces.append(np.arange(start, min(start + length, len(frames))))
+        start += length + int(rng.integers(3, 31))
+    return pieces
+
+
+def _clutter(rng, n_frames: int, length: int, speed: float) -> np.ndarray:
+    """A random-walk track of `length` samples (rows [frame, x, y]) inside the 1000 px image."""
+    first = int(rng.integers(0, max(1, n_frames - length)))
+    steps = np.cumsum(rng.normal(0, 0.3 * speed, (length, 2)), axis=0) + rng.normal(0, speed, 2)
+    points = np.clip(rng.uniform(200, 800, 2) + np.cumsum(steps, axis=0) * 0.2, 0, 999)
+    return np.column_stack([np.arange(first, first + length, dtype=float), points])
+
+
+def make_multi_scene(n_frames: int = 2000, n_objects: int = 8, *, model: str = "F", beta: float | None = None,
+                     rho: float = 1.0, visible: float = 0.7, noise: float = 0.5, fragment_length: float = 300.0,
+                     n_clutter: int = 5, speed: float = 6.0, max_shift: float | None = None,
+                     seed: int | None = None) -> MultiScene:
+    """Two 1000x1000 px cameras (as make_scene) watching n_objects moving along their own smooth 3D
+    curves (model "H": all on one plane), each for a random part of the recording. Each camera
+    sees each object with probability `visible`; its tracks are cut into fragments, joined by
+    n_clutter random-walk tracks, and shuffled. beta defaults to a draw within max_shift (default:
+    a third of the recording)."""
+    if model not in ("F", "H"):
+        raise ValueError(f"model must be 'F' or 'H', got {model!r}")
+    rng = np.random.default_rng(seed)
+    max_shift = n_frames / 3 if max_shift is None else max_shift
+    beta = float(rng.uniform(-max_shift, max_shift)) if beta is None else float(beta)
+    K, pose1, pose2 = _camera_pair(rng)
+    normal = _plane_normal(rng) if model == "H" else None
+    tracks = {1: [], 2: []}
+    objects = {1: [], 2: []}
+    for obj in range(n_objects):
+        curve = _smooth_curve(rng)
+        centre = rng.uniform(-2.5, 2.5, 3) * np.array([1.0, 1.0, 0.5])
+        path = _on_plane(lambda time, curve=curve, centre=centre: 0.6 * curve(time) + centre, normal)
+        dt = _curve_step(lambda X: _project(K, *pose1, X), path, speed)
+        life = np.sort(rng.uniform(-0.2, 1.2, 2) * n_frames)
+        for camera, (Rc, tc) in ((1, pose1), (2, pose2)):
+            if rng.random() > visible:
+                continue
+            frames = np.arange(n_frames, dtype=float)
+            own = frames if camera == 1 else (frames - beta) / rho  # camera-1 time of each frame
+            frames = frames[(own >= life[0]) & (own <= life[1])]
+            own = frames if camera == 1 else (frames - beta) / rho
+            x = _project(K, Rc, tc, path(own * dt))
+            inside = (x >= 0).all(axis=1) & (x < 1000).all(axis=1)
+            frames, x = frames[inside], x[inside] + noise * rng.standard_normal((int(inside.sum()), 2))
+            for piece in _fragments(rng, frames, fragment_length):
+                if len(piece) >= 20:
+                    tracks[camera].append(np.column_stack([frames[piece], x[piece]]))
+                    objects[camera].append(obj)
+    for camera in (1, 2):
+        for _ in range(n_clutter):
+            tracks[camera].append(_clutter(rng, n_frames, int(rng.integers(100, 400)), speed))
+            objects[camera].append(-1)
+    out = []
+    for camera in (1, 2):
+        order = rng.permutation(len(tracks[camera]))
+        out.append((Tracks([tracks[camera][k] for k in order], f"cam{camera}"), np.array(objects[camera])[order]))
+    matrix = _true_model(K, pose1, pose2, normal)[2]
+    return MultiScene(out[0][0], out[1][0], out[0][1], out[1][1], model, matrix, beta, rho)

@@ -1,0 +1,233 @@
+"""Tracks not matched across cameras: which track of camera 1 sees the same object as which track
+of camera 2, found from geometry and time alone, jointly with the mapping.
+
+Hypotheses (beta, rho, F or H) come from the global search on pairs of the longest tracks of
+each camera. Each hypothesis is scored over every track pair at once (inliers of the fixed model
+with camera 2 at rho * i + beta); the matching is then an optimal assignment on those inlier
+counts, with fragments of one object added where they do not overlap in time, and matches that a
+rival fits about as well left out. The hypothesis whose matching has the most inliers wins; its
+evidence over the best hypothesis of another mapping is the matching's contrast, which the
+reliability rules require (camsync.assess).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .models import errors
+from .tracks import Tracks, Trajectory
+
+CANDIDATES = 5  # the longest tracks per camera whose pairs seed hypotheses
+MIN_MATCH_INLIERS = 15  # inliers a track pair needs to match
+MIN_MATCH_RATIO = 0.5  # of the pair's overlap
+AMBIGUITY = 0.8  # a rival track with this share of a match's inliers, overlapping in time, voids the match
+RIVAL_FRAMES = 2.0  # hypotheses whose mappings differ by more than this at the middle (camera-2 frames) are rivals
+MATCHES = ("given", "auto")
+
+
+@dataclass(frozen=True)
+class TrackMatch:
+    """Track track1 of camera 1 and track track2 of camera 2 see the same object: camera-1
+    samples with camera 2's trajectory at the mapping (overlap) and the inliers among them."""
+
+    track1: int
+    track2: int
+    overlap: int
+    inliers: int
+
+
+@dataclass
+class Matching:
+    """The matches, the tracks left unmatched, and the evidence: the matching's inliers at its
+    hypothesis (support) against those of the best hypothesis with another mapping (runner_up)."""
+
+    matches: list[TrackMatch]
+    unmatched1: list[int]
+    unmatched2: list[int]
+    support: float
+    runner_up: float
+    hypotheses: int
+    beta: float = float("nan")  # the winning hypothesis
+    rho: float = float("nan")
+    candidates: list[tuple[int, int]] = field(default_factory=list)
+
+    @property
+    def contrast(self) -> float:
+        return self.support / max(self.runner_up, 1.0)
+
+    def to_dict(self) -> dict:
+        return {"matches": [dict(track1=m.track1, track2=m.track2, overlap=m.overlap, inliers=m.inliers)
+                            for m in self.matches],
+                "unmatched1": list(self.unmatched1), "unmatched2": list(self.unmatched2),
+                "support": self.support, "runner_up": self.runner_up, "hypotheses": self.hypotheses}
+
+
+@dataclass(frozen=True)
+class Hypothesis:
+    beta: float
+    rho: float
+    matrix: np.ndarray
+
+
+def resolve_match(match: str | None, cam1: Tracks, cam2: Tracks) -> str:
+    """match as given, or for None: "auto" for timed tracks (videos) and for different numbers of
+    tracks, else "given"."""
+    if match is None:
+        return "auto" if len(cam1) != len(cam2) or (cam1.timed and cam2.timed) else "given"
+    if match not in MATCHES:
+        raise ValueError(f"match must be one of {MATCHES} or None, got {match!r}")
+    return match
+
+
+def _span(track: np.ndarray) -> tuple[float, float]:
+    return float(track[0, 0]), float(track[-1, 0])
+
+
+def _overlap_in_time(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    return a[0] <= b[1] and b[0] <= a[1]
+
+
+def support_matrix(cam1: Tracks, cam2: Tracks, hypothesis: Hypothesis, threshold: float, error: str,
+                   max_gap: float) -> tuple[np.ndarray, np.ndarray]:
+    """(inliers, overlap), each (n1, n2): per track pair, camera-1 samples with camera 2's
+    trajectory at rho * i + beta and the inliers of the fixed model among them."""
+    inliers = np.zeros((len(cam1), len(cam2)), int)
+    overlap = np.zeros((len(cam1), len(cam2)), int)
+    spans2 = [_span(t) for t in cam2]
+    for b, track2 in enumerate(cam2):
+        trajectory = Trajectory(track2, "linear", max_gap)
+        for a, track1 in enumerate(cam1):
+            first, last = (hypothesis.rho * f + hypothesis.beta for f in _span(track1))
+            if not _overlap_in_time((first, last), spans2[b]):
+                continue
+            points, valid = trajectory(hypothesis.rho * track1[:, 0] + hypothesis.beta)
+            if not valid.any():
+                continue
+            e = errors(hypothesis.matrix, track1[valid, 1:3], points[valid], error)
+            inliers[a, b], overlap[a, b] = int((e < threshold).sum()), int(valid.sum())
+    return inliers, overlap
+
+
+def assign(inliers: np.ndarray, overlap: np.ndarray, cam1: Tracks, cam2: Tracks) -> list[tuple[int, int]]:
+    """Track pairs (a, b) that match: an optimal one-to-one assignment on inlier counts, then the
+    further fragments, best first, where no partner of a (of b) overlaps b (a) in time; without the
+    matches a rival fits about as well."""
+    good = (inliers >= MIN_MATCH_INLIERS) & (inliers >= MIN_MATCH_RATIO * overlap)
+    score = np.where(good, inliers, 0)
+    rows, cols = linear_sum_assignment(-score)
+    chosen = [(a, b) for a, b in zip(rows, cols) if good[a, b]]
+    spans1, spans2 = [_span(t) for t in cam1], [_span(t) for t in cam2]
+    for a, b in sorted(zip(*np.nonzero(good)), key=lambda ab: -score[ab]):
+        if (a, b) in chosen:
+            continue
+        if all(not _overlap_in_time(spans2[b], spans2[b2]) for a2, b2 in chosen if a2 == a) and \
+                all(not _overlap_in_time(spans1[a], spans1[a2]) for a2, b2 in chosen if b2 == b):
+            chosen.append((int(a), int(b)))
+    return [(a, b) for a, b in chosen if not _rivalled(a, b, inliers, spans1, spans2)]
+
+
+def _rivalled(a: int, b: int, inliers: np.ndarray, spans1, spans2) -> bool:
+    """Another track of camera 2 (of camera 1) overlapping b (a) in time that a (b) fits nearly as well."""
+    bar = AMBIGUITY * inliers[a, b]
+    rival2 = any(inliers[a, c] >= bar and _overlap_in_time(spans2[b], spans2[c])
+                 for c in range(inliers.shape[1]) if c != b)
+    rival1 = any(inliers[c, b] >= bar and _overlap_in_time(spans1[a], spans1[c])
+                 for c in range(inliers.shape[0]) if c != a)
+    return rival1 or rival2
+
+
+def candidate_pairs(cam1: Tracks, cam2: Tracks, count: int = CANDIDATES) -> list[tuple[int, int]]:
+    """Pairs of the `count` longest tracks of each camera, longest first."""
+    longest1 = np.argsort([-len(t) for t in cam1], kind="stable")[:count]
+    longest2 = np.argsort([-len(t) for t in cam2], kind="stable")[:count]
+    pairs = [(int(a), int(b)) for a in longest1 for b in longest2]
+    return sorted(pairs, key=lambda ab: -min(len(cam1.tracks[ab[0]]), len(cam2.tracks[ab[1]])))
+
+
+def matched_tracks(cam1: Tracks, cam2: Tracks, pairs: list[tuple[int, int]]) -> tuple[Tracks, Tracks]:
+    """Track k of both: the k-th matched pair (a track of one camera may appear in several)."""
+    def pick(tracks: Tracks, ks):
+        times = None if tracks.times is None else [tracks.times[k] for k in ks]
+        return Tracks([tracks.tracks[k] for k in ks], tracks.name, times, tracks.fps)
+
+    return pick(cam1, [a for a, _ in pairs]), pick(cam2, [b for _, b in pairs])
+
+
+def evaluate(cam1: Tracks, cam2: Tracks, hypothesis: Hypothesis, threshold: float, error: str,
+             max_gap: float) -> tuple[list[tuple[int, int]], float, np.ndarray, np.ndarray]:
+    """A hypothesis's matching, its support (inliers summed over the matches) and the counts."""
+    inliers, overlap = support_matrix(cam1, cam2, hypothesis, threshold, error, max_gap)
+    pairs = assign(inliers, overlap, cam1, cam2)
+    return pairs, float(sum(inliers[a, b] for a, b in pairs)), inliers, overlap
+
+
+def rival_support(hypotheses: list[Hypothesis], supports: list[float], best: int, frames: np.ndarray) -> float:
+    """The largest support of a hypothesis whose mapping differs from the best's by more than
+    RIVAL_FRAMES at the median of the given camera-1 frames (0 when there is none). Not at their
+    ends: a hypothesis from a short track pair has a less certain rate, and is no rival for it."""
+    winner, middle = hypotheses[best], float(np.median(frames))
+    rivals = [s for h, s in zip(hypotheses, supports)
+              if abs((h.rho - winner.rho) * middle + h.beta - winner.beta) > RIVAL_FRAMES]
+    return max(rivals, default=0.0)
+
+
+def build_matching(cam1: Tracks, cam2: Tracks, pairs, inliers, overlap, support: float, runner_up: float,
+                   hypotheses: int, hypothesis: Hypothesis | None) -> Matching:
+    matches = [TrackMatch(a, b, int(overlap[a, b]), int(inliers[a, b])) for a, b in pairs]
+    return Matching(matches, sorted(set(range(len(cam1))) - {a for a, _ in pairs}),
+                    sorted(set(range(len(cam2))) - {b for _, b in pairs}), support, runner_up, hypotheses,
+                    beta=np.nan if hypothesis is None else hypothesis.beta,
+                    rho=np.nan if hypothesis is None else hypothesis.rho)
+
+
+def _single(tracks: Tracks, k: int) -> Tracks:
+    return Tracks(tracks.tracks[k], f"{tracks.name} track {k}")
+
+
+def hypotheses_from(cam1: Tracks, cam2: Tracks, options) -> list[Hypothesis]:
+    """One hypothesis per candidate pair where the global search on that pair alone found a model."""
+    from dataclasses import replace
+
+    from .options import SearchOptions
+    from .prepare import prepare
+    from .search import GlobalSearch
+    from .timescale import common_ratios
+
+    rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
+    search_options = replace(options, method="auto", walk=None, search=SearchOptions(rhos))
+    found = []
+    for k, (a, b) in enumerate(candidate_pairs(cam1, cam2)):
+        pair = prepare(_single(cam1, a), _single(cam2, b), replace(search_options, seed=options.seed + k))
+        estimation, _ = GlobalSearch(pair, search_options).estimate()
+        if estimation.matrix is not None:
+            found.append(Hypothesis(estimation.beta, estimation.rho, estimation.matrix))
+    return found
+
+
+def match_tracks(cam1: Tracks, cam2: Tracks, options) -> tuple[Matching, list[tuple[int, int]]]:
+    """The matching of the best hypothesis and its track pairs (cam1, cam2: as the model sees
+    them, undistorted)."""
+    hypotheses = hypotheses_from(cam1, cam2, options)
+    evaluated = [evaluate(cam1, cam2, h, options.threshold, options.error, options.max_gap) for h in hypotheses]
+    if not evaluated:
+        empty = np.zeros((len(cam1), len(cam2)), int)
+        return build_matching(cam1, cam2, [], empty, empty, 0.0, 0.0, 0, None), []
+    supports = [support for _, support, _, _ in evaluated]
+    best = int(np.argmax(supports))
+    pairs, support, inliers, overlap = evaluated[best]
+    frames = np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
+    runner_up = rival_support(hypotheses, supports, best, frames)
+    return build_matching(cam1, cam2, pairs, inliers, overlap, support, runner_up, len(hypotheses),
+                          hypotheses[best]), pairs
+
+
+def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation, options) -> tuple[Matching, list[tuple[int, int]]]:
+    """The matching at a refined estimate, keeping the hypotheses' runner-up."""
+    hypothesis = Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
+    pairs, support, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error,
+                                                options.max_gap)
+    return build_matching(cam1, cam2, pairs, inliers, overlap, support, previous.runner_up, previous.hypotheses,
+                          hypothesis), pairs
