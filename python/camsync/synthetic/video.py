@@ -281,12 +281,13 @@ def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, 
 
 
 def render_pair(folder, *, seed: int | None = None, duration: float = 10.0, size=(640, 360), fps=(30.0, 25.0),
-                offset: float | None = None, variable: bool = False) -> VideoScene:
-    """Two cameras of `size` at frame rates `fps` watching one drone; camera 2 starts `offset`
-    seconds before camera 1 (default: a draw in [-1.5, 1.5] s); variable: camera 2 is phone-like."""
+                offset: float | None = None, variable: bool = False, speed: float = 2.5) -> VideoScene:
+    """Two cameras of `size` at frame rates `fps` watching one drone flying at `speed` m/s;
+    camera 2 starts `offset` seconds before camera 1 (default: a draw in [-1.5, 1.5] s);
+    variable: camera 2 is phone-like."""
     rng = np.random.default_rng(seed)
     offset = float(rng.uniform(-1.5, 1.5)) if offset is None else float(offset)
     width, height = size
     cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0)),
                VideoCamera("cam2", width, height, fps[1], start=max(-offset, 0.0), variable=variable)]
-    return render_scene(folder, cameras, duration=duration, seed=int(rng.integers(2**31)))
+    return render_scene(folder, cameras, duration=duration, speed=speed, seed=int(rng.integers(2**31)))
