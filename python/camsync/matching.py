@@ -12,15 +12,23 @@ reliability rules require (camsync.assess).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from .assess import MIN_RUNNER_UP_CONTRAST, significant
 from .models import errors
 from .tracks import Tracks, Trajectory
 
-CANDIDATES = 5  # the longest tracks per camera whose pairs seed hypotheses
+# The longest tracks per camera whose pairs seed hypotheses: first the pairs of the 4 longest,
+# then, while the matching is not clear, the further pairs of the 7 longest.
+CANDIDATES = (4, 7)
+# Each hypothesis's search is a lighter one than a synchronization's: round 1 on the whole overlap
+# only, round 2 on its best 3 candidates (a synchronization: two windows, 12). A hypothesis only
+# needs to be right often enough among the pairs, and the pipeline on the matched tracks refines it.
+HYPOTHESIS_SHORTLIST = 3
+HYPOTHESIS_WINDOWS = (1.0,)
 MIN_MATCH_INLIERS = 15  # inliers a track pair needs to match
 MIN_MATCH_RATIO = 0.5  # of the pair's overlap
 AMBIGUITY = 0.8  # a rival track with this share of a match's inliers, overlapping in time, voids the match
@@ -139,7 +147,7 @@ def _rivalled(a: int, b: int, inliers: np.ndarray, spans1, spans2) -> bool:
     return rival1 or rival2
 
 
-def candidate_pairs(cam1: Tracks, cam2: Tracks, count: int = CANDIDATES) -> list[tuple[int, int]]:
+def candidate_pairs(cam1: Tracks, cam2: Tracks, count: int) -> list[tuple[int, int]]:
     """Pairs of the `count` longest tracks of each camera, longest first."""
     longest1 = np.argsort([-len(t) for t in cam1], kind="stable")[:count]
     longest2 = np.argsort([-len(t) for t in cam2], kind="stable")[:count]
@@ -187,39 +195,63 @@ def _single(tracks: Tracks, k: int) -> Tracks:
     return Tracks(tracks.tracks[k], f"{tracks.name} track {k}")
 
 
-def hypotheses_from(cam1: Tracks, cam2: Tracks, options) -> list[Hypothesis]:
-    """One hypothesis per candidate pair where the global search on that pair alone found a model."""
-    from dataclasses import replace
+class HypothesisSearch:
+    """The light global search on one track pair of each camera, for a hypothesis."""
 
-    from .options import SearchOptions
-    from .prepare import prepare
-    from .search import GlobalSearch
-    from .timescale import common_ratios
+    def __init__(self, options):
+        from .options import SearchOptions
+        from .timescale import common_ratios
 
-    rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
-    search_options = replace(options, method="auto", walk=None, search=SearchOptions(rhos))
-    found = []
-    for k, (a, b) in enumerate(candidate_pairs(cam1, cam2)):
-        pair = prepare(_single(cam1, a), _single(cam2, b), replace(search_options, seed=options.seed + k))
-        estimation, _ = GlobalSearch(pair, search_options).estimate()
-        if estimation.matrix is not None:
-            found.append(Hypothesis(estimation.beta, estimation.rho, estimation.matrix))
-    return found
+        rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
+        light = SearchOptions(rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS)
+        self.options = replace(options, method="auto", walk=None, search=light)
+
+    def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:
+        from .prepare import prepare
+        from .search import GlobalSearch
+
+        options = replace(self.options, seed=self.options.seed + k)
+        estimation, _ = GlobalSearch(prepare(_single(cam1, a), _single(cam2, b), options), options).estimate()
+        return None if estimation.matrix is None else Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
+
+
+def candidate_batches(cam1: Tracks, cam2: Tracks) -> list[list[tuple[int, int]]]:
+    """The pairs of the CANDIDATES[0] longest tracks of each camera, then the further pairs of the
+    CANDIDATES[1] longest."""
+    first = candidate_pairs(cam1, cam2, CANDIDATES[0])
+    return [first, [p for p in candidate_pairs(cam1, cam2, CANDIDATES[1]) if p not in first]]
+
+
+def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float]:
+    """The hypothesis with the most support and the support of its best rival."""
+    supports = [support for _, support, _, _ in evaluated]
+    best = int(np.argmax(supports))
+    pairs = evaluated[best][0]
+    frames = np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
+    return best, rival_support(hypotheses, supports, best, frames)
 
 
 def match_tracks(cam1: Tracks, cam2: Tracks, options) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching of the best hypothesis and its track pairs (cam1, cam2: as the model sees
-    them, undistorted)."""
-    hypotheses = hypotheses_from(cam1, cam2, options)
-    evaluated = [evaluate(cam1, cam2, h, options.threshold, options.error, options.max_gap) for h in hypotheses]
+    them, undistorted). The second batch of candidate pairs is searched only when the first gives
+    no clear matching."""
+    search = HypothesisSearch(options)
+    hypotheses, evaluated = [], []
+    for batch in candidate_batches(cam1, cam2):
+        for a, b in batch:
+            hypothesis = search(cam1, cam2, a, b, len(hypotheses))
+            if hypothesis is not None:
+                hypotheses.append(hypothesis)
+                evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
+        if evaluated:
+            best, runner_up = _best(hypotheses, evaluated, cam1)
+            support = evaluated[best][1]
+            if support >= MIN_RUNNER_UP_CONTRAST * max(runner_up, 1.0) and significant(support, runner_up):
+                break
     if not evaluated:
         empty = np.zeros((len(cam1), len(cam2)), int)
         return build_matching(cam1, cam2, [], empty, empty, 0.0, 0.0, 0, None), []
-    supports = [support for _, support, _, _ in evaluated]
-    best = int(np.argmax(supports))
     pairs, support, inliers, overlap = evaluated[best]
-    frames = np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
-    runner_up = rival_support(hypotheses, supports, best, frames)
     return build_matching(cam1, cam2, pairs, inliers, overlap, support, runner_up, len(hypotheses),
                           hypotheses[best]), pairs
 

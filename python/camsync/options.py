@@ -44,9 +44,13 @@ class WalkOptions:
 
 @dataclass(frozen=True)
 class SearchOptions:
-    """method="auto": the time scales searched (the nominal one, or every common ratio)."""
+    """method="auto": the time scales searched (the nominal one, or every common ratio), how many
+    of round 1's best candidates round 2 confirms (None: camsync.search.ROUND2_CANDIDATES) and the
+    shares of the overlap round 1 fits each candidate on (None: camsync.search.ROUND1_WINDOWS)."""
 
     rhos: tuple[float, ...]
+    shortlist: int | None = None
+    windows: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -186,11 +186,11 @@ class GlobalSearch:
         total = sum(len(g) for _, g in grids)
         for rho, grid in grids:
             for beta0 in grid:
-                whole, central = self._candidates(thinned, float(beta0), rho, d, seed + drawn, ROUND1, stride=stride,
-                                                  windows=ROUND1_WINDOWS)
+                whole, *central = self._candidates(thinned, float(beta0), rho, d, seed + drawn, ROUND1, stride=stride,
+                                                   windows=self.options.search.windows or ROUND1_WINDOWS)
                 scan.append(whole)
-                scan_central.append(central)
-                n_ransac += whole.n_ransac + central.n_ransac
+                scan_central += central
+                n_ransac += whole.n_ransac + sum(c.n_ransac for c in central)
                 drawn += whole.estimate is not None
                 if progress is not None:
                     progress(len(scan), total)
@@ -200,9 +200,8 @@ class GlobalSearch:
         def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
             return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
 
-        shortlist = []
-        for ranking, size in ((scan, ROUND2_CANDIDATES),
-                              (scan_central, ROUND2_CANDIDATES + ROUND2_CENTRAL_CANDIDATES)):
+        shortlist, size = [], self.options.search.shortlist or ROUND2_CANDIDATES
+        for ranking, size in ((scan, size), (scan_central, size + ROUND2_CENTRAL_CANDIDATES)):
             for c in sorted(ranking, key=lambda c: -c.support):
                 if c.support <= 0 or len(shortlist) == size:
                     break

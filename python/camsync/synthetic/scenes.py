@@ -207,6 +207,26 @@ class MultiScene:
     def covisible(self) -> set[int]:
         return set(self.objects1[self.objects1 >= 0]) & set(self.objects2[self.objects2 >= 0])
 
+    def covisible_samples(self) -> list[tuple[int, int, int]]:
+        """(track of camera 1, its sample, track of camera 2) for every camera-1 sample of an
+        object whose camera-2 track of the same object spans the true frame rho * i + beta."""
+        out = []
+        for a, (track, obj) in enumerate(zip(self.cam1.tracks, self.objects1)):
+            if obj < 0:
+                continue
+            j = self.rho * track[:, 0] + self.beta
+            for b, (other, obj2) in enumerate(zip(self.cam2.tracks, self.objects2)):
+                if obj2 == obj:
+                    out += [(a, int(k), b) for k in np.flatnonzero((j >= other[0, 0]) & (j <= other[-1, 0]))]
+        return out
+
+    def right_share(self, pairs) -> float:
+        """The share of the co-visible camera-1 samples whose track is matched to the camera-2
+        track that sees the same object then (pairs: (track of camera 1, track of camera 2));
+        NaN when nothing is co-visible."""
+        samples, chosen = self.covisible_samples(), set(pairs)
+        return float(np.mean([(a, b) in chosen for a, _, b in samples])) if samples else float("nan")
+
 
 def _fragments(rng, frames: np.ndarray, mean_length: float) -> list[np.ndarray]:
     """Index arrays of the pieces of a run of frames, cut at random with gaps of 3-30 frames."""
