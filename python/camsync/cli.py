@@ -19,7 +19,6 @@ from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .sync import synchronize
 from .synthetic import make_scene
-from .tracks import one_object
 
 EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
 
@@ -113,17 +112,12 @@ def _track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
 
 
 def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool):
-    """A camera's tracks from a track file, or from a video (one moving object: its tracks joined)."""
+    """A camera's tracks from a track file, or from a video (tracked, through the cache)."""
     from .video import is_video
 
     if not is_video(path):
         return read_tracks(path, file_format)
-    tracks = _track_video(path, quiet, cache_dir, no_cache).require_tracks()
-    joined = one_object(tracks)
-    if not quiet and len(tracks) > 1:
-        click.echo(f"{path}: {len(tracks)} tracks, joined as one object's ({joined.n_samples} of "
-                   f"{tracks.n_samples} samples kept)", err=True)
-    return joined
+    return _track_video(path, quiet, cache_dir, no_cache).require_tracks()
 
 
 @main.command()
@@ -188,18 +182,21 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
 @click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
               show_default=True, help="Track file format.")
+@click.option("--match", type=click.Choice(["auto", "given"]),
+              help="given: track k of both cameras sees the same point; auto: found from geometry and time "
+                   "(default: auto for videos and for different numbers of tracks, else given).")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with figures (trajectories, search, residuals).")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, report_dir, cache_dir, no_cache, quiet):
+         file_format, match, report_dir, cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
-    A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached) and is
-    taken to show one moving object. When both cameras' tracks carry times (videos, or CSV
-    files with a time column), the clocks are related in seconds, t2 = rate * t1 + offset,
-    exactly also for variable frame rates.
+    A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
+    of its tracks sees which of the other camera's is found with the mapping (--match auto).
+    When both cameras' tracks carry times (videos, or CSV files with a time column), the clocks
+    are related in seconds, t2 = rate * t1 + offset, exactly also for variable frame rates.
 
     \b
     Examples:
@@ -216,7 +213,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     try:
         result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
                              camera2=camera2, variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
-                             progress=progress)
+                             match=match, progress=progress)
     finally:
         close()
     if not quiet:
@@ -287,13 +284,13 @@ def _video_demo(seed: int, model: str):
         start = time.perf_counter()
         scene = render_pair(folder, seed=seed, variable=True)
         rendered = time.perf_counter()
-        tracks = [one_object(track_video(v.path, use_cache=False)) for v in scene.videos]
+        tracks = [track_video(v.path, use_cache=False) for v in scene.videos]
         tracked = time.perf_counter()
         result = synchronize(*tracks, model=model, seed=seed)
         done = time.perf_counter()
     fps2 = scene.videos[1].camera.fps
     click.echo(f"rendered videos: seed {seed}, 640x360, 30 fps and {fps2:g} fps with a variable frame rate, "
-               f"{tracks[0].n_samples} and {tracks[1].n_samples} drone samples tracked")
+               f"{tracks[0].n_samples} and {tracks[1].n_samples} samples tracked")
     click.echo(f"truth   offset {scene.offset():+.4f} s, rate 1")
     click.echo(result.summary())
     click.echo(f"error   offset {result.offset_seconds - scene.offset():+.5f} s "

@@ -7,7 +7,7 @@
         fps: 59.94                      # optional when the calibration has it
         calibration: gopro3.json        # optional: K-matrix, distCoeff, fps
       - name: phone
-        video: videos/phone.mp4         # instead of detections: tracked (one moving object)
+        video: videos/phone.mp4         # instead of detections: tracked, matched to the others' tracks
         mask: videos/phone_mask.png     # optional, with start and end (seconds)
     model: F                            # optional
     reference: 0                        # optional (default: the best-connected camera)
@@ -29,7 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, f
 
 from .camera import Camera
 from .io import FORMATS, read_tracks
-from .tracks import Tracks, one_object
+from .tracks import Tracks
 
 
 class CameraEntry(BaseModel):
@@ -38,7 +38,7 @@ class CameraEntry(BaseModel):
     model_config = ConfigDict(extra="forbid")
     name: str | None = None
     detections: str | None = Field(default=None, description="a track file (camsync.io formats)")
-    video: str | None = Field(default=None, description="a video, tracked instead of a track file (one moving object)")
+    video: str | None = Field(default=None, description="a video, tracked instead of a track file; its tracks are matched to the other cameras' tracks")
     mask: str | None = Field(default=None, description="video: an image of the displayed picture, not black where "
                                                        "nothing is to be detected")
     start: float | None = Field(default=None, description="video: the first time to process, seconds")
@@ -144,7 +144,7 @@ def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
     if entry.video is None:
         return read_tracks(_resolve(base, entry.detections), entry.format)
     mask = None if entry.mask is None else _resolve(base, entry.mask)
-    return one_object(track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask))
+    return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask)
 
 
 def read_config(path, track_video=None) -> NetworkConfig:

@@ -12,7 +12,7 @@ reliability rules require (camsync.assess).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -60,17 +60,16 @@ class Matching:
     hypotheses: int
     beta: float = float("nan")  # the winning hypothesis
     rho: float = float("nan")
-    candidates: list[tuple[int, int]] = field(default_factory=list)
 
     @property
     def contrast(self) -> float:
         return self.support / max(self.runner_up, 1.0)
 
     def to_dict(self) -> dict:
-        return {"matches": [dict(track1=m.track1, track2=m.track2, overlap=m.overlap, inliers=m.inliers)
-                            for m in self.matches],
-                "unmatched1": list(self.unmatched1), "unmatched2": list(self.unmatched2),
-                "support": self.support, "runner_up": self.runner_up, "hypotheses": self.hypotheses}
+        return {"matches": [dict(track1=int(m.track1), track2=int(m.track2), overlap=int(m.overlap),
+                                 inliers=int(m.inliers)) for m in self.matches],
+                "unmatched1": [int(k) for k in self.unmatched1], "unmatched2": [int(k) for k in self.unmatched2],
+                "support": float(self.support), "runner_up": float(self.runner_up), "hypotheses": self.hypotheses}
 
 
 @dataclass(frozen=True)
@@ -126,7 +125,7 @@ def assign(inliers: np.ndarray, overlap: np.ndarray, cam1: Tracks, cam2: Tracks)
     good = (inliers >= MIN_MATCH_INLIERS) & (inliers >= MIN_MATCH_RATIO * overlap)
     score = np.where(good, inliers, 0)
     rows, cols = linear_sum_assignment(-score)
-    chosen = [(a, b) for a, b in zip(rows, cols) if good[a, b]]
+    chosen = [(int(a), int(b)) for a, b in zip(rows, cols) if good[a, b]]
     spans1, spans2 = [_span(t) for t in cam1], [_span(t) for t in cam2]
     for a, b in sorted(zip(*np.nonzero(good)), key=lambda ab: -score[ab]):
         if (a, b) in chosen:

@@ -195,7 +195,7 @@ class SyncResult:
 
     def _matching_line(self) -> str:
         m = self.matching
-        return (f"matches {len(m.matches)} track pairs, unmatched {len(m.unmatched1)} of camera 1 and "
+        return (f"matched {len(m.matches)} track pair(s); unmatched tracks: {len(m.unmatched1)} of camera 1, "
                 f"{len(m.unmatched2)} of camera 2 ({m.hypotheses} hypotheses, contrast {m.contrast:.1f}x)")
 
     def __repr__(self) -> str:

@@ -1,0 +1,69 @@
+"""Tracks not matched across cameras: the matching found with the mapping, from geometry and time."""
+
+import json
+
+import numpy as np
+import pytest
+
+import camsync
+from camsync.synthetic import MovingObject, VideoCamera, make_multi_scene, make_scene, render_scene
+from camsync.tracks import Tracks
+from camsync.video import track
+
+
+def _pairs(result):
+    return [(m.track1, m.track2) for m in result.matching.matches]
+
+
+@pytest.mark.parametrize("model,seed", [("F", 1), ("F", 2), ("F", 3), ("H", 1), ("H", 5)])
+def test_unmatched_tracks_of_several_objects(model, seed):
+    """Objects seen by subsets of the cameras, fragments, clutter, ids shuffled: the shift within a
+    quarter frame, reliable, and the co-visible samples matched to the right tracks."""
+    scene = make_multi_scene(seed=seed, model=model)
+    result = camsync.synchronize(scene.cam1, scene.cam2, model=model, fps1=30, fps2=30, seed=0, match="auto")
+    assert result.reliable, result.reasons
+    assert abs(result.beta - scene.beta) < 0.25
+    assert scene.right_share(_pairs(result)) >= 0.95
+    clutter1 = set(np.flatnonzero(scene.objects1 < 0))
+    assert clutter1 <= set(result.matching.unmatched1)
+
+
+def test_no_object_seen_by_both_cameras_is_unreliable():
+    first, second = make_multi_scene(seed=1), make_multi_scene(seed=2)
+    result = camsync.synchronize(first.cam1, second.cam2, fps1=30, fps2=30, seed=0, match="auto")
+    assert not result.reliable and result.reasons
+
+
+def test_fragments_match_one_long_track_and_clutter_stays_unmatched():
+    scene = make_scene(1500, beta=37.3, seed=4, outlier_ratio=0.0)
+    whole = scene.cam1.tracks[0]
+    rng = np.random.default_rng(4)
+    fragments = [whole[0:450], whole[470:1000], whole[1020:1500]]
+    clutter = [np.column_stack([np.arange(200, 600), np.cumsum(rng.normal(0, 3, (400, 2)), axis=0) + 500])]
+    cam1 = Tracks(clutter + fragments, "cam1")
+    result = camsync.synchronize(cam1, scene.cam2, fps1=30, fps2=30, seed=0)  # different counts: auto
+    assert result.matching is not None and result.reliable, result.reasons
+    assert abs(result.beta - scene.beta) < 0.1
+    assert sorted(_pairs(result)) == [(1, 0), (2, 0), (3, 0)]
+    assert result.matching.unmatched1 == [0]
+    data = json.loads(json.dumps(result.to_dict()))
+    assert [m["track1"] for m in data["matching"]["matches"]] == [m.track1 for m in result.matching.matches]
+    assert all(m["inliers"] <= m["overlap"] for m in data["matching"]["matches"])
+
+
+def test_given_matching_is_unchanged():
+    scene = make_scene(600, beta=12.5, seed=2)
+    result = camsync.synchronize(scene.cam1, scene.cam2, fps1=30, fps2=30, seed=0)
+    assert result.matching is None and result.to_dict()["matching"] is None
+
+
+def test_rendered_videos_of_two_objects(tmp_path):
+    """A drone and a ball seen by two cameras: their tracks matched and the offset found in seconds."""
+    cameras = [VideoCamera("a", 640, 360, 30.0, start=0.6), VideoCamera("b", 640, 360, 25.0, start=0.0)]
+    scene = render_scene(tmp_path, cameras, duration=12.0, objects=[MovingObject("drone"), MovingObject("ball", 0.25)],
+                         speed=2.5, seed=11)
+    tracks = [track(v.path, use_cache=False) for v in scene.videos]
+    result = camsync.synchronize(*tracks, seed=0)  # timed tracks: match="auto"
+    assert result.matching is not None and result.reliable, result.reasons
+    assert abs(result.offset_seconds - scene.offset()) * 25 < 0.1
+    assert len(result.matching.matches) >= 2
