@@ -67,3 +67,14 @@ def test_rendered_videos_of_two_objects(tmp_path):
     assert result.matching is not None and result.reliable, result.reasons
     assert abs(result.offset_seconds - scene.offset()) * 25 < 0.1
     assert len(result.matching.matches) >= 2
+
+
+def test_report_colours_the_matches(tmp_path):
+    from camsync.report import write_sync_report
+
+    scene = make_multi_scene(seed=2)
+    result = camsync.synchronize(scene.cam1, scene.cam2, fps1=30, fps2=30, seed=0, match="auto")
+    page = write_sync_report(tmp_path, result).read_text()
+    assert "matches.png" in page and (tmp_path / "matches.png").stat().st_size > 10_000
+    groups = result.matching.objects()
+    assert set(groups) == {m.track2 for m in result.matching.matches}

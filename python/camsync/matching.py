@@ -60,6 +60,22 @@ class Matching:
     hypotheses: int
     beta: float = float("nan")  # the winning hypothesis
     rho: float = float("nan")
+    tracks: tuple[Tracks, Tracks] | None = None  # every track of both cameras, as the model saw them
+
+    def objects(self) -> dict[int, int]:
+        """Per camera-2 track of a match, an object number: the matches that share a track of
+        either camera see one object (fragments), numbered from 0."""
+        parent = {}
+
+        def root(node):
+            while parent.setdefault(node, node) != node:
+                node = parent[node]
+            return node
+
+        for m in self.matches:
+            parent[root((1, m.track1))] = root((2, m.track2))
+        roots = sorted({root((2, m.track2)) for m in self.matches})
+        return {m.track2: roots.index(root((2, m.track2))) for m in self.matches}
 
     @property
     def contrast(self) -> float:
@@ -187,7 +203,7 @@ def build_matching(cam1: Tracks, cam2: Tracks, pairs, inliers, overlap, support:
     return Matching(matches, sorted(set(range(len(cam1))) - {a for a, _ in pairs}),
                     sorted(set(range(len(cam2))) - {b for _, b in pairs}), support, runner_up, hypotheses,
                     beta=np.nan if hypothesis is None else hypothesis.beta,
-                    rho=np.nan if hypothesis is None else hypothesis.rho)
+                    rho=np.nan if hypothesis is None else hypothesis.rho, tracks=(cam1, cam2))
 
 
 def _single(tracks: Tracks, k: int) -> Tracks:

@@ -143,6 +143,28 @@ def figure_residuals(result, out) -> str | None:
     return _save(fig, out, "residuals.png")
 
 
+def figure_matches(result, out) -> str | None:
+    """match="auto": both cameras' tracks, the matched ones coloured by group (the matches that share
+    a track), the rest grey."""
+    matching = result.matching
+    if matching is None or matching.tracks is None:
+        return None
+    objects = matching.objects()
+    colour_of = {1: {m.track1: objects[m.track2] for m in matching.matches}, 2: objects}
+    colours = plt.cm.tab10(np.arange(max(len(set(objects.values())), 1)) % 10)
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6))
+    for ax, camera, tracks in ((axes[0], 1, matching.tracks[0]), (axes[1], 2, matching.tracks[1])):
+        for k, track in enumerate(tracks):
+            matched = k in colour_of[camera]
+            ax.plot(track[:, 1], track[:, 2], "-", lw=1.2 if matched else 0.6,
+                    color=colours[colour_of[camera][k]] if matched else "0.75", zorder=2 if matched else 1)
+        ax.set_title(f"camera {camera}: {len(colour_of[camera])} of {len(tracks)} tracks matched "
+                     f"(colour: matched group, grey: unmatched)")
+        ax.invert_yaxis()
+        ax.set_aspect("equal", adjustable="datalim")
+    return _save(fig, out, "matches.png")
+
+
 def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "") -> str:
     rows = "\n".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in summary)
     figures = "\n".join(f'<p><img src="{html.escape(name)}" alt="{html.escape(name)}"></p>' for name in images)
@@ -166,8 +188,8 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization") 
                ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
     summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
-    images = [figure_trajectories(result, out), figure_search(result, out), figure_trace(result, out),
-              figure_residuals(result, out)]
+    images = [figure_trajectories(result, out), figure_matches(result, out), figure_search(result, out),
+              figure_trace(result, out), figure_residuals(result, out)]
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
     (out / "report.html").write_text(_page(title, summary, [i for i in images if i], note))
     return out / "report.html"
