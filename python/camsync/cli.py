@@ -415,20 +415,23 @@ for _name, _help in PAPER_EXPERIMENTS.items():
 @click.option("--workers", type=int, help="Local processes (default: every core).")
 @click.option("--scheduler", help="Dask scheduler address: run the pairs on that cluster.")
 @click.option("--seed", type=int, default=0, show_default=True)
-def experiments_drone(out, datasets, workers, scheduler, seed):
+@click.option("--clutter", type=int, default=0, show_default=True,
+              help="Random-walk tracks added to each camera's detections; the matching is then found (match auto).")
+def experiments_drone(out, datasets, workers, scheduler, seed, clutter):
     """The drone recordings with no prior: every dataset4 pair and the network against the ground
     truth; cycle consistency on datasets 1 and 2. Needs the data ($CAMSYNC_DATA).
 
     \b
     Example:
       CAMSYNC_DATA=/data/drone camsync experiments drone --out out/drone
+      CAMSYNC_DATA=/data/drone camsync experiments drone --dataset dataset4 --clutter 3
     """
     from pathlib import Path
 
     from .experiments import drone as drone_experiment
 
     drone_experiment.run(Path(out), datasets=datasets or ("dataset4", "dataset1", "dataset2"), workers=workers,
-                         scheduler=scheduler, seed=seed, echo=click.echo)
+                         scheduler=scheduler, seed=seed, clutter=clutter, echo=click.echo)
 
 
 @experiments.command("drone-video")

@@ -28,7 +28,8 @@ from .. import drone
 from ..robust import ransac
 from ..network import inlier_frames, synchronize_network
 from ..progress import progress_bar
-from ..tracks import correspondences, trajectories
+from ..synthetic.scenes import clutter_track
+from ..tracks import Tracks, correspondences, trajectories
 
 FIT_RATIO = 0.4
 THRESHOLD = 2.0
@@ -139,17 +140,35 @@ def _fmt(value, spec):
     return "" if value is None or (isinstance(value, float) and not np.isfinite(value)) else format(value, spec)
 
 
+def with_clutter(tracks, count: int, rng, size) -> Tracks:
+    """The drone's tracks and `count` random-walk tracks about as long and as fast, over the
+    recording's frames, in a picture of `size` (width, height)."""
+    drone_track = tracks.tracks[0]
+    first, last = drone_track[0, 0], drone_track[-1, 0]
+    speed = float(np.median(np.linalg.norm(np.diff(drone_track[:, 1:3], axis=0), axis=1)))
+    added = []
+    for _ in range(count):
+        length = int(len(drone_track) * rng.uniform(0.3, 1.0))
+        added.append(clutter_track(rng, int(rng.uniform(first, max(first, last - length))), length, speed, size))
+    return Tracks(list(tracks) + added, tracks.name)
+
+
 def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"), workers: int | None = None,
-        scheduler=None, seed: int = 0, echo=print) -> dict:
-    """Run the experiment, print the tables, write CSVs to out; returns the rows."""
+        scheduler=None, seed: int = 0, clutter: int = 0, echo=print) -> dict:
+    """Run the experiment, print the tables, write CSVs to out; returns the rows. clutter: that
+    many random-walk tracks added to each camera's detections, the matching found (match="auto")."""
     results = {}
+    rng = np.random.default_rng(seed)
     for name in datasets:
         ds = drone.load(name)
+        cams = ds.tracks if not clutter else [with_clutter(t, clutter, rng, c.resolution)
+                                              for t, c in zip(ds.tracks, ds.cameras)]
         start = time.perf_counter()
         progress, close = progress_bar(True, f"{name} pairs")
         try:
-            net = synchronize_network(ds.tracks, cameras=ds.cameras, seed=seed, workers=workers, scheduler=scheduler,
-                                      names=[f"cam{k} ({d})" for k, d in enumerate(ds.devices)], progress=progress)
+            net = synchronize_network(cams, cameras=ds.cameras, seed=seed, workers=workers, scheduler=scheduler,
+                                      names=[f"cam{k} ({d})" for k, d in enumerate(ds.devices)], progress=progress,
+                                      match="auto" if clutter else None)
         finally:
             close()
         wall = time.perf_counter() - start
@@ -157,7 +176,8 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         worst_cycle = max((e for _, e in net.cycle_errors), default=float("nan"))
         results[name] = dict(pairs=pairs, cameras=cameras, wall=wall, cycles=net.cycle_errors)
         echo(f"\n{name}: {len(ds.tracks)} cameras, {len(pairs)} pairs, network wall time {wall:.1f} s "
-             f"(workers={workers or 'all cores'}), seed {seed}")
+             f"(workers={workers or 'all cores'}), seed {seed}"
+             + (f", {clutter} clutter tracks per camera, matching found" if clutter else ""))
         has_truth = ds.alpha is not None
         header = "pair  reliable   beta        rho        beta_std  time s"
         if has_truth:
@@ -201,7 +221,8 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             for kind, rows in (("pairs", pairs), ("cameras", cameras)):
-                with open(out / f"drone_{name}_{kind}.csv", "w", newline="") as f:
+                tag = f"_clutter{clutter}" if clutter else ""
+                with open(out / f"drone_{name}{tag}_{kind}.csv", "w", newline="") as f:
                     keys = sorted({k for r in rows for k in r})
                     writer = csv.DictWriter(f, fieldnames=keys)
                     writer.writeheader()

@@ -238,11 +238,17 @@ def _fragments(rng, frames: np.ndarray, mean_length: float) -> list[np.ndarray]:
     return pieces
 
 
-def _clutter(rng, n_frames: int, length: int, speed: float) -> np.ndarray:
-    """A random-walk track of `length` samples (rows [frame, x, y]) inside the 1000 px image."""
-    first = int(rng.integers(0, max(1, n_frames - length)))
-    steps = np.cumsum(rng.normal(0, 0.3 * speed, (length, 2)), axis=0) + rng.normal(0, speed, 2)
-    points = np.clip(rng.uniform(200, 800, 2) + np.cumsum(steps, axis=0) * 0.2, 0, 999)
+def clutter_track(rng, first: int, length: int, speed: float, size=(1000, 1000)) -> np.ndarray:
+    """A random-walk track of `length` samples from frame `first` (rows [frame, x, y]): a smoothly
+    turning walk of about `speed` px per frame inside an image of `size` (width, height),
+    reflected at its borders."""
+    turns = np.cumsum(rng.normal(0, 0.15, length))
+    heading = rng.uniform(0, 2 * np.pi) + turns
+    steps = speed * rng.uniform(0.5, 1.5) * np.column_stack([np.cos(heading), np.sin(heading)])
+    extent = np.array(size, dtype=float) - 1
+    walk = rng.uniform(0.2, 0.8, 2) * extent + np.cumsum(steps, axis=0)
+    folded = np.abs(np.mod(walk, 2 * extent) - extent)  # reflected at 0 and at the far border
+    points = extent - folded
     return np.column_stack([np.arange(first, first + length, dtype=float), points])
 
 
@@ -286,7 +292,8 @@ def make_multi_scene(n_frames: int = 2000, n_objects: int = 8, *, model: str = "
                     objects[camera].append(obj)
     for camera in (1, 2):
         for _ in range(n_clutter):
-            tracks[camera].append(_clutter(rng, n_frames, int(rng.integers(100, 400)), speed))
+            length = int(rng.integers(100, 400))
+            tracks[camera].append(clutter_track(rng, int(rng.integers(0, n_frames - length)), length, speed))
             objects[camera].append(-1)
     out = []
     for camera in (1, 2):
