@@ -253,3 +253,13 @@ def test_config_needs_one_source(tmp_path):
     config.write_text("cameras:\n  - {video: a.mp4, detections: a.txt}\n  - {video: b.mp4}\n")
     result = CliRunner().invoke(main, ["network", str(config)])
     assert result.exit_code == 1 and "camera 0: give exactly one of 'detections'" in result.output
+
+
+def test_a_csv_header_is_read_by_its_names_never_by_position(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_text("frame,track,x,y\n0,3,10.5,20.5\n1,3,11.5,21.5\n")
+    tracks = read_tracks(path)
+    assert tracks.tracks[0].tolist() == [[0, 10.5, 20.5], [1, 11.5, 21.5]]
+    path.write_text("id,u,v\n0,10.5,20.5\n")
+    with pytest.raises(ValueError, match=r"t.csv:1: header 'id,u,v'"):
+        read_tracks(path)

@@ -92,12 +92,10 @@ CSV_COLUMNS = ("frame", "time", "x", "y", "track")
 CSV_DEFAULT_COLUMNS = {3: ("frame", "x", "y"), 4: ("frame", "x", "y", "track"), 5: CSV_COLUMNS}
 
 
-def _csv_columns(header, path) -> tuple[str, ...] | None:
-    """The columns a CSV header names; None for a header that names none of CSV_COLUMNS (the
-    columns are then taken by position); TrackFileError for unknown or missing ones."""
+def _csv_columns(header, path) -> tuple[str, ...]:
+    """The columns a CSV header names, or TrackFileError for unknown, missing or repeated ones
+    (a header is never read by position)."""
     names = tuple(h.lower() for h in header)
-    if not set(names) & set(CSV_COLUMNS):
-        return None
     unknown = [n for n in names if n not in CSV_COLUMNS]
     missing = [n for n in ("frame", "x", "y") if n not in names]
     if unknown or missing or len(set(names)) != len(names):

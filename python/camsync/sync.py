@@ -1,5 +1,6 @@
 """The high-level API: camsync.synchronize, as stages.
 
+(match="auto": the tracks matched across the cameras first, camsync.matching) ->
 prepare (options validated once, tracks undistorted and cleaned, camera 2's trajectory built:
 camsync.options, camsync.prepare) -> estimate (the strategy of the method: camsync.search's
 GlobalSearch or camsync.iterative's Walk) -> refine (the same strategy) -> assess (every
@@ -85,8 +86,6 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         On bad tracks or arguments (wrong shapes, non-finite values, unknown names, numbers out of
         range). Degenerate data gives a result with reliable=False instead.
     """
-    from . import __version__
-
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     clocks = pair_clocks(cam1, cam2, fps1 if fps1 is not None else getattr(camera1, "fps", None),
                          fps2 if fps2 is not None else getattr(camera2, "fps", None))
