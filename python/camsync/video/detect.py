@@ -25,7 +25,7 @@ class DetectorSettings:
     subtractor: str = "mog2"
     width: int = 400
     history: int = 500
-    var_threshold: float = 16.0
+    var_threshold: float = 25.0
     min_area: float = 4.0
     max_area: float = 20000.0
     opening: int = 0
@@ -48,6 +48,13 @@ class Detections:
 
     centres: np.ndarray
     areas: np.ndarray
+
+
+def _median(values: np.ndarray) -> float:
+    """The upper median: np.median's answer for an odd count, without its overhead (it runs for
+    every blob of every frame)."""
+    middle = len(values) // 2
+    return float(np.partition(values, middle)[middle])
 
 
 def _subtractor(settings: DetectorSettings):
@@ -91,34 +98,43 @@ class Detector:
         foreground = np.bincount(labels[mask[y:y + h, x:x + w] > 0], minlength=count) / self.scale**2
         stats[:, 0] += x
         stats[:, 1] += y
+        boxes = np.array([self._box(stat) for stat in stats])
         centres, areas = [], []
         for label in range(1, count):
             area = foreground[label]
             if not self.settings.min_area <= area <= self.settings.max_area:
                 continue
-            centre = self._refined_centre(luma, labels, (x, y), label, stats[label])
+            box = boxes[label]
+            others = np.delete(boxes[1:], label - 1, axis=0)
+            crowded = bool(((others[:, 0] < box[2]) & (others[:, 2] > box[0]) & (others[:, 1] < box[3])
+                            & (others[:, 3] > box[1])).any())
+            centre = self._refined_centre(luma, labels, (x, y), label, box, crowded)
             if centre is not None:
                 centres.append(centre)
                 areas.append(area)
         return Detections(np.array(centres, dtype=float).reshape(-1, 2), np.array(areas, dtype=float))
 
-    def _refined_centre(self, luma, labels, corner, label, stat) -> np.ndarray | None:
-        """The centroid of |luma - background| over the blob's full-resolution box, the
-        background and its noise from the box's border; other blobs' pixels excluded."""
+    def _box(self, stat) -> tuple[int, int, int, int]:
+        """A component's full-resolution box (x0, y0, x1, y1), with the margin, inside the frame."""
         x, y, w, h = (int(v) for v in stat[:4])
         s, m = self.scale, self.settings.margin
-        x0, y0 = max(0, int(np.floor(x / s)) - m), max(0, int(np.floor(y / s)) - m)
-        x1 = min(self.shape[1], int(np.ceil((x + w) / s)) + m)
-        y1 = min(self.shape[0], int(np.ceil((y + h) / s)) + m)
+        return (max(0, int(np.floor(x / s)) - m), max(0, int(np.floor(y / s)) - m),
+                min(self.shape[1], int(np.ceil((x + w) / s)) + m), min(self.shape[0], int(np.ceil((y + h) / s)) + m))
+
+    def _refined_centre(self, luma, labels, corner, label, box, crowded: bool) -> np.ndarray | None:
+        """The centroid of |luma - background| over the blob's full-resolution box, the
+        background and its noise from the box's border; where another blob's box reaches into it
+        (crowded), that blob's pixels excluded."""
+        x0, y0, x1, y1 = box
         patch = luma[y0:y1, x0:x1].astype(np.float32)
         if patch.shape[0] < 3 or patch.shape[1] < 3:
             return None
         ring = np.concatenate([patch[0], patch[-1], patch[1:-1, 0], patch[1:-1, -1]])
-        background = np.median(ring)
-        noise = 1.4826 * np.median(np.abs(ring - background)) + 0.5
+        background = _median(ring)
+        noise = 1.4826 * _median(np.abs(ring - background)) + 0.5
         weight = np.abs(patch - background) - NOISE_SIGMAS * noise
-        if labels.max() > 1:  # other blobs may reach into the box
-            weight[self._others(labels, corner, label, (x0, y0, x1, y1))] = 0
+        if crowded:
+            weight[self._others(labels, corner, label, box)] = 0
         np.maximum(weight, 0, out=weight)
         moments = cv2.moments(weight)
         if not moments["m00"] > 0:
