@@ -9,15 +9,16 @@ import inspect
 from pathlib import Path
 
 import camsync
-from camsync import baselines, clock, drone, report, synthetic, tracks, video
+from camsync import baselines, clock, drone, matching, report, synthetic, tracks, video
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),
     ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
                               "TrackerSettings", "TrackingRun"]),
     ("camsync.clock", clock, ["Clock", "on_clock"]),
+    ("camsync.matching", matching, ["Matching", "TrackMatch", "match_tracks", "resolve_match"]),
     ("camsync.tracks", tracks, ["one_object"]),
-    ("camsync.synthetic", synthetic, ["make_scene", "make_network", "render_pair", "render_scene", "VideoCamera",
+    ("camsync.synthetic", synthetic, ["make_scene", "make_network", "make_multi_scene", "render_pair", "render_scene", "VideoCamera",
                                       "MovingObject", "VideoScene"]),
     ("camsync.drone", drone, ["load", "data_root", "DroneDataset"]),
     ("camsync.report", report, ["write_sync_report", "write_network_report", "write_tracking_report"]),
