@@ -38,7 +38,8 @@ class CameraEntry(BaseModel):
     model_config = ConfigDict(extra="forbid")
     name: str | None = None
     detections: str | None = Field(default=None, description="a track file (camsync.io formats)")
-    video: str | None = Field(default=None, description="a video, tracked instead of a track file; its tracks are matched to the other cameras' tracks")
+    video: str | None = Field(default=None, description="a video, tracked instead of a track file; its tracks are "
+                                                        "matched to the other cameras' tracks")
     mask: str | None = Field(default=None, description="video: an image of the displayed picture, not black where "
                                                        "nothing is to be detected")
     start: float | None = Field(default=None, description="video: the first time to process, seconds")

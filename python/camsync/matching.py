@@ -271,7 +271,8 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options) -> tuple[Matching, list[tu
                           hypotheses[best]), pairs
 
 
-def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation, options) -> tuple[Matching, list[tuple[int, int]]]:
+def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation,
+            options) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching at a refined estimate, keeping the hypotheses' runner-up."""
     hypothesis = Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
     pairs, support, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error,
