@@ -246,23 +246,32 @@ def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float]:
     return best, rival_support(hypotheses, supports, best, frames)
 
 
+def _clear(support: float, runner_up: float) -> bool:
+    """The rule of camsync.assess for a matching: 1.5 times the rival's inliers, beyond the noise."""
+    return support >= MIN_RUNNER_UP_CONTRAST * max(runner_up, 1.0) and significant(support, runner_up)
+
+
 def match_tracks(cam1: Tracks, cam2: Tracks, options) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching of the best hypothesis and its track pairs (cam1, cam2: as the model sees
     them, undistorted). The second batch of candidate pairs is searched only when the first gives
-    no clear matching."""
+    no clear matching; a pair that a clear best matching already matches is not searched again."""
     search = HypothesisSearch(options)
-    hypotheses, evaluated = [], []
+    hypotheses, evaluated, explained, searched = [], [], set(), 0
     for batch in candidate_batches(cam1, cam2):
         for a, b in batch:
-            hypothesis = search(cam1, cam2, a, b, len(hypotheses))
-            if hypothesis is not None:
-                hypotheses.append(hypothesis)
-                evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
-        if evaluated:
+            if (a, b) in explained:
+                continue  # matched by the best hypothesis so far: its search would find that again
+            hypothesis = search(cam1, cam2, a, b, searched)
+            searched += 1
+            if hypothesis is None:
+                continue
+            hypotheses.append(hypothesis)
+            evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
             best, runner_up = _best(hypotheses, evaluated, cam1)
-            support = evaluated[best][1]
-            if support >= MIN_RUNNER_UP_CONTRAST * max(runner_up, 1.0) and significant(support, runner_up):
-                break
+            clear = _clear(evaluated[best][1], runner_up)
+            explained = set(evaluated[best][0]) if clear else set()
+        if evaluated and clear:
+            break
     if not evaluated:
         empty = np.zeros((len(cam1), len(cam2)), int)
         return build_matching(cam1, cam2, [], empty, empty, 0.0, 0.0, 0, None), []
