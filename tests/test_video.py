@@ -263,3 +263,9 @@ def test_a_csv_header_is_read_by_its_names_never_by_position(tmp_path):
     path.write_text("id,u,v\n0,10.5,20.5\n")
     with pytest.raises(ValueError, match=r"t.csv:1: header 'id,u,v'"):
         read_tracks(path)
+
+
+def test_timed_tracks_of_single_samples_need_a_frame_rate():
+    one = Tracks([np.array([[0, 1.0, 2.0]])], times=[[0.0]])
+    with pytest.raises(ValueError, match="one sample per track: give the frame rate"):
+        camsync.synchronize(one, one)

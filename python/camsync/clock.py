@@ -38,10 +38,10 @@ class Clock:
         if fps is None:
             fps = tracks.fps
         if fps is None:
-            steps = np.concatenate([np.diff(t[:, 0]) / np.diff(s) for t, s in zip(tracks, tracks.times) if len(t) > 1])
-            if len(steps) == 0:
+            steps = [np.diff(t[:, 0]) / np.diff(s) for t, s in zip(tracks, tracks.times) if len(t) > 1]
+            if not steps:
                 raise ValueError(f"{tracks.name}: one sample per track: give the frame rate")
-            fps = float(np.median(steps))
+            fps = float(np.median(np.concatenate(steps)))
         return cls(float(fps), float(np.median(frames - fps * times)))
 
 
