@@ -30,6 +30,10 @@ class TrackingRun:
     detections: np.ndarray
 
     def require_tracks(self) -> Tracks:
+        if not len(self.frame_times):
+            first, last = self.info.start_time, self.info.start_time + self.info.duration
+            raise VideoError(self.info.path, f"no frame between the start and end times asked for (the video "
+                                             f"runs from {first:.3f} s to {last:.3f} s)")
         if self.tracks is None:
             raise VideoError(self.info.path, f"no moving object tracked in {len(self.frame_times)} frames "
                                              f"({int(self.detections.sum())} detections): a static scene, or "
