@@ -251,14 +251,17 @@ def _clear(support: float, runner_up: float) -> bool:
     return support >= MIN_RUNNER_UP_CONTRAST * max(runner_up, 1.0) and significant(support, runner_up)
 
 
-def match_tracks(cam1: Tracks, cam2: Tracks, options) -> tuple[Matching, list[tuple[int, int]]]:
+def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching of the best hypothesis and its track pairs (cam1, cam2: as the model sees
     them, undistorted). The second batch of candidate pairs is searched only when the first gives
-    no clear matching; a pair that a clear best matching already matches is not searched again."""
+    no clear matching; a pair that a clear best matching already matches is not searched again.
+    progress(done, total) is called after each candidate pair of the batch."""
     search = HypothesisSearch(options)
     hypotheses, evaluated, explained, searched = [], [], set(), 0
     for batch in candidate_batches(cam1, cam2):
-        for a, b in batch:
+        for k, (a, b) in enumerate(batch):
+            if progress is not None:
+                progress(k, len(batch))
             if (a, b) in explained:
                 continue  # matched by the best hypothesis so far: its search would find that again
             hypothesis = search(cam1, cam2, a, b, searched)

@@ -106,7 +106,7 @@ def _matched(run: "_Run", cam1: Tracks, cam2: Tracks) -> SyncResult:
     """match="auto": the matching of the best hypothesis, the pipeline on its track pairs, and once
     more where the refined estimate matches other pairs."""
     seen1, seen2 = (c.undistort(t) if c is not None else t for c, t in ((run.camera1, cam1), (run.camera2, cam2)))
-    matching, pairs = match_tracks(seen1, seen2, run.options)
+    matching, pairs = match_tracks(seen1, seen2, run.options, run.progress)
     # No matched pair: the longest pair's result, which the rematch may still support.
     result = run(*matched_tracks(cam1, cam2, pairs or candidate_pairs(cam1, cam2, 1)), matching)
     if result.matrix is None:
