@@ -285,9 +285,10 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
 
 def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation,
             options) -> tuple[Matching, list[tuple[int, int]]]:
-    """The matching at a refined estimate, keeping the hypotheses' runner-up."""
+    """The matching at a refined estimate (its matches and their counts), with the evidence of the
+    hypotheses kept: support and runner-up both from the hypotheses' light models, the footing
+    the reliability rule compares them on."""
     hypothesis = Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
-    pairs, support, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error,
-                                                options.max_gap)
-    return build_matching(cam1, cam2, pairs, inliers, overlap, support, previous.runner_up, previous.hypotheses,
-                          hypothesis), pairs
+    pairs, _, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap)
+    return build_matching(cam1, cam2, pairs, inliers, overlap, previous.support, previous.runner_up,
+                          previous.hypotheses, hypothesis), pairs
