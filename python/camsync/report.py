@@ -160,6 +160,8 @@ def figure_matches(result, out) -> str | None:
                     color=colours[colour_of[camera][k]] if matched else "0.75", zorder=2 if matched else 1)
         ax.set_title(f"camera {camera}: {len(colour_of[camera])} of {len(tracks)} tracks matched "
                      f"(colour: matched group, grey: unmatched)")
+        ax.set_xlabel("x (px)")
+        ax.set_ylabel("y (px)")
         ax.invert_yaxis()
         ax.set_aspect("equal", adjustable="datalim")
     return _save(fig, out, "matches.png")
