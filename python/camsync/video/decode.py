@@ -71,14 +71,27 @@ def presentation_times(path) -> np.ndarray:
     """Every frame's presentation timestamp in seconds, in presentation order, from the packets
     (demuxed, not decoded)."""
     with _open(path) as container:
-        stream = container.streams.video[0]
-        try:
-            pts = [p.pts for p in container.demux(stream) if p.pts is not None and p.size > 0]
-        except av.error.FFmpegError as error:
-            raise VideoError(path, f"cannot read the packets ({error})") from None
-        if not pts:
-            raise VideoError(path, "no video frames")
-        return np.sort(np.array(pts, dtype=np.int64)) * float(stream.time_base)
+        return _packet_times(path, container, container.streams.video[0])
+
+
+def _packet_times(path, container, stream) -> np.ndarray:
+    try:
+        pts = [p.pts for p in container.demux(stream) if p.pts is not None and p.size > 0]
+    except av.error.FFmpegError as error:
+        raise VideoError(path, f"cannot read the packets ({error})") from None
+    if not pts:
+        raise VideoError(path, "no video frames")
+    return np.sort(np.array(pts, dtype=np.int64)) * float(stream.time_base)
+
+
+def _nominal_rate(path, stream, times: np.ndarray) -> float:
+    """The stream's nominal frame rate, else the median rate of its timestamps."""
+    rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+    steps = np.diff(times)
+    fps = float(rate) if rate else (1.0 / float(np.median(steps)) if len(steps) else 0.0)
+    if not fps > 0:
+        raise VideoError(path, "no frame rate")
+    return fps
 
 
 def _rotation(container, stream) -> int:
@@ -97,18 +110,17 @@ def probe(path) -> VideoInfo:
 
 
 def inspect(path) -> tuple[VideoInfo, np.ndarray]:
-    """probe(path) and presentation_times(path), from one pass over the packets."""
-    times = presentation_times(path)
+    """probe(path) and presentation_times(path), from one opening of the file: one pass over the
+    packets, then the first frame decoded for the rotation."""
     with _open(path) as container:
         stream = container.streams.video[0]
-        rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+        times = _packet_times(path, container, stream)
+        fps = _nominal_rate(path, stream, times)
+        container.seek(0, stream=stream)
         rotation = _rotation(container, stream)
         width, height = stream.codec_context.width, stream.codec_context.height
         codec = stream.codec_context.name
     steps = np.diff(times)
-    fps = float(rate) if rate else (1.0 / float(np.median(steps)) if len(steps) else 0.0)
-    if not fps > 0:
-        raise VideoError(path, "no frame rate")
     irregular = len(steps) > 0 and bool(np.abs(steps * fps - 1.0).max() > IRREGULAR_TOLERANCE)
     if rotation in (90, 270):
         width, height = height, width
@@ -128,8 +140,7 @@ def frames(path, start: float | None = None, end: float | None = None, threads: 
         stream.thread_type = "AUTO"
         stream.thread_count = threads
         time_base = float(stream.time_base)
-        rate = stream.average_rate or stream.guessed_rate or stream.base_rate
-        fps = float(rate) if rate else float("nan")
+        fps = _nominal_rate(path, stream, times)
         if start is not None and start > times[0]:
             container.seek(int(start / time_base), stream=stream, backward=True, any_frame=False)
         try:
