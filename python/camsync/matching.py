@@ -19,6 +19,10 @@ from scipy.optimize import linear_sum_assignment
 
 from .assess import MIN_RUNNER_UP_CONTRAST, significant
 from .models import errors
+from .options import SearchOptions
+from .prepare import prepare
+from .search import GlobalSearch
+from .timescale import common_ratios
 from .tracks import Tracks, Trajectory
 
 # The longest tracks per camera whose pairs seed hypotheses: first the pairs of the 4 longest,
@@ -214,17 +218,11 @@ class HypothesisSearch:
     """The light global search on one track pair of each camera, for a hypothesis."""
 
     def __init__(self, options):
-        from .options import SearchOptions
-        from .timescale import common_ratios
-
         rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
         light = SearchOptions(rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS)
         self.options = replace(options, method="auto", walk=None, search=light)
 
     def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:
-        from .prepare import prepare
-        from .search import GlobalSearch
-
         options = replace(self.options, seed=self.options.seed + k)
         estimation, _ = GlobalSearch(prepare(_single(cam1, a), _single(cam2, b), options), options).estimate()
         return None if estimation.matrix is None else Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
@@ -257,7 +255,7 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
     no clear matching; a pair that a clear best matching already matches is not searched again.
     progress(done, total) is called after each candidate pair of the batch."""
     search = HypothesisSearch(options)
-    hypotheses, evaluated, explained, searched = [], [], set(), 0
+    hypotheses, evaluated, explained, searched, clear = [], [], set(), 0, False
     for batch in candidate_batches(cam1, cam2):
         for k, (a, b) in enumerate(batch):
             if progress is not None:
@@ -273,7 +271,7 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
             best, runner_up = _best(hypotheses, evaluated, cam1)
             clear = _clear(evaluated[best][1], runner_up)
             explained = set(evaluated[best][0]) if clear else set()
-        if evaluated and clear:
+        if clear:
             break
     if not evaluated:
         empty = np.zeros((len(cam1), len(cam2)), int)

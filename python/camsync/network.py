@@ -18,9 +18,10 @@ from itertools import combinations
 import numpy as np
 
 from .camera import Camera
+from .clock import Clock, on_clock
+from .options import given_fps
 from .parallel import map_pairs
 from .sync import SyncResult, synchronize
-from .clock import Clock, on_clock
 from .tracks import Tracks
 
 MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
@@ -190,7 +191,7 @@ def _sync_pair(job) -> tuple[SyncResult, float]:
 def _on_clocks(cams: list[Tracks], fps, cameras):
     """Timed cameras on their clock frames up front, so that every pair, timed or not, sees the
     same frames of a camera (synchronize keeps clock frames as they are); their fps: the clocks'."""
-    rates = list(fps) if fps is not None else [getattr(c, "fps", None) for c in cameras]
+    rates = list(fps) if fps is not None else [given_fps(None, c) for c in cameras]
     out = []
     for k, tracks in enumerate(cams):
         if tracks.timed:

@@ -74,6 +74,11 @@ class SyncOptions:
         return asdict(self)
 
 
+def given_fps(fps, camera):
+    """The frame rate as given, else the camera's (None when neither has one)."""
+    return fps if fps is not None else getattr(camera, "fps", None)
+
+
 def _check_camera(camera, name):
     if camera is not None and not isinstance(camera, Camera):
         raise ValueError(f"{name} must be a camsync.Camera, got {type(camera).__name__}")
@@ -104,8 +109,8 @@ def sync_options(*, model="F", rho=None, method="auto", beta0=0.0, camera1=None,
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     camera1, camera2 = _check_camera(camera1, "camera1"), _check_camera(camera2, "camera2")
-    fps1 = check_positive_or_none(fps1 if fps1 is not None else getattr(camera1, "fps", None), "fps1")
-    fps2 = check_positive_or_none(fps2 if fps2 is not None else getattr(camera2, "fps", None), "fps2")
+    fps1 = check_positive_or_none(given_fps(fps1, camera1), "fps1")
+    fps2 = check_positive_or_none(given_fps(fps2, camera2), "fps2")
     rho = check_positive_or_none(rho, "rho")
     if rho is None and fps1 is not None and fps2 is not None:
         rho = fps2 / fps1

@@ -14,7 +14,7 @@ from .camera import Camera
 from .clock import on_clock, pair_clocks
 from .iterative import Walk
 from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
-from .options import sync_options
+from .options import given_fps, sync_options
 from .prepare import prepare
 from .result import SyncResult
 from .search import GlobalSearch
@@ -87,8 +87,7 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         range). Degenerate data gives a result with reliable=False instead.
     """
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    clocks = pair_clocks(cam1, cam2, fps1 if fps1 is not None else getattr(camera1, "fps", None),
-                         fps2 if fps2 is not None else getattr(camera2, "fps", None))
+    clocks = pair_clocks(cam1, cam2, given_fps(fps1, camera1), given_fps(fps2, camera2))
     if clocks is not None:
         cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])
         fps1, fps2 = clocks[0].fps, clocks[1].fps
