@@ -68,14 +68,14 @@ class Tracker:
 
     def update(self, frame: int, time: float, points: np.ndarray) -> None:
         distance = self._distances(time, points)
-        taken, continued = set(), []
+        taken, continued = set(), set()
         if distance.size:
             rows, cols = linear_sum_assignment(np.where(np.isfinite(distance), distance, UNASSIGNED))
             for k, d in zip(rows, cols):
                 if np.isfinite(distance[k, d]) and not self._ambiguous(distance, k, d):
                     self.active[k].add(frame, time, points[d])
                     taken.add(d)
-                    continued.append(k)
+                    continued.add(k)
                 elif np.isfinite(distance[k, d]):
                     self._end(k)  # neither detection nor track may claim the other: end it here
         for k, track in enumerate(self.active):
