@@ -23,6 +23,7 @@ option(CAMSYNC_BUILD_TESTS "Build the C++ tests (CTest)" ON)
 add_library(camsync
   cpp/camsync/util/normalization.cc
   cpp/camsync/util/polynomial.cc
+  cpp/camsync/util/symmetric_eigen.cc
   cpp/camsync/util/trajectory.cc
   cpp/camsync/solvers/f_7pt.cc
   cpp/camsync/solvers/f_8pt.cc
@@ -59,10 +60,10 @@ if(CAMSYNC_BUILD_EXAMPLES AND NOT CAMSYNC_BUILD_PYTHON)
 endif()
 
 # The core's own tests: each solver on exact data, the generic RANSAC with a mock estimator, the
-# error functions and the refiner.
+# error functions, the refiner and the batched eigenvalues.
 if(CAMSYNC_BUILD_TESTS AND NOT CAMSYNC_BUILD_PYTHON)
   enable_testing()
-  foreach(name solvers errors ransac refinement)
+  foreach(name solvers errors ransac refinement eigen)
     add_executable(camsync_test_${name} tests/cpp/test_${name}.cc)
     target_link_libraries(camsync_test_${name} PRIVATE camsync_benchmark)
     target_include_directories(camsync_test_${name} PRIVATE tests/cpp)
@@ -75,7 +76,7 @@ if(CAMSYNC_BUILD_PYTHON)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc bindings/prior.cc)
   target_link_libraries(_core PRIVATE camsync)
   # The problem generator and the solver benchmark: a module of their own, apart from the core's.
   nanobind_add_module(_benchmark NB_STATIC bindings/benchmark.cc bindings/convert.cc)

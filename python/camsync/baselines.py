@@ -21,7 +21,7 @@ import numpy as np
 from .models import CLASSICAL_SOLVER, DEFAULT_ERROR, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model
 from .robust import ransac
 from .refine import refine
-from .search import shift_range
+from .search import shift_intervals
 from .tracks import Tracks, correspondences, trajectories
 
 
@@ -108,9 +108,9 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
     threshold = DEFAULT_THRESHOLD[model] if threshold is None else threshold
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     trajectory = trajectories(cam2)
-    low, high = shift_range(cam1, trajectory, rho)
+    shifts = [np.arange(np.ceil(low), high, step) for low, high in shift_intervals(cam1, cam2, rho)]
     scores, best, n_ransac = [], None, 0
-    for k, shift in enumerate(np.arange(np.ceil(low), high, step)):
+    for k, shift in enumerate(np.concatenate(shifts) if shifts else []):
         data = correspondences(cam1, trajectory, float(shift), rho, 1.0)
         if len(data) < min_overlap:
             continue

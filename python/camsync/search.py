@@ -1,5 +1,10 @@
 """Global search for the time shift with no prior (method="auto").
 
+The shift prior (camsync.prior) ranks every shift at once; the search first fits only the best
+few of its peaks (PRIOR_PEAKS of each score) and keeps their result when it is clear by the
+runner-up rule of camsync.assess. Otherwise it falls back to the full search below, on every shift
+where the cameras' sample segments can overlap (never on the bare span of frame numbers).
+
 A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
 d away, as long as camera 2's trajectory is close to a line over d frames. The search picks the
 largest such d from the data (scan_distance), tries candidates about d apart over every shift that
@@ -8,7 +13,7 @@ central quarter (round 1), and confirms the best few of both rankings with longe
 finer linearisation, the time scale refined (round 2). Candidates are ranked by support: the
 estimated number of inliers over the whole overlap that depend on time, never by an inlier ratio,
 which means nothing on a tiny overlap. Cost: O(range / d) short RANSACs, against O(range) for an
-exhaustive search.
+exhaustive search; with a clear prior, a few dozen RANSACs whatever the range.
 """
 
 from __future__ import annotations
@@ -17,11 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assess import MIN_CORRESPONDENCES, MIN_SPEED
+from .assess import MIN_CORRESPONDENCES, MIN_RUNNER_UP_CONTRAST, MIN_SPEED, significant
 from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
 from .prepare import PreparedPair
+from .prior import ShiftScores, segments, shift_scores
 from .refine import refine_mapping
 from .robust import Estimate, ransac
 from .scoring import TimeContrast, time_contrast, time_step
@@ -48,6 +54,11 @@ WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed 
 ROUND2_CANDIDATES = 12
 MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
 REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
+# The prior's path: the best PRIOR_PEAKS shifts of each of its two scores (over every rho searched),
+# round 2 on the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking).
+PRIOR_PEAKS = 4
+PRIOR_SHORTLIST = 3
+PRIOR_CENTRAL = 1
 
 
 @dataclass(frozen=True)
@@ -92,10 +103,20 @@ class SearchResult:
     confirmed: list[Candidate]  # round 2
     d: float
     n_ransac: int
+    prior: list[ShiftScores]  # the prior's scores per rho searched (empty: no segments overlap)
+    from_prior: bool = False  # whether the result is the prior path's (else the full search's)
 
     def __repr__(self) -> str:
-        return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates, "
-                f"{len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
+        return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates"
+                f"{' (prior)' if self.from_prior else ''}, {len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
+
+    @property
+    def clear(self) -> bool:
+        """Whether the best beats the runner-up as the reliability rule asks (camsync.assess)."""
+        if self.best is None:
+            return False
+        runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
+        return self.best.support >= MIN_RUNNER_UP_CONTRAST * runner_up and significant(self.best.support, runner_up)
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
@@ -125,12 +146,18 @@ def scan_distance(trajectory: list[Trajectory]) -> float:
     return SCAN_DISTANCES[-1]
 
 
-def shift_range(cam1: Tracks, trajectory: list[Trajectory], rho: float) -> tuple[float, float]:
-    """Shifts beta for which j = rho * i + beta maps camera 1's span onto camera 2's at all."""
-    first1, last1 = cam1.frame_range
-    first2 = min(t.frames[0] for t in trajectory)
-    last2 = max(t.frames[-1] for t in trajectory)
-    return first2 - rho * last1, last2 - rho * first1
+def shift_intervals(cam1: Tracks, cam2: Tracks, rho: float) -> list[tuple[float, float]]:
+    """The shifts beta for which j = rho * i + beta maps a segment of camera 1's samples onto one of
+    camera 2's (camsync.prior.segments: stray samples and long gaps dropped), merged."""
+    spans = sorted((s2[0, 0] - rho * s1[-1, 0], s2[-1, 0] - rho * s1[0, 0])
+                   for t1, t2 in zip(cam1, cam2) for s1 in segments(t1) for s2 in segments(t2))
+    merged: list[tuple[float, float]] = []
+    for low, high in spans:
+        if merged and low <= merged[-1][1]:
+            merged[-1] = (merged[-1][0], max(merged[-1][1], high))
+        else:
+            merged.append((low, high))
+    return merged
 
 
 def central_rows(data: Correspondences, share: float) -> Correspondences:
@@ -172,17 +199,44 @@ class GlobalSearch:
                           estimation.supports)
 
     def search(self, progress=None) -> SearchResult:
-        cam1, seed = self.cam1, self.options.seed
+        o = self.options
         d = scan_distance(self.trajectory)
+        prior = [p for rho in o.search.rhos if (p := shift_scores(self.pair, rho, o.model, self.min_overlap)) is not None]
+        spent = 0
+        if prior:
+            result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
+            if result.clear:
+                result.prior, result.from_prior = prior, True
+                return result
+            spent = result.n_ransac
+        grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
+                 for rho in o.search.rhos if (intervals := shift_intervals(self.cam1, self.pair.cam2, rho))]
+        result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES, progress)
+        result.n_ransac += spent
+        result.prior = prior
+        return result
+
+    def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
+        """The best PRIOR_PEAKS shifts of each score over every rho, as (rho, shifts) grids."""
+        picked = {p.rho: [] for p in prior}
+        for score in ("geometric", "speed"):
+            ranked = sorted(((getattr(p, score)[k], p.rho, p.beta[k]) for p in prior
+                             for k in p.peaks(getattr(p, score), d, PRIOR_PEAKS)), reverse=True)
+            for _, rho, beta in ranked[:PRIOR_PEAKS]:
+                if all(abs(beta - b) > d / 2 for b in picked[rho]):
+                    picked[rho].append(beta)
+        return [(rho, np.array(betas)) for rho, betas in picked.items() if betas]
+
+    def _rounds(self, grids: list[tuple[float, np.ndarray]], d: float, shortlist_size: int, central_extra: int,
+                progress=None) -> SearchResult:
+        """Round 1 on every (rho, shifts) of grids, round 2 on the best shortlist_size of the
+        whole-overlap ranking and central_extra more of the central quarter's."""
+        cam1, seed = self.cam1, self.options.seed
         # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
         stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
         thinned = cam1.every(stride)
         scan, scan_central, n_ransac = [], [], 0
         drawn = 0  # seed offset: advances with every whole-overlap candidate that found a model
-        grids = []
-        for rho in self.options.search.rhos:
-            low, high = shift_range(cam1, self.trajectory, rho)
-            grids.append((rho, np.arange(low + d / 2, high, d)))
         total = sum(len(g) for _, g in grids)
         for rho, grid in grids:
             for beta0 in grid:
@@ -200,8 +254,8 @@ class GlobalSearch:
         def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
             return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
 
-        shortlist, size = [], self.options.search.shortlist or ROUND2_CANDIDATES
-        for ranking, size in ((scan, size), (scan_central, size + ROUND2_CENTRAL_CANDIDATES)):
+        shortlist = []
+        for ranking, size in ((scan, shortlist_size), (scan_central, shortlist_size + central_extra)):
             for c in sorted(ranking, key=lambda c: -c.support):
                 if c.support <= 0 or len(shortlist) == size:
                     break
@@ -217,7 +271,7 @@ class GlobalSearch:
         runner_up = None
         if best is not None:
             runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
-        return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac)
+        return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac, [])
 
     def _candidates(self, cam1: Tracks, beta0: float, rho: float, d: float, seed: int, budget: RoundBudget, *,
                     stride: int = 1, windows=(1.0,)) -> list[Candidate]:

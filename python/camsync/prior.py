@@ -1,0 +1,235 @@
+"""The shift prior: every time shift of a pair ranked at once, before any RANSAC.
+
+Two scores over the shifts beta (at one time scale rho), each a sum over the samples of both
+cameras at beta, computed for every beta by FFT cross-correlation in O(n log n):
+
+- geometric: the epipolar constraint x2^T F x1 = 0 (or H's x2 x H x1 = 0) is linear in the
+  model's 9 entries, and the moment matrix sum(a a^T) of its rows a(x1, x2) is a sum of products
+  x1_c x1_d x2_a x2_b: 36 cross-correlations give it at every shift. Its smallest eigenvalue over
+  the second smallest is near 0 where one model fits every pair of points (the algebraic 8-point
+  residual, with no outlier rejection: the points are the running median of 5 samples).
+- speed: the normalised cross-correlation of both cameras' log image speed, high-passed. An
+  object speeds up, slows down and turns at the same instants in every view.
+
+The samples are cut into segments where a gap is longer than the segment so far (and
+SEGMENT_GAP), and segments of fewer than MIN_SEGMENT samples are dropped: a stray sample far from
+the rest, or a gap of 1e9 frames, costs nothing. Camera 1 is sampled on its integer frames,
+camera 2 on multiples of rho, so that every pair of segments shares one grid of shifts
+(multiples of rho); a long recording is sampled every `step` frames so that the grids stay below
+MAX_GRID points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.fft import irfft, next_fast_len, rfft
+from scipy.ndimage import uniform_filter1d
+
+from . import _core
+from .prepare import PreparedPair
+from .tracks import Tracks, running_median
+
+SEGMENT_GAP = 64.0  # frames: a shorter gap never starts a segment
+MIN_SEGMENT = 30  # samples of a segment the prior keeps
+MAX_GAP = 8.0  # frames: the prior interpolates across shorter gaps (or the pair's max_gap if longer)
+MAX_GRID = 1 << 17  # grid points per camera; beyond, every step-th frame
+HIGH_PASS = 64  # grid points: the window of the speed's moving average taken out
+MIN_SPEED = 0.05  # px per frame added to the speed before its logarithm
+COARSE_STRIDE = 4  # shifts of the grid between the geometric score's first evaluations
+REFINED_PEAKS = 16  # the best coarse shifts whose neighbours are evaluated too
+PRODUCTS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))  # x_a x_b of homogeneous points, a <= b
+
+
+@dataclass
+class ShiftScores:
+    """The prior at one rho: shifts (frames of camera 2) and, at each, the geometric score (minus
+    the eigenvalue ratio), the speed correlation's z-score (both: higher is better) and the frames
+    of camera 1 in the overlap."""
+
+    rho: float
+    beta: np.ndarray
+    geometric: np.ndarray
+    speed: np.ndarray
+    overlap: np.ndarray
+
+    def peaks(self, score: np.ndarray, separation: float, count: int) -> list[int]:
+        """The indices of the `count` best scores (highest) whose shifts are `separation` apart."""
+        picked: list[int] = []
+        for k in np.argsort(-score, kind="stable"):
+            if len(picked) == count or not np.isfinite(score[k]):
+                break
+            if all(abs(self.beta[k] - self.beta[j]) > separation for j in picked):
+                picked.append(int(k))
+        return picked
+
+
+def segments(track: np.ndarray) -> list[np.ndarray]:
+    """The track's rows cut at gaps longer than SEGMENT_GAP and than the segment before the gap,
+    segments of fewer than MIN_SEGMENT samples dropped."""
+    frames = track[:, 0]
+    cuts, start = [], 0
+    for k in np.flatnonzero(np.diff(frames) > SEGMENT_GAP) + 1:
+        if frames[k] - frames[k - 1] > frames[k - 1] - frames[start]:
+            cuts.append(k)
+            start = k
+    pieces = np.split(track, cuts)
+    return [p for p in pieces if len(p) >= MIN_SEGMENT]
+
+
+@dataclass
+class Grid:
+    """One segment on a uniform grid: its first index (frame = index * unit), homogeneous
+    normalised points masked to 0 outside runs, and the high-passed log speed with its mask."""
+
+    first: int
+    points: np.ndarray  # (n, 3)
+    valid: np.ndarray  # (n,) float 0/1
+    speed: np.ndarray
+    speed_valid: np.ndarray
+
+
+def grid(segment: np.ndarray, unit: float, max_gap: float, normalise) -> Grid | None:
+    """The segment sampled at the multiples of unit inside it (None: fewer than 2 grid points)."""
+    first, last = int(np.ceil(segment[0, 0] / unit)), int(np.floor(segment[-1, 0] / unit))
+    if last - first < 2:
+        return None
+    at = np.arange(first, last + 1) * unit
+    smooth = running_median(segment[:, 1:3]) if len(segment) >= 5 else segment[:, 1:3]
+    xy, valid = _core.interpolate_linear(np.ascontiguousarray(segment[:, 0]), np.ascontiguousarray(smooth), at,
+                                         max(max_gap, unit))
+    valid = valid.astype(float)
+    points = np.column_stack([normalise(xy), np.ones(len(at))]) * valid[:, None]
+    speed_valid = valid * np.roll(valid, 1) * np.roll(valid, -1)
+    speed_valid[[0, -1]] = 0.0
+    speed = np.log(np.linalg.norm(np.gradient(xy, axis=0), axis=1) / unit + MIN_SPEED) * speed_valid
+    average = uniform_filter1d(speed, HIGH_PASS, mode="constant")
+    weight = uniform_filter1d(speed_valid, HIGH_PASS, mode="constant")
+    speed = (speed - average / np.maximum(weight, 1e-9)) * speed_valid
+    return Grid(first, points, valid, speed, speed_valid)
+
+
+def normaliser(tracks: Tracks):
+    """Hartley's normalisation of a camera's points: centroid to 0, mean distance sqrt(2)."""
+    points = tracks.points
+    centre = points.mean(axis=0)
+    scale = np.sqrt(2.0) / max(float(np.mean(np.linalg.norm(points - centre, axis=1))), 1e-12)
+    return lambda xy: (xy - centre) * scale
+
+
+def _signals(g: Grid) -> np.ndarray:
+    """The per-sample signals whose cross-correlations the scores need: 6 products of the
+    homogeneous point, then speed mask, speed, speed^2."""
+    p = g.points
+    return np.stack([p[:, a] * p[:, b] for a, b in PRODUCTS] + [g.speed_valid, g.speed, g.speed**2])
+
+
+# The cross-correlations of (camera-1 signal, camera-2 signal): the 36 point products, then the
+# speed's six sums (mask.mask, speed.mask, mask.speed, speed^2.mask, mask.speed^2, speed.speed).
+PAIRS = [(p, q) for q in range(6) for p in range(6)] + [(6, 6), (7, 6), (6, 7), (8, 6), (6, 8), (7, 7)]
+
+
+def lag_sums(grids1: list[Grid], grids2: list[Grid]) -> tuple[int, np.ndarray]:
+    """sum_t s1(t) s2(t + L) for every PAIRS entry and every lag L between the segments (lag index:
+    camera 2's grid index minus camera 1's), summed over segment pairs: (first lag, (42, lags))."""
+    spans = [(g2.first - (g1.first + len(g1.valid) - 1), g2.first + len(g2.valid) - 1 - g1.first)
+             for g1 in grids1 for g2 in grids2]
+    low, high = min(s[0] for s in spans), max(s[1] for s in spans)
+    sums = np.zeros((len(PAIRS), high - low + 1))
+    left = np.array([p for p, _ in PAIRS])
+    right = np.array([q for _, q in PAIRS])
+    for g1 in grids1:
+        s1 = _signals(g1)[:, ::-1]
+        for g2 in grids2:
+            s2 = _signals(g2)
+            size = s1.shape[1] + s2.shape[1] - 1
+            n = next_fast_len(size, real=True)
+            f1, f2 = rfft(s1, n, axis=1), rfft(s2, n, axis=1)
+            start = g2.first - (g1.first + s1.shape[1] - 1) - low
+            sums[:, start:start + size] += irfft(f1[left] * f2[right], n, axis=1)[:, :size]
+    return low, sums
+
+
+def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
+    """The 9x9 moment matrices of the constraint's rows at every lag, (lags, 9, 9)."""
+    index = {pair: k for k, pair in enumerate(PRODUCTS)}
+
+    def moment(a, b, c, d):  # sum x2_a x2_b x1_c x1_d
+        return sums[6 * index[tuple(sorted((a, b)))] + index[tuple(sorted((c, d)))]]
+
+    # Each row of the constraint is (S_0 . x2) x1, (S_1 . x2) x1, (S_2 . x2) x1 for a selector S.
+    if model == "F":
+        selectors = [np.eye(3)]
+    else:  # x2 x H x1 = 0: two independent rows
+        selectors = [np.array([[0, 0, 0], [0, 0, -1], [0, 1, 0]]), np.array([[0, 0, 1], [0, 0, 0], [-1, 0, 0]])]
+    m = np.zeros((sums.shape[1], 9, 9))
+    for S in selectors:
+        for i in range(3):
+            for j in range(3):
+                for a, b in zip(*np.nonzero(np.outer(S[i], S[j]))):
+                    w = S[i][a] * S[j][b]
+                    for c in range(3):
+                        for d in range(c, 3):
+                            value = w * moment(a, b, c, d)
+                            m[:, 3 * i + c, 3 * j + d] += value
+                            if d != c:
+                                m[:, 3 * i + d, 3 * j + c] += value
+    return m
+
+
+def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float) -> ShiftScores | None:
+    """The prior's scores at every shift where at least min_overlap of camera 1's frames can meet
+    camera 2's (None: no pair of segments overlaps that much)."""
+    pieces = [(segments(t1), segments(t2)) for t1, t2 in zip(pair.cam1, pair.cam2)]
+    span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in pieces for s in p1)
+    span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in pieces for s in p2) / rho
+    step = max(1, int(np.ceil(max(span1, span2) / MAX_GRID)))
+    n1, n2 = normaliser(pair.cam1), normaliser(pair.cam2)
+    found = []
+    for p1, p2 in pieces:
+        gap = max(pair.max_gap, MAX_GAP) * step
+        grids1 = [g for s in p1 if (g := grid(s, step, gap, n1)) is not None]
+        grids2 = [g for s in p2 if (g := grid(s, step * rho, gap, n2)) is not None]
+        if grids1 and grids2:
+            found.append(lag_sums(grids1, grids2))
+    if not found:
+        return None
+    low = min(first for first, _ in found)
+    sums = np.zeros((len(PAIRS), max(first + s.shape[1] for first, s in found) - low))
+    for first, s in found:
+        sums[:, first - low:first - low + s.shape[1]] += s
+    overlap = sums[6 * 5 + 5] * step  # the product 1 * 1: camera-1 frames valid in both
+    lags = np.flatnonzero(overlap >= min_overlap)
+    if not len(lags):
+        return None
+    sums, overlap = sums[:, lags], overlap[lags]
+    scores = ShiftScores(rho, (low + lags) * step * rho, np.full(len(lags), -np.inf), _speed_z(sums[36:]), overlap)
+    # The moment matrices change slowly with the shift (a valley of several frames around the
+    # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near the
+    # best of those.
+    coarse = np.arange(0, len(lags), COARSE_STRIDE)
+    scores.geometric[coarse] = _geometric(sums[:, coarse], model)
+    near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
+            for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
+    fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
+    scores.geometric[fine] = _geometric(sums[:, fine], model)
+    return scores
+
+
+def _geometric(sums: np.ndarray, model: str) -> np.ndarray:
+    """Minus the smallest over the second smallest eigenvalue of the moment matrices."""
+    if sums.shape[1] == 0:
+        return np.zeros(0)
+    matrices = geometric_matrices(sums, model) / sums[6 * 5 + 5][:, None, None]
+    eigen = _core.smallest_eigenvalues(np.ascontiguousarray(matrices))
+    return -eigen[:, 0] / np.maximum(eigen[:, 1], 1e-300)
+
+
+def _speed_z(s: np.ndarray) -> np.ndarray:
+    """The speed correlation's z-score ncc * sqrt(n) from its six sums."""
+    n, sa, sb, saa, sbb, sab = s
+    n_safe = np.maximum(n, 1.0)
+    covariance = sab - sa * sb / n_safe
+    variance = np.maximum(saa - sa**2 / n_safe, 1e-12) * np.maximum(sbb - sb**2 / n_safe, 1e-12)
+    return np.where(n >= 2, covariance / np.sqrt(variance) * np.sqrt(n_safe), -np.inf)
