@@ -255,12 +255,19 @@ def test_a_shift_along_a_straight_line_at_constant_speed_is_not_reliable(model, 
 
 
 def test_a_time_scale_that_maps_the_recording_onto_one_instant_is_not_reliable():
-    # rho = 1e-6 maps camera 1's 100 frames onto 1e-4 frames of camera 2: one camera-2 point, through
+    # rho = 1e-3 maps camera 1's 100 frames onto 0.1 frames of camera 2: one camera-2 point, through
     # which every epipolar line passes when F's epipole sits there.
     for seed in range(3):
         scene = make_scene(100, seed=seed)
-        result = camsync.synchronize(scene.cam1, scene.cam2, rho=1e-6, seed=seed)
+        result = camsync.synchronize(scene.cam1, scene.cam2, rho=1e-3, seed=seed)
         assert not result.reliable, result
+
+
+@pytest.mark.parametrize("rho", [1e-6, 1e6, 1001.0])
+def test_a_time_scale_no_pair_of_frame_rates_has_is_rejected(rho):
+    scene = make_scene(100, seed=0)
+    with pytest.raises(ValueError, match="rho"):
+        camsync.synchronize(scene.cam1, scene.cam2, rho=rho)
 
 
 def test_a_runner_up_within_the_noise_of_the_best_is_not_a_clear_optimum():

@@ -13,6 +13,7 @@ from .tracks import INTERPOLATIONS
 from .validate import check_count, check_finite, check_positive, check_positive_or_none, check_seed
 
 METHODS = ("auto", "iterative")
+MAX_TIME_SCALE = 1000.0  # rho beyond this (or below its inverse) is no pair of frame rates
 
 # The paper's variants (Table 1). pmaxvar is our reading of the variable-p_max variant: widen as
 # pmax6 does, but return to d = 2^p_min after every accepted step.
@@ -114,6 +115,8 @@ def sync_options(*, model="F", rho=None, method="auto", beta0=0.0, camera1=None,
     rho = check_positive_or_none(rho, "rho")
     if rho is None and fps1 is not None and fps2 is not None:
         rho = fps2 / fps1
+    if rho is not None and not 1 / MAX_TIME_SCALE <= rho <= MAX_TIME_SCALE:
+        raise ValueError(f"rho = fps2 / fps1 must lie in [{1 / MAX_TIME_SCALE:g}, {MAX_TIME_SCALE:g}], got {rho:g}")
     if interpolation not in INTERPOLATIONS:
         raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
     # The walk's options are checked whatever the method: a bad one is a mistake either way.

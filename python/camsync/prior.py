@@ -130,25 +130,34 @@ def _signals(g: Grid) -> np.ndarray:
 PAIRS = [(p, q) for q in range(6) for p in range(6)] + [(6, 6), (7, 6), (6, 7), (8, 6), (6, 8), (7, 7)]
 
 
-def lag_sums(grids1: list[Grid], grids2: list[Grid]) -> tuple[int, np.ndarray]:
-    """sum_t s1(t) s2(t + L) for every PAIRS entry and every lag L between the segments (lag index:
-    camera 2's grid index minus camera 1's), summed over segment pairs: (first lag, (42, lags))."""
-    spans = [(g2.first - (g1.first + len(g1.valid) - 1), g2.first + len(g2.valid) - 1 - g1.first)
-             for g1 in grids1 for g2 in grids2]
-    low, high = min(s[0] for s in spans), max(s[1] for s in spans)
-    sums = np.zeros((len(PAIRS), high - low + 1))
-    left = np.array([p for p, _ in PAIRS])
-    right = np.array([q for _, q in PAIRS])
-    for g1 in grids1:
-        s1 = _signals(g1)[:, ::-1]
-        for g2 in grids2:
-            s2 = _signals(g2)
-            size = s1.shape[1] + s2.shape[1] - 1
-            n = next_fast_len(size, real=True)
-            f1, f2 = rfft(s1, n, axis=1), rfft(s2, n, axis=1)
-            start = g2.first - (g1.first + s1.shape[1] - 1) - low
-            sums[:, start:start + size] += irfft(f1[left] * f2[right], n, axis=1)[:, :size]
-    return low, sums
+def lag_sums(g1: Grid, g2: Grid) -> tuple[int, np.ndarray]:
+    """sum_t s1(t) s2(t + L) for every PAIRS entry and every lag L between two segments (lag index:
+    camera 2's grid index minus camera 1's): (first lag index, (42, lags))."""
+    s1, s2 = _signals(g1)[:, ::-1], _signals(g2)
+    size = s1.shape[1] + s2.shape[1] - 1
+    n = next_fast_len(size, real=True)
+    f1, f2 = rfft(s1, n, axis=1), rfft(s2, n, axis=1)
+    left, right = (np.array(side) for side in zip(*PAIRS))
+    return g2.first - (g1.first + s1.shape[1] - 1), irfft(f1[left] * f2[right], n, axis=1)[:, :size]
+
+
+def summed(parts: list[tuple[int, np.ndarray]]) -> list[tuple[int, np.ndarray]]:
+    """The lag sums of all segment pairs added where their lags meet, as windows of consecutive
+    lags (first lag index, sums): lags no pair reaches take no memory."""
+    windows: list[tuple[int, int, list]] = []
+    for first, sums in sorted(parts, key=lambda p: p[0]):
+        if windows and first <= windows[-1][1]:
+            low, high, members = windows[-1]
+            windows[-1] = (low, max(high, first + sums.shape[1]), members + [(first, sums)])
+        else:
+            windows.append((first, first + sums.shape[1], [(first, sums)]))
+    out = []
+    for low, high, members in windows:
+        total = np.zeros((len(PAIRS), high - low))
+        for first, sums in members:
+            total[:, first - low:first - low + sums.shape[1]] += sums
+        out.append((low, total))
+    return out
 
 
 def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
@@ -186,25 +195,20 @@ def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float)
     span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in pieces for s in p2) / rho
     step = max(1, int(np.ceil(max(span1, span2) / MAX_GRID)))
     n1, n2 = normaliser(pair.cam1), normaliser(pair.cam2)
-    found = []
+    parts = []
     for p1, p2 in pieces:
         gap = max(pair.max_gap, MAX_GAP) * step
         grids1 = [g for s in p1 if (g := grid(s, step, gap, n1)) is not None]
         grids2 = [g for s in p2 if (g := grid(s, step * rho, gap, n2)) is not None]
-        if grids1 and grids2:
-            found.append(lag_sums(grids1, grids2))
-    if not found:
+        parts += [lag_sums(g1, g2) for g1 in grids1 for g2 in grids2]
+    # The lags where at least min_overlap of camera 1's frames are valid in both (the product 1 * 1).
+    kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
+            if len(lags := np.flatnonzero(sums[6 * 5 + 5] * step >= min_overlap))]
+    if not kept:
         return None
-    low = min(first for first, _ in found)
-    sums = np.zeros((len(PAIRS), max(first + s.shape[1] for first, s in found) - low))
-    for first, s in found:
-        sums[:, first - low:first - low + s.shape[1]] += s
-    overlap = sums[6 * 5 + 5] * step  # the product 1 * 1: camera-1 frames valid in both
-    lags = np.flatnonzero(overlap >= min_overlap)
-    if not len(lags):
-        return None
-    sums, overlap = sums[:, lags], overlap[lags]
-    scores = ShiftScores(rho, (low + lags) * step * rho, np.full(len(lags), -np.inf), _speed_z(sums[36:]), overlap)
+    lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
+    scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), _speed_z(sums[36:]),
+                         sums[6 * 5 + 5] * step)
     # The moment matrices change slowly with the shift (a valley of several frames around the
     # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near the
     # best of those.

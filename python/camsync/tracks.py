@@ -11,7 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PPoly
+from scipy.interpolate import PPoly
+from scipy.linalg import solve_banded
 from scipy.ndimage import median_filter
 
 from . import _core
@@ -205,26 +206,55 @@ def sampled_correspondences(trajectory: Trajectory, track: np.ndarray, beta0: fl
 
 def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPoly | None:
     """One piecewise cubic over the whole track: a cubic spline through each run of at least 4
-    samples, the chords of shorter runs, and between runs the last sample held (a gap is never
-    evaluated but its first breakpoint is: the end of the run). None when no run has 2 samples."""
+    samples (not-a-knot, as scipy's CubicSpline), the chords of shorter runs, and between runs the
+    last sample held (a gap is never evaluated but its first breakpoint is: the end of the run).
+    None when no run has 2 samples."""
     breaks = np.flatnonzero(np.diff(frames) > max_gap) + 1
+    runs = [(a, b) for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]]))
+            if b - a >= 2]
+    if not runs:
+        return None
+    slopes = _run_slopes(frames, points, [(a, b) for a, b in runs if b - a >= 4])
     knots, coefficients = [], []
-    for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]])):
-        if b - a < 2:
-            continue
+    for a, b in runs:
         f, p = frames[a:b], points[a:b]
-        if b - a >= 4:
-            c = CubicSpline(f, p).c  # (4, intervals, 2)
+        dx = np.diff(f)[:, None]
+        chord = np.diff(p, axis=0) / dx
+        if b - a >= 4:  # the cubic Hermite form of the spline with these knot slopes
+            s = slopes[a:b]
+            t = (s[:-1] + s[1:] - 2 * chord) / dx
+            c = np.stack([t / dx, (chord - s[:-1]) / dx - t, s[:-1], p[:-1]])
         else:
-            slope = np.diff(p, axis=0) / np.diff(f)[:, None]
-            c = np.stack([np.zeros_like(slope), np.zeros_like(slope), slope, p[:-1]])
+            c = np.stack([np.zeros_like(chord), np.zeros_like(chord), chord, p[:-1]])
         if knots:  # the gap since the previous run
             coefficients.append(np.concatenate([np.zeros((3, 1, 2)), knots[-1][1][None, None]], axis=0))
         knots.append((f, p[-1]))
         coefficients.append(c)
-    if not knots:
-        return None
     return PPoly(np.concatenate(coefficients, axis=1), np.concatenate([f for f, _ in knots]), extrapolate=False)
+
+
+def _run_slopes(frames: np.ndarray, points: np.ndarray, runs: list[tuple[int, int]]) -> np.ndarray:
+    """The knot slopes of the not-a-knot cubic spline through each run (of at least 4 samples),
+    every run's tridiagonal system solved in one banded solve: (n, 2), 0 outside the runs."""
+    n = len(frames)
+    bands, rhs = np.zeros((3, n)), np.zeros((n, 2))
+    bands[1] = 1.0  # samples outside the runs: slope 0
+    for a, b in runs:
+        x, y = frames[a:b], points[a:b]
+        dx = np.diff(x)
+        chord = np.diff(y, axis=0) / dx[:, None]
+        diagonal, upper, lower = bands[1, a:b], bands[0, a:b], bands[2, a:b]
+        diagonal[1:-1] = 2 * (dx[:-1] + dx[1:])
+        upper[2:] = dx[:-1]
+        lower[:-2] = dx[1:]
+        rhs[a + 1:b - 1] = 3 * (dx[1:, None] * chord[:-1] + dx[:-1, None] * chord[1:])
+        # Not-a-knot: the third derivative continuous at the second and the second-last knots.
+        first, last = x[2] - x[0], x[-1] - x[-3]
+        diagonal[0], upper[1] = dx[1], first
+        rhs[a] = ((dx[0] + 2 * first) * dx[1] * chord[0] + dx[0] ** 2 * chord[1]) / first
+        diagonal[-1], lower[-2] = dx[-2], last
+        rhs[b - 1] = (dx[-1] ** 2 * chord[-2] + (2 * last + dx[-1]) * dx[-2] * chord[-1]) / last
+    return solve_banded((1, 1), bands, rhs)
 
 
 @dataclass
