@@ -107,3 +107,24 @@ def test_a_binary_file_is_an_error_naming_the_file(tmp_path):
     path.write_bytes(b"\xff\xfe\x00\x01garbage\x9c")
     with pytest.raises(ValueError, match=r"cam.txt: not a text file"):
         read_tracks(path)
+
+
+def test_the_cubic_trajectory_is_scipys_spline_in_every_run_and_the_chord_in_short_ones():
+    from scipy.interpolate import CubicSpline
+
+    rng = np.random.default_rng(3)
+    frames = np.cumsum(rng.choice([1, 1, 1, 2, 3, 5, 9], 400)).astype(float)
+    points = rng.normal(size=(400, 2)).cumsum(axis=0)
+    trajectory = Trajectory(np.column_stack([frames, points]), "cubic", max_gap=2.0)
+    breaks = np.flatnonzero(np.diff(frames) > 2.0) + 1
+    for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]])):
+        if b - a < 2:
+            continue
+        j = np.linspace(frames[a], frames[b - 1], 17)
+        got, valid = trajectory(j)
+        assert valid.all()
+        if b - a >= 4:
+            expected = CubicSpline(frames[a:b], points[a:b])(j)
+        else:
+            expected = np.column_stack([np.interp(j, frames[a:b], points[a:b, c]) for c in (0, 1)])
+        np.testing.assert_allclose(got, expected, atol=1e-9)

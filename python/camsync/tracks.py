@@ -209,51 +209,52 @@ def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPol
     samples (not-a-knot, as scipy's CubicSpline), the chords of shorter runs, and between runs the
     last sample held (a gap is never evaluated but its first breakpoint is: the end of the run).
     None when no run has 2 samples."""
-    breaks = np.flatnonzero(np.diff(frames) > max_gap) + 1
-    runs = [(a, b) for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]]))
-            if b - a >= 2]
-    if not runs:
+    run = np.concatenate([[0], np.cumsum(np.diff(frames) > max_gap)])  # each sample's run
+    length = np.bincount(run)[run]  # each sample's run length
+    kept = length >= 2
+    if not kept.any():
         return None
-    slopes = _run_slopes(frames, points, [(a, b) for a, b in runs if b - a >= 4])
-    knots, coefficients = [], []
-    for a, b in runs:
-        f, p = frames[a:b], points[a:b]
-        dx = np.diff(f)[:, None]
-        chord = np.diff(p, axis=0) / dx
-        if b - a >= 4:  # the cubic Hermite form of the spline with these knot slopes
-            s = slopes[a:b]
-            t = (s[:-1] + s[1:] - 2 * chord) / dx
-            c = np.stack([t / dx, (chord - s[:-1]) / dx - t, s[:-1], p[:-1]])
-        else:
-            c = np.stack([np.zeros_like(chord), np.zeros_like(chord), chord, p[:-1]])
-        if knots:  # the gap since the previous run
-            coefficients.append(np.concatenate([np.zeros((3, 1, 2)), knots[-1][1][None, None]], axis=0))
-        knots.append((f, p[-1]))
-        coefficients.append(c)
-    return PPoly(np.concatenate(coefficients, axis=1), np.concatenate([f for f, _ in knots]), extrapolate=False)
+    slopes = _run_slopes(frames, points, run, length)[kept]
+    x, p, run, length = frames[kept], points[kept], run[kept], length[kept]
+    dx = np.diff(x)[:, None]
+    chord = np.diff(p, axis=0) / dx
+    inside = run[1:] == run[:-1]  # intervals of a run; the others are gaps
+    cubic, short = inside & (length[:-1] >= 4), inside & (length[:-1] < 4)
+    t = (slopes[:-1] + slopes[1:] - 2 * chord) / dx
+    c = np.zeros((4, len(x) - 1, 2))
+    c[0][cubic] = (t / dx)[cubic]  # the cubic Hermite form with the spline's knot slopes
+    c[1][cubic] = ((chord - slopes[:-1]) / dx - t)[cubic]
+    c[2][cubic] = slopes[:-1][cubic]
+    c[2][short] = chord[short]
+    c[3] = p[:-1]
+    return PPoly(c, x, extrapolate=False)
 
 
-def _run_slopes(frames: np.ndarray, points: np.ndarray, runs: list[tuple[int, int]]) -> np.ndarray:
-    """The knot slopes of the not-a-knot cubic spline through each run (of at least 4 samples),
-    every run's tridiagonal system solved in one banded solve: (n, 2), 0 outside the runs."""
+def _run_slopes(frames: np.ndarray, points: np.ndarray, run: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """The knot slopes of the not-a-knot cubic spline through each run of at least 4 samples,
+    every run's tridiagonal system in one banded solve: (n, 2), 0 outside such runs."""
     n = len(frames)
-    bands, rhs = np.zeros((3, n)), np.zeros((n, 2))
-    bands[1] = 1.0  # samples outside the runs: slope 0
-    for a, b in runs:
-        x, y = frames[a:b], points[a:b]
-        dx = np.diff(x)
-        chord = np.diff(y, axis=0) / dx[:, None]
-        diagonal, upper, lower = bands[1, a:b], bands[0, a:b], bands[2, a:b]
-        diagonal[1:-1] = 2 * (dx[:-1] + dx[1:])
-        upper[2:] = dx[:-1]
-        lower[:-2] = dx[1:]
-        rhs[a + 1:b - 1] = 3 * (dx[1:, None] * chord[:-1] + dx[:-1, None] * chord[1:])
-        # Not-a-knot: the third derivative continuous at the second and the second-last knots.
-        first, last = x[2] - x[0], x[-1] - x[-3]
-        diagonal[0], upper[1] = dx[1], first
-        rhs[a] = ((dx[0] + 2 * first) * dx[1] * chord[0] + dx[0] ** 2 * chord[1]) / first
-        diagonal[-1], lower[-2] = dx[-2], last
-        rhs[b - 1] = (dx[-1] ** 2 * chord[-2] + (2 * last + dx[-1]) * dx[-2] * chord[-1]) / last
+    bands, rhs = np.zeros((3, n)), np.zeros((n, 2))  # rows: above, on and below the diagonal
+    bands[1] = 1.0
+    if n < 4:
+        return rhs
+    dx = np.diff(frames)
+    chord = np.diff(points, axis=0) / dx[:, None]
+    cubic = length >= 4
+    start = cubic & np.concatenate([[True], run[1:] != run[:-1]])
+    end = cubic & np.concatenate([run[1:] != run[:-1], [True]])
+    k = np.flatnonzero(cubic & ~start & ~end)
+    bands[1, k], bands[0, k + 1], bands[2, k - 1] = 2 * (dx[k - 1] + dx[k]), dx[k - 1], dx[k]
+    rhs[k] = 3 * (dx[k, None] * chord[k - 1] + dx[k - 1, None] * chord[k])
+    # Not-a-knot: the third derivative continuous at each run's second and second-last knots.
+    a = np.flatnonzero(start)
+    first = (frames[a + 2] - frames[a])[:, None]
+    bands[1, a], bands[0, a + 1] = dx[a + 1], first[:, 0]
+    rhs[a] = ((dx[a, None] + 2 * first) * dx[a + 1, None] * chord[a] + dx[a, None] ** 2 * chord[a + 1]) / first
+    e = np.flatnonzero(end)
+    last = (frames[e] - frames[e - 2])[:, None]
+    bands[1, e], bands[2, e - 1] = dx[e - 2], last[:, 0]
+    rhs[e] = (dx[e - 1, None] ** 2 * chord[e - 2] + (2 * last + dx[e - 1, None]) * dx[e - 2, None] * chord[e - 1]) / last
     return solve_banded((1, 1), bands, rhs)
 
 
