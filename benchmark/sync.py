@@ -1,7 +1,7 @@
 """Synchronization benchmark: camsync.synchronize on synthetic pairs, the exhaustive-search
 baseline, and one RANSAC beside OpenCV.
 
-    python benchmark/sync.py [--repeats 3] [--scenes 20]
+    python benchmark/sync.py [--repeats 3] [--scenes 20] [--search-scenes 10] [--no-large]
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
 integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
@@ -10,13 +10,19 @@ integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the 
 RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's F+beta
 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT), and one RANSAC of the walk
 linearised far from the truth (where its time goes) with the 8-point solver and the walk's own.
-Everything in one run, medians of --repeats.
+Then the search's targets over --search-scenes pairs of 10k samples with the shift anywhere in
++-3333 frames (method "auto", no prior on the shift): its median time against one
+cv2.findFundamentalMat(USAC_DEFAULT) on each pair's 10k true correspondences, the same pairs with
+no frame rate known (rho=None) against the nominal rho, and (unless --no-large) one pair of 1e5
+and one of 1e6 samples: time ratio and peak memory (tracemalloc). Everything in one run, medians
+of --repeats.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+import tracemalloc
 
 import numpy as np
 
@@ -63,10 +69,54 @@ def target_scenes(count: int) -> None:
           f"the others: median {median(seconds[~found])})")
 
 
+def search_targets(count: int, large: bool) -> None:
+    """method="auto" on pairs of 10k samples, shifts anywhere: against OpenCV's USAC, and with no rho."""
+    import cv2
+
+    rng = np.random.default_rng(11)
+    auto, usac, unknown, errors, lost, prior = [], [], [], [], 0, 0
+    for k in range(count):
+        beta = float(rng.uniform(-3333.0, 3333.0))
+        scene = make_scene(10_000, beta=beta, seed=500 + k)
+        truth = correspondences(scene.cam1, trajectories(scene.cam2), beta, 1.0, 1.0)
+        seconds, _ = timed(lambda: cv2.findFundamentalMat(truth.x1, truth.u, cv2.USAC_DEFAULT, 2.0, 0.9999), 3)
+        usac.append(seconds)
+        seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=k), 1)
+        auto.append(seconds)
+        errors.append(abs(r.beta - beta))
+        lost += not (r.reliable and errors[-1] < 1.0)
+        prior += r.search.from_prior
+        seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, seed=k), 1)
+        unknown.append(seconds)
+        lost += not (r.reliable and abs(r.beta - beta) < 1.0)
+    print(f"\n{count} pairs of 10000 samples, shift anywhere in +-3333, method auto")
+    print(f"{'':<4}median: auto {1e3 * np.median(auto):.0f} ms, one OpenCV USAC {1e3 * np.median(usac):.1f} ms, "
+          f"auto / USAC {np.median(auto) / np.median(usac):.1f} (target <= 10)")
+    print(f"{'':<4}median error {np.median(errors):.4f} frames, max {max(errors):.4f}; settled by the prior: {prior} of "
+          f"{count}; pairs lost (unreliable or > 1 frame off, either rho): {lost}")
+    print(f"{'':<4}no frame rate known: median {1e3 * np.median(unknown):.0f} ms, "
+          f"{np.median(unknown) / np.median(auto):.1f}x the nominal rho's (target <= 3)")
+    if not large:
+        return
+    used = {}
+    for n in (100_000, 1_000_000):
+        beta = 0.3 * n + 0.37
+        scene = make_scene(n, beta=beta, seed=2)
+        tracemalloc.start()
+        seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1), 1)
+        peak = tracemalloc.get_traced_memory()[1] / 1e6
+        tracemalloc.stop()
+        used[n] = seconds
+        print(f"{'':<4}{n} samples: {seconds:.1f} s, peak {peak:.0f} MB, error {r.beta - beta:+.4f}, reliable {r.reliable}")
+    print(f"{'':<4}1e6 / 1e5 time: {used[1_000_000] / used[100_000]:.1f} (target <= 10)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--scenes", type=int, default=20, help="scenes of the 45-50 frame row")
+    parser.add_argument("--search-scenes", type=int, default=10, help="10k pairs of the search's targets")
+    parser.add_argument("--no-large", action="store_true", help="skip the 1e5 and 1e6 sample pairs")
     args = parser.parse_args()
     print(f"{'case':<52}{'median ms':>10}{'beta err':>10}{'RANSACs':>9}{'reliable':>9}")
     for n, beta in ((1_000, -46.2), (3_000, -903.4)):
@@ -75,7 +125,7 @@ def main() -> None:
         row(f"auto, {n} samples, beta {beta:+g}", auto_s, r.beta - beta, r.n_ransac, r.reliable)
         exhaustive_s, e = timed(lambda: exhaustive_search(scene.cam1, scene.cam2, seed=1), 1)
         row(f"exhaustive search (1 run), {n} samples", exhaustive_s, e.beta - beta, e.n_ransac)
-        print(f"{'':<4}exhaustive / auto time ratio: {exhaustive_s / auto_s:.1f}")
+        print(f"{'':<4}exhaustive / auto time ratio: {exhaustive_s / auto_s:.0f}")
     for n, beta in ((1_000, 17.3), (10_000, 17.3), (10_000, -49.6)):
         scene = make_scene(n, beta=beta, seed=1)
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=1),
@@ -84,6 +134,7 @@ def main() -> None:
     seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1), 1)
     row(f"auto (1 run), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
     target_scenes(args.scenes)
+    search_targets(args.search_scenes, not args.no_large)
 
     import cv2
 

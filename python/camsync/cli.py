@@ -17,6 +17,7 @@ from .io import read_tracks, write_tracks
 from .network import synchronize_network
 from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
+from .selection import MAX_ALL_PAIRS, SELECTIONS
 from .sync import synchronize
 from .synthetic import make_scene
 
@@ -323,11 +324,14 @@ def network_json(net, names) -> dict:
 @click.option("--workers", type=int, help="Local processes (default: every core).")
 @click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
+@click.option("--pairs", type=click.Choice(SELECTIONS), default="auto", show_default=True,
+              help=f"Pairs to synchronize: all, or a spanning set with redundancy chosen from co-visibility "
+                   f"evidence (auto: all up to {MAX_ALL_PAIRS} cameras).")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with the timeline and the pair graph.")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
-def network(config, json_path, workers, scheduler, seed, report_dir, cache_dir, no_cache, quiet):
+def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cache_dir, no_cache, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
@@ -345,7 +349,7 @@ def network(config, json_path, workers, scheduler, seed, report_dir, cache_dir, 
     try:
         net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
                                   reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
-                                  names=cfg.names, progress=progress)
+                                  names=cfg.names, progress=progress, pairs=pairs)
     finally:
         close()
     if not quiet:

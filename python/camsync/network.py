@@ -1,6 +1,7 @@
 """Camera networks: camsync.synchronize_network.
 
-Every pair is synchronized (in parallel: a local process pool, or a Dask cluster), then one
+The pairs are synchronized in parallel (a local process pool, or a Dask cluster): every pair, or
+for large networks a spanning set with redundancy (camsync.selection), then one
 timeline is solved for all cameras: camera k's frame is rho_k * t + beta_k with t the frames of
 the reference camera (rho = 1, beta = 0). log rho_k and then beta_k come from weighted least
 squares on the graph of reliable pairs, each pair measured at the middle of its overlap; the pair
@@ -21,6 +22,7 @@ from .camera import Camera
 from .clock import Clock, on_clock
 from .options import given_fps
 from .parallel import map_pairs
+from .selection import MAX_ROUNDS, covisibility, needed_pairs, resolve_selection, spanning_pairs
 from .sync import SyncResult, synchronize
 from .tracks import Tracks
 
@@ -50,6 +52,8 @@ class NetworkResult:
     pairs: list[PairLink]
     cycle_errors: list[tuple[tuple[int, int, int], float]] = field(default_factory=list)
     names: list[str] = field(default_factory=list)
+    selection: str = "all"  # which pairs were synchronized: "all", "spanning" or "given"
+    evidence: np.ndarray | None = None  # the spanning selection's co-visibility evidence, (n, n)
 
     def mapping(self, a: int, b: int) -> tuple[float, float]:
         """(rho, beta) with camera-a frame i <-> camera-b frame rho * i + beta."""
@@ -78,9 +82,9 @@ class NetworkResult:
                 lines.append(f"  {k} {self.name(k):<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}  reliable")
             else:
                 lines.append(f"  {k} {self.name(k):<24} unplaced: {self.unplaced_reason(k)}")
-        used = sum(p.used for p in self.pairs)
-        lines.append(f"pairs: {used} used of {len(self.pairs)} "
-                     f"({sum(p.result.reliable for p in self.pairs)} reliable)")
+        used, n = sum(p.used for p in self.pairs), len(self.rho)
+        lines.append(f"pairs: {used} used of {len(self.pairs)} synchronized "
+                     f"({sum(p.result.reliable for p in self.pairs)} reliable; {self.selection} of {n * (n - 1) // 2})")
         if self.cycle_errors:
             worst = max(e for _, e in self.cycle_errors)
             lines.append(f"cycle errors: {len(self.cycle_errors)} triangles, worst {worst:.2f} frames")
@@ -145,9 +149,59 @@ def choose_reference(n: int, links: list[PairLink]) -> int:
     return max(range(n), key=lambda k: (group[k], degree[k], -k))
 
 
+def confirmed_links(links: list[PairLink]) -> list[PairLink]:
+    """The links of at least one triangle whose cycle error (a -> b -> c against a -> c, at the
+    middle of the a-c overlap) is at most MAX_PAIR_RESIDUAL frames of c: two wrong pairs rarely
+    agree with a third."""
+    by_pair = {(p.a, p.b): p for p in links}
+    neighbours: dict[int, set[int]] = {}
+    for a, b in by_pair:
+        neighbours.setdefault(a, set()).add(b)
+        neighbours.setdefault(b, set()).add(a)
+    confirmed = set()
+    for (a, c), ac in by_pair.items():
+        for b in neighbours[a] & neighbours[c]:
+            ab, bc = by_pair[tuple(sorted((a, b)))], by_pair[tuple(sorted((b, c)))]
+            i = ac.middle
+            via_b = _map(bc, b, _map(ab, a, i))
+            if abs(via_b - ac.result.mapping(i)) <= MAX_PAIR_RESIDUAL:
+                confirmed |= {(a, c), (ab.a, ab.b), (bc.a, bc.b)}
+    return [p for p in links if (p.a, p.b) in confirmed]
+
+
+def _map(link: PairLink, source: int, frame: float) -> float:
+    """A frame of camera `source` mapped through the link to its other camera."""
+    if source == link.a:
+        return link.result.mapping(frame)
+    return (frame - link.result.beta) / link.result.rho
+
+
 def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
-    """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used."""
-    active = [p for p in links if p.result.reliable]
+    """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
+    The reliable links that some consistent triangle confirms come first; a camera none of whose
+    links is confirmed is placed by its unconfirmed ones, where they all agree with the timeline."""
+    reliable = [p for p in links if p.result.reliable]
+    confirmed = confirmed_links(reliable)
+    touched = {k for p in confirmed for k in (p.a, p.b)}
+    active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
+    rho, beta, reached, component = _solve_links(n, links, active, reference)
+    doubtful = {k for p in reliable if reached[p.a] and reached[p.b] and abs(p.residual) > MAX_PAIR_RESIDUAL
+                for k in (p.a, p.b) if k not in touched and k != reference}
+    if doubtful:
+        active = [p for p in active if not {p.a, p.b} & doubtful]
+        rho, beta, reached, component = _solve_links(n, links, active, reference)
+    for p in links:
+        p.used = p in component
+        if not (reached[p.a] and reached[p.b]):
+            p.residual = float("nan")  # against a camera the timeline does not place
+    rho[~reached], beta[~reached] = np.nan, np.nan  # unplaced: no number to invent
+    return rho, beta, reached
+
+
+def _solve_links(n: int, links: list[PairLink], active: list[PairLink], reference: int):
+    """The timeline from the active links, the worst dropped while it disagrees by more than
+    MAX_PAIR_RESIDUAL: (rho, beta, reached, the links used); every link's residual set."""
+    active = list(active)
     while True:
         reached = _connected(n, active, reference)
         component = [p for p in active if reached[p.a] and reached[p.b]]
@@ -158,14 +212,8 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
         worst = max(component, key=lambda p: abs(p.residual) / rho[p.b], default=None)
         # Cameras joined by a single link cannot be checked against anything: keep such links.
         if worst is None or abs(worst.residual) <= MAX_PAIR_RESIDUAL or len(component) <= n - 1:
-            break
+            return rho, beta, reached, component
         active.remove(worst)
-    for p in links:
-        p.used = p in component
-        if not (reached[p.a] and reached[p.b]):
-            p.residual = float("nan")  # against a camera the timeline does not place
-    rho[~reached], beta[~reached] = np.nan, np.nan  # unplaced: no number to invent
-    return rho, beta, reached
 
 
 def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], float]]:
@@ -203,7 +251,7 @@ def _on_clocks(cams: list[Tracks], fps, cameras):
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
                         reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
-                        names: list[str] | None = None, progress=None, **options) -> NetworkResult:
+                        names: list[str] | None = None, progress=None, pairs="auto", **options) -> NetworkResult:
     """Synchronize N cameras on one timeline.
 
     cams: N tracks (camsync.Tracks or arrays); fps: N nominal frame rates (or from cameras);
@@ -214,6 +262,10 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     dask.distributed.Client runs them on that cluster, with identical results for the same seeds.
     reference: the camera whose frames are the timeline; None (default) picks the camera with the
     most reliable pairs in the largest connected group, so one bad camera cannot sink the rest.
+    pairs: "all" (every pair), "spanning" (a spanning set with redundancy from co-visibility
+    evidence, pairs added where a camera is reached once or cycles disagree: camsync.selection),
+    "auto" (all up to camsync.selection.MAX_ALL_PAIRS cameras, else spanning) or a list of (a, b).
+    Pair (a, b) uses seed + its index among all pairs, whichever are synchronized.
     Other keyword options go to synchronize."""
     n = len(cams)
     if n < 2:
@@ -227,17 +279,34 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
     cameras = cameras or [None] * n
     cams, fps = _on_clocks(cams, fps, cameras)
-    pairs = list(combinations(range(n), 2))
-    jobs = []
-    for index, (a, b) in enumerate(pairs):
-        pair_options = dict(options, model=model, seed=seed + index)
-        if fps is not None:
-            pair_options.update(fps1=fps[a], fps2=fps[b])
-        jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
-    results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
-    links = [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
-             for (a, b), (r, seconds) in zip(pairs, results)]
+    selection = resolve_selection(pairs, n)
+    index = {pair: k for k, pair in enumerate(combinations(range(n), 2))}
+
+    def synchronized(chosen: list[tuple[int, int]]) -> list[PairLink]:
+        jobs = []
+        for a, b in chosen:
+            pair_options = dict(options, model=model, seed=seed + index[(a, b)])  # the same seed whatever the selection
+            if fps is not None:
+                pair_options.update(fps1=fps[a], fps2=fps[b])
+            jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
+        results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
+        return [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
+                for (a, b), (r, seconds) in zip(chosen, results)]
+
+    evidence = None
+    if selection == "spanning":
+        evidence = covisibility(cams, fps)
+        links = synchronized(spanning_pairs(evidence))
+        for _ in range(MAX_ROUNDS):
+            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference)
+            extra = needed_pairs(n, links, evidence)
+            if not extra:
+                break
+            links = sorted(links + synchronized(extra), key=lambda p: (p.a, p.b))
+    else:
+        links = synchronized(list(index) if selection == "all" else selection)
     reference = choose_reference(n, links) if reference is None else reference
     rho, beta, reliable = solve_timeline(n, links, reference)
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),
-                         names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)])
+                         names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)],
+                         selection if isinstance(selection, str) else "given", evidence)

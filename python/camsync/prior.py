@@ -54,6 +54,11 @@ class ShiftScores:
     speed: np.ndarray
     overlap: np.ndarray
 
+    @property
+    def best(self) -> tuple[float, float]:
+        """The best geometric and speed scores over every shift."""
+        return float(self.geometric.max(initial=-np.inf)), float(self.speed.max(initial=-np.inf))
+
     def peaks(self, score: np.ndarray, separation: float, count: int) -> list[int]:
         """The indices of the `count` best scores (highest) whose shifts are `separation` apart."""
         picked: list[int] = []
@@ -118,27 +123,39 @@ def normaliser(tracks: Tracks):
     return lambda xy: (xy - centre) * scale
 
 
+def speed_signals(g: Grid) -> np.ndarray:
+    """The speed's signals: its mask, the speed, its square."""
+    return np.stack([g.speed_valid, g.speed, g.speed**2])
+
+
 def _signals(g: Grid) -> np.ndarray:
     """The per-sample signals whose cross-correlations the scores need: 6 products of the
-    homogeneous point, then speed mask, speed, speed^2."""
+    homogeneous point, then speed_signals."""
     p = g.points
-    return np.stack([p[:, a] * p[:, b] for a, b in PRODUCTS] + [g.speed_valid, g.speed, g.speed**2])
+    return np.concatenate([np.stack([p[:, a] * p[:, b] for a, b in PRODUCTS]), speed_signals(g)])
 
 
-# The cross-correlations of (camera-1 signal, camera-2 signal): the 36 point products, then the
-# speed's six sums (mask.mask, speed.mask, mask.speed, speed^2.mask, mask.speed^2, speed.speed).
-PAIRS = [(p, q) for q in range(6) for p in range(6)] + [(6, 6), (7, 6), (6, 7), (8, 6), (6, 8), (7, 7)]
+# The cross-correlations of speed_signals (camera 1's row, camera 2's row) that speed_z needs:
+# mask.mask, speed.mask, mask.speed, speed^2.mask, mask.speed^2, speed.speed.
+SPEED_PAIRS = ((0, 0), (1, 0), (0, 1), (2, 0), (0, 2), (1, 1))
+# Of _signals: the 36 point products (camera 1's product p, camera 2's q at 6 q + p), then the speed's.
+PAIRS = [(p, q) for q in range(6) for p in range(6)] + [(6 + p, 6 + q) for p, q in SPEED_PAIRS]
+
+
+def cross_sums(s1: np.ndarray, s2: np.ndarray, pairs) -> np.ndarray:
+    """sum_t s1[p, t] s2[q, t + L] for each (p, q) of pairs and every lag L from -(n1 - 1) to
+    n2 - 1, by FFT: (len(pairs), n1 + n2 - 1)."""
+    size = s1.shape[1] + s2.shape[1] - 1
+    n = next_fast_len(size, real=True)
+    f1, f2 = rfft(s1[:, ::-1], n, axis=1), rfft(s2, n, axis=1)
+    left, right = (np.array(side) for side in zip(*pairs))
+    return irfft(f1[left] * f2[right], n, axis=1)[:, :size]
 
 
 def lag_sums(g1: Grid, g2: Grid) -> tuple[int, np.ndarray]:
-    """sum_t s1(t) s2(t + L) for every PAIRS entry and every lag L between two segments (lag index:
-    camera 2's grid index minus camera 1's): (first lag index, (42, lags))."""
-    s1, s2 = _signals(g1)[:, ::-1], _signals(g2)
-    size = s1.shape[1] + s2.shape[1] - 1
-    n = next_fast_len(size, real=True)
-    f1, f2 = rfft(s1, n, axis=1), rfft(s2, n, axis=1)
-    left, right = (np.array(side) for side in zip(*PAIRS))
-    return g2.first - (g1.first + s1.shape[1] - 1), irfft(f1[left] * f2[right], n, axis=1)[:, :size]
+    """cross_sums of two segments' _signals for every PAIRS entry, with the first lag's index
+    (camera 2's grid index minus camera 1's)."""
+    return g2.first - (g1.first + len(g1.valid) - 1), cross_sums(_signals(g1), _signals(g2), PAIRS)
 
 
 def summed(parts: list[tuple[int, np.ndarray]]) -> list[tuple[int, np.ndarray]]:
@@ -153,7 +170,7 @@ def summed(parts: list[tuple[int, np.ndarray]]) -> list[tuple[int, np.ndarray]]:
             windows.append((first, first + sums.shape[1], [(first, sums)]))
     out = []
     for low, high, members in windows:
-        total = np.zeros((len(PAIRS), high - low))
+        total = np.zeros((members[0][1].shape[0], high - low))
         for first, sums in members:
             total[:, first - low:first - low + sums.shape[1]] += sums
         out.append((low, total))
@@ -187,13 +204,15 @@ def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
     return m
 
 
-def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float) -> ShiftScores | None:
+def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float,
+                 min_step: int = 1) -> ShiftScores | None:
     """The prior's scores at every shift where at least min_overlap of camera 1's frames can meet
-    camera 2's (None: no pair of segments overlaps that much)."""
+    camera 2's (None: no pair of segments overlaps that much), on a grid of at least min_step
+    frames of camera 1."""
     pieces = [(segments(t1), segments(t2)) for t1, t2 in zip(pair.cam1, pair.cam2)]
     span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in pieces for s in p1)
     span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in pieces for s in p2) / rho
-    step = max(1, int(np.ceil(max(span1, span2) / MAX_GRID)))
+    step = max(min_step, int(np.ceil(max(span1, span2) / MAX_GRID)))
     n1, n2 = normaliser(pair.cam1), normaliser(pair.cam2)
     parts = []
     for p1, p2 in pieces:
@@ -207,7 +226,7 @@ def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float)
     if not kept:
         return None
     lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
-    scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), _speed_z(sums[36:]),
+    scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed_z(sums[36:]),
                          sums[6 * 5 + 5] * step)
     # The moment matrices change slowly with the shift (a valley of several frames around the
     # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near the
@@ -230,7 +249,7 @@ def _geometric(sums: np.ndarray, model: str) -> np.ndarray:
     return -eigen[:, 0] / np.maximum(eigen[:, 1], 1e-300)
 
 
-def _speed_z(s: np.ndarray) -> np.ndarray:
+def speed_z(s: np.ndarray) -> np.ndarray:
     """The speed correlation's z-score ncc * sqrt(n) from its six sums."""
     n, sa, sb, saa, sbb, sab = s
     n_safe = np.maximum(n, 1.0)

@@ -54,11 +54,17 @@ WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed 
 ROUND2_CANDIDATES = 12
 MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
 REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
-# The prior's path: the best PRIOR_PEAKS shifts of each of its two scores (over every rho searched),
-# round 2 on the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking).
-PRIOR_PEAKS = 4
+# The prior's path: the best PRIOR_PEAKS shifts of each of its two scores at each rho, round 2 on
+# the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking). On dataset4
+# pair 0-1 with no rho known, the right shift is the geometric score's 4th peak at rho 0.5.
+PRIOR_PEAKS = 6
 PRIOR_SHORTLIST = 3
 PRIOR_CENTRAL = 1
+# No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
+# the SCREEN_RHOS best by the geometric score (the speed's says little of rho: on dataset4 pair 0-1,
+# a phone's 0.3 % off the nominal ratio, the right rho ranks 2nd by the geometric score, 6th by speed).
+SCREEN_STEP = 8
+SCREEN_RHOS = 3
 
 
 @dataclass(frozen=True)
@@ -203,7 +209,7 @@ class GlobalSearch:
     def search(self, progress=None) -> SearchResult:
         o = self.options
         d = scan_distance(self.trajectory)
-        prior = [p for rho in o.search.rhos if (p := shift_scores(self.pair, rho, o.model, self.min_overlap)) is not None]
+        prior = self._prior(o.search.rhos)
         spent = 0
         if prior:
             result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
@@ -218,16 +224,31 @@ class GlobalSearch:
         result.prior = prior
         return result
 
+    def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
+        """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
+        first, and the full one at the SCREEN_RHOS best."""
+        o = self.options
+
+        def scores(rho, step=1):
+            return shift_scores(self.pair, rho, o.model, self.min_overlap, step)
+
+        if len(rhos) > SCREEN_RHOS:
+            screened = [p for rho in rhos if (p := scores(rho, SCREEN_STEP)) is not None]
+            rhos = [p.rho for p in sorted(screened, key=lambda p: -p.best[0])[:SCREEN_RHOS]]
+        return [p for rho in sorted(rhos) if (p := scores(rho)) is not None]
+
     def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
-        """The best PRIOR_PEAKS shifts of each score over every rho, as (rho, shifts) grids."""
-        picked = {p.rho: [] for p in prior}
-        for score in ("geometric", "speed"):
-            ranked = sorted(((getattr(p, score)[k], p.rho, p.beta[k]) for p in prior
-                             for k in p.peaks(getattr(p, score), d, PRIOR_PEAKS)), reverse=True)
-            for _, rho, beta in ranked[:PRIOR_PEAKS]:
-                if all(abs(beta - b) > d / 2 for b in picked[rho]):
-                    picked[rho].append(beta)
-        return [(rho, np.array(betas)) for rho, betas in picked.items() if betas]
+        """The best PRIOR_PEAKS shifts of each score at each rho, as (rho, shifts) grids."""
+        grids = []
+        for p in prior:
+            shifts: list[float] = []
+            for score in (p.geometric, p.speed):
+                for k in p.peaks(score, d, PRIOR_PEAKS):
+                    if all(abs(p.beta[k] - b) > d / 2 for b in shifts):
+                        shifts.append(float(p.beta[k]))
+            if shifts:
+                grids.append((p.rho, np.array(shifts)))
+        return grids
 
     def _rounds(self, grids: list[tuple[float, np.ndarray]], d: float, shortlist_size: int, central_extra: int,
                 progress=None) -> SearchResult:
