@@ -13,7 +13,9 @@ from camsync.cli import main
 from camsync.config import schema
 from camsync.io import write_tracks
 from camsync.network import NetworkResult, PairLink, solve_timeline, synchronize_network
+from camsync.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
 from camsync.synthetic import make_network
+from camsync.synthetic.area import make_area_network
 
 
 @pytest.fixture(scope="module")
@@ -158,3 +160,77 @@ def test_network_cli_on_a_dask_scheduler_address_with_a_report(tmp_path, scene, 
 def test_the_published_schema_is_the_one_configurations_are_validated_against():
     published = json.loads((Path(__file__).resolve().parents[1] / "docs" / "network.schema.json").read_text())
     assert published == schema()  # regenerate with scripts/network_schema.py
+
+
+def test_a_camera_whose_unconfirmed_pairs_disagree_is_left_unplaced():
+    # Cameras 0-2 agree around a triangle; camera 3's two pairs (to 0 and 1) disagree by 30 frames and
+    # no triangle through camera 3 holds: neither can be told right, so camera 3 gets no place.
+    links = [_link(0, 1, 1.0, 5.0), _link(0, 2, 1.0, 10.0), _link(1, 2, 1.0, 5.0),
+             _link(0, 3, 1.0, 20.0), _link(1, 3, 1.0, 45.0)]
+    rho, beta, reliable = solve_timeline(4, links)
+    assert list(reliable) == [True, True, True, False] and np.isnan(beta[3])
+    assert all(p.used for p in links[:3]) and not any(p.used for p in links[3:])
+
+
+def test_a_camera_reached_by_one_pair_keeps_its_place():
+    links = [_link(0, 1, 1.0, 5.0), _link(0, 2, 1.0, 10.0), _link(1, 2, 1.0, 5.0), _link(2, 3, 1.0, 7.0)]
+    rho, beta, reliable = solve_timeline(4, links)
+    assert reliable.all() and beta[3] == pytest.approx(17.0)
+
+
+def test_pair_selection_is_checked_and_auto_syncs_all_pairs_of_small_networks():
+    assert resolve_selection("auto", MAX_ALL_PAIRS) == "all"
+    assert resolve_selection("auto", MAX_ALL_PAIRS + 1) == "spanning"
+    assert resolve_selection([(2, 0), (0, 2), (1, 3)], 4) == [(0, 2), (1, 3)]
+    for bad in ("some", [(0, 0)], [(0, 4)]):
+        with pytest.raises(ValueError, match="pair"):
+            resolve_selection(bad, 4)
+
+
+def test_spanning_pairs_connect_every_camera_to_its_best_partners():
+    rng = np.random.default_rng(0)
+    evidence = rng.uniform(0, 10, (9, 9))
+    evidence = (evidence + evidence.T) / 2
+    pairs = spanning_pairs(evidence)
+    graph = {k: set() for k in range(9)}
+    for a, b in pairs:
+        graph[a].add(b)
+        graph[b].add(a)
+    assert not bridge_sides(9, [])  # no edge, no bridge
+    reached, frontier = {0}, [0]
+    while frontier:
+        for j in graph[frontier.pop()] - reached:
+            reached.add(j)
+            frontier.append(j)
+    assert reached == set(range(9))
+    for k in range(9):
+        best = sorted(set(range(9)) - {k}, key=lambda j: -evidence[k, j])[:2]
+        assert set(best) <= graph[k]
+
+
+def test_bridges_are_the_edges_that_split_a_group():
+    triangles = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5)]
+    assert bridge_sides(6, triangles) == []
+    assert [sorted(s) for s in bridge_sides(6, triangles + [(2, 3)])] == [[0, 1, 2]]
+
+
+def test_covisibility_ranks_cameras_that_share_their_view_above_those_that_do_not():
+    scene = make_area_network(12, seed=3)
+    evidence = covisibility(scene.cams, scene.fps)
+    seen = [np.round((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)]
+    shared = [evidence[a, b] for a in range(12) for b in range(a + 1, 12) if np.intersect1d(seen[a], seen[b]).size > 200]
+    apart = [evidence[a, b] for a in range(12) for b in range(a + 1, 12) if np.intersect1d(seen[a], seen[b]).size == 0]
+    assert shared and apart and np.median(shared) > np.median(apart)
+
+
+def test_a_spanning_network_places_cameras_as_all_pairs_do_with_fewer_pairs():
+    scene = make_area_network(14, seed=2)
+    net = synchronize_network(scene.cams, fps=scene.fps, seed=0, workers=2)  # "auto": spanning beyond 12 cameras
+    assert net.selection == "spanning" and len(net.pairs) < 14 * 13 // 2
+    placed = [k for k in range(14) if net.reliable[k] and k != net.reference]
+    assert len(placed) >= 8
+    for k in placed:
+        middle = float(np.median(scene.cams[k].frames))
+        true_rho, true_beta = scene.mapping(net.reference, k)
+        rho, beta = net.mapping(net.reference, k)
+        assert abs(rho * (middle - true_beta) / true_rho + beta - middle) < 1.0

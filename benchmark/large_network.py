@@ -1,0 +1,110 @@
+"""Large networks: the spanning pair selection against all pairs, and 100 cameras on a Dask cluster.
+
+    python benchmark/large_network.py [--cameras 100] [--subset 20] [--workers 2] [--seed 1]
+
+A synthetic area network (camsync.synthetic.area: cameras along one object's path, each seeing it
+for a stretch of its recording). First the subset of the --subset cameras earliest along the path
+with every pair and with pairs="spanning" (local process pool), then all --cameras with
+pairs="spanning" through a Dask LocalCluster of --workers processes, then the same through
+`camsync network --scheduler ADDRESS --pairs spanning` on files written to a temporary folder.
+Each row: pairs synchronized, cameras placed, the timeline's error against the truth (each placed
+camera's frame at the middle of its samples, frames of that camera) and the wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from camsync import synchronize_network
+from camsync.io import write_tracks
+from camsync.synthetic.area import make_area_network
+
+
+def timeline_errors(scene, cameras: list[int], reference: int, rho, beta, placed) -> np.ndarray:
+    """|network's frame - true frame| of each placed camera at the middle of its samples."""
+    errors = []
+    for k, camera in enumerate(cameras):
+        if k == reference or not placed[k]:
+            continue
+        middle = float(np.median(scene.cams[camera].frames))
+        true_rho, true_beta = scene.mapping(cameras[reference], camera)
+        i = (middle - true_beta) / true_rho  # the reference camera's frame
+        ratio = rho[k] / rho[reference]
+        errors.append(ratio * (i - beta[reference]) + beta[k] - middle)
+    return np.abs(errors)
+
+
+def row(case: str, synced: int, total: int, placed, errors: np.ndarray, seconds: float) -> None:
+    worst = f"{errors.max():.3f}" if len(errors) else "-"
+    median = f"{np.median(errors):.3f}" if len(errors) else "-"
+    print(f"{case:<34}{f'{synced}/{total}':>11}{f'{int(np.sum(placed))}/{len(placed)}':>9}{median:>10}{worst:>10}"
+          f"{seconds:>9.1f}")
+
+
+def through_library(scene, cameras, selection, **options):
+    start = time.perf_counter()
+    net = synchronize_network([scene.cams[k] for k in cameras], fps=[scene.fps[k] for k in cameras], seed=0,
+                              pairs=selection, **options)
+    seconds = time.perf_counter() - start
+    errors = timeline_errors(scene, cameras, net.reference, net.rho, net.beta, net.reliable)
+    return len(net.pairs), net.reliable, errors, seconds
+
+
+def through_cli(scene, address: str):
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        entries = []
+        for k, (tracks, fps) in enumerate(zip(scene.cams, scene.fps)):
+            write_tracks(tracks, folder / f"cam{k}.csv", "csv")
+            entries.append(f"  - {{name: cam{k}, detections: cam{k}.csv, fps: {fps}}}")
+        (folder / "cameras.yaml").write_text("cameras:\n" + "\n".join(entries) + "\n")
+        start = time.perf_counter()
+        command = str(Path(sys.executable).with_name("camsync"))  # the console script beside this Python
+        subprocess.run([command, "network", str(folder / "cameras.yaml"), "--scheduler",
+                        address, "--pairs", "spanning", "--json", str(folder / "timeline.json"), "--quiet"])
+        seconds = time.perf_counter() - start
+        timeline = json.loads((folder / "timeline.json").read_text())
+    cams = timeline["cameras"]
+    rho = np.array([np.nan if c["rho"] is None else c["rho"] for c in cams])
+    beta = np.array([np.nan if c["beta"] is None else c["beta"] for c in cams])
+    placed = np.array([c["reliable"] for c in cams])
+    errors = timeline_errors(scene, list(range(len(cams))), timeline["reference"], rho, beta, placed)
+    return len(timeline["pairs"]), placed, errors, seconds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--cameras", type=int, default=100)
+    parser.add_argument("--subset", type=int, default=20)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    scene = make_area_network(args.cameras, seed=args.seed)
+    along = np.argsort([np.median((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)])
+    subset = sorted(int(k) for k in along[:args.subset])
+    print(f"area network of {args.cameras} cameras (seed {args.seed}), {args.workers} workers")
+    print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max err':>10}{'wall s':>9}")
+    n = len(subset)
+    for selection in ("all", "spanning"):
+        synced, placed, errors, seconds = through_library(scene, subset, selection, workers=args.workers)
+        row(f"{n} cameras, {selection}", synced, n * (n - 1) // 2, placed, errors, seconds)
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True) as cluster:
+        n = args.cameras
+        synced, placed, errors, seconds = through_library(scene, list(range(n)), "spanning", scheduler=cluster.scheduler_address)
+        row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, seconds)
+        synced, placed, errors, seconds = through_cli(scene, cluster.scheduler_address)
+        row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, seconds)
+
+
+if __name__ == "__main__":
+    main()
