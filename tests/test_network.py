@@ -234,3 +234,9 @@ def test_a_spanning_network_places_cameras_as_all_pairs_do_with_fewer_pairs():
         true_rho, true_beta = scene.mapping(net.reference, k)
         rho, beta = net.mapping(net.reference, k)
         assert abs(rho * (middle - true_beta) / true_rho + beta - middle) < 1.0
+
+
+def test_with_two_links_asked_for_a_camera_reached_by_one_pair_is_left_unplaced():
+    links = [_link(0, 1, 1.0, 5.0), _link(0, 2, 1.0, 10.0), _link(1, 2, 1.0, 5.0), _link(2, 3, 1.0, 7.0)]
+    rho, beta, reliable = solve_timeline(4, links, min_links=2)
+    assert list(reliable) == [True, True, True, False] and not links[3].used

@@ -22,7 +22,7 @@ from .camera import Camera
 from .clock import Clock, on_clock
 from .options import given_fps
 from .parallel import map_pairs
-from .selection import MAX_ROUNDS, covisibility, needed_pairs, resolve_selection, spanning_pairs
+from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
 from .sync import SyncResult, synchronize
 from .tracks import Tracks
 
@@ -176,17 +176,21 @@ def _map(link: PairLink, source: int, frame: float) -> float:
     return (frame - link.result.beta) / link.result.rho
 
 
-def solve_timeline(n: int, links: list[PairLink], reference: int = 0):
+def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links: int = 1):
     """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
     The reliable links that some consistent triangle confirms come first; a camera none of whose
-    links is confirmed is placed by its unconfirmed ones, where they all agree with the timeline."""
+    links is confirmed is placed by its unconfirmed ones where they all agree with the timeline and
+    there are at least min_links of them (a single pair checks nothing: min_links 2 leaves such a
+    camera unplaced)."""
     reliable = [p for p in links if p.result.reliable]
     confirmed = confirmed_links(reliable)
     touched = {k for p in confirmed for k in (p.a, p.b)}
     active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
     rho, beta, reached, component = _solve_links(n, links, active, reference)
-    doubtful = {k for p in reliable if reached[p.a] and reached[p.b] and abs(p.residual) > MAX_PAIR_RESIDUAL
-                for k in (p.a, p.b) if k not in touched and k != reference}
+    unconfirmed = [p for p in reliable if reached[p.a] and reached[p.b]]
+    doubtful = {k for p in unconfirmed if abs(p.residual) > MAX_PAIR_RESIDUAL for k in (p.a, p.b)}
+    links_of = np.bincount([k for p in unconfirmed for k in (p.a, p.b)], minlength=n)
+    doubtful = {k for k in range(n) if (k in doubtful or links_of[k] < min_links) and reached[k]} - touched - {reference}
     if doubtful:
         active = [p for p in active if not {p.a, p.b} & doubtful]
         rho, beta, reached, component = _solve_links(n, links, active, reference)
@@ -298,7 +302,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         evidence = covisibility(cams, fps)
         links = synchronized(spanning_pairs(evidence))
         for _ in range(MAX_ROUNDS):
-            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference)
+            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference, MIN_LINKS)
             extra = needed_pairs(n, links, evidence)
             if not extra:
                 break
@@ -306,7 +310,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     else:
         links = synchronized(list(index) if selection == "all" else selection)
     reference = choose_reference(n, links) if reference is None else reference
-    rho, beta, reliable = solve_timeline(n, links, reference)
+    rho, beta, reliable = solve_timeline(n, links, reference, MIN_LINKS if selection == "spanning" else 1)
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),
                          names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)],
                          selection if isinstance(selection, str) else "given", evidence)
