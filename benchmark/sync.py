@@ -12,7 +12,8 @@ RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) wit
 linearised far from the truth (where its time goes) with the 8-point solver and the walk's own.
 Then the search's targets over --search-scenes pairs of 10k samples with the shift anywhere in
 +-3333 frames (method "auto", no prior on the shift): its median time against one
-cv2.findFundamentalMat(USAC_DEFAULT) on each pair's 10k true correspondences, the same pairs with
+cv2.findFundamentalMat(USAC_DEFAULT) on each pair's 10k true correspondences, exhaustive search on
+the first pair against auto on it, the same pairs with
 no frame rate known (rho=None) against the nominal rho, and (unless --no-large) one pair of 1e5
 and one of 1e6 samples: time ratio and peak memory (tracemalloc). Everything in one run, medians
 of --repeats.
@@ -75,6 +76,7 @@ def search_targets(count: int, large: bool) -> None:
 
     rng = np.random.default_rng(11)
     auto, usac, unknown, errors, lost, prior = [], [], [], [], 0, 0
+    print(f"\n{count} pairs of 10000 samples, shift anywhere in +-3333, method auto")
     for k in range(count):
         beta = float(rng.uniform(-3333.0, 3333.0))
         scene = make_scene(10_000, beta=beta, seed=500 + k)
@@ -89,7 +91,10 @@ def search_targets(count: int, large: bool) -> None:
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, seed=k), 1)
         unknown.append(seconds)
         lost += not (r.reliable and abs(r.beta - beta) < 1.0)
-    print(f"\n{count} pairs of 10000 samples, shift anywhere in +-3333, method auto")
+        if k == 0:
+            exhaustive_s, e = timed(lambda: exhaustive_search(scene.cam1, scene.cam2, seed=1), 1)
+            print(f"{'':<4}first pair (shift {beta:+.1f}): exhaustive search {exhaustive_s:.1f} s ({e.n_ransac} RANSACs, "
+                  f"error {e.beta - beta:+.3f}), {exhaustive_s / auto[-1]:.0f}x auto's {1e3 * auto[-1]:.0f} ms")
     print(f"{'':<4}median: auto {1e3 * np.median(auto):.0f} ms, one OpenCV USAC {1e3 * np.median(usac):.1f} ms, "
           f"auto / USAC {np.median(auto) / np.median(usac):.1f} (target <= 10)")
     print(f"{'':<4}median error {np.median(errors):.4f} frames, max {max(errors):.4f}; settled by the prior: {prior} of "

@@ -314,6 +314,7 @@ def network_json(net, names) -> dict:
                        seconds=finite_or_none(p.seconds))
                   for p in net.pairs],
         "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in net.cycle_errors],
+        "selection": net.selection,
     }
 
 
