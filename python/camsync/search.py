@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assess import MIN_CORRESPONDENCES, MIN_RUNNER_UP_CONTRAST, MIN_SPEED, significant
+from .assess import (MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_RUNNER_UP_CONTRAST, MIN_SPEED, MIN_TIME_CONTRAST,
+                     significant)
 from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
@@ -58,8 +59,8 @@ REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linear
 # the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking). On dataset4
 # pair 0-1 with no rho known, the right shift is the geometric score's 4th peak at rho 0.5.
 PRIOR_PEAKS = 6
-PRIOR_SHORTLIST = 3
-PRIOR_CENTRAL = 1
+PRIOR_SHORTLIST = 2
+PRIOR_CENTRAL = 0
 # No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
 # the SCREEN_RHOS best by the geometric score (the speed's says little of rho: on dataset4 pair 0-1,
 # a phone's 0.3 % off the nominal ratio, the right rho ranks 2nd by the geometric score, 6th by speed).
@@ -118,11 +119,16 @@ class SearchResult:
 
     @property
     def clear(self) -> bool:
-        """Whether the best beats the runner-up as the reliability rule asks (camsync.assess)."""
-        if self.best is None:
+        """Whether the best passes the reliability rules the search can judge (camsync.assess): it
+        beats the runner-up, most of its overlap are inliers, and time matters."""
+        best = self.best
+        if best is None or best.contrast is None:
             return False
         runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
-        return self.best.support >= MIN_RUNNER_UP_CONTRAST * runner_up and significant(self.best.support, runner_up)
+        contrast = best.contrast
+        return (best.support >= MIN_RUNNER_UP_CONTRAST * runner_up and significant(best.support, runner_up)
+                and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap and contrast.ratio >= MIN_TIME_CONTRAST
+                and significant(contrast.inliers, contrast.shifted_inliers))
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
