@@ -219,7 +219,10 @@ class HypothesisSearch:
 
     def __init__(self, options):
         rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
-        light = SearchOptions(rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS)
+        # Every shift of the pair, not the prior's best: on fragments of one object that do not meet
+        # in time, the prior's best shift is a wrong one that other objects' tracks support too
+        # (benchmark/matching.py, F scene 2).
+        light = SearchOptions(rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS, prior=False)
         self.options = replace(options, method="auto", walk=None, search=light)
 
     def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:

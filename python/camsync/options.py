@@ -46,12 +46,14 @@ class WalkOptions:
 @dataclass(frozen=True)
 class SearchOptions:
     """method="auto": the time scales searched (the nominal one, or every common ratio), how many
-    of round 1's best candidates round 2 confirms (None: camsync.search.ROUND2_CANDIDATES) and the
-    shares of the overlap round 1 fits each candidate on (None: camsync.search.ROUND1_WINDOWS)."""
+    of round 1's best candidates round 2 confirms (None: camsync.search.ROUND2_CANDIDATES), the
+    shares of the overlap round 1 fits each candidate on (None: camsync.search.ROUND1_WINDOWS),
+    and whether the shift prior's best shifts are tried first (camsync.prior)."""
 
     rhos: tuple[float, ...]
     shortlist: int | None = None
     windows: tuple[float, ...] | None = None
+    prior: bool = True
 
 
 @dataclass(frozen=True)

@@ -95,15 +95,22 @@ class Grid:
     speed_valid: np.ndarray
 
 
+def smoothed(segment: np.ndarray) -> np.ndarray:
+    """The segment's rows [frame, x, y] with the points' running median of 5 samples: the prior
+    rejects no outlier, and gross ones say nothing of the motion."""
+    points = running_median(segment[:, 1:3]) if len(segment) >= 5 else segment[:, 1:3]
+    return np.column_stack([segment[:, 0], points])
+
+
 def grid(segment: np.ndarray, unit: float, max_gap: float, normalise) -> Grid | None:
-    """The segment sampled at the multiples of unit inside it (None: fewer than 2 grid points)."""
+    """The (smoothed) segment sampled at the multiples of unit inside it (None: fewer than 2 grid
+    points)."""
     first, last = int(np.ceil(segment[0, 0] / unit)), int(np.floor(segment[-1, 0] / unit))
     if last - first < 2:
         return None
     at = np.arange(first, last + 1) * unit
-    smooth = running_median(segment[:, 1:3]) if len(segment) >= 5 else segment[:, 1:3]
-    xy, valid = _core.interpolate_linear(np.ascontiguousarray(segment[:, 0]), np.ascontiguousarray(smooth), at,
-                                         max(max_gap, unit))
+    xy, valid = _core.interpolate_linear(np.ascontiguousarray(segment[:, 0]), np.ascontiguousarray(segment[:, 1:3]),
+                                         at, max(max_gap, unit))
     valid = valid.astype(float)
     points = np.column_stack([normalise(xy), np.ones(len(at))]) * valid[:, None]
     speed_valid = valid * np.roll(valid, 1) * np.roll(valid, -1)
@@ -204,40 +211,58 @@ def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
     return m
 
 
-def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float,
-                 min_step: int = 1) -> ShiftScores | None:
-    """The prior's scores at every shift where at least min_overlap of camera 1's frames can meet
-    camera 2's (None: no pair of segments overlaps that much), on a grid of at least min_step
-    frames of camera 1."""
-    pieces = [(segments(t1), segments(t2)) for t1, t2 in zip(pair.cam1, pair.cam2)]
-    span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in pieces for s in p1)
-    span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in pieces for s in p2) / rho
-    step = max(min_step, int(np.ceil(max(span1, span2) / MAX_GRID)))
-    n1, n2 = normaliser(pair.cam1), normaliser(pair.cam2)
-    parts = []
-    for p1, p2 in pieces:
-        gap = max(pair.max_gap, MAX_GAP) * step
-        grids1 = [g for s in p1 if (g := grid(s, step, gap, n1)) is not None]
-        grids2 = [g for s in p2 if (g := grid(s, step * rho, gap, n2)) is not None]
-        parts += [lag_sums(g1, g2) for g1 in grids1 for g2 in grids2]
-    # The lags where at least min_overlap of camera 1's frames are valid in both (the product 1 * 1).
-    kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
-            if len(lags := np.flatnonzero(sums[6 * 5 + 5] * step >= min_overlap))]
-    if not kept:
-        return None
-    lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
-    scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed_z(sums[36:]),
-                         sums[6 * 5 + 5] * step)
-    # The moment matrices change slowly with the shift (a valley of several frames around the
-    # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near the
-    # best of those.
-    coarse = np.arange(0, len(lags), COARSE_STRIDE)
-    scores.geometric[coarse] = _geometric(sums[:, coarse], model)
-    near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
-            for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
-    fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
-    scores.geometric[fine] = _geometric(sums[:, fine], model)
-    return scores
+class ShiftPrior:
+    """The prior of one prepared pair: its segments smoothed and camera 1's grids built once, the
+    scores at any rho (camera 2's grid is the one part that depends on rho)."""
+
+    def __init__(self, pair: PreparedPair, model: str, min_overlap: float):
+        self.model, self.min_overlap = model, min_overlap
+        self.pieces = [([smoothed(s) for s in segments(t1)], [smoothed(s) for s in segments(t2)])
+                       for t1, t2 in zip(pair.cam1, pair.cam2)]
+        self.span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in self.pieces for s in p1)
+        self.span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in self.pieces for s in p2)
+        self.normalise1, self.normalise2 = normaliser(pair.cam1), normaliser(pair.cam2)
+        self.max_gap = max(pair.max_gap, MAX_GAP)
+        self._grids1: dict[int, list[list[Grid]]] = {}
+
+    def grids1(self, step: int) -> list[list[Grid]]:
+        if step not in self._grids1:
+            self._grids1[step] = [[g for s in p1 if (g := grid(s, step, self.max_gap * step, self.normalise1))]
+                                  for p1, _ in self.pieces]
+        return self._grids1[step]
+
+    def scores(self, rho: float, min_step: int = 1) -> ShiftScores | None:
+        """The scores at every shift where at least min_overlap of camera 1's frames can meet
+        camera 2's (None: no pair of segments overlaps that much), on a grid of at least min_step
+        frames of camera 1."""
+        step = max(min_step, int(np.ceil(max(self.span1, self.span2 / rho) / MAX_GRID)))
+        parts = []
+        for grids1, (_, p2) in zip(self.grids1(step), self.pieces):
+            grids2 = [g for s in p2 if (g := grid(s, step * rho, self.max_gap * step, self.normalise2))]
+            parts += [lag_sums(g1, g2) for g1 in grids1 for g2 in grids2]
+        # The lags where at least min_overlap of camera 1's frames are valid in both (the product 1 * 1).
+        kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
+                if len(lags := np.flatnonzero(sums[6 * 5 + 5] * step >= self.min_overlap))]
+        if not kept:
+            return None
+        lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
+        scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed_z(sums[36:]),
+                             sums[6 * 5 + 5] * step)
+        # The moment matrices change slowly with the shift (a valley of several frames around the
+        # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near
+        # the best of those.
+        coarse = np.arange(0, len(lags), COARSE_STRIDE)
+        scores.geometric[coarse] = _geometric(sums[:, coarse], self.model)
+        near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
+                for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
+        fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
+        scores.geometric[fine] = _geometric(sums[:, fine], self.model)
+        return scores
+
+
+def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float) -> ShiftScores | None:
+    """The prior's scores of one pair at one rho (ShiftPrior.scores)."""
+    return ShiftPrior(pair, model, min_overlap).scores(rho)
 
 
 def _geometric(sums: np.ndarray, model: str) -> np.ndarray:

@@ -28,7 +28,7 @@ from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
 from .prepare import PreparedPair
-from .prior import ShiftScores, segments, shift_scores
+from .prior import ShiftPrior, ShiftScores, segments
 from .refine import refine_mapping
 from .robust import Estimate, ransac
 from .scoring import TimeContrast, time_contrast, time_step
@@ -215,7 +215,7 @@ class GlobalSearch:
     def search(self, progress=None) -> SearchResult:
         o = self.options
         d = scan_distance(self.trajectory)
-        prior = self._prior(o.search.rhos)
+        prior = self._prior(o.search.rhos) if o.search.prior else []
         spent = 0
         if prior:
             result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
@@ -233,15 +233,11 @@ class GlobalSearch:
     def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
         """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
         first, and the full one at the SCREEN_RHOS best."""
-        o = self.options
-
-        def scores(rho, step=1):
-            return shift_scores(self.pair, rho, o.model, self.min_overlap, step)
-
+        prior = ShiftPrior(self.pair, self.options.model, self.min_overlap)
         if len(rhos) > SCREEN_RHOS:
-            screened = [p for rho in rhos if (p := scores(rho, SCREEN_STEP)) is not None]
+            screened = [p for rho in rhos if (p := prior.scores(rho, SCREEN_STEP)) is not None]
             rhos = [p.rho for p in sorted(screened, key=lambda p: -p.best[0])[:SCREEN_RHOS]]
-        return [p for rho in sorted(rhos) if (p := scores(rho)) is not None]
+        return [p for rho in sorted(rhos) if (p := prior.scores(rho)) is not None]
 
     def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
         """The best PRIOR_PEAKS shifts of each score at each rho, as (rho, shifts) grids."""

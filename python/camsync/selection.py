@@ -18,7 +18,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import minimum_spanning_tree
 
-from .prior import SPEED_PAIRS, cross_sums, grid, segments, speed_signals, speed_z, summed
+from .prior import SPEED_PAIRS, cross_sums, grid, segments, smoothed, speed_signals, speed_z, summed
 from .tracks import Tracks
 
 SELECTIONS = ("auto", "all", "spanning")
@@ -47,7 +47,8 @@ def resolve_selection(pairs, n: int) -> str | list[tuple[int, int]]:
 
 def _speed_grids(tracks: Tracks, unit: float) -> list[list]:
     """Each track's segments on the grid of `unit` frames (camsync.prior.grid)."""
-    return [[g for s in segments(t) if (g := grid(s, unit, 2.0 * unit, lambda xy: xy)) is not None] for t in tracks]
+    return [[g for s in segments(t) if (g := grid(smoothed(s), unit, 2.0 * unit, lambda xy: xy)) is not None]
+            for t in tracks]
 
 
 def covisibility(cams: list[Tracks], fps) -> np.ndarray:
