@@ -85,19 +85,49 @@ def figure_trajectories(result, out) -> str:
 def figure_search(result, out) -> str | None:
     if not result.scan:
         return None
-    fig, ax = plt.subplots(figsize=(10, 3.6))
+    search = result.search
+    prior = min(search.prior, key=lambda p: abs(p.rho - result.rho), default=None)
+    rows = 3 if prior is not None else 1
+    fig, axes = plt.subplots(rows, 1, figsize=(10, 2.6 * rows + 1.0), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    if prior is not None:
+        _plot_prior(axes[0], axes[1], prior, result.beta)
+    ax = axes[-1]
     scan = sorted(result.scan, key=lambda c: c.beta0)
-    ax.plot([c.beta0 for c in scan], [c.support for c in scan], ".-", lw=0.6, ms=3, label="round 1: time-dependent inliers (linearised)")
-    confirmed = result.search.confirmed
-    ax.plot([c.beta for c in confirmed], [c.support for c in confirmed], "s", color="C1",
+    ax.plot([c.beta0 for c in scan], [c.support for c in scan], ".-" if len(scan) > 30 else "o", lw=0.6, ms=3,
+            label="round 1: time-dependent inliers (linearised)")
+    ax.plot([c.beta for c in search.confirmed], [c.support for c in search.confirmed], "s", color="C1",
             label="round 2: time-dependent inliers")
     ax.axvline(result.beta, color="C3", lw=1, label=f"chosen beta {result.beta:+.2f}")
     ax.set_xlabel("candidate shift (frames of camera 2)")
-    ax.set_ylabel("support: time-dependent inliers")
-    ax.set_title(f"global search over every shift (d = {result.search.d:g}); "
-                 f"best / runner-up = {result.runner_up_contrast:.1f}")
+    ax.set_ylabel("time-dependent inliers")
+    where = "the prior's best shifts" if search.from_prior else "every shift"
+    ax.set_title(f"RANSACs on {where} (d = {search.d:g}); best / runner-up = {result.runner_up_contrast:.1f}")
     ax.legend(fontsize=8)
     return _save(fig, out, "search.png")
+
+
+PRIOR_BINS = 400  # the prior's curves drawn as their best value in this many bins of shift
+
+
+def _plot_prior(geometric_ax, speed_ax, prior, beta: float) -> None:
+    """The shift prior at one rho, each score's best per bin of shifts: the geometric evidence
+    -log10(smallest / second eigenvalue) and the speed correlation's z-score (higher is better)."""
+    edges = np.linspace(prior.beta.min(), prior.beta.max() + 1e-9, PRIOR_BINS + 1)
+    which = np.clip(np.searchsorted(edges, prior.beta, side="right") - 1, 0, PRIOR_BINS - 1)
+    centres = (edges[:-1] + edges[1:]) / 2
+    evidence = -np.log10(np.maximum(-prior.geometric, 1e-12))
+    for ax, values, colour, label in ((geometric_ax, evidence, "C0", "-log10 eigenvalue ratio"),
+                                      (speed_ax, prior.speed, "C2", "speed z-score")):
+        best = np.full(PRIOR_BINS, -np.inf)
+        np.maximum.at(best, which, np.where(np.isfinite(values), values, -np.inf))
+        shown = np.isfinite(best)
+        ax.plot(centres[shown], best[shown], lw=0.8, color=colour)
+        ax.axvline(beta, color="C3", lw=1)
+        ax.set_ylabel(label)
+    geometric_ax.set_title(f"shift prior at rho {prior.rho:.6f}, every shift scored before any RANSAC: "
+                           f"the epipolar residual (higher: a model fits)")
+    speed_ax.set_title("and the correlation of both cameras' image speed (higher: the motion matches)")
 
 
 def figure_trace(result, out) -> str | None:
