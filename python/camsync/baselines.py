@@ -9,7 +9,8 @@
 - exhaustive_search (Stein 1999; Tresadern & Reid 2009 style): every shift on a grid over the whole
 range, a classical RANSAC (no time shift) at each, the shift with the most inliers, then a local
 refinement with the time-shift solver. The cost is O(range / step) RANSACs: the baseline that
-method="auto" (O(range / d) short RANSACs) has to beat.
+method="auto" (a few dozen RANSACs on the shift prior's best peaks, O(range / d) short ones where
+it falls back to the full search) has to beat.
 """
 
 from __future__ import annotations
