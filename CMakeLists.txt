@@ -31,6 +31,7 @@ add_library(camsync
   cpp/camsync/solvers/f_beta_9pt.cc
   cpp/camsync/solvers/h_4pt.cc
   cpp/camsync/solvers/h_beta_5pt.cc
+  cpp/camsync/solvers/p_beta_6pt.cc
   cpp/camsync/solvers/registry.cc
   cpp/camsync/robust/estimators.cc
   cpp/camsync/robust/refinement.cc
@@ -63,7 +64,7 @@ endif()
 # error functions, the refiner and the batched eigenvalues.
 if(CAMSYNC_BUILD_TESTS AND NOT CAMSYNC_BUILD_PYTHON)
   enable_testing()
-  foreach(name solvers errors ransac refinement eigen)
+  foreach(name solvers errors ransac refinement eigen pose)
     add_executable(camsync_test_${name} tests/cpp/test_${name}.cc)
     target_link_libraries(camsync_test_${name} PRIVATE camsync_benchmark)
     target_include_directories(camsync_test_${name} PRIVATE tests/cpp)

@@ -235,3 +235,54 @@ def test_f_beta_8pt_failure_rate_within_target(scale):
     row = _benchmark.run("f_beta_8pt", scale, 100_000, 1)
     assert row["failure_rate"] <= 1e-3
     assert row["median_log10_error"] <= -11
+
+
+def _pose_instance(rng, shift):
+    from scipy.spatial.transform import Rotation
+
+    K = np.array([[1000.0, 0.0, 500.0], [0.0, 1000.0, 500.0], [0.0, 0.0, 1.0]])
+    P = K @ np.column_stack([Rotation.from_rotvec(rng.uniform(-0.5, 0.5, 3)).as_matrix(),
+                             [*rng.uniform(-1, 1, 2), rng.uniform(10, 20)]])
+    X, V = rng.uniform(-2, 2, (6, 3)), rng.uniform(-1, 1, (6, 3))
+    image = np.column_stack([X + shift * V, np.ones(6)]) @ P.T
+    return K, P / np.linalg.norm(P), image[:, :2] / image[:, 2:], X, V
+
+
+def _unsigned(P, truth):
+    return min(np.linalg.norm(P - truth), np.linalg.norm(P + truth))
+
+
+def test_p_beta_6pt_recovers_the_camera_and_the_shift_exactly():
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        shift = float(rng.uniform(-3, 3))
+        _, truth, x, X, V = _pose_instance(rng, shift)
+        cameras, shifts = solvers.p_beta_6pt(x, X, V)
+        assert cameras.shape[1:] == (3, 4) and len(cameras) == len(shifts) >= 1
+        errors = [_unsigned(P, truth) + abs(s - shift) for P, s in zip(cameras, shifts)]
+        assert min(errors) < 1e-8
+
+
+def test_p_beta_6pt_agrees_with_opencv_pnp_on_static_points():
+    rng = np.random.default_rng(6)
+    K, truth, x, X, V = _pose_instance(rng, 0.0)
+    cameras, shifts = solvers.p_beta_6pt(x, X, V)
+    ok, rvec, tvec = cv2.solvePnP(X, x, K, None, flags=cv2.SOLVEPNP_SQPNP)
+    assert ok
+    opencv = K @ np.column_stack([cv2.Rodrigues(rvec)[0], tvec.ravel()])
+    best = min(range(len(cameras)), key=lambda k: abs(shifts[k]))
+    assert abs(shifts[best]) < 1e-8
+    assert _unsigned(cameras[best], opencv / np.linalg.norm(opencv)) < 1e-6
+
+
+@pytest.mark.parametrize("bad", ["x", "X", "V"])
+def test_p_beta_6pt_rejects_bad_shapes_and_non_finite_values(bad):
+    rng = np.random.default_rng(7)
+    _, _, x, X, V = _pose_instance(rng, 1.0)
+    args = {"x": x, "X": X, "V": V}
+    with pytest.raises(ValueError):
+        solvers.p_beta_6pt(**dict(args, **{bad: args[bad][:5]}))
+    broken = args[bad].copy()
+    broken[2, 1] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        solvers.p_beta_6pt(**dict(args, **{bad: broken}))

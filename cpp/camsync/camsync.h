@@ -11,5 +11,6 @@
 #include "camsync/solvers/f_beta_9pt.h"
 #include "camsync/solvers/h_4pt.h"
 #include "camsync/solvers/h_beta_5pt.h"
+#include "camsync/solvers/p_beta_6pt.h"
 #include "camsync/solvers/registry.h"
 #include "camsync/types.h"

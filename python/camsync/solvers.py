@@ -21,7 +21,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt"]
+__all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt", "p_beta_6pt"]
 
 
 def _as_float64(array, name: str) -> np.ndarray:
@@ -79,3 +79,15 @@ def f_8pt(x1, x2) -> np.ndarray:
 def h_4pt(x1, x2) -> np.ndarray:
     """The normalized DLT homography, least squares on n >= 4 points."""
     return _core.h_4pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+
+
+def p_beta_6pt(x, X, V) -> tuple[np.ndarray, np.ndarray]:
+    """A camera's projection matrix and the time shift against a 3D trajectory from exactly 6
+    points: up to 9 real solutions.
+
+    x: (6, 2) pixel points; X: (6, 3) the trajectory at each point's linearisation time; V: (6, 3)
+    its velocity there, per unit of the trajectory's time. Solves x_i ~ P [X_i + dk V_i; 1] as a
+    12x12 generalized eigenproblem. Returns ``cameras`` (k, 3, 4), unit Frobenius norm, and
+    ``shifts`` dk (k,) in the trajectory's time units.
+    """
+    return _core.p_beta_6pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"))

@@ -1,0 +1,90 @@
+#include "camsync/solvers/p_beta_6pt.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+
+#include "camsync/util/normalization.h"
+
+namespace camsync {
+
+namespace {
+
+constexpr int kPoints = 6;
+
+// X_normalized = scale * (X - center), velocities scaled only; false when the points have no spread.
+struct Normalization3D {
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double scale = 1.0;
+
+    bool set(const Points3D &X) {
+        center.setZero();
+        for (int i = 0; i < kPoints; ++i) center += X[i];
+        center /= kPoints;
+        double distance = 0.0;
+        for (int i = 0; i < kPoints; ++i) distance += (X[i] - center).norm();
+        distance /= kPoints;
+        if (!(distance > 0.0) || !std::isfinite(distance)) return false;
+        scale = std::sqrt(3.0) / distance;
+        return true;
+    }
+
+    // The 4x4 matrix T with [X_normalized; 1] = T [X; 1].
+    Eigen::Matrix4d matrix() const {
+        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+        T.topLeftCorner<3, 3>() *= scale;
+        T.topRightCorner<3, 1>() = -scale * center;
+        return T;
+    }
+};
+
+}  // namespace
+
+int p_beta_6pt(const Points2D &x, const Points3D &X, const Points3D &V, std::vector<CameraMatrix> *cameras,
+               std::vector<double> *shifts) {
+    if (x.size() < kPoints || X.size() < kPoints || V.size() < kPoints) return 0;
+    Normalization n2;
+    Normalization3D n3;
+    if (!hartley_normalization(x.data(), kPoints, &n2) || !n3.set(X)) return 0;
+    double v_scale = 0.0;
+    for (int i = 0; i < kPoints; ++i) v_scale += n3.scale * V[i].norm();
+    v_scale = v_scale > 0.0 ? v_scale / kPoints : 1.0;
+    // Rows r of [x]x (two per point): r^T P [X + dk V; 1] = 0, linear in p = vec(P) row-major.
+    Eigen::Matrix<double, 12, 12> A = Eigen::Matrix<double, 12, 12>::Zero(), B = A;
+    for (int i = 0; i < kPoints; ++i) {
+        const Eigen::Vector2d u = n2.apply(x[i]);
+        Eigen::Vector4d point;
+        point << n3.scale * (X[i] - n3.center), 1.0;
+        Eigen::Vector4d velocity;
+        velocity << n3.scale * V[i] / v_scale, 0.0;
+        const Eigen::Vector3d rows[2] = {Eigen::Vector3d(0.0, -1.0, u.y()), Eigen::Vector3d(1.0, 0.0, -u.x())};
+        for (int r = 0; r < 2; ++r)
+            for (int j = 0; j < 3; ++j) {
+                A.block<1, 4>(2 * i + r, 4 * j) = rows[r](j) * point.transpose();
+                B.block<1, 4>(2 * i + r, 4 * j) = rows[r](j) * velocity.transpose();
+            }
+    }
+    // A p = dk (-B) p.
+    const Eigen::GeneralizedEigenSolver<Eigen::Matrix<double, 12, 12>> ges(A, -B);
+    if (ges.info() != Eigen::Success) return 0;
+    const Eigen::Matrix3d T2_inverse = n2.matrix().inverse();
+    const Eigen::Matrix4d T3 = n3.matrix();
+    int count = 0;
+    for (int k = 0; k < 12; ++k) {
+        const std::complex<double> alpha = ges.alphas()(k);
+        const double denominator = ges.betas()(k);
+        if (std::abs(denominator) <= 1e-12 * std::abs(alpha) || std::abs(alpha.imag()) > 1e-8 * std::abs(alpha))
+            continue;
+        const Eigen::Matrix<double, 12, 1> p = ges.eigenvectors().col(k).real();
+        const CameraMatrix Pn = Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(p.data());
+        const CameraMatrix P = T2_inverse * Pn * T3;
+        const double norm = P.norm(), shift = alpha.real() / denominator / v_scale;
+        if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(shift)) continue;
+        cameras->push_back(P / norm);
+        shifts->push_back(shift);
+        ++count;
+    }
+    return count;
+}
+
+}  // namespace camsync

@@ -1,0 +1,79 @@
+// The camera + time shift solver on exact instances: a camera, a moving point's 3D samples and
+// velocities, and the images of the points the shifted linearisation predicts.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "camsync/solvers/p_beta_6pt.h"
+#include "check.h"
+
+using namespace camsync;
+
+namespace {
+
+struct Instance {
+    CameraMatrix P;
+    double shift;
+    Points2D x;
+    Points3D X, V;
+};
+
+// A 1000x1000 px camera 10-20 m from points in a 4 m box, velocities up to 1 m per time unit.
+Instance make_instance(std::mt19937 &rng, double shift) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Eigen::Matrix3d K;
+    K << 1000.0, 0.0, 500.0, 0.0, 1000.0, 500.0, 0.0, 0.0, 1.0;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized())
+                                  .toRotationMatrix();
+    const Eigen::Vector3d t(unit(rng), unit(rng), 15.0 + 5.0 * unit(rng));
+    Instance instance;
+    instance.P << K * R, K * t;
+    instance.shift = shift;
+    for (int i = 0; i < 6; ++i) {
+        const Eigen::Vector3d X = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        const Eigen::Vector3d V(unit(rng), unit(rng), unit(rng));
+        const Eigen::Vector3d image = instance.P * (X + shift * V).homogeneous();
+        instance.X.push_back(X);
+        instance.V.push_back(V);
+        instance.x.push_back(image.hnormalized());
+    }
+    return instance;
+}
+
+// The error of the best solution: |dk - dk_true| + ||P - P_true|| (both unit norm, sign matched).
+double best_error(const Instance &instance, const std::vector<CameraMatrix> &cameras, const std::vector<double> &shifts) {
+    const CameraMatrix truth = instance.P / instance.P.norm();
+    double best = INFINITY;
+    for (size_t k = 0; k < cameras.size(); ++k) {
+        const double sign = (cameras[k].cwiseProduct(truth)).sum() < 0.0 ? -1.0 : 1.0;
+        best = std::min(best, std::abs(shifts[k] - instance.shift) + (sign * cameras[k] - truth).norm());
+    }
+    return best;
+}
+
+}  // namespace
+
+TEST(p_beta_6pt_recovers_camera_and_shift_on_exact_instances) {
+    std::mt19937 rng(7);
+    int failures = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Instance instance = make_instance(rng, 3.0 * std::uniform_real_distribution<double>(-1.0, 1.0)(rng));
+        std::vector<CameraMatrix> cameras;
+        std::vector<double> shifts;
+        p_beta_6pt(instance.x, instance.X, instance.V, &cameras, &shifts);
+        failures += !(best_error(instance, cameras, shifts) < 1e-6);
+    }
+    CHECK(failures <= 2);  // a random instance is near-degenerate now and then
+}
+
+TEST(p_beta_6pt_returns_no_solution_for_coincident_points) {
+    std::mt19937 rng(3);
+    Instance instance = make_instance(rng, 1.0);
+    for (auto &X : instance.X) X = instance.X[0];
+    std::vector<CameraMatrix> cameras;
+    std::vector<double> shifts;
+    CHECK(p_beta_6pt(instance.x, instance.X, instance.V, &cameras, &shifts) == 0);
+    CHECK(cameras.empty() && shifts.empty());
+}
+
+TEST_MAIN()
