@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .estimation import runner_up_contrast
 from .scoring import TimeContrast, median_speed, sample_masks, time_contrast
 from .tracks import trajectory_points
 
@@ -72,6 +73,26 @@ def degenerate_spreads(cam1, trajectory, inliers, beta, rho, threshold) -> list[
     return [(camera, spread) for camera, spread in spreads if spread < MIN_SPREAD_THRESHOLDS * threshold]
 
 
+def runner_up_reasons(best: float, runner_up: float) -> list[str]:
+    """method="auto": the best candidate's support must beat the best elsewhere (the runner-up's)
+    MIN_RUNNER_UP_CONTRAST times, beyond the noise."""
+    contrast = runner_up_contrast(best, runner_up)
+    if contrast < MIN_RUNNER_UP_CONTRAST:
+        return [f"no clear optimum: evidence only {contrast:.2f}x that of the runner-up"]
+    if not significant(best, runner_up):
+        return [f"no clear optimum: support {best:.0f} against {runner_up:.0f} of the runner-up is within the noise"]
+    return []
+
+
+def time_reasons(contrast: TimeContrast) -> list[str]:
+    """The inliers at beta must outnumber those delta frames away MIN_TIME_CONTRAST times, beyond
+    the noise."""
+    if contrast.ratio < MIN_TIME_CONTRAST or not significant(contrast.inliers, contrast.shifted_inliers):
+        return [f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
+                f"{contrast.delta:.1f} frames away"]
+    return []
+
+
 def matching_reasons(matching) -> list[str]:
     """match="auto": no matched track pair, or a matching that does not clearly beat the best
     hypothesis of another mapping (the same contrast and significance as the search's runner-up)."""
@@ -95,12 +116,7 @@ def assess(pair, estimation, options, matching=None) -> Assessment:
     speed = median_speed(cam1, trajectory, beta, rho)
     reasons = matching_reasons(matching) + list(estimation.reasons)
     if estimation.supports is not None:
-        best, runner_up = estimation.supports
-        if estimation.runner_up_contrast < MIN_RUNNER_UP_CONTRAST:
-            reasons.append(f"no clear optimum: evidence only {estimation.runner_up_contrast:.2f}x that of the runner-up")
-        elif not significant(best, runner_up):
-            reasons.append(f"no clear optimum: support {best:.0f} against {runner_up:.0f} of the runner-up is "
-                           f"within the noise")
+        reasons += runner_up_reasons(*estimation.supports)
     if matrix is None:
         reasons.insert(0, "no model found")
         mask, contrast, overlap = np.zeros(cam1.n_samples, bool), None, 0
@@ -123,8 +139,6 @@ def assess(pair, estimation, options, matching=None) -> Assessment:
     for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
-    if contrast is not None and (contrast.ratio < MIN_TIME_CONTRAST
-                                 or not significant(contrast.inliers, contrast.shifted_inliers)):
-        reasons.append(f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
-                       f"{contrast.delta:.1f} frames away")
+    if contrast is not None:
+        reasons += time_reasons(contrast)
     return result

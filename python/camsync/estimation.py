@@ -27,7 +27,9 @@ class Estimation:
     @property
     def runner_up_contrast(self) -> float:
         """How many times more support the best has than the runner-up (NaN: no search)."""
-        if self.supports is None:
-            return float("nan")
-        best, runner_up = self.supports
-        return 0.0 if best <= 0 else float("inf") if runner_up <= 0 else best / runner_up
+        return float("nan") if self.supports is None else runner_up_contrast(*self.supports)
+
+
+def runner_up_contrast(best: float, runner_up: float) -> float:
+    """best / runner_up: 0 without a best, infinite without a runner-up."""
+    return 0.0 if best <= 0 else float("inf") if runner_up <= 0 else best / runner_up

@@ -1,8 +1,8 @@
 """Global search for the time shift with no prior (method="auto").
 
 The shift prior (camsync.prior) ranks every shift at once; the search first fits only the best
-few of its peaks (PRIOR_PEAKS of each score) and keeps their result when it is clear by the
-runner-up rule of camsync.assess. Otherwise it falls back to the full search below, on every shift
+few of its peaks (PRIOR_PEAKS of each score) and keeps their result when it passes the rules of
+camsync.assess that the search can judge (SearchResult.clear). Otherwise it falls back to the full search below, on every shift
 where the cameras' sample segments can overlap (never on the bare span of frame numbers).
 
 A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
@@ -22,8 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assess import (MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_RUNNER_UP_CONTRAST, MIN_SPEED, MIN_TIME_CONTRAST,
-                     significant)
+from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, runner_up_reasons, time_reasons
 from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
@@ -63,7 +62,7 @@ PRIOR_SHORTLIST = 2
 PRIOR_CENTRAL = 0
 # No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
 # the SCREEN_RHOS best by the geometric score (the speed's says little of rho: on dataset4 pair 0-1,
-# a phone's 0.3 % off the nominal ratio, the right rho ranks 2nd by the geometric score, 6th by speed).
+# a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by the geometric score, 6th by speed).
 SCREEN_STEP = 8
 SCREEN_RHOS = 3
 
@@ -118,17 +117,18 @@ class SearchResult:
                 f"{' (prior)' if self.from_prior else ''}, {len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
 
     @property
+    def supports(self) -> tuple[float, float]:
+        """The best candidate's support and the runner-up's (0 when there is none)."""
+        runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
+        return (0.0 if self.best is None else self.best.support), runner_up
+
+    @property
     def clear(self) -> bool:
         """Whether the best passes the reliability rules the search can judge (camsync.assess): it
         beats the runner-up, most of its overlap are inliers, and time matters."""
-        best = self.best
-        if best is None or best.contrast is None:
-            return False
-        runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
-        contrast = best.contrast
-        return (best.support >= MIN_RUNNER_UP_CONTRAST * runner_up and significant(best.support, runner_up)
-                and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap and contrast.ratio >= MIN_TIME_CONTRAST
-                and significant(contrast.inliers, contrast.shifted_inliers))
+        contrast = None if self.best is None else self.best.contrast
+        return (contrast is not None and not runner_up_reasons(*self.supports) and not time_reasons(contrast)
+                and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
@@ -197,9 +197,7 @@ class GlobalSearch:
         best = search.best
         if best is None:
             return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, supports=(0.0, 0.0)), search
-        runner_up = 0.0 if search.runner_up is None else max(search.runner_up.support, 0.0)
-        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac,
-                          supports=(best.support, runner_up)), search
+        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac, supports=search.supports), search
 
     def refine(self, estimation: Estimation) -> Estimation:
         """Levenberg-Marquardt over (model, beta, rho) on camera 2's spline (camsync.refine)."""
