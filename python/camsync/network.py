@@ -150,23 +150,27 @@ def choose_reference(n: int, links: list[PairLink]) -> int:
 
 
 def confirmed_links(links: list[PairLink]) -> list[PairLink]:
-    """The links of at least one triangle whose cycle error (a -> b -> c against a -> c, at the
-    middle of the a-c overlap) is at most MAX_PAIR_RESIDUAL frames of c: two wrong pairs rarely
-    agree with a third."""
+    """The links of at least one triangle whose cycle error is at most MAX_PAIR_RESIDUAL frames:
+    two wrong pairs rarely agree with a third."""
     by_pair = {(p.a, p.b): p for p in links}
     neighbours: dict[int, set[int]] = {}
     for a, b in by_pair:
         neighbours.setdefault(a, set()).add(b)
         neighbours.setdefault(b, set()).add(a)
     confirmed = set()
-    for (a, c), ac in by_pair.items():
+    for a, c in by_pair:
         for b in neighbours[a] & neighbours[c]:
-            ab, bc = by_pair[tuple(sorted((a, b)))], by_pair[tuple(sorted((b, c)))]
-            i = ac.middle
-            via_b = _map(bc, b, _map(ab, a, i))
-            if abs(via_b - ac.result.mapping(i)) <= MAX_PAIR_RESIDUAL:
-                confirmed |= {(a, c), (ab.a, ab.b), (bc.a, bc.b)}
+            if _cycle_error(by_pair, a, b, c) <= MAX_PAIR_RESIDUAL:
+                confirmed |= {(a, c), tuple(sorted((a, b))), tuple(sorted((b, c)))}
     return [p for p in links if (p.a, p.b) in confirmed]
+
+
+def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
+    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap (a < c; b any
+    other camera)."""
+    ac = by_pair[(a, c)]
+    ab, bc = by_pair[tuple(sorted((a, b)))], by_pair[tuple(sorted((b, c)))]
+    return float(abs(_map(bc, b, _map(ab, a, ac.middle)) - ac.result.mapping(ac.middle)))
 
 
 def _map(link: PairLink, source: int, frame: float) -> float:
@@ -187,10 +191,11 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links:
     touched = {k for p in confirmed for k in (p.a, p.b)}
     active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
     rho, beta, reached, component = _solve_links(n, links, active, reference)
-    unconfirmed = [p for p in reliable if reached[p.a] and reached[p.b]]
-    doubtful = {k for p in unconfirmed if abs(p.residual) > MAX_PAIR_RESIDUAL for k in (p.a, p.b)}
-    links_of = np.bincount([k for p in unconfirmed for k in (p.a, p.b)], minlength=n)
-    doubtful = {k for k in range(n) if (k in doubtful or links_of[k] < min_links) and reached[k]} - touched - {reference}
+    placed = [p for p in reliable if reached[p.a] and reached[p.b]]
+    disagreeing = {k for p in placed if abs(p.residual) > MAX_PAIR_RESIDUAL for k in (p.a, p.b)}
+    links_of = np.bincount([k for p in placed for k in (p.a, p.b)], minlength=n)
+    doubtful = {k for k in range(n) if reached[k] and (k in disagreeing or links_of[k] < min_links)}
+    doubtful -= touched | {reference}
     if doubtful:
         active = [p for p in active if not {p.a, p.b} & doubtful]
         rho, beta, reached, component = _solve_links(n, links, active, reference)
@@ -223,13 +228,9 @@ def _solve_links(n: int, links: list[PairLink], active: list[PairLink], referenc
 def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], float]]:
     """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
     by_pair = {(p.a, p.b): p for p in links if p.used}
-    errors = []
-    for a, b, c in combinations(sorted({k for pair in by_pair for k in pair}), 3):
-        if {(a, b), (b, c), (a, c)} <= by_pair.keys():
-            i = by_pair[(a, c)].middle
-            via_b = by_pair[(b, c)].result.mapping(by_pair[(a, b)].result.mapping(i))
-            errors.append(((a, b, c), float(abs(via_b - by_pair[(a, c)].result.mapping(i)))))
-    return errors
+    return [((a, b, c), _cycle_error(by_pair, a, b, c))
+            for a, b, c in combinations(sorted({k for pair in by_pair for k in pair}), 3)
+            if {(a, b), (b, c), (a, c)} <= by_pair.keys()]
 
 
 def _sync_pair(job) -> tuple[SyncResult, float]:
