@@ -31,7 +31,8 @@ MIN_EVIDENCE_OVERLAP = 30  # grid samples both cameras must share at a shift for
 
 
 def resolve_selection(pairs, n: int) -> str | list[tuple[int, int]]:
-    """"all", "spanning", or the given pairs checked (a < b after sorting, each once)."""
+    """The selection for n cameras: "all", "spanning", or the given pairs checked (each once, as
+    (a, b) with a < b)."""
     if isinstance(pairs, str):
         if pairs not in SELECTIONS:
             raise ValueError(f"pairs must be one of {SELECTIONS} or a list of camera pairs, got {pairs!r}")
@@ -124,35 +125,28 @@ def needed_pairs(n: int, links, evidence: np.ndarray) -> list[tuple[int, int]]:
 
 
 def bridge_sides(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
-    """For every bridge of the graph (an edge whose removal splits its group), the cameras on the
-    smaller side."""
+    """For every bridge of the graph of distinct edges (an edge whose removal splits its group),
+    the cameras on the smaller side."""
     adjacency = {k: set() for k in range(n)}
     for a, b in edges:
         adjacency[a].add(b)
         adjacency[b].add(a)
     sides = []
     for a, b in edges:
-        if len([e for e in edges if set(e) == {a, b}]) > 1:
-            continue
-        reached, frontier = {a}, [a]
-        while frontier:  # a's side without the edge a-b
-            k = frontier.pop()
-            for j in adjacency[k]:
-                if j not in reached and {k, j} != {a, b}:
-                    reached.add(j)
-                    frontier.append(j)
-        if b not in reached:
-            group = _group(adjacency, a)
-            rest = group - reached
-            sides.append(reached if len(reached) <= len(rest) else rest)
+        side_a = _reached(adjacency, a, (a, b))
+        if b not in side_a:
+            side_b = _reached(adjacency, b, (a, b))
+            sides.append(side_a if len(side_a) <= len(side_b) else side_b)
     return sides
 
 
-def _group(adjacency: dict, start: int) -> set[int]:
+def _reached(adjacency: dict, start: int, cut: tuple[int, int]) -> set[int]:
+    """The cameras reached from start without crossing the edge cut."""
     reached, frontier = {start}, [start]
     while frontier:
         k = frontier.pop()
         for j in adjacency[k] - reached:
-            reached.add(j)
-            frontier.append(j)
+            if {k, j} != set(cut):
+                reached.add(j)
+                frontier.append(j)
     return reached
