@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "camsync/solvers/solutions.h"
+#include "camsync/util/generalized_eigen.h"
 #include "camsync/util/normalization.h"
 #include "camsync/util/pencil.h"
 #include "camsync/util/polynomial.h"
@@ -112,18 +113,10 @@ int h_beta_5pt_gep(const Points2D &x1, const Points2D &x2, const Points2D &v, st
         A1.block<1, 3>(row, 6) = p.w[k](axis) * p.x[k].transpose();
     }
     // A0 h = beta (-A1) h.
-    const Eigen::GeneralizedEigenSolver<Eigen::Matrix<double, 9, 9>> ges(A0, -A1);
-    if (ges.info() != Eigen::Success) return 0;
     int n_solutions = 0;
-    for (int k = 0; k < 9; ++k) {
-        const std::complex<double> alpha = ges.alphas()(k);
-        const double denominator = ges.betas()(k);
-        if (std::abs(denominator) <= 1e-12 * std::abs(alpha) || std::abs(alpha.imag()) > 1e-8 * std::abs(alpha))
-            continue;
-        const Eigen::Matrix<double, 9, 1> h = ges.eigenvectors().col(k).real();
+    for (const auto &[beta, h] : real_finite_eigenpairs<9>(A0, -A1)) {
         const Matrix3 Hn = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(h.data());
-        n_solutions += append_solution(denormalize_homography(Hn, p.n1, p.n2), alpha.real() / denominator / p.v_scale,
-                                       models, betas);
+        n_solutions += append_solution(denormalize_homography(Hn, p.n1, p.n2), beta / p.v_scale, models, betas);
     }
     return n_solutions;
 }

@@ -1,9 +1,8 @@
 #include "camsync/solvers/p_beta_6pt.h"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
-#include <complex>
 
+#include "camsync/util/generalized_eigen.h"
 #include "camsync/util/normalization.h"
 
 namespace camsync {
@@ -65,20 +64,13 @@ int p_beta_6pt(const Points2D &x, const Points3D &X, const Points3D &V, std::vec
             }
     }
     // A p = dk (-B) p.
-    const Eigen::GeneralizedEigenSolver<Eigen::Matrix<double, 12, 12>> ges(A, -B);
-    if (ges.info() != Eigen::Success) return 0;
     const Eigen::Matrix3d T2_inverse = n2.matrix().inverse();
     const Eigen::Matrix4d T3 = n3.matrix();
     int count = 0;
-    for (int k = 0; k < 12; ++k) {
-        const std::complex<double> alpha = ges.alphas()(k);
-        const double denominator = ges.betas()(k);
-        if (std::abs(denominator) <= 1e-12 * std::abs(alpha) || std::abs(alpha.imag()) > 1e-8 * std::abs(alpha))
-            continue;
-        const Eigen::Matrix<double, 12, 1> p = ges.eigenvectors().col(k).real();
+    for (const auto &[dk, p] : real_finite_eigenpairs<12>(A, -B)) {
         const CameraMatrix Pn = Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(p.data());
         const CameraMatrix P = T2_inverse * Pn * T3;
-        const double norm = P.norm(), shift = alpha.real() / denominator / v_scale;
+        const double norm = P.norm(), shift = dk / v_scale;
         if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(shift)) continue;
         cameras->push_back(P / norm);
         shifts->push_back(shift);
