@@ -162,9 +162,9 @@ def shift_intervals(cam1: Tracks, cam2: Tracks, rho: float) -> list[tuple[float,
     """The shifts beta for which j = rho * i + beta maps a segment of camera 1's samples onto one of
     camera 2's (camsync.prior.segments: stray samples and long gaps dropped), merged; a pair of
     segments counts where camera 2's spans at least MIN_CORRESPONDENCES of camera 1's frames."""
+    pieces = [(segments(t1), segments(t2)) for t1, t2 in zip(cam1, cam2)]
     spans = sorted((s2[0, 0] - rho * s1[-1, 0], s2[-1, 0] - rho * s1[0, 0])
-                   for t1, t2 in zip(cam1, cam2) for s1 in segments(t1) for s2 in segments(t2)
-                   if (s2[-1, 0] - s2[0, 0]) / rho >= MIN_CORRESPONDENCES)
+                   for p1, p2 in pieces for s1 in p1 for s2 in p2 if (s2[-1, 0] - s2[0, 0]) / rho >= MIN_CORRESPONDENCES)
     merged: list[tuple[float, float]] = []
     for low, high in spans:
         if merged and low <= merged[-1][1]:
