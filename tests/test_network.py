@@ -196,7 +196,6 @@ def test_spanning_pairs_connect_every_camera_to_its_best_partners():
     for a, b in pairs:
         graph[a].add(b)
         graph[b].add(a)
-    assert not bridge_sides(9, [])  # no edge, no bridge
     reached, frontier = {0}, [0]
     while frontier:
         for j in graph[frontier.pop()] - reached:
@@ -209,6 +208,7 @@ def test_spanning_pairs_connect_every_camera_to_its_best_partners():
 
 
 def test_bridges_are_the_edges_that_split_a_group():
+    assert not bridge_sides(9, [])  # no edge, no bridge
     triangles = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5)]
     assert bridge_sides(6, triangles) == []
     assert [sorted(s) for s in bridge_sides(6, triangles + [(2, 3)])] == [[0, 1, 2]]
