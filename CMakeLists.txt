@@ -33,6 +33,7 @@ add_library(camsync
   cpp/camsync/solvers/h_beta_5pt.cc
   cpp/camsync/solvers/p_beta_6pt.cc
   cpp/camsync/solvers/registry.cc
+  cpp/camsync/robust/camera_estimator.cc
   cpp/camsync/robust/estimators.cc
   cpp/camsync/robust/refinement.cc
   cpp/camsync/robust/scoring.cc

@@ -26,6 +26,22 @@ Points2D to_points(const InputArray &array, const char *name, size_t min_points,
     return points;
 }
 
+Points3D to_points3d(const InputArray &array, const char *name, size_t points, bool exact) {
+    const size_t n = array.ndim() == 2 ? array.shape(0) : 0;
+    if (array.ndim() != 2 || array.shape(1) != 3 || (exact ? n != points : n < points))
+        throw nb::value_error((std::string(name) + " must have shape (" + (exact ? "" : "at least ") +
+                               std::to_string(points) + ", 3)").c_str());
+    Points3D out(n);
+    const double *data = array.data();
+    for (size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(data[3 * i + c]))
+                throw nb::value_error((std::string(name) + " has a non-finite value in row " + std::to_string(i)).c_str());
+        out[i] = Eigen::Vector3d(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
+    }
+    return out;
+}
+
 void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v) {
     if (x1.size() != x2.size() || (v && v->size() != x1.size()))
         throw nb::value_error(("x1, x2" + std::string(v ? " and v" : "") + " must have the same number of rows, got " +
@@ -53,6 +69,16 @@ nb::object to_models(const std::vector<Matrix3> &models) {
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) values.push_back(M(r, c));
     const size_t shape[3] = {models.size(), 3, 3};
+    return owned_array<double>(values.data(), values.size(), shape);
+}
+
+nb::object to_cameras(const std::vector<CameraMatrix> &cameras) {
+    std::vector<double> values;
+    values.reserve(12 * cameras.size());
+    for (const CameraMatrix &P : cameras)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) values.push_back(P(r, c));
+    const size_t shape[3] = {cameras.size(), 3, 4};
     return owned_array<double>(values.data(), values.size(), shape);
 }
 

@@ -23,6 +23,9 @@ using InputArray = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
 Points2D to_points(const InputArray &array, const char *name, size_t min_points, bool exact);
 
 // Checks that x1, x2 (and v when given) have the same number of rows.
+// The finite 3D rows of an (n, 3) array (exactly, or at least, `points` of them), or ValueError naming `name`.
+Points3D to_points3d(const InputArray &array, const char *name, size_t points, bool exact);
+
 void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v);
 
 // A new numpy array of T of the given shape that owns its (uninitialised) data, with a pointer to
@@ -38,6 +41,7 @@ std::pair<nb::ndarray<nb::numpy, T>, T *> new_array(const size_t (&shape)[N]) {
 
 // Solutions as numpy arrays: models (k, 3, 3) and betas (k,).
 nb::object to_models(const std::vector<Matrix3> &models);
+nb::object to_cameras(const std::vector<CameraMatrix> &cameras);  // (k, 3, 4)
 nb::object to_betas(const std::vector<double> &betas);
 nb::object to_points_array(const Points2D &points);  // (n, 2)
 nb::object to_mask(const std::vector<char> &mask);   // (n,) bool

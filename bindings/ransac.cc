@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "camsync/robust/camera_estimator.h"
 #include "camsync/robust/errors.h"
 #include "camsync/robust/estimators.h"
 #include "camsync/robust/refinement.h"
@@ -95,6 +96,44 @@ void bind_ransac(nb::module_ &m) {
         nb::arg("threshold") = 2.0, nb::arg("max_iterations") = 5000, nb::arg("min_iterations") = 50,
         nb::arg("confidence") = 0.9999, nb::arg("seed") = 0, nb::arg("local_optimization") = true,
         nb::arg("optimize_each_best") = false, nb::arg("rejection_sigmas") = 3.0);
+
+    m.def(
+        "ransac_camera",
+        [](const InputArray &x, const InputArray &X, const InputArray &V, double threshold, int max_iterations,
+           int min_iterations, double confidence, std::uint64_t seed) {
+            if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
+            if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
+            if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+            TrajectoryCorrespondences data{to_points(x, "x", 0, false), to_points3d(X, "X", 0, false),
+                                           to_points3d(V, "V", 0, false)};
+            if (data.X.size() != data.x.size() || data.V.size() != data.x.size())
+                throw nb::value_error("x, X and V must have the same number of rows");
+            RansacOptions options;
+            options.threshold = threshold;
+            options.max_iterations = max_iterations;
+            options.min_iterations = min_iterations;
+            options.confidence = confidence;
+            options.seed = seed;
+            TimedCamera model;
+            std::vector<char> mask;
+            RansacStats stats;
+            {
+                nb::gil_scoped_release release;
+                stats = estimate_timed_camera(data, options, &model, &mask);
+            }
+            nb::dict result;
+            const bool found = stats.inliers > 0;
+            result["camera"] = found ? to_cameras({model.P}).attr("reshape")(3, 4) : nb::none();
+            result["shift"] = found ? model.shift : 0.0;
+            result["inliers"] = to_mask(mask);
+            result["n_inliers"] = stats.inliers;
+            result["iterations"] = stats.iterations;
+            return result;
+        },
+        nb::arg("x"), nb::arg("X"), nb::arg("V"), nb::arg("threshold") = 4.0, nb::arg("max_iterations") = 5000,
+        nb::arg("min_iterations") = 50, nb::arg("confidence") = 0.9999, nb::arg("seed") = 0,
+        "One RANSAC of p_beta_6pt: image points x (n, 2) against the trajectory's points X and velocities V "
+        "(n, 3) at their linearisation times; {camera (3, 4) or None, shift, inliers, n_inliers, iterations}.");
 
     m.def(
         "errors",

@@ -39,38 +39,16 @@ nb::object solve_classical(const InputArray &x1, const InputArray &x2, size_t po
     return to_models(models);
 }
 
-// Exactly `points` finite 3D rows of an (n, 3) array, or ValueError naming `name`.
-Points3D to_points3d(const InputArray &array, const char *name, size_t points) {
-    if (array.ndim() != 2 || array.shape(1) != 3 || array.shape(0) != points)
-        throw nb::value_error((std::string(name) + " must have shape (" + std::to_string(points) + ", 3)").c_str());
-    Points3D out(points);
-    const double *data = array.data();
-    for (size_t i = 0; i < points; ++i) {
-        for (int c = 0; c < 3; ++c)
-            if (!std::isfinite(data[3 * i + c]))
-                throw nb::value_error((std::string(name) + " has a non-finite value in row " + std::to_string(i)).c_str());
-        out[i] = Eigen::Vector3d(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
-    }
-    return out;
-}
-
 nb::tuple solve_camera_shift(const InputArray &x, const InputArray &X, const InputArray &V) {
     const Points2D image = to_points(x, "x", 6, true);
-    const Points3D points = to_points3d(X, "X", 6), velocities = to_points3d(V, "V", 6);
+    const Points3D points = to_points3d(X, "X", 6, true), velocities = to_points3d(V, "V", 6, true);
     std::vector<CameraMatrix> cameras;
     std::vector<double> shifts;
     {
         nb::gil_scoped_release release;
         p_beta_6pt(image, points, velocities, &cameras, &shifts);
     }
-    std::vector<double> values;
-    for (const CameraMatrix &P : cameras)
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) values.push_back(P(r, c));
-    const size_t shape[3] = {cameras.size(), 3, 4};
-    auto [array, data] = new_array<double>(shape);
-    std::copy(values.begin(), values.end(), data);
-    return nb::make_tuple(array, to_betas(shifts));
+    return nb::make_tuple(to_cameras(cameras), to_betas(shifts));
 }
 
 }  // namespace

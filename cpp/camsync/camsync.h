@@ -2,6 +2,7 @@
 // Conventions (time model j = rho * i + beta, F/H direction, units): docs/CONVENTIONS.md.
 #pragma once
 
+#include "camsync/robust/camera_estimator.h"
 #include "camsync/robust/estimators.h"
 #include "camsync/robust/ransac.h"
 #include "camsync/robust/refinement.h"

@@ -1,9 +1,10 @@
-// The camera + time shift solver on exact instances: a camera, a moving point's 3D samples and
-// velocities, and the images of the points the shifted linearisation predicts.
+// The camera + time shift solver and its RANSAC on exact instances: a camera, a moving point's 3D
+// samples and velocities, and the images of the points the shifted linearisation predicts.
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
+#include "camsync/robust/camera_estimator.h"
 #include "camsync/solvers/p_beta_6pt.h"
 #include "check.h"
 
@@ -19,7 +20,7 @@ struct Instance {
 };
 
 // A 1000x1000 px camera 10-20 m from points in a 4 m box, velocities up to 1 m per time unit.
-Instance make_instance(std::mt19937 &rng, double shift) {
+Instance make_instance(std::mt19937 &rng, double shift, int points = 6) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     Eigen::Matrix3d K;
     K << 1000.0, 0.0, 500.0, 0.0, 1000.0, 500.0, 0.0, 0.0, 1.0;
@@ -29,7 +30,7 @@ Instance make_instance(std::mt19937 &rng, double shift) {
     Instance instance;
     instance.P << K * R, K * t;
     instance.shift = shift;
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < points; ++i) {
         const Eigen::Vector3d X = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
         const Eigen::Vector3d V(unit(rng), unit(rng), unit(rng));
         const Eigen::Vector3d image = instance.P * (X + shift * V).homogeneous();
@@ -74,6 +75,28 @@ TEST(p_beta_6pt_returns_no_solution_for_coincident_points) {
     std::vector<double> shifts;
     CHECK(p_beta_6pt(instance.x, instance.X, instance.V, &cameras, &shifts) == 0);
     CHECK(cameras.empty() && shifts.empty());
+}
+
+TEST(ransac_finds_camera_shift_and_inliers_among_outliers) {
+    std::mt19937 rng(11);
+    Instance instance = make_instance(rng, 2.5, 300);
+    std::uniform_real_distribution<double> pixel(0.0, 1000.0);
+    std::vector<char> outlier(instance.x.size(), 0);
+    for (size_t i = 0; i < instance.x.size(); i += 3) {  // a third of the points anywhere in the image
+        instance.x[i] = Eigen::Vector2d(pixel(rng), pixel(rng));
+        outlier[i] = 1;
+    }
+    RansacOptions options;
+    options.threshold = 2.0;
+    TimedCamera model;
+    std::vector<char> mask;
+    const RansacStats stats = estimate_timed_camera({instance.x, instance.X, instance.V}, options, &model, &mask);
+    CHECK(std::abs(model.shift - instance.shift) < 1e-6);
+    CHECK((model.P - instance.P / instance.P.norm()).norm() < 1e-6);  // oriented: the true sign
+    int wrong = 0;
+    for (size_t i = 0; i < mask.size(); ++i) wrong += mask[i] == outlier[i];
+    CHECK(wrong <= 2);  // an outlier may land within 2 px of the truth by chance
+    CHECK(stats.inliers >= 198);
 }
 
 TEST_MAIN()

@@ -18,6 +18,7 @@ namespace {
 // holds the location in (0, 0); refine takes the inliers' mean.
 class LocationEstimator {
    public:
+    using Model = TimedModel;
     explicit LocationEstimator(std::vector<double> values) : values_(std::move(values)) {}
     int sample_size() const { return 1; }
     size_t num_data() const { return values_.size(); }

@@ -35,6 +35,7 @@ class TimedModelEstimator {
    public:
     TimedModelEstimator(const Correspondences &data, const SolverInfo &solver, ErrorMetric metric,
                         const RansacOptions &options);
+    using Model = TimedModel;
     int sample_size() const { return solver_.sample_size(); }
     size_t num_data() const { return data_.x1.size(); }
     void score_first(const std::vector<int> &subset);

@@ -1,16 +1,17 @@
 // One generic RANSAC (MSAC scoring, adaptive stopping, local optimisation of each new best model,
 // or of the final one) over
-// any estimator with the verbs
+// any estimator with a model type and the verbs
+//   using Model = ...;  (TimedModel: F or H with beta; TimedCamera: P with a shift)
 //   int sample_size() const;  size_t num_data() const;
 //   void score_first(const std::vector<int> &subset);  (lays out the data for scoring, the pretest
 //                                                       points first; called once, before scoring)
-//   void generate(const std::vector<int> &sample, std::vector<TimedModel> *models);
-//   double score(const TimedModel &model, double squared_threshold, double bail_out, int best_inliers,
+//   void generate(const std::vector<int> &sample, std::vector<Model> *models);
+//   double score(const Model &model, double squared_threshold, double bail_out, int best_inliers,
 //                int *inliers) const;
 //     (MSAC cost; may stop early, returning infinity, once the model cannot plausibly beat the best
 //      one: cost above bail_out, or too few inliers against best_inliers; 0 disables the latter)
-//   void inliers(const TimedModel &model, double squared_threshold, std::vector<char> *mask) const;
-//   void refine(const std::vector<int> &inliers, TimedModel *model) const;
+//   void inliers(const Model &model, double squared_threshold, std::vector<char> *mask) const;
+//   void refine(const std::vector<int> &inliers, Model *model) const;
 #pragma once
 
 #include <algorithm>
@@ -33,8 +34,9 @@ inline int required_iterations(double inlier_ratio, int sample_size, double conf
 }
 
 template <class Estimator>
-RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedModel *best_model,
+RansacStats ransac(Estimator &estimator, const RansacOptions &options, typename Estimator::Model *best_model,
                    std::vector<char> *inlier_mask) {
+    using Model = typename Estimator::Model;
     RansacStats stats;
     const int n = static_cast<int>(estimator.num_data()), s = estimator.sample_size();
     inlier_mask->assign(static_cast<size_t>(std::max(n, 0)), 0);
@@ -43,7 +45,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
     std::mt19937_64 rng(options.seed);
     std::vector<int> indices(static_cast<size_t>(n)), sample(static_cast<size_t>(s));
     for (int i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
-    std::vector<TimedModel> models;
+    std::vector<Model> models;
     // The pretest: a random selection, fixed for the run, that every model is scored on first.
     std::vector<int> pretest;
     if (options.pretest_points > 0 && n > 2 * options.pretest_points) {
@@ -61,7 +63,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
         std::vector<int> inliers;
         for (int i = 0; i < n; ++i)
             if ((*inlier_mask)[static_cast<size_t>(i)]) inliers.push_back(i);
-        TimedModel refined = *best_model;
+        Model refined = *best_model;
         estimator.refine(inliers, &refined);
         int refined_inliers = 0;
         const double refined_score =
@@ -87,7 +89,7 @@ RansacStats ransac(Estimator &estimator, const RansacOptions &options, TimedMode
         models.clear();
         estimator.generate(sample, &models);
         bool new_best = false;
-        for (const TimedModel &model : models) {
+        for (const Model &model : models) {
             int inliers = 0;
             const double score = estimator.score(model, squared_threshold, best_score, best_inliers, &inliers);
             ++stats.models_scored;

@@ -8,35 +8,7 @@
 namespace camsync {
 
 namespace {
-
 constexpr int kPoints = 6;
-
-// X_normalized = scale * (X - center), velocities scaled only; false when the points have no spread.
-struct Normalization3D {
-    Eigen::Vector3d center = Eigen::Vector3d::Zero();
-    double scale = 1.0;
-
-    bool set(const Points3D &X) {
-        center.setZero();
-        for (int i = 0; i < kPoints; ++i) center += X[i];
-        center /= kPoints;
-        double distance = 0.0;
-        for (int i = 0; i < kPoints; ++i) distance += (X[i] - center).norm();
-        distance /= kPoints;
-        if (!(distance > 0.0) || !std::isfinite(distance)) return false;
-        scale = std::sqrt(3.0) / distance;
-        return true;
-    }
-
-    // The 4x4 matrix T with [X_normalized; 1] = T [X; 1].
-    Eigen::Matrix4d matrix() const {
-        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-        T.topLeftCorner<3, 3>() *= scale;
-        T.topRightCorner<3, 1>() = -scale * center;
-        return T;
-    }
-};
-
 }  // namespace
 
 int p_beta_6pt(const Points2D &x, const Points3D &X, const Points3D &V, std::vector<CameraMatrix> *cameras,
@@ -44,7 +16,7 @@ int p_beta_6pt(const Points2D &x, const Points3D &X, const Points3D &V, std::vec
     if (x.size() < kPoints || X.size() < kPoints || V.size() < kPoints) return 0;
     Normalization n2;
     Normalization3D n3;
-    if (!hartley_normalization(x.data(), kPoints, &n2) || !n3.set(X)) return 0;
+    if (!hartley_normalization(x.data(), kPoints, &n2) || !normalization_3d(X.data(), kPoints, &n3)) return 0;
     double v_scale = 0.0;
     for (int i = 0; i < kPoints; ++i) v_scale += n3.scale * V[i].norm();
     v_scale = v_scale > 0.0 ? v_scale / kPoints : 1.0;
@@ -53,7 +25,7 @@ int p_beta_6pt(const Points2D &x, const Points3D &X, const Points3D &V, std::vec
     for (int i = 0; i < kPoints; ++i) {
         const Eigen::Vector2d u = n2.apply(x[i]);
         Eigen::Vector4d point;
-        point << n3.scale * (X[i] - n3.center), 1.0;
+        point << n3.apply(X[i]), 1.0;
         Eigen::Vector4d velocity;
         velocity << n3.scale * V[i] / v_scale, 0.0;
         const Eigen::Vector3d rows[2] = {Eigen::Vector3d(0.0, -1.0, u.y()), Eigen::Vector3d(1.0, 0.0, -u.x())};

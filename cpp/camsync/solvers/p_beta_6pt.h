@@ -7,11 +7,6 @@
 
 namespace camsync {
 
-// A camera's 3x4 projection matrix: x ~ P [X; 1].
-using CameraMatrix = Eigen::Matrix<double, 3, 4>;
-// 3D points of a trajectory, or its velocities per unit of its time.
-using Points3D = std::vector<Eigen::Vector3d>;
-
 // Minimal camera + time shift from 6 image points of a moving object and its 3D trajectory (the
 // paper's linearisation with a projection in place of F): every real (P, dk) with
 // x_i ~ P [X_i + dk V_i; 1], X_i the trajectory at the linearisation time of sample i and V_i its

@@ -28,6 +28,29 @@ bool hartley_normalization(const Eigen::Vector2d *points, int n, Normalization *
     return true;
 }
 
+Eigen::Matrix4d Normalization3D::matrix() const {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() *= scale;
+    T.topRightCorner<3, 1>() = -scale * center;
+    return T;
+}
+
+bool normalization_3d(const Eigen::Vector3d *points, int n, Normalization3D *normalization) {
+    *normalization = Normalization3D();
+    if (n <= 0) return false;
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) center += points[i];
+    center /= n;
+    double mean_distance = 0.0;
+    for (int i = 0; i < n; ++i) mean_distance += (points[i] - center).norm();
+    mean_distance /= n;
+    const double magnitude = center.norm() + mean_distance;
+    if (!(mean_distance > 1e-12 * magnitude) || !std::isfinite(mean_distance)) return false;
+    normalization->center = center;
+    normalization->scale = std::sqrt(3.0) / mean_distance;
+    return true;
+}
+
 namespace {
 
 // M T for T = n.matrix() = [s 0 -s cx; 0 s -s cy; 0 0 1], in closed form (these run once per

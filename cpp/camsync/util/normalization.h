@@ -21,6 +21,20 @@ struct Normalization {
 // when the points have no spread, so that solvers can report "no solution" instead of dividing by 0.
 bool hartley_normalization(const Eigen::Vector2d *points, int n, Normalization *normalization);
 
+// 3D points: X_normalized = scale * (X - center), velocities scaled only.
+struct Normalization3D {
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double scale = 1.0;
+
+    Eigen::Vector3d apply(const Eigen::Vector3d &X) const { return scale * (X - center); }
+    // The 4x4 matrix T with [X_normalized; 1] = T [X; 1].
+    Eigen::Matrix4d matrix() const;
+};
+
+// The first n 3D points: centroid to the origin, mean distance sqrt(3); false (identity) when
+// they have no spread.
+bool normalization_3d(const Eigen::Vector3d *points, int n, Normalization3D *normalization);
+
 // Denormalize a fundamental matrix estimated on normalized points: F = T2^T Fn T1 (up to scale:
 // the solvers hand it out through append_solution, which scales it to unit norm).
 Matrix3 denormalize_fundamental(const Matrix3 &Fn, const Normalization &n1, const Normalization &n2);

@@ -1,13 +1,15 @@
-// Eigenvalues of many small symmetric matrices at once: the shift prior scores every candidate
-// shift of a pair by the two smallest eigenvalues of a 9x9 moment matrix (camsync.prior).
+// Eigenvalues of many small symmetric matrices at once: the shift priors score every candidate
+// shift by the two smallest eigenvalues of a moment matrix, 9x9 for F or H between two cameras
+// (camsync.prior), 12x12 for a camera against a 3D trajectory (camsync.prior3d).
 #pragma once
 
 #include <cstddef>
 
 namespace camsync {
 
-// The two smallest eigenvalues, ascending, of each of the n symmetric 9x9 matrices stored
-// row-major one after the other in `matrices` (81 doubles each), written to out[2k], out[2k + 1].
-void smallest_eigenvalues_9x9(const double *matrices, size_t n, double *out);
+// The two smallest eigenvalues, ascending, of each of the n symmetric size x size matrices (size
+// 9 or 12) stored row-major one after the other in `matrices`, written to out[2k], out[2k + 1].
+// Returns false for another size.
+bool smallest_eigenvalues(const double *matrices, size_t n, int size, double *out);
 
 }  // namespace camsync
