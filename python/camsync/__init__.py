@@ -13,7 +13,10 @@ from . import solvers, synthetic, video
 from .camera import Camera
 from .robust import Estimate, estimate
 from .network import NetworkResult, synchronize_network
+from .result3d import Sync3DResult
 from .sync import SyncResult, synchronize
+from .sync3d import synchronize_3d
+from .trajectory3d import Trajectory3D, read_trajectory
 from .tracks import Tracks
 
 try:
@@ -21,4 +24,4 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "SyncResult", "Tracks", "estimate", "solvers", "synchronize", "synthetic", "video", "__version__"]
+__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "Sync3DResult", "SyncResult", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory", "synchronize", "synchronize_3d", "synthetic", "video", "__version__"]

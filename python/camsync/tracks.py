@@ -153,7 +153,7 @@ class Trajectory:
         self.points = np.ascontiguousarray(track[:, 1:3], dtype=np.float64)
         self.max_gap = max_gap
         self.interpolation = interpolation
-        self.spline = _runs_spline(self.frames, self.points, max_gap) if interpolation == "cubic" else None
+        self.spline = runs_spline(self.frames, self.points, max_gap) if interpolation == "cubic" else None
         self._spline_derivative = None
 
     def __call__(self, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -204,8 +204,8 @@ def sampled_correspondences(trajectory: Trajectory, track: np.ndarray, beta0: fl
     return np.ascontiguousarray(pick(track[:, 1:3])), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0])
 
 
-def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPoly | None:
-    """One piecewise cubic over the whole track: a cubic spline through each run of at least 4
+def runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPoly | None:
+    """One piecewise cubic over the whole track (points of any dimension): a cubic spline through each run of at least 4
     samples (not-a-knot, as scipy's CubicSpline), the chords of shorter runs, and between runs the
     last sample held (a gap is never evaluated but its first breakpoint is: the end of the run).
     None when no run has 2 samples."""
@@ -221,7 +221,7 @@ def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPol
     inside = run[1:] == run[:-1]  # intervals of a run; the others are gaps
     cubic, short = inside & (length[:-1] >= 4), inside & (length[:-1] < 4)
     t = (slopes[:-1] + slopes[1:] - 2 * chord) / dx
-    c = np.zeros((4, len(x) - 1, 2))
+    c = np.zeros((4, len(x) - 1, p.shape[1]))
     c[0][cubic] = (t / dx)[cubic]  # the cubic Hermite form with the spline's knot slopes
     c[1][cubic] = ((chord - slopes[:-1]) / dx - t)[cubic]
     c[2][cubic] = slopes[:-1][cubic]
@@ -232,9 +232,9 @@ def _runs_spline(frames: np.ndarray, points: np.ndarray, max_gap: float) -> PPol
 
 def _run_slopes(frames: np.ndarray, points: np.ndarray, run: np.ndarray, length: np.ndarray) -> np.ndarray:
     """The knot slopes of the not-a-knot cubic spline through each run of at least 4 samples,
-    every run's tridiagonal system in one banded solve: (n, 2), 0 outside such runs."""
+    every run's tridiagonal system in one banded solve: (n, dimensions), 0 outside such runs."""
     n = len(frames)
-    bands, rhs = np.zeros((3, n)), np.zeros((n, 2))  # rows: above, on and below the diagonal
+    bands, rhs = np.zeros((3, n)), np.zeros((n, points.shape[1]))  # rows: above, on and below the diagonal
     bands[1] = 1.0
     if n < 4:
         return rhs
