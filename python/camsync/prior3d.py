@@ -79,14 +79,18 @@ def camera_matrices(sums: np.ndarray) -> np.ndarray:
 
 class TrajectoryPrior:
     """The prior of one camera (its samples as one track, undistorted) against a trajectory: the
-    camera's grids built once, the scores at any rho (log units per camera frame)."""
+    camera's grids built once, the scores at any rho (log units per camera frame) where at least
+    min_overlap camera frames, and min_share of the frames the camera's segments span, meet the
+    trajectory."""
 
-    def __init__(self, track: np.ndarray, trajectory: Trajectory3D, min_overlap: float, max_gap: float = 8.0):
-        self.trajectory, self.min_overlap, self.max_gap = trajectory, min_overlap, max_gap
+    def __init__(self, track: np.ndarray, trajectory: Trajectory3D, min_overlap: float, min_share: float = 0.0,
+                 max_gap: float = 8.0):
+        self.trajectory, self.max_gap = trajectory, max_gap
         self.pieces = [smoothed(s) for s in segments(track)]
         self.runs = trajectory.runs(min_samples=MIN_SEGMENT // 3)
         self.span1 = sum(s[-1, 0] - s[0, 0] for s in self.pieces)
         self.span2 = sum(b - a for a, b in self.runs)
+        self.min_overlap = max(min_overlap, min_share * self.span1)
         self.normalise1 = normaliser(Tracks([track]))
         self.normalise2 = normaliser_3d(trajectory.points)
         self.min_speed = MIN_SPEED_SHARE * float(np.median(np.linalg.norm(np.diff(trajectory.points, axis=0), axis=1)
@@ -99,8 +103,8 @@ class TrajectoryPrior:
         return self._grids1[step]
 
     def scores(self, rho: float, min_step: int = 1) -> ShiftScores | None:
-        """The scores at every shift (log units) where at least min_overlap camera frames meet the
-        trajectory (None: nowhere), on a grid of at least min_step camera frames."""
+        """The scores at every shift (log units) with the overlap (None: none), on a grid of at
+        least min_step camera frames."""
         step = max(min_step, int(np.ceil(max(self.span1, self.span2 / rho) / MAX_GRID)))
         grids2 = [g for run in self.runs if (g := trajectory_grid(self.trajectory, run, step * rho, self.normalise2,
                                                                      self.min_speed))]

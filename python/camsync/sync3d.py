@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_RUNNER_UP_CONTRAST, MIN_TIME_CONTRAST, significant
+from .assess import (MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_OVERLAP_SHARE, MIN_RUNNER_UP_CONTRAST,
+                     MIN_TIME_CONTRAST, significant)
 from .camera import Camera
 from .clock import Clock, on_clock
 from .pose import CameraPose, PoseFit, pose_from_projection, refine_pose, solved_pose
@@ -31,13 +32,13 @@ LOG_RATES = (1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 12.5, 15.0, 16.0, 20.0, 25.0, 30.0, 
              200.0, 250.0, 400.0, 500.0, 1000.0)
 # Camera rates tried with them when the camera's frame rate is not known either.
 CAMERA_RATES = (24.0, 25.0, 30.0, 50.0, 60.0, 120.0)
-MIN_OVERLAP = 100  # camera samples where a candidate shift must meet the trajectory
+MIN_OVERLAP = 100  # camera frames where a candidate shift must meet the trajectory (and MIN_OVERLAP_SHARE)
 SCREEN_STEP = 4  # camera frames between the prior's grid points when many rhos are screened
 SCREEN_RHOS = 2  # the best rhos of the screening by each score, scored again at full resolution
-PEAKS = 3  # shifts per score per rho given to RANSAC
+PEAKS = 2  # shifts per score per rho given to RANSAC
 RANSAC_POINTS = 4000  # a candidate's RANSAC runs on this many evenly spaced samples at most
 SEPARATION = 2.0  # seconds of log time between candidates (and the runner-up's distance)
-MAX_ITERATIONS = 2000
+MAX_ITERATIONS = 1000  # per candidate: 98 % to draw one clean sample at 40 % inliers
 REFINED = 2  # candidates refined before the best is chosen
 MIN_SPREAD = 0.02  # the trajectory's inliers' second principal spread over the first: less is a line
 TIME_PIXELS = 4.0  # thresholds of image motion between beta and the time contrast's shifts
@@ -102,7 +103,9 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     if principal_point is None and camera is not None and camera.resolution is not None:
         principal_point = tuple(0.5 * (np.array(camera.resolution, dtype=float) - 1))
     rhos = candidate_rhos(rho, rate, prepared.fps)
-    prior = TrajectoryPrior(prepared.rows, prepared.trajectory, MIN_OVERLAP)
+    # A short stretch of a smooth path fits almost any camera: a shift must meet a share of the
+    # recording.
+    prior = TrajectoryPrior(prepared.rows, prepared.trajectory, MIN_OVERLAP, MIN_OVERLAP_SHARE)
     shifts = prior_shifts(prior, rhos, prepared, progress)
     K = None if camera is None else camera.K
     candidates = [fit_candidate(prepared, r, b, K, principal_point, threshold, seed + n)
@@ -253,6 +256,8 @@ def assess_3d(prepared: Prepared, fit: PoseFit, candidates: list[Candidate3D], t
     n_inliers = int(fit.inliers.sum())
     if n_inliers < MIN_CORRESPONDENCES:
         return [f"too few inliers: {n_inliers}"]
+    if len(index) < MIN_OVERLAP_SHARE * len(prepared.rows):
+        reasons.append(f"the trajectory meets only {len(index)} of the camera's {len(prepared.rows)} samples")
     if n_inliers < MIN_INLIER_RATIO * max(len(index), 1):
         reasons.append(f"only {n_inliers} of {len(index)} samples in the overlap are inliers")
     best = Candidate3D(fit.rho, fit.beta, n_inliers, len(index), fit.pose)
