@@ -6,9 +6,12 @@ import json
 import cv2
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
 import camsync
 from camsync import drone
+from camsync.cli import main
+from camsync.io import write_tracks
 from camsync.synthetic import make_logged_scene
 
 EXACT = dict(noise=0.0, outlier_ratio=0.0, log_noise=0.0, gaps=0)
@@ -129,6 +132,42 @@ def test_bad_arguments_raise_value_errors():
         camsync.Trajectory3D([0, 1], np.zeros((2, 3)))
     with pytest.raises(ValueError, match="no such trajectory file"):
         camsync.synchronize_3d(scene.tracks, "missing.txt")
+
+
+def write_log(path, trajectory) -> str:
+    path.write_text("\n".join(f"{k:g} {x:.6f} {y:.6f} {z:.6f}" for k, (x, y, z) in
+                               zip(trajectory.samples, trajectory.points)))
+    return str(path)
+
+
+def test_cli_sync3d_writes_the_mapping_and_pose(tmp_path):
+    scene = make_logged_scene(seed=12, noise=0.5, outlier_ratio=0.1)
+    write_tracks(scene.tracks, tmp_path / "cam.txt", "text")
+    log = write_log(tmp_path / "log.txt", scene.trajectory)
+    out = tmp_path / "sync.json"
+    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), log, "--fps", "30", "--rate", "10",
+                                       "--resolution", "1000", "1000", "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "trajectory time k" in result.output
+    data = json.loads(out.read_text())
+    assert data["kind"] == "camera_trajectory" and data["reliable"] is True
+    assert data["beta"] == pytest.approx(scene.beta, abs=0.05) and data["rate"] == pytest.approx(10.0, rel=1e-4)
+    assert np.array(data["R"]).shape == (3, 3) and len(data["centre"]) == 3
+
+
+def test_cli_sync3d_bad_log_is_one_line_and_unrelated_log_exits_3(tmp_path):
+    scene = make_logged_scene(seed=13, n_frames=1500)
+    write_tracks(scene.tracks, tmp_path / "cam.txt", "text")
+    bad = tmp_path / "bad.txt"
+    bad.write_text("0 1 2 3\n1 1 2 x\n")
+    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), str(bad), "--fps", "30"])
+    assert result.exit_code == 1
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and "bad.txt:2:" in lines[0]
+    other = write_log(tmp_path / "other.txt", make_logged_scene(seed=14).trajectory)
+    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), other, "--fps", "30", "--rate", "10",
+                                       "--quiet"])
+    assert result.exit_code == 3
 
 
 DRONE_CAMERAS = {"sonyG": 5, "p20pro": 1}

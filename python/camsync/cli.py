@@ -68,6 +68,7 @@ def main(ctx, verbose):
       camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --report out/sync
       camsync sync phone.mp4 gopro.mp4 --report out/sync
       camsync track phone.mp4 -o phone.csv --report out/phone
+      camsync sync3d cam5.txt rtk.txt --calib sonyG.json
       camsync network cameras.yaml --json timeline.json
       camsync convert cam0.txt cam0.csv
     """
@@ -230,6 +231,56 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
+@main.command()
+@click.argument("tracks", metavar="VIDEO_OR_TRACKS", type=click.Path(dir_okay=False))
+@click.argument("log", metavar="LOG", type=click.Path(dir_okay=False))
+@click.option("--calib", type=click.Path(dir_okay=False),
+              help="Calibration JSON of the camera (K, distortion, fps); without it the focal length is estimated.")
+@click.option("--fps", type=float, help="The camera's frame rate (default: from --calib, or the video's clock).")
+@click.option("--rate", type=float, help="The log's time units per second (default: the common log rates are tried).")
+@click.option("--rho", type=float, help="The log's time units per camera frame, if known.")
+@click.option("--resolution", type=(int, int), metavar="W H",
+              help="Image size without --calib: the principal point is its centre.")
+@click.option("--threshold", type=float, help="Reprojection inlier threshold in pixels.")
+@click.option("--max-gap", type=float, help="Longest gap of the log interpolated across, in its time units.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
+@click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+              show_default=True, help="Format of a track file.")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the result as JSON (- for standard output).")
+@_cache_options
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, seed, file_format, json_path,
+           cache_dir, no_cache, quiet):
+    """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
+
+    LOG holds rows 'sample x y z' (or 'x y z', samples 0, 1, ...) on the log's own clock, in a
+    metric frame. The camera's frame i is the log's time k = rho * i + beta; the command prints
+    the mapping, the log's rate, and the camera's pose in the log's frame. A video is tracked
+    first; every track is taken as a piece of the object's track (other objects are outliers).
+
+    \b
+    Examples:
+      camsync sync3d cam5.txt rtk.txt --calib sonyG.json --json cam5.json
+      camsync sync3d drone.mp4 flight.csv --rate 10 --resolution 1920 1080
+    """
+    from .sync3d import synchronize_3d
+
+    camera = Camera.from_json(calib) if calib else None
+    samples = _camera_tracks(tracks, file_format, quiet, cache_dir, no_cache)
+    progress, close = progress_bar(not quiet)
+    try:
+        result = synchronize_3d(samples, log, camera=camera, rho=rho, rate=rate, fps=fps, resolution=resolution,
+                                threshold=threshold, seed=seed, max_gap=max_gap, progress=progress)
+    finally:
+        close()
+    if not quiet:
+        click.echo(result.summary(), err=json_path == "-")
+    if json_path:
+        _write_json(json_path, result.to_dict())
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
 DEMO_DRIFT = 1.0005  # camera 2's true clock against the nominal 30 / 30 fps
 
 
@@ -342,6 +393,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cach
         - {name: cam1, detections: cam1.txt, fps: 30}
         - {name: phone, video: phone.mp4}
     Example:
+      camsync sync3d cam5.txt rtk.txt --calib sonyG.json
       camsync network cameras.yaml --json timeline.json
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """

@@ -129,7 +129,8 @@ class Sync3DResult:
         if self.pose is None:
             return f"no camera found against the trajectory: {'; '.join(self.reasons)}"
         rate = f", {self.rate:.6g} log units per second" if self.rate is not None else ""
-        lines = [f"trajectory time k = {self.rho:.8g} * frame + {self.beta:.4f}  (beta std {self.beta_std:.3g}, "
+        sign = "-" if self.beta < 0 else "+"
+        lines = [f"trajectory time k = {self.rho:.8g} * frame {sign} {abs(self.beta):.4f}  (beta std {self.beta_std:.3g}, "
                  f"rho std {self.rho_std:.2g}{rate})",
                  f"camera at {np.array2string(self.pose.centre, precision=2)}, focal {self.focal:.1f} px; "
                  f"{self.n_inliers} of {self.n_overlap} samples within {self.options['threshold']:g} px "

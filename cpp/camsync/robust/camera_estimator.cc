@@ -107,12 +107,13 @@ void TimedCameraEstimator::generate(const std::vector<int> &sample, std::vector<
     for (size_t k = 0; k < cameras_.size(); ++k) models->push_back({oriented(cameras_[k]), shifts_[k]});
 }
 
-double TimedCameraEstimator::score(const TimedCamera &model, double squared_threshold, double bail_out, int,
-                                   int *inliers) const {
+double TimedCameraEstimator::score(const TimedCamera &model, double squared_threshold, double bail_out,
+                                   int best_inliers, int *inliers) const {
     *inliers = 0;
     double cost = 0.0;
-    for (const int r : order_) {
-        const size_t i = static_cast<size_t>(r);
+    const size_t pretest = std::min(order_.size(), static_cast<size_t>(std::max(options_.pretest_points, 0)));
+    for (size_t n = 0; n < order_.size(); ++n) {
+        const size_t i = static_cast<size_t>(order_[n]);
         const double error = squared_reprojection_error(model, data_.x[i], data_.X[i], data_.V[i]);
         if (error < squared_threshold) {
             cost += error;
@@ -121,6 +122,10 @@ double TimedCameraEstimator::score(const TimedCamera &model, double squared_thre
             cost += squared_threshold;
         }
         if (cost > bail_out) return std::numeric_limits<double>::infinity();
+        // The pretest: half the best model's inlier share, or no further scoring.
+        if (n + 1 == pretest && pretest < order_.size() &&
+            2.0 * *inliers * static_cast<double>(num_data()) < static_cast<double>(best_inliers) * pretest)
+            return std::numeric_limits<double>::infinity();
     }
     return cost;
 }

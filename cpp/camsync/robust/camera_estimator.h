@@ -28,8 +28,8 @@ struct TimedCamera {
 double squared_reprojection_error(const TimedCamera &camera, const Eigen::Vector2d &x, const Eigen::Vector3d &X,
                                   const Eigen::Vector3d &V);
 
-// Models from p_beta_6pt, scored by the reprojection error (MSAC, the pretest points first, bail
-// out above the best cost); refine: the DLT on the inliers at the model's shift, then Gauss-Newton
+// Models from p_beta_6pt, scored by the reprojection error (MSAC; the pretest points first, no
+// further where their inlier share is below half the best model's; bail out above the best cost); refine: the DLT on the inliers at the model's shift, then Gauss-Newton
 // steps of the shift alone, kept where the inliers' error falls.
 class TimedCameraEstimator {
    public:
