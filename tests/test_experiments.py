@@ -65,6 +65,32 @@ def test_real_algorithm1_converges_from_far_where_the_baselines_do_not(tmp_path)
     assert rate["Algorithm 1 pmax6"] >= 0.9 and rate["T"] == 0.0 and rate["T_beta-lin"] < 0.5
 
 
+@pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
+def test_rtk_log_truth_confirms_the_pairs_within_a_third_of_a_frame(tmp_path):
+    from camsync.experiments import rtk
+
+    results = rtk.run(tmp_path, datasets=("dataset2",), workers=1, echo=lambda *_: None)["dataset2"]
+    assert all(row["fits"] for row in results["cameras"])
+    summary = results["summary"]
+    assert summary["pairs_judged"] == 6 and summary["wrong"] == 0
+    assert summary["median_error"] < rtk.TARGET
+    assert (tmp_path / "rtk_dataset2_pairs.csv").exists()
+
+
+def test_log_truth_maps_frames_through_both_clocks():
+    from camsync.experiments.rtk import log_truth
+    from camsync.result3d import Sync3DResult
+
+    def clock(rho, beta, variance):
+        return Sync3DResult(rho=rho, beta=beta, pose=None, inliers=np.zeros(0, bool), rmse=0.0, reasons=[],
+                            candidates=[], options={}, clock_cov=np.diag([0.0, variance]))
+
+    a, b = clock(0.1, 5.0, 1e-4), clock(0.2, -3.0, 4e-4)  # k = 0.1 i + 5 = 0.2 j - 3
+    j, std = log_truth(a, b, np.array([0.0, 100.0]))
+    assert np.allclose(j, [40.0, 90.0])
+    assert np.allclose(std, np.sqrt(1e-4 + 4e-4) / 0.2)
+
+
 def test_experiments_cli_writes_its_files(tmp_path):
     result = CliRunner().invoke(main, ["experiments", "fig8", "--quick", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output

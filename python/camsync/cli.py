@@ -491,6 +491,27 @@ def experiments_drone(out, datasets, workers, scheduler, seed, clutter):
                          scheduler=scheduler, seed=seed, clutter=clutter, echo=click.echo)
 
 
+@experiments.command("rtk")
+@click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
+@click.option("--dataset", "datasets", multiple=True, type=click.Choice(["dataset4", "dataset1", "dataset2"]),
+              help="Data sets to run (default: all three).")
+@click.option("--workers", type=int, help="Local processes for the pairs (default: every core).")
+@click.option("--seed", type=int, default=0, show_default=True)
+def experiments_rtk(out, datasets, workers, seed):
+    """Every drone camera against its data set's RTK log, and every camera pair against the
+    mapping the two logs imply (beside dataset4's published table). Needs the data ($CAMSYNC_DATA).
+
+    \b
+    Example:
+      CAMSYNC_DATA=/data/drone camsync experiments rtk --out out/rtk
+    """
+    from pathlib import Path
+
+    from .experiments import rtk
+
+    rtk.run(Path(out), datasets=datasets or rtk.DATASETS, workers=workers, seed=seed, echo=click.echo)
+
+
 @experiments.command("drone-video")
 @click.option("--out", type=click.Path(file_okay=False), default="out/experiments", show_default=True)
 @click.option("--seconds", type=float, default=60.0, show_default=True, help="Length of the excerpt per camera.")

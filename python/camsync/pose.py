@@ -51,11 +51,18 @@ class PoseFit:
     pose: CameraPose
     rho: float
     beta: float
-    rho_std: float
-    beta_std: float
+    clock_cov: np.ndarray  # (2, 2) covariance of (rho, beta)
     focal_std: float
     inliers: np.ndarray
     rmse: float
+
+    @property
+    def rho_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[0, 0]))
+
+    @property
+    def beta_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[1, 1]))
 
 
 def pose_from_projection(P: np.ndarray, K: np.ndarray | None, principal_point) -> CameraPose | None:
@@ -153,13 +160,11 @@ def refine_pose(frames: np.ndarray, points: np.ndarray, trajectory: Trajectory3D
     pose, rho, beta = model.unpack(p)
     errors = model.errors(pose, rho, beta)
     inliers = errors < threshold
-    stds = _standard_errors(model, p, np.flatnonzero(inliers))
-    rho_std, shift_std, cov_rho_shift = stds["rho"], stds["shift"], stds["rho_shift"]
-    # beta = shift - rho * i0: its variance at frame 0.
-    beta_var = shift_std**2 + model.i0**2 * rho_std**2 - 2 * model.i0 * cov_rho_shift
+    shift_cov, focal_std = _standard_errors(model, p, np.flatnonzero(inliers))
+    # (rho, beta) from (rho, shift at i0): beta = shift - rho * i0.
+    J = np.array([[1.0, 0.0], [-model.i0, 1.0]])
     rmse = float(np.sqrt(np.mean(errors[inliers] ** 2))) if inliers.any() else float("nan")
-    return PoseFit(pose, float(rho), float(beta), rho_std, float(np.sqrt(max(beta_var, 0.0))), stds["focal"],
-                   inliers, rmse)
+    return PoseFit(pose, float(rho), float(beta), J @ shift_cov @ J.T, focal_std, inliers, rmse)
 
 
 def _bounds(p: np.ndarray, free_focal: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -171,10 +176,10 @@ def _bounds(p: np.ndarray, free_focal: bool) -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
-def _standard_errors(model: _Model, p: np.ndarray, rows: np.ndarray) -> dict:
-    """Standard errors of rho, the shift at i0, their covariance and the focal length from the
+def _standard_errors(model: _Model, p: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, float]:
+    """The covariance of (rho, shift at i0) and the focal length's standard error from the
     Jacobian on all inliers (NaN where singular or too few)."""
-    nan = dict(rho=float("nan"), shift=float("nan"), rho_shift=float("nan"), focal=float("nan"))
+    nan = (np.full((2, 2), np.nan), float("nan"))
     if len(rows) <= len(p):
         return nan
     r = model.residuals(p, rows)
@@ -186,9 +191,8 @@ def _standard_errors(model: _Model, p: np.ndarray, rows: np.ndarray) -> dict:
         return nan
     if not np.isfinite(cov).all():
         return nan
-    return dict(rho=float(np.sqrt(max(cov[-2, -2], 0.0))), shift=float(np.sqrt(max(cov[-1, -1], 0.0))),
-                rho_shift=float(cov[-2, -1]), focal=float(np.sqrt(max(cov[6, 6], 0.0))) if model.free_focal
-                else float("nan"))
+    focal_std = float(np.sqrt(max(cov[6, 6], 0.0))) if model.free_focal else float("nan")
+    return cov[-2:, -2:], focal_std
 
 
 def _jacobian(model: _Model, p: np.ndarray, rows: np.ndarray, r: np.ndarray) -> np.ndarray:

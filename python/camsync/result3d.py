@@ -44,8 +44,7 @@ class Sync3DResult:
     options: dict
     fps: float | None = None
     clock: Clock | None = None
-    rho_std: float = NAN
-    beta_std: float = NAN
+    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), NAN))  # of (rho, beta)
     focal_std: float = NAN
     n_samples: int = 0
     n_overlap: int = 0
@@ -59,7 +58,7 @@ class Sync3DResult:
         k = fit.rho * prepared.rows[:, 0] + fit.beta
         return cls(rho=fit.rho, beta=fit.beta, pose=fit.pose, inliers=fit.inliers, rmse=fit.rmse, reasons=reasons,
                    candidates=candidates, options=options, fps=prepared.fps, clock=prepared.clock,
-                   rho_std=fit.rho_std, beta_std=fit.beta_std, focal_std=fit.focal_std,
+                   clock_cov=fit.clock_cov, focal_std=fit.focal_std,
                    n_samples=len(prepared.rows), n_overlap=int(prepared.trajectory.valid(k).sum()),
                    version=__version__, rows=prepared.rows)
 
@@ -74,6 +73,20 @@ class Sync3DResult:
     @property
     def reliable(self) -> bool:
         return not self.reasons
+
+    @property
+    def rho_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[0, 0]))
+
+    @property
+    def beta_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[1, 1]))
+
+    def mapping_std(self, i):
+        """The standard error of the trajectory's time at camera frame(s) i."""
+        i = np.asarray(i, dtype=float)
+        c = self.clock_cov
+        return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
 
     @property
     def n_inliers(self) -> int:
