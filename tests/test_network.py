@@ -14,7 +14,7 @@ from camsync.config import schema
 from camsync.io import write_tracks
 from camsync.network import NetworkResult, PairLink, solve_timeline, synchronize_network
 from camsync.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
-from camsync.synthetic import make_network
+from camsync.synthetic import make_logged_cameras, make_network
 from camsync.synthetic.area import make_area_network
 
 
@@ -107,9 +107,46 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     assert np.allclose(betas, scene.beta[:3], atol=0.1)
 
 
+def test_a_trajectory_entry_places_a_camera_no_other_camera_shares_time_with(tmp_path):
+    # Cameras 0 and 1 film the first 50 s of the flight, camera 2 a later minute only.
+    scenes = make_logged_cameras([30.0, 60.0, 900.0], 1500, seed=3, outlier_ratio=0.05)
+    entries = []
+    for k, scene in enumerate(scenes):
+        write_tracks(scene.tracks, tmp_path / f"cam{k}.txt")
+        entries.append({"name": f"cam{k}", "detections": f"cam{k}.txt", "fps": 30.0})
+    log = scenes[0].trajectory
+    (tmp_path / "log.txt").write_text("\n".join(f"{k:g} {x:.6f} {y:.6f} {z:.6f}"
+                                               for k, (x, y, z) in zip(log.samples, log.points)))
+    entries.append({"name": "log", "trajectory": "log.txt"})
+    (tmp_path / "net.yaml").write_text(yaml.safe_dump({"cameras": entries}))
+    out = tmp_path / "timeline.json"
+    result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1",
+                                       "--quiet"])
+    assert result.exit_code == 0, result.output
+    timeline = json.loads(out.read_text())
+    nodes = {c["name"]: c for c in timeline["cameras"]}
+    assert all(c["reliable"] for c in nodes.values()) and nodes["log"]["trajectory"] is True
+    reference = timeline["reference"]
+    assert reference in (0, 1, 2) and not timeline["cameras"][reference]["trajectory"]
+    rho, middle = scenes[0].rho, 750.0  # the middle of the reference camera's recording
+    for k, scene in enumerate(scenes):  # camera k's frame = its log time minus beta_k, over rho
+        expected = middle + (scenes[reference].beta - scene.beta) / rho
+        assert nodes[f"cam{k}"]["rho"] * middle + nodes[f"cam{k}"]["beta"] == pytest.approx(expected, abs=0.15)
+        assert nodes[f"cam{k}"]["rho"] == pytest.approx(1.0, abs=1e-3)
+    log_time = nodes["log"]["rho"] * middle + nodes["log"]["beta"]
+    assert log_time == pytest.approx(rho * middle + scenes[reference].beta, abs=0.05)
+    pair_02 = next(p for p in timeline["pairs"] if (p["a"], p["b"]) == (0, 2))
+    assert pair_02["reliable"] is False  # camera 2 shares no time with camera 0: placed through the log
+
+
 @pytest.mark.parametrize("config,message", [
     ("cameras: [{detections: a.txt}]", "at least 2"),
-    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}", "camera 1: give exactly one of 'detections' (a track file) and 'video'"),
+    ("cameras:\n  - {detections: a.txt}\n  - {fps: 30}",
+     "camera 1: give exactly one of 'detections' (a track file), 'video' and 'trajectory'"),
+    ("cameras:\n  - {detections: a.txt}\n  - {trajectory: log.txt, fps: 30}",
+     "camera 1: a 'trajectory' entry takes only name and max_gap, got fps"),
+    ("cameras:\n  - {trajectory: a.txt}\n  - {trajectory: b.txt}", "at least one camera beside its trajectories"),
+    ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, max_gap: 3}", "camera 1: max_gap is for a 'trajectory'"),
     ("cameras:\n  - {detections: a.txt, name: x}\n  - {detections: a.txt, name: x}", "names must be unique, 'x'"),
     ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, name: b, fps: .inf}", "camera 1 (b): fps: must be a finite"),
     ("cameras:\n  - {detections: a.txt}\n  - {detections: a.txt, fps: true}", "camera 1: fps: must be a finite"),

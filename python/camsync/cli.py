@@ -357,9 +357,10 @@ def network_json(net, names) -> dict:
         "schema_version": JSON_SCHEMA_VERSION,
         "kind": "network",
         "reference": net.reference,
-        "time_model": "camera k frame = rho * t + beta, t in frames of the reference camera",
+        "time_model": "camera k frame (a trajectory's time) = rho * t + beta, t in frames of the reference camera",
         "cameras": [{"name": name, "rho": finite_or_none(net.rho[k]), "beta": finite_or_none(net.beta[k]),
-                     "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k)}
+                     "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k),
+                     "trajectory": net.is_trajectory(k)}
                     for k, name in enumerate(names)],
         "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
                        seconds=finite_or_none(p.seconds))
@@ -402,13 +403,14 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cach
     try:
         net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
                                   reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
-                                  names=cfg.names, progress=progress, pairs=pairs)
+                                  names=cfg.names, progress=progress, pairs=pairs, trajectories=cfg.trajectories,
+                                  trajectory_names=cfg.trajectory_names)
     finally:
         close()
     if not quiet:
         click.echo(net.summary(), err=json_path == "-")
     if json_path:
-        _write_json(json_path, network_json(net, cfg.names))
+        _write_json(json_path, network_json(net, net.names))
     if report_dir:
         from .report import write_network_report
 

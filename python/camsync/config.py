@@ -9,10 +9,14 @@
       - name: phone
         video: videos/phone.mp4         # instead of detections: tracked, matched to the others' tracks
         mask: videos/phone_mask.png     # optional, with start and end (seconds)
+      - name: rtk
+        trajectory: flight/rtk.txt      # a 3D log of the filmed object: rows 'sample x y z'
+        max_gap: 3                      # optional: its longest gap interpolated across
     model: F                            # optional
     reference: 0                        # optional (default: the best-connected camera)
 
-Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file.
+Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file. Trajectory
+entries join the timeline after the cameras (camsync.network); reference counts cameras only.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, f
 from .camera import Camera
 from .io import FORMATS, read_tracks
 from .tracks import Tracks
+from .trajectory3d import Trajectory3D, read_trajectory
 
 
 class CameraEntry(BaseModel):
@@ -47,8 +52,12 @@ class CameraEntry(BaseModel):
     format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
     fps: float | None = Field(default=None, description="frame rate; optional when the calibration has it")
     calibration: str | None = Field(default=None, description="a calibration JSON: K-matrix, distCoeff, fps")
+    trajectory: str | None = Field(default=None, description="instead of a camera: a 3D log of the filmed object, "
+                                                             "rows 'sample x y z' on its own clock")
+    max_gap: float | None = Field(default=None, description="trajectory: its longest gap interpolated across, in "
+                                                            "its time units")
 
-    @field_validator("fps", mode="before")
+    @field_validator("fps", "max_gap", mode="before")
     @classmethod
     def _positive_finite(cls, value):
         if value is None:
@@ -59,8 +68,16 @@ class CameraEntry(BaseModel):
 
     @model_validator(mode="after")
     def _one_source(self):
+        if self.trajectory is not None:
+            others = [key for key in ("detections", "video", "mask", "start", "end", "fps", "calibration")
+                      if getattr(self, key) is not None]
+            if others or self.format != "auto":
+                raise ValueError(f"a 'trajectory' entry takes only name and max_gap, got {', '.join(others or ['format'])}")
+            return self
+        if self.max_gap is not None:
+            raise ValueError("max_gap is for a 'trajectory'")
         if (self.detections is None) == (self.video is None):
-            raise ValueError("give exactly one of 'detections' (a track file) and 'video'")
+            raise ValueError("give exactly one of 'detections' (a track file), 'video' and 'trajectory'")
         if self.video is None and (self.mask, self.start, self.end) != (None, None, None):
             raise ValueError("mask, start and end are for a 'video'")
         return self
@@ -81,6 +98,8 @@ class NetworkFile(BaseModel):
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"camera names must be unique, {', '.join(map(repr, duplicates))} repeat")
+        if all(c.trajectory is not None for c in cameras):
+            raise ValueError("a network needs at least one camera beside its trajectories")
         return cameras
 
 
@@ -97,6 +116,8 @@ class NetworkConfig:
     fps: list[float | None]
     model: str = "F"
     reference: int | None = None
+    trajectories: list[Trajectory3D] | None = None
+    trajectory_names: list[str] | None = None
 
 
 def _resolve(base: Path, value) -> Path:
@@ -168,11 +189,15 @@ def read_config(path, track_video=None) -> NetworkConfig:
         raise _error(path, f"not valid YAML: {getattr(error, 'problem', error)}",
                      None if mark is None else mark.line + 1) from None
     config = _validated(path, data)
-    names, tracks, cameras, fps = [], [], [], []
+    names, tracks, cameras, fps, logs, log_names = [], [], [], [], [], []
     for k, entry in enumerate(config.cameras):
+        if entry.trajectory is not None:
+            logs.append(read_trajectory(_resolve(path.parent, entry.trajectory), entry.max_gap))
+            log_names.append(entry.name if entry.name is not None else f"trajectory{len(logs) - 1}")
+            continue
         camera = Camera.from_json(_resolve(path.parent, entry.calibration)) if entry.calibration else None
         rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
-        names.append(entry.name if entry.name is not None else f"cam{k}")
+        names.append(entry.name if entry.name is not None else f"cam{len(names)}")
         if track_video is None and entry.video is not None:
             from .video import track as track_video
         tracks.append(_entry_tracks(path.parent, entry, track_video))
@@ -180,4 +205,4 @@ def read_config(path, track_video=None) -> NetworkConfig:
         fps.append(None if rate is None else float(rate))
     if config.reference is not None and config.reference >= len(names):
         raise _error(path, f"reference: must be a camera index in [0, {len(names)}), got {config.reference}")
-    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference)
+    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference, logs or None, log_names or None)

@@ -8,6 +8,11 @@ squares on the graph of reliable pairs, each pair measured at the middle of its 
 that disagrees most with the others (by more than MAX_PAIR_RESIDUAL frames) is dropped and the
 solve repeated, so one wrong pair cannot bend the timeline. Cycle errors (a -> b -> c against
 a -> c) are reported for every triangle of used pairs.
+
+Trajectories (3D logs of the filmed object on their own clocks, camsync.trajectory3d) join the
+timeline as nodes after the cameras: every camera is synchronized with every log
+(camsync.synchronize_3d), and those links count as pairs, so that a camera seen by no other
+camera but synced to a log still gets a place.
 """
 
 from __future__ import annotations
@@ -23,8 +28,11 @@ from .clock import Clock, on_clock
 from .options import given_fps
 from .parallel import map_pairs
 from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
+from .result3d import Sync3DResult
 from .sync import SyncResult, synchronize
+from .sync3d import synchronize_3d
 from .tracks import Tracks
+from .trajectory3d import Trajectory3D
 
 MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
 BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
@@ -34,7 +42,7 @@ BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unm
 class PairLink:
     a: int
     b: int
-    result: SyncResult
+    result: SyncResult | Sync3DResult  # b a trajectory: its time k = rho * frame + beta
     middle: float  # camera-a frame at the middle of the overlap
     used: bool = False  # in the final global solve
     residual: float = float("nan")  # frames of camera b, global timeline minus pair estimate, at middle
@@ -43,7 +51,8 @@ class PairLink:
 
 @dataclass
 class NetworkResult:
-    """Camera k's frame = rho[k] * t + beta[k], t in frames of the reference camera."""
+    """Camera k's frame = rho[k] * t + beta[k], t in frames of the reference camera; the nodes
+    from n_cameras on are trajectories (their time = rho[k] * t + beta[k])."""
 
     rho: np.ndarray  # NaN for a camera the timeline does not place (see unplaced_reason)
     beta: np.ndarray
@@ -54,6 +63,10 @@ class NetworkResult:
     names: list[str] = field(default_factory=list)
     selection: str = "all"  # which pairs were synchronized: "all", "spanning" or "given"
     evidence: np.ndarray | None = None  # the spanning selection's co-visibility evidence, (n, n)
+    n_cameras: int | None = None  # None: every node is a camera
+
+    def is_trajectory(self, k: int) -> bool:
+        return self.n_cameras is not None and k >= self.n_cameras
 
     def mapping(self, a: int, b: int) -> tuple[float, float]:
         """(rho, beta) with camera-a frame i <-> camera-b frame rho * i + beta."""
@@ -91,9 +104,9 @@ class NetworkResult:
         return "\n".join(lines)
 
 
-def inlier_frames(result: SyncResult) -> np.ndarray:
-    """Camera 1's frames of the result's inliers (all its frames when there are none)."""
-    frames = result.pair.cam1.frames
+def inlier_frames(result: SyncResult | Sync3DResult) -> np.ndarray:
+    """Camera 1's (the camera's) frames of the result's inliers (all its frames when there are none)."""
+    frames = result.rows[:, 0] if isinstance(result, Sync3DResult) else result.pair.cam1.frames
     return frames[result.inliers] if result.inliers.any() else frames
 
 
@@ -141,11 +154,13 @@ def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
     return reached
 
 
-def choose_reference(n: int, links: list[PairLink]) -> int:
-    """The camera in the largest group joined by reliable pairs, with the most reliable pairs."""
+def choose_reference(n: int, links: list[PairLink], nodes: int | None = None) -> int:
+    """The camera (of the first n nodes) in the largest group joined by reliable pairs, with the
+    most reliable pairs."""
+    nodes = n if nodes is None else nodes
     reliable = [p for p in links if p.result.reliable]
-    degree = np.bincount([k for p in reliable for k in (p.a, p.b)], minlength=n)
-    group = [int(_connected(n, reliable, k).sum()) for k in range(n)]
+    degree = np.bincount([k for p in reliable for k in (p.a, p.b)], minlength=nodes)
+    group = [int(_connected(nodes, reliable, k).sum()) for k in range(n)]
     return max(range(n), key=lambda k: (group[k], degree[k], -k))
 
 
@@ -241,6 +256,14 @@ def _sync_pair(job) -> tuple[SyncResult, float]:
     return result, time.perf_counter() - start
 
 
+def _sync_log(job) -> tuple[Sync3DResult, float]:
+    """One camera's synchronize_3d against a trajectory, and its wall time."""
+    tracks, trajectory, camera, fps, seed = job
+    start = time.perf_counter()
+    result = synchronize_3d(tracks, trajectory, camera=camera, fps=fps, seed=seed)
+    return result, time.perf_counter() - start
+
+
 def _on_clocks(cams: list[Tracks], fps, cameras):
     """Timed cameras on their clock frames up front, so that every pair, timed or not, sees the
     same frames of a camera (synchronize keeps clock frames as they are); their fps: the clocks'."""
@@ -256,7 +279,8 @@ def _on_clocks(cams: list[Tracks], fps, cameras):
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
                         reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
-                        names: list[str] | None = None, progress=None, pairs="auto", **options) -> NetworkResult:
+                        names: list[str] | None = None, progress=None, pairs="auto", trajectories=None,
+                        trajectory_names: list[str] | None = None, **options) -> NetworkResult:
     """Synchronize N cameras on one timeline.
 
     cams: N tracks (camsync.Tracks or arrays); fps: N nominal frame rates (or from cameras);
@@ -271,10 +295,12 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     evidence, pairs added where a camera is reached once or cycles disagree: camsync.selection),
     "auto" (all up to camsync.selection.MAX_ALL_PAIRS cameras, else spanning) or a list of (a, b).
     Pair (a, b) uses seed + its index among all pairs, whichever are synchronized.
+    trajectories: 3D logs of the filmed object (camsync.Trajectory3D, paths or arrays), nodes N,
+    N + 1, ... of the timeline, each synchronized with every camera (camsync.synchronize_3d).
     Other keyword options go to synchronize."""
     n = len(cams)
-    if n < 2:
-        raise ValueError(f"a network needs at least 2 cameras, got {n}")
+    if n < 2 and not (n == 1 and trajectories):
+        raise ValueError(f"a network needs at least 2 cameras, or a camera and a trajectory, got {n} cameras")
     cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
     if cameras is not None and len(cameras) != n:
         raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
@@ -310,8 +336,19 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
             links = sorted(links + synchronized(extra), key=lambda p: (p.a, p.b))
     else:
         links = synchronized(list(index) if selection == "all" else selection)
-    reference = choose_reference(n, links) if reference is None else reference
-    rho, beta, reliable = solve_timeline(n, links, reference, MIN_LINKS if selection == "spanning" else 1)
-    return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links),
-                         names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)],
-                         selection if isinstance(selection, str) else "given", evidence)
+    logs = [Trajectory3D.coerce(t, f"trajectory {k}") for k, t in enumerate(trajectories or [])]
+    if logs:
+        logged = [(c, k) for c in range(n) for k in range(len(logs))]
+        jobs = [(cams[c], logs[k], cameras[c], None if fps is None else fps[c], seed + len(index) + m)
+                for m, (c, k) in enumerate(logged)]
+        results = map_pairs(_sync_log, jobs, scheduler=scheduler, workers=workers, progress=progress)
+        links += [PairLink(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
+                  for (c, k), (r, seconds) in zip(logged, results)]
+    nodes = n + len(logs)
+    reference = choose_reference(n, links, nodes) if reference is None else reference
+    rho, beta, reliable = solve_timeline(nodes, links, reference, MIN_LINKS if selection == "spanning" else 1)
+    names = names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)]
+    names = list(names) + (list(trajectory_names) if trajectory_names else [log.name for log in logs])
+    return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links), names,
+                         selection if isinstance(selection, str) else "given", evidence,
+                         n if logs else None)
