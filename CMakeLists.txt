@@ -31,7 +31,9 @@ add_library(camsync
   cpp/camsync/solvers/f_beta_9pt.cc
   cpp/camsync/solvers/h_4pt.cc
   cpp/camsync/solvers/h_beta_5pt.cc
+  cpp/camsync/solvers/p3p.cc
   cpp/camsync/solvers/p_beta_6pt.cc
+  cpp/camsync/solvers/pose_beta_3p5pt.cc
   cpp/camsync/solvers/registry.cc
   cpp/camsync/robust/camera_estimator.cc
   cpp/camsync/robust/estimators.cc

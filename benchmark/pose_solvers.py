@@ -1,4 +1,5 @@
-"""Camera-against-trajectory solvers: p_beta_6pt's stability beside OpenCV's PnP solvers.
+"""Camera-against-trajectory solvers: p_beta_6pt's and pose_beta_3p5pt's stability beside OpenCV's
+PnP solvers.
 
     python benchmark/pose_solvers.py [--instances 10000] [--seed 0]
 
@@ -6,8 +7,10 @@ Random noise-free instances: a 1000x1000 px camera (focal 1000 px) 10-20 m from 
 4 m box, each with a velocity of up to 1 m per time unit, and a time shift in +-3. Error: of the
 best solution, ||P - P_true|| (both unit Frobenius norm, sign matched) + |dk - dk_true|; failure:
 error > 1e-6. p_beta_6pt runs on the shifted images (the shift inside), and on static images
-(shift 0) beside cv2.solvePnP with EPnP and SQPnP, which know K and no shift. Times are per call
-through Python, medians over the instances.
+(shift 0) beside cv2.solvePnP with EPnP and SQPnP, which know K and no shift. The calibrated
+pose_beta_3p5pt uses the first 4 points (the fourth by its x) with the shift searched in +-4,
+beside cv2.solveP3P (AP3P) on the first 3. Times are per call through Python, medians over the
+instances.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import cv2
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from camsync.solvers import p_beta_6pt
+from camsync.solvers import p_beta_6pt, pose_beta_3p5pt
 
 K = np.array([[1000.0, 0.0, 500.0], [0.0, 1000.0, 500.0], [0.0, 0.0, 1.0]])
 
@@ -45,6 +48,20 @@ def ours(x, X, V, truth, shift):
     return min(errors, default=np.inf), len(cameras)
 
 
+def calibrated(x, X, V, truth, shift):
+    normalised = (x[:4] - K[:2, 2]) / K[0, 0]
+    rotations, translations, shifts = pose_beta_3p5pt(normalised, X[:4], V[:4], max_shift=4.0)
+    errors = [camera_error(K @ np.column_stack([R, t]), truth) + abs(s - shift)
+              for R, t, s in zip(rotations, translations, shifts)]
+    return min(errors, default=np.inf), len(shifts)
+
+
+def opencv_p3p(x, X, truth):
+    count, rvecs, tvecs = cv2.solveP3P(X[:3], x[:3], K, None, flags=cv2.SOLVEPNP_AP3P)
+    errors = [camera_error(K @ np.column_stack([cv2.Rodrigues(r)[0], t.ravel()]), truth) for r, t in zip(rvecs, tvecs)]
+    return min(errors, default=np.inf), count
+
+
 def opencv(x, X, truth, flag):
     ok, rvec, tvec = cv2.solvePnP(X, x, K, None, flags=flag)
     if not ok:
@@ -67,31 +84,36 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
-    results = {name: ([], [], []) for name in ("shifted", "static", "epnp", "sqpnp")}
+    names = ("shifted", "static", "epnp", "sqpnp", "calibrated shifted", "calibrated static", "p3p")
+    results = {name: ([], [], []) for name in names}
+
+    def timed(name, solve, *arguments):
+        start = time.perf_counter()
+        out = solve(*arguments)
+        results[name][1].append(time.perf_counter() - start)
+        error, count = out if isinstance(out, tuple) else (out, 0)
+        results[name][0].append(error)
+        results[name][2].append(count)
+
     for _ in range(args.instances):
         truth, shift, x, X, V = instance(rng, float(rng.uniform(-3, 3)))
-        start = time.perf_counter()
-        error, count = ours(x, X, V, truth, shift)
-        results["shifted"][1].append(time.perf_counter() - start)
-        results["shifted"][0].append(error)
-        results["shifted"][2].append(count)
+        timed("shifted", ours, x, X, V, truth, shift)
+        timed("calibrated shifted", calibrated, x, X, V, truth, shift)
         truth, _, x, X, V = instance(rng, 0.0)
-        start = time.perf_counter()
-        error, count = ours(x, X, V, truth, 0.0)
-        results["static"][1].append(time.perf_counter() - start)
-        results["static"][0].append(error)
-        results["static"][2].append(count)
+        timed("static", ours, x, X, V, truth, 0.0)
+        timed("calibrated static", calibrated, x, X, V, truth, 0.0)
+        timed("p3p", opencv_p3p, x, X, truth)
         for name, flag in (("epnp", cv2.SOLVEPNP_EPNP), ("sqpnp", cv2.SOLVEPNP_SQPNP)):
-            start = time.perf_counter()
-            error = opencv(x, X, truth, flag)
-            results[name][1].append(time.perf_counter() - start)
-            results[name][0].append(error)
+            timed(name, opencv, x, X, truth, flag)
     print(f"{args.instances} instances, seed {args.seed}")
     print(f"{'solver':<38}{'log10 err':>10}{'failures':>12}{'solutions':>11}{'us/call':>10}")
     row("p_beta_6pt, shift in +-3", *results["shifted"])
     row("p_beta_6pt, static points", *results["static"])
     row("OpenCV SOLVEPNP_EPNP (K known), static", *results["epnp"][:2])
     row("OpenCV SOLVEPNP_SQPNP (K known), static", *results["sqpnp"][:2])
+    row("pose_beta_3p5pt (K known), shift in +-3", *results["calibrated shifted"])
+    row("pose_beta_3p5pt (K known), static", *results["calibrated static"])
+    row("OpenCV solveP3P AP3P (K known), static", *results["p3p"])
 
 
 if __name__ == "__main__":

@@ -51,10 +51,34 @@ nb::tuple solve_camera_shift(const InputArray &x, const InputArray &X, const Inp
     return nb::make_tuple(to_cameras(cameras), to_betas(shifts));
 }
 
+nb::tuple solve_pose_shift(const InputArray &x, const InputArray &X, const InputArray &V, double max_shift) {
+    const Points2D image = to_points(x, "x", 4, true);
+    const Points3D points = to_points3d(X, "X", 4, true), velocities = to_points3d(V, "V", 4, true);
+    if (!(max_shift > 0.0) || !std::isfinite(max_shift)) throw nb::value_error("max_shift must be a positive number");
+    std::vector<Pose> poses;
+    std::vector<double> shifts;
+    {
+        nb::gil_scoped_release release;
+        pose_beta_3p5pt(image, points, velocities, max_shift, &poses, &shifts);
+    }
+    std::vector<Matrix3> rotations;
+    Points3D translations;
+    for (const Pose &pose : poses) {
+        rotations.push_back(pose.R);
+        translations.push_back(pose.t);
+    }
+    const size_t shape[2] = {translations.size(), 3};
+    auto [t, t_data] = new_array<double>(shape);
+    for (size_t k = 0; k < translations.size(); ++k)
+        for (int c = 0; c < 3; ++c) t_data[3 * k + c] = translations[k](c);
+    return nb::make_tuple(to_models(rotations), t, to_betas(shifts));
+}
+
 }  // namespace
 
 void bind_solvers(nb::module_ &m) {
     m.def("p_beta_6pt", &solve_camera_shift, nb::arg("x"), nb::arg("X"), nb::arg("V"));
+    m.def("pose_beta_3p5pt", &solve_pose_shift, nb::arg("x"), nb::arg("X"), nb::arg("V"), nb::arg("max_shift"));
     m.def(
         "f_beta_8pt",
         [](const InputArray &x1, const InputArray &x2, const InputArray &v, const std::string &root_finder) {

@@ -286,3 +286,41 @@ def test_p_beta_6pt_rejects_bad_shapes_and_non_finite_values(bad):
     broken[2, 1] = np.nan
     with pytest.raises(ValueError, match="non-finite"):
         solvers.p_beta_6pt(**dict(args, **{bad: broken}))
+
+
+def _normalised(K, x):
+    return (x - K[:2, 2]) / K[0, 0]
+
+
+def test_pose_beta_3p5pt_recovers_the_pose_and_the_shift_on_most_instances():
+    rng = np.random.default_rng(8)
+    failures = 0
+    for _ in range(60):
+        shift = float(rng.uniform(-2, 2))
+        K, truth, x, X, V = _pose_instance(rng, shift)
+        rotations, translations, shifts = solvers.pose_beta_3p5pt(_normalised(K, x[:4]), X[:4], V[:4], max_shift=3.0)
+        assert rotations.shape[1:] == (3, 3) and translations.shape[1:] == (3,) and len(shifts) == len(rotations)
+        cameras = [K @ np.column_stack([R, t]) for R, t in zip(rotations, translations)]
+        errors = [_unsigned(P / np.linalg.norm(P), truth) + abs(s - shift) for P, s in zip(cameras, shifts)]
+        failures += not min(errors, default=np.inf) < 1e-7
+    assert failures <= 4  # about 3 % of random instances: roots where P3P branches meet
+
+
+def test_pose_beta_3p5pt_agrees_with_opencv_p3p_on_static_points():
+    rng = np.random.default_rng(9)
+    K, truth, x, X, V = _pose_instance(rng, 0.0)
+    rotations, translations, shifts = solvers.pose_beta_3p5pt(_normalised(K, x[:4]), X[:4], V[:4], max_shift=3.0)
+    best = int(np.argmin(np.abs(shifts)))
+    _, rvecs, tvecs = cv2.solveP3P(X[:3], x[:3], K, None, flags=cv2.SOLVEPNP_AP3P)
+    opencv = [cv2.Rodrigues(r)[0] for r in rvecs]
+    assert abs(shifts[best]) < 1e-8
+    assert min(np.linalg.norm(rotations[best] - R) for R in opencv) < 1e-6
+
+
+def test_pose_beta_3p5pt_rejects_bad_input():
+    rng = np.random.default_rng(10)
+    K, _, x, X, V = _pose_instance(rng, 1.0)
+    with pytest.raises(ValueError, match="exactly 4"):
+        solvers.pose_beta_3p5pt(_normalised(K, x[:3]), X[:4], V[:4], max_shift=3.0)
+    with pytest.raises(ValueError, match="max_shift"):
+        solvers.pose_beta_3p5pt(_normalised(K, x[:4]), X[:4], V[:4], max_shift=0.0)

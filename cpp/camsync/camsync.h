@@ -12,6 +12,8 @@
 #include "camsync/solvers/f_beta_9pt.h"
 #include "camsync/solvers/h_4pt.h"
 #include "camsync/solvers/h_beta_5pt.h"
+#include "camsync/solvers/p3p.h"
 #include "camsync/solvers/p_beta_6pt.h"
+#include "camsync/solvers/pose_beta_3p5pt.h"
 #include "camsync/solvers/registry.h"
 #include "camsync/types.h"

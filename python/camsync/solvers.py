@@ -21,7 +21,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt", "p_beta_6pt"]
+__all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt", "p_beta_6pt", "pose_beta_3p5pt"]
 
 
 def _as_float64(array, name: str) -> np.ndarray:
@@ -91,3 +91,15 @@ def p_beta_6pt(x, X, V) -> tuple[np.ndarray, np.ndarray]:
     ``shifts`` dk (k,) in the trajectory's time units.
     """
     return _core.p_beta_6pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"))
+
+
+def pose_beta_3p5pt(x, X, V, *, max_shift: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A calibrated camera's pose and the time shift against a 3D trajectory from 3.5 points: every
+    solution with the shift in [-max_shift, max_shift].
+
+    x: (4, 2) normalised image points (K^-1 [pixel; 1], dehomogenised); X, V: (4, 3) the trajectory
+    and its velocity at each point's linearisation time. Points 0-2 are used whole, point 3 by its
+    x-coordinate. Returns ``rotations`` (k, 3, 3), ``translations`` (k, 3) (X_camera = R X + t)
+    and ``shifts`` (k,) in the trajectory's time units.
+    """
+    return _core.pose_beta_3p5pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"), float(max_shift))
