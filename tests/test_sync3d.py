@@ -93,6 +93,25 @@ def test_hovering_object_and_unrelated_log_are_unreliable_not_wrong():
     assert data["reliable"] is False and data["reasons"]
 
 
+def test_planar_or_still_logs_are_unreliable_and_say_why():
+    scene = make_logged_scene(seed=15, n_frames=1500)
+    log = np.column_stack([scene.trajectory.samples, scene.trajectory.points])
+    for points in (np.zeros_like(log[:, 1:]), np.column_stack([log[:, 1:3], np.zeros(len(log))])):
+        result = camsync.synchronize_3d(scene.tracks, np.column_stack([log[:, 0], points]), camera=scene.camera,
+                                        rate=10.0, seed=0)
+        assert not result.reliable and "plane or on a line" in result.reasons[0]
+        assert json.loads(json.dumps(result.to_dict()))["beta"] is None
+
+
+def test_a_log_in_nanoseconds_is_found_among_the_log_rates():
+    scene = make_logged_scene(seed=1)
+    log = np.column_stack([scene.trajectory.samples * 1e8, scene.trajectory.points])  # 10 Hz in ns
+    result = camsync.synchronize_3d(scene.tracks, log, camera=scene.camera, seed=0)
+    assert result.reliable, result.reasons
+    assert result.rate == pytest.approx(1e9, rel=1e-4)
+    assert result.beta == pytest.approx(scene.beta * 1e8, abs=0.02 * 1e8)
+
+
 def test_trajectory_files_with_and_without_a_sample_column(tmp_path):
     scene = make_logged_scene(seed=10, **EXACT)
     log = scene.trajectory

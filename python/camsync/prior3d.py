@@ -93,8 +93,8 @@ class TrajectoryPrior:
         self.min_overlap = max(min_overlap, min_share * self.span1)
         self.normalise1 = normaliser(Tracks([track]))
         self.normalise2 = normaliser_3d(trajectory.points)
-        self.min_speed = MIN_SPEED_SHARE * float(np.median(np.linalg.norm(np.diff(trajectory.points, axis=0), axis=1)
-                                                            / np.diff(trajectory.samples)))
+        speeds = np.linalg.norm(np.diff(trajectory.points, axis=0), axis=1) / np.diff(trajectory.samples)
+        self.min_speed = max(MIN_SPEED_SHARE * float(np.median(speeds)), 1e-300)  # > 0 for a log that never moves
         self._grids1: dict[int, list[Grid]] = {}
 
     def grids1(self, step: int) -> list[Grid]:

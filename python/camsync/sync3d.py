@@ -27,9 +27,9 @@ from .validate import check_positive, check_positive_or_none, check_seed
 
 THRESHOLD = 5.0  # px: reprojection inlier threshold
 # Log rates (units of its time per second) tried when neither rho nor rate is given: sample
-# numbers of 1 Hz to 1 kHz receivers, seconds (1), milliseconds (1000).
+# numbers of 1 Hz to 1 kHz receivers, seconds (1), milli-, micro- and nanoseconds.
 LOG_RATES = (1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 12.5, 15.0, 16.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 100.0, 120.0,
-             200.0, 250.0, 400.0, 500.0, 1000.0)
+             200.0, 250.0, 400.0, 500.0, 1000.0, 1e6, 1e9)
 # Camera rates tried with them when the camera's frame rate is not known either.
 CAMERA_RATES = (24.0, 25.0, 30.0, 50.0, 60.0, 120.0)
 MIN_OVERLAP = 100  # camera frames where a candidate shift must meet the trajectory (and MIN_OVERLAP_SHARE)
@@ -114,7 +114,7 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     options = dict(threshold=threshold, seed=seed, rho=rho, rate=rate, fps=prepared.fps,
                    calibrated=camera is not None, max_gap=prepared.trajectory.max_gap)
     if not candidates or candidates[0].pose is None:
-        return Sync3DResult.failed(prepared, candidates, options, "no candidate shift fits a camera")
+        return Sync3DResult.failed(prepared, candidates, options, _no_fit_reason(prepared.trajectory))
     fit, candidates = refined_best(prepared, candidates, threshold, free_focal=camera is None)
     reasons = assess_3d(prepared, fit, candidates, threshold)
     return Sync3DResult.of(prepared, fit, candidates, options, reasons)
@@ -269,6 +269,14 @@ def assess_3d(prepared: Prepared, fit: PoseFit, candidates: list[Candidate3D], t
         reasons.append(f"the object moves along a line: its inliers spread {spread:.3f} across their main axis")
     reasons += _time_reasons(prepared, fit, threshold)
     return reasons
+
+
+def _no_fit_reason(trajectory: Trajectory3D) -> str:
+    """Why no candidate fits a camera: a trajectory with no depth, or no agreement anywhere."""
+    spread = np.linalg.svd(trajectory.points - trajectory.points.mean(axis=0), compute_uv=False)
+    if spread[0] == 0 or spread[2] < MIN_SPREAD * spread[0]:
+        return "no candidate shift fits a camera: the trajectory lies in a plane or on a line (the 6-point camera needs depth)"
+    return "no candidate shift fits a camera"
 
 
 def _spread(points: np.ndarray) -> float:
