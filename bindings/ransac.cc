@@ -48,6 +48,21 @@ Matrix3 to_matrix3(const InputArray &array) {
     return M;
 }
 
+// The options every RANSAC binding takes, checked.
+RansacOptions checked_options(double threshold, int max_iterations, int min_iterations, double confidence,
+                              std::uint64_t seed) {
+    if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
+    if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
+    if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+    RansacOptions options;
+    options.threshold = threshold;
+    options.max_iterations = max_iterations;
+    options.min_iterations = min_iterations;
+    options.confidence = confidence;
+    options.seed = seed;
+    return options;
+}
+
 }  // namespace
 
 void bind_ransac(nb::module_ &m) {
@@ -58,18 +73,10 @@ void bind_ransac(nb::module_ &m) {
            std::uint64_t seed, bool local_optimization, bool optimize_each_best, double rejection_sigmas) {
             const SolverInfo &solver = parse_solver(solver_name);
             const ErrorMetric metric = parse_error(error_name, solver.geometry);
-            if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
-            if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
-            if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+            RansacOptions options = checked_options(threshold, max_iterations, min_iterations, confidence, seed);
             if (!(rejection_sigmas > 0.0)) throw nb::value_error("rejection_sigmas must be positive");
             Correspondences data{to_points(x1, "x1", 0, false), to_points(u, "u", 0, false), to_points(v, "v", 0, false)};
             check_same_length(data.x1, data.u, &data.v);
-            RansacOptions options;
-            options.threshold = threshold;
-            options.max_iterations = max_iterations;
-            options.min_iterations = min_iterations;
-            options.confidence = confidence;
-            options.seed = seed;
             options.local_optimization = local_optimization;
             options.optimize_each_best = optimize_each_best;
             options.rejection_sigmas = rejection_sigmas;
@@ -101,19 +108,11 @@ void bind_ransac(nb::module_ &m) {
         "ransac_camera",
         [](const InputArray &x, const InputArray &X, const InputArray &V, double threshold, int max_iterations,
            int min_iterations, double confidence, std::uint64_t seed) {
-            if (!(threshold > 0.0)) throw nb::value_error("threshold must be positive");
-            if (max_iterations < 1 || min_iterations < 0) throw nb::value_error("iteration counts must be positive");
-            if (!(confidence > 0.0 && confidence < 1.0)) throw nb::value_error("confidence must be in (0, 1)");
+            const RansacOptions options = checked_options(threshold, max_iterations, min_iterations, confidence, seed);
             TrajectoryCorrespondences data{to_points(x, "x", 0, false), to_points3d(X, "X", 0, false),
                                            to_points3d(V, "V", 0, false)};
             if (data.X.size() != data.x.size() || data.V.size() != data.x.size())
                 throw nb::value_error("x, X and V must have the same number of rows");
-            RansacOptions options;
-            options.threshold = threshold;
-            options.max_iterations = max_iterations;
-            options.min_iterations = min_iterations;
-            options.confidence = confidence;
-            options.seed = seed;
             TimedCamera model;
             std::vector<char> mask;
             RansacStats stats;

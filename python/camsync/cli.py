@@ -218,10 +218,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
                              match=match, progress=progress)
     finally:
         close()
-    if not quiet:
-        click.echo(result.summary(), err=json_path == "-")
-    if json_path:
-        _write_json(json_path, result.to_dict())
+    _print_and_write(result, quiet, json_path)
     if report_dir:
         from .report import write_sync_report
 
@@ -274,11 +271,16 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
                                 threshold=threshold, seed=seed, max_gap=max_gap, progress=progress)
     finally:
         close()
+    _print_and_write(result, quiet, json_path)
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _print_and_write(result, quiet: bool, json_path) -> None:
+    """The result's summary (on stderr when the JSON goes to standard output) and its JSON."""
     if not quiet:
         click.echo(result.summary(), err=json_path == "-")
     if json_path:
         _write_json(json_path, result.to_dict())
-    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
 DEMO_DRIFT = 1.0005  # camera 2's true clock against the nominal 30 / 30 fps

@@ -43,8 +43,29 @@ class CameraPose:
         return y[:, :2] / np.where(front, y[:, 2], 1.0)[:, None], front
 
 
+class ClockErrors:
+    """The standard errors of a clock k = rho * i + beta from clock_cov, the (2, 2) covariance
+    of (rho, beta)."""
+
+    clock_cov: np.ndarray
+
+    @property
+    def rho_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[0, 0]))
+
+    @property
+    def beta_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[1, 1]))
+
+    def mapping_std(self, i):
+        """The standard error of k at frame(s) i."""
+        i = np.asarray(i, dtype=float)
+        c = self.clock_cov
+        return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
+
+
 @dataclass
-class PoseFit:
+class PoseFit(ClockErrors):
     """The refined camera and clock, their standard errors (NaN where not determined) and the
     inliers over the samples."""
 
@@ -55,14 +76,6 @@ class PoseFit:
     focal_std: float
     inliers: np.ndarray
     rmse: float
-
-    @property
-    def rho_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[0, 0]))
-
-    @property
-    def beta_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[1, 1]))
 
 
 def pose_from_projection(P: np.ndarray, K: np.ndarray | None, principal_point) -> CameraPose | None:

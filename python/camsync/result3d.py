@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .clock import Clock
-from .pose import CameraPose
+from .pose import CameraPose, ClockErrors
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 
 NAN = float("nan")
@@ -27,7 +27,7 @@ class Candidate3D:
 
 
 @dataclass(repr=False)
-class Sync3DResult:
+class Sync3DResult(ClockErrors):
     """Camera frame i is the trajectory's time k = rho * i + beta (the log's own units; for timed
     tracks, i is the camera's clock frame, camsync.clock). The pose: x ~ K (R X + t), X in the
     trajectory's frame, on undistorted pixels when a calibration was given. Standard errors are
@@ -73,20 +73,6 @@ class Sync3DResult:
     @property
     def reliable(self) -> bool:
         return not self.reasons
-
-    @property
-    def rho_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[0, 0]))
-
-    @property
-    def beta_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[1, 1]))
-
-    def mapping_std(self, i):
-        """The standard error of the trajectory's time at camera frame(s) i."""
-        i = np.asarray(i, dtype=float)
-        c = self.clock_cov
-        return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
 
     @property
     def n_inliers(self) -> int:

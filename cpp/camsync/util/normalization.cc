@@ -11,21 +11,31 @@ Matrix3 Normalization::matrix() const {
     return T;
 }
 
+namespace {
+
+// Centroid of the first n points and the scale that makes their mean distance from it `target`;
+// false when they have no spread (relative: below 1e-12 of the coordinates' magnitude).
+template <class Vector>
+bool mean_distance_scale(const Vector *points, int n, double target, Vector *center, double *scale) {
+    if (n <= 0) return false;
+    Vector sum = Vector::Zero();
+    for (int i = 0; i < n; ++i) sum += points[i];
+    sum /= n;
+    double mean_distance = 0.0;
+    for (int i = 0; i < n; ++i) mean_distance += (points[i] - sum).norm();
+    mean_distance /= n;
+    const double magnitude = sum.norm() + mean_distance;
+    if (!(mean_distance > 1e-12 * magnitude) || !std::isfinite(mean_distance)) return false;
+    *center = sum;
+    *scale = target / mean_distance;
+    return true;
+}
+
+}  // namespace
+
 bool hartley_normalization(const Eigen::Vector2d *points, int n, Normalization *normalization) {
     *normalization = Normalization();
-    if (n <= 0) return false;
-    Eigen::Vector2d center = Eigen::Vector2d::Zero();
-    for (int i = 0; i < n; ++i) center += points[i];
-    center /= n;
-    double mean_distance = 0.0;
-    for (int i = 0; i < n; ++i) mean_distance += (points[i] - center).norm();
-    mean_distance /= n;
-    // Relative test: a spread below 1e-12 of the coordinates' magnitude is numerically nothing.
-    const double magnitude = center.norm() + mean_distance;
-    if (!(mean_distance > 1e-12 * magnitude) || !std::isfinite(mean_distance)) return false;
-    normalization->center = center;
-    normalization->scale = std::sqrt(2.0) / mean_distance;
-    return true;
+    return mean_distance_scale(points, n, std::sqrt(2.0), &normalization->center, &normalization->scale);
 }
 
 Eigen::Matrix4d Normalization3D::matrix() const {
@@ -37,18 +47,7 @@ Eigen::Matrix4d Normalization3D::matrix() const {
 
 bool normalization_3d(const Eigen::Vector3d *points, int n, Normalization3D *normalization) {
     *normalization = Normalization3D();
-    if (n <= 0) return false;
-    Eigen::Vector3d center = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) center += points[i];
-    center /= n;
-    double mean_distance = 0.0;
-    for (int i = 0; i < n; ++i) mean_distance += (points[i] - center).norm();
-    mean_distance /= n;
-    const double magnitude = center.norm() + mean_distance;
-    if (!(mean_distance > 1e-12 * magnitude) || !std::isfinite(mean_distance)) return false;
-    normalization->center = center;
-    normalization->scale = std::sqrt(3.0) / mean_distance;
-    return true;
+    return mean_distance_scale(points, n, std::sqrt(3.0), &normalization->center, &normalization->scale);
 }
 
 namespace {

@@ -219,12 +219,16 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         echo(f"pair times: median {np.median(times):.1f} s, longest {max(times):.1f} s, "
              f"sum {sum(times):.1f} s in {wall:.1f} s wall")
         if out is not None:
-            out.mkdir(parents=True, exist_ok=True)
+            tag = f"_clutter{clutter}" if clutter else ""
             for kind, rows in (("pairs", pairs), ("cameras", cameras)):
-                tag = f"_clutter{clutter}" if clutter else ""
-                with open(out / f"drone_{name}{tag}_{kind}.csv", "w", newline="") as f:
-                    keys = sorted({k for r in rows for k in r})
-                    writer = csv.DictWriter(f, fieldnames=keys)
-                    writer.writeheader()
-                    writer.writerows(rows)
+                write_rows(out / f"drone_{name}{tag}_{kind}.csv", rows)
     return results
+
+
+def write_rows(path: Path, rows: list[dict]) -> None:
+    """The rows as a CSV file (columns: every key of any row, sorted), its folder made."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=sorted({k for r in rows for k in r}))
+        writer.writeheader()
+        writer.writerows(rows)

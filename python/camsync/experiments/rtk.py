@@ -12,7 +12,6 @@ FIT_SHARE of the samples that meet the log.
 
 from __future__ import annotations
 
-import csv
 import time
 from pathlib import Path
 
@@ -22,7 +21,7 @@ from .. import drone
 from ..network import inlier_frames, synchronize_network
 from ..progress import progress_bar
 from ..sync3d import synchronize_3d
-from .drone import _fmt, _places, at_places
+from .drone import _fmt, _places, at_places, write_rows
 
 FIT_SHARE = 0.7
 TARGET = 0.3  # frames: the median pair error the log-derived truth is to confirm
@@ -128,12 +127,7 @@ def run(out: Path | None = None, *, datasets=DATASETS, seed: int = 0, workers: i
                  f"largest {max(table):.2f}")
         results[name] = dict(cameras=cameras, pairs=pairs, summary=summary)
         if out is not None:
-            out.mkdir(parents=True, exist_ok=True)
             for kind, rows in (("cameras", cameras), ("pairs", pairs)):
-                with open(out / f"rtk_{name}_{kind}.csv", "w", newline="") as f:
-                    keys = sorted({k for r in rows for k in r})
-                    writer = csv.DictWriter(f, fieldnames=keys)
-                    writer.writeheader()
-                    writer.writerows(rows)
+                write_rows(out / f"rtk_{name}_{kind}.csv", rows)
     return results
 
