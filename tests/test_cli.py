@@ -68,6 +68,21 @@ def test_sync_end_to_end_writes_json(tmp_path, scene):
     assert np.array(data["matrix"]).shape == (3, 3) and data["reliable"] is True
 
 
+def test_sync_writes_the_frame_mapping_csv(tmp_path, scene):
+    a, b = write_pair(tmp_path, scene)
+    out = tmp_path / "mapping.csv"
+    result = CliRunner().invoke(main, ["sync", a, b, "--fps1", "30", "--fps2", "25", "--rho", "1", "--mapping",
+                                       str(out), "--quiet"])
+    assert result.exit_code == 0, result.output
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    assert table.dtype.names == ("frame1", "time1", "frame2", "time2")
+    frames = scene.cam1.frames
+    assert table["frame1"][0] == frames.min() and table["frame1"][-1] == frames.max()
+    assert np.allclose(np.diff(table["frame1"]), 1.0)
+    assert np.allclose(table["frame2"], scene.rho * table["frame1"] + scene.beta, atol=0.25)
+    assert np.allclose(table["time1"], table["frame1"] / 30) and np.allclose(table["time2"], table["frame2"] / 25)
+
+
 @pytest.mark.parametrize(
     "content,message",
     [

@@ -105,6 +105,9 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     assert all(pair["seconds"] > 0 for pair in timeline["pairs"])
     betas = [c["beta"] for c in timeline["cameras"]]
     assert np.allclose(betas, scene.beta[:3], atol=0.1)
+    for k, camera in enumerate(timeline["cameras"]):  # seconds on each camera's clock against camera 0's
+        assert camera["offset_seconds"] == pytest.approx(camera["beta"] / scene.fps[k])
+        assert camera["rate"] == pytest.approx(camera["rho"] * scene.fps[0] / scene.fps[k])
 
 
 def test_a_trajectory_entry_places_a_camera_no_other_camera_shares_time_with(tmp_path):

@@ -285,3 +285,14 @@ def test_an_explicit_time_scale_far_from_the_truth_is_not_reliable():
         scene = make_scene(3000, seed=seed, max_shift=1500, rho=1.0005)
         result = camsync.synchronize(scene.cam1, scene.cam2, fps1=600, fps2=30, seed=seed)
         assert not result.reliable, result
+
+
+def test_the_frame_table_of_timed_tracks_maps_each_sample_time_to_the_other_clock():
+    scene = make_scene(600, beta=12.0, seed=31)
+    cam1, cam2 = (camsync.Tracks([t.tracks[0]], name, times=[t.tracks[0][:, 0] / 30.0])
+                  for t, name in ((scene.cam1, "a"), (scene.cam2, "b")))
+    result = camsync.synchronize(cam1, cam2, seed=0)
+    table = result.frame_table()
+    assert np.allclose(table[:, 0], np.unique(result.pair.cam1.frames))
+    assert np.allclose(table[:, 3], result.time_mapping(table[:, 1]))
+    assert np.allclose(table[:, 3] - table[:, 1], 12.0 / 30.0, atol=0.01)

@@ -13,7 +13,7 @@ import numpy as np
 from . import __version__
 from .camera import Camera
 from .config import read_config
-from .io import read_tracks, write_tracks
+from .io import read_tracks, write_frame_table, write_tracks
 from .network import synchronize_network
 from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
@@ -189,10 +189,13 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
                    "(default: auto for videos and for different numbers of tracks, else given).")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with figures (trajectories, search, residuals).")
+@click.option("--mapping", "mapping_path", type=click.Path(dir_okay=False),
+              help="Write a CSV frame1,time1,frame2,time2: each frame of camera 1 and camera 2's frame and "
+                   "time at the same instant.")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, cache_dir, no_cache, quiet):
+         file_format, match, report_dir, mapping_path, cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -219,6 +222,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     finally:
         close()
     _print_and_write(result, quiet, json_path)
+    if mapping_path:
+        write_frame_table(result.frame_table(), mapping_path)
     if report_dir:
         from .report import write_sync_report
 
@@ -354,6 +359,12 @@ def _video_demo(seed: int, model: str):
     return result
 
 
+def _clock_fields(clock) -> dict:
+    """A camera's clock against the reference's, seconds: t_k = rate * t_ref + offset_seconds."""
+    rate, offset = (None, None) if clock is None else clock
+    return {"offset_seconds": offset, "rate": rate}
+
+
 def network_json(net, names) -> dict:
     return {
         "schema_version": JSON_SCHEMA_VERSION,
@@ -362,7 +373,7 @@ def network_json(net, names) -> dict:
         "time_model": "camera k frame (a trajectory's time) = rho * t + beta, t in frames of the reference camera",
         "cameras": [{"name": name, "rho": finite_or_none(net.rho[k]), "beta": finite_or_none(net.beta[k]),
                      "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k),
-                     "trajectory": net.is_trajectory(k)}
+                     "trajectory": net.is_trajectory(k), **_clock_fields(net.clock_mapping(k))}
                     for k, name in enumerate(names)],
         "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
                        seconds=finite_or_none(p.seconds))

@@ -215,3 +215,13 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
                 f.write(" ".join([str(len(points))] + [f"{k} {x:.6f} {y:.6f}" for k, x, y in points]) + "\n")
     else:
         raise ValueError(f"unknown format {format!r} (expected one of {FORMATS})")
+
+
+def write_frame_table(table: np.ndarray, path, names=("frame1", "time1", "frame2", "time2")) -> None:
+    """A frame-mapping CSV (SyncResult.frame_table): a header, then one row per frame; an unknown
+    time is an empty field."""
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(names)
+        for row in table:
+            writer.writerow(["" if not np.isfinite(v) else f"{v:.6f}" for v in row])

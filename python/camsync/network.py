@@ -64,6 +64,19 @@ class NetworkResult:
     selection: str = "all"  # which pairs were synchronized: "all", "spanning" or "given"
     evidence: np.ndarray | None = None  # the spanning selection's co-visibility evidence, (n, n)
     n_cameras: int | None = None  # None: every node is a camera
+    clocks: list[Clock | None] = field(default_factory=list)  # per node: frames = clock frames (None: no rate)
+
+    def clock_mapping(self, k: int) -> tuple[float, float] | None:
+        """(rate, offset_seconds) of camera k's clock against the reference camera's:
+        t_k = rate * t_ref + offset_seconds, in seconds on each clock (None when unplaced or
+        without both frame rates)."""
+        reference = self.clocks[self.reference] if self.reference < len(self.clocks) else None
+        clock = self.clocks[k] if k < len(self.clocks) else None
+        if reference is None or clock is None or not self.reliable[k]:
+            return None
+        rate = self.rho[k] * reference.fps / clock.fps
+        offset = (self.rho[k] * reference.origin + self.beta[k] - clock.origin) / clock.fps
+        return float(rate), float(offset)
 
     def is_trajectory(self, k: int) -> bool:
         return self.n_cameras is not None and k >= self.n_cameras
@@ -92,7 +105,9 @@ class NetworkResult:
         lines = [f"reference camera {self.reference}; camera k frame = rho_k * t + beta_k"]
         for k in range(len(self.rho)):
             if self.reliable[k]:
-                lines.append(f"  {k} {self.name(k):<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}  reliable")
+                clock = self.clock_mapping(k)
+                seconds = "" if clock is None else f"  offset {clock[1]:+10.4f} s  rate {clock[0]:.6f}"
+                lines.append(f"  {k} {self.name(k):<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}{seconds}  reliable")
             else:
                 lines.append(f"  {k} {self.name(k):<24} unplaced: {self.unplaced_reason(k)}")
         used, n = sum(p.used for p in self.pairs), len(self.rho)
@@ -266,15 +281,18 @@ def _sync_log(job) -> tuple[Sync3DResult, float]:
 
 def _on_clocks(cams: list[Tracks], fps, cameras):
     """Timed cameras on their clock frames up front, so that every pair, timed or not, sees the
-    same frames of a camera (synchronize keeps clock frames as they are); their fps: the clocks'."""
+    same frames of a camera (synchronize keeps clock frames as they are); their fps: the clocks'.
+    Also every camera's clock (frames at its fps from 0 without times; None without a rate)."""
     rates = list(fps) if fps is not None else [given_fps(None, c) for c in cameras]
-    out = []
+    out, clocks = [], []
     for k, tracks in enumerate(cams):
+        clock = None if rates[k] is None else Clock(float(rates[k]))
         if tracks.timed:
             clock = Clock.of(tracks, rates[k])
             tracks, rates[k] = on_clock(tracks, clock), clock.fps
         out.append(tracks)
-    return out, rates if fps is not None or any(r is not None for r in rates) else None
+        clocks.append(clock)
+    return out, rates if fps is not None or any(r is not None for r in rates) else None, clocks
 
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
@@ -309,7 +327,7 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     if reference is not None and not 0 <= reference < n:
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
     cameras = cameras or [None] * n
-    cams, fps = _on_clocks(cams, fps, cameras)
+    cams, fps, clocks = _on_clocks(cams, fps, cameras)
     selection = resolve_selection(pairs, n)
     index = {pair: k for k, pair in enumerate(combinations(range(n), 2))}
 
@@ -351,4 +369,4 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     names = list(names) + (list(trajectory_names) if trajectory_names else [log.name for log in logs])
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links), names,
                          selection if isinstance(selection, str) else "given", evidence,
-                         n if logs else None)
+                         n if logs else None, clocks + [None] * len(logs))

@@ -134,6 +134,20 @@ class SyncResult:
         """Camera-2 frame(s) j for camera-1 frame(s) i."""
         return self.rho * np.asarray(i, dtype=float) + self.beta
 
+    def frame_table(self) -> np.ndarray:
+        """Each frame of camera 1 (every frame over its samples' span; for timed tracks, each of its
+        samples' clock frames) beside camera 2's frame at the same instant, and both times in
+        seconds on their own clocks (NaN without a frame rate): rows [frame1, time1, frame2, time2]."""
+        frames = self.pair.cam1.frames
+        if self.timed:
+            frame1 = np.unique(frames)
+            time1, time2 = self.clocks[0].seconds(frame1), self.clocks[1].seconds(self.mapping(frame1))
+        else:
+            frame1 = np.arange(np.ceil(frames.min()), np.floor(frames.max()) + 1)
+            time1 = frame1 / self.fps1 if self.fps1 else np.full(len(frame1), np.nan)
+            time2 = self.mapping(frame1) / self.fps2 if self.fps2 else np.full(len(frame1), np.nan)
+        return np.column_stack([frame1, time1, self.mapping(frame1), time2])
+
     def score(self) -> dict:
         """The evidence behind `reliable`."""
         contrast = self.assessment.contrast
