@@ -192,10 +192,14 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--mapping", "mapping_path", type=click.Path(dir_okay=False),
               help="Write a CSV frame1,time1,frame2,time2: each frame of camera 1 and camera 2's frame and "
                    "time at the same instant.")
+@click.option("--export-opencv", "opencv_path", type=click.Path(dir_okay=False),
+              help="With both calibrations: write K1, D1, K2, D2, R, T, E, F as an OpenCV FileStorage (.yaml or .xml).")
+@click.option("--export-colmap", "colmap_dir", type=click.Path(file_okay=False),
+              help="With both calibrations: write the two views as a COLMAP text model (cameras.txt, images.txt).")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, mapping_path, cache_dir, no_cache, quiet):
+         file_format, match, report_dir, mapping_path, opencv_path, colmap_dir, cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -206,7 +210,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     \b
     Examples:
       camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --json sync.json
-      camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json
+      camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json \\
+          --export-colmap out/colmap --export-opencv out/stereo.yaml
       camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
       camsync sync phone.mp4 gopro.mp4 --report out/sync
     """
@@ -224,6 +229,13 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     _print_and_write(result, quiet, json_path)
     if mapping_path:
         write_frame_table(result.frame_table(), mapping_path)
+    if opencv_path or colmap_dir:
+        from .relative_pose import write_colmap, write_opencv
+
+        if opencv_path:
+            write_opencv(result, opencv_path)
+        if colmap_dir:
+            write_colmap(result, colmap_dir)
     if report_dir:
         from .report import write_sync_report
 

@@ -4,8 +4,10 @@ it was computed from (the report, the network and the CLI read them and recomput
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .assess import Assessment
 from .clock import Clock
@@ -134,6 +136,14 @@ class SyncResult:
         """Camera-2 frame(s) j for camera-1 frame(s) i."""
         return self.rho * np.asarray(i, dtype=float) + self.beta
 
+    @cached_property
+    def relative_pose(self):
+        """With model F and both cameras' calibrations: the essential matrix and camera 2's pose
+        against camera 1 (camsync.relative_pose.RelativePose), else None."""
+        from .relative_pose import relative_pose
+
+        return relative_pose(self)
+
     def frame_table(self) -> np.ndarray:
         """Each frame of camera 1 (every frame over its samples' span; for timed tracks, each of its
         samples' clock frames) beside camera 2's frame at the same instant, and both times in
@@ -188,6 +198,7 @@ class SyncResult:
             "version": self.version,
             "options": self.options.to_dict(),
             "matching": None if self.matching is None else self.matching.to_dict(),
+            "relative_pose": None if self.relative_pose is None else self.relative_pose.to_dict(),
         }
 
     def summary(self) -> str:
@@ -203,9 +214,16 @@ class SyncResult:
             f"model   {self.model}, inliers {self.n_inliers}/{self.n_correspondences} ({100 * self.inlier_ratio:.1f} %)",
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
             *([] if self.matching is None else [self._matching_line()]),
+            *([] if self.relative_pose is None else [self._pose_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]
         return "\n".join(lines)
+
+    def _pose_line(self) -> str:
+        pose = self.relative_pose
+        angle = np.degrees(np.linalg.norm(Rotation.from_matrix(pose.R).as_rotvec()))
+        return (f"pose    camera 2 rotated {angle:.2f} deg, baseline direction {np.array2string(pose.t, precision=3)}; "
+                f"{100 * pose.front_share:.1f} % of the inliers in front of both cameras")
 
     def _matching_line(self) -> str:
         m = self.matching

@@ -1,0 +1,123 @@
+"""The relative pose of a synchronized calibrated pair, and its export to OpenCV and COLMAP.
+
+With both calibrations, F (on undistorted pixels) gives the essential matrix E = K2^T F K1 and
+camera 2's pose against camera 1, X2 = R X1 + t with t a unit direction (the scale is not
+observable from two views), chosen by OpenCV's recoverPose as the one that puts most inliers in
+front of both cameras.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .camera import Camera
+from .tracks import trajectory_points
+
+
+@dataclass
+class RelativePose:
+    """E: x2n^T E x1n = 0 on normalised points (unit Frobenius norm); R, t: X2 = R X1 + t, |t| = 1;
+    front_share: the share of the inliers triangulated in front of both cameras."""
+
+    E: np.ndarray
+    R: np.ndarray
+    t: np.ndarray
+    front_share: float
+
+    def to_dict(self) -> dict:
+        return {"E": self.E.tolist(), "R": self.R.tolist(), "t": self.t.tolist(), "front_share": self.front_share}
+
+
+def relative_pose(result) -> RelativePose | None:
+    """The pose from a SyncResult with model F and both cameras' calibrations (None otherwise, or
+    with fewer than 5 inliers)."""
+    pair = result.pair
+    if result.model != "F" or result.matrix is None or pair.camera1 is None or pair.camera2 is None:
+        return None
+    inliers = result.inliers
+    if inliers.sum() < 5:
+        return None
+    x1 = pair.cam1.points[inliers]
+    x2, ok = trajectory_points(pair.trajectory, pair.cam1.track_ids[inliers], result.mapping(pair.cam1.frames[inliers]))
+    x1, x2 = x1[ok], x2[ok]
+    K1, K2 = pair.camera1.K, pair.camera2.K
+    U, _, Vt = np.linalg.svd(K2.T @ result.matrix @ K1)
+    E = U @ np.diag([1.0, 1.0, 0.0]) @ Vt  # the nearest essential matrix
+    E /= np.linalg.norm(E)
+    n1, n2 = (_normalised(K, x) for K, x in ((K1, x1), (K2, x2)))
+    front, R, t, _ = cv2.recoverPose(E, n1, n2, np.eye(3))
+    return RelativePose(E, R, t.ravel() / np.linalg.norm(t), float(front) / max(len(x1), 1))
+
+
+def _normalised(K: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(np.linalg.solve(K, np.column_stack([x, np.ones(len(x))]).T).T[:, :2])
+
+
+def _required(result) -> tuple[Camera, Camera, RelativePose]:
+    pose = result.relative_pose
+    if pose is None:
+        raise ValueError("exporting a pair needs model F, both cameras' calibrations and a model with inliers")
+    return result.pair.camera1, result.pair.camera2, pose
+
+
+def write_opencv(result, path) -> None:
+    """An OpenCV FileStorage (YAML or XML by the name) in the names of cv2.stereoCalibrate: K1, D1,
+    K2, D2, R, T (unit length), E, F, image sizes, and the time mapping j = rho * i + beta."""
+    camera1, camera2, pose = _required(result)
+    storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
+    try:
+        for name, value in (("K1", camera1.K), ("D1", _distortion(camera1)), ("K2", camera2.K),
+                            ("D2", _distortion(camera2)), ("R", pose.R), ("T", pose.t.reshape(3, 1)), ("E", pose.E),
+                            ("F", np.asarray(result.matrix))):
+            storage.write(name, np.asarray(value, dtype=np.float64))
+        for name, camera in (("size1", camera1), ("size2", camera2)):
+            if camera.resolution is not None:
+                storage.write(name, np.array(camera.resolution, dtype=np.float64).reshape(1, 2))
+        storage.write("rho", float(result.rho))
+        storage.write("beta", float(result.beta))
+    finally:
+        storage.release()
+
+
+def write_colmap(result, folder) -> list[Path]:
+    """COLMAP's text model of the two views (cameras.txt, images.txt, an empty points3D.txt):
+    image 1 at the origin, image 2 at (R, t) with a unit baseline, to seed a reconstruction."""
+    camera1, camera2, pose = _required(result)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    cameras = ["# CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]"]
+    for k, camera in enumerate((camera1, camera2), start=1):
+        cameras.append(f"{k} {_colmap_camera(camera)}")
+    images = ["# IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME", "# POINTS2D[] as (X, Y, POINT3D_ID)"]
+    names = (Path(result.pair.cam1.name).stem or "camera1", Path(result.pair.cam2.name).stem or "camera2")
+    for k, (R, t) in enumerate(((np.eye(3), np.zeros(3)), (pose.R, pose.t)), start=1):
+        x, y, z, w = Rotation.from_matrix(R).as_quat()
+        values = " ".join(f"{v:.12g}" for v in (w, x, y, z, *t))
+        images += [f"{k} {values} {k} {names[k - 1]}", ""]
+    paths = [folder / "cameras.txt", folder / "images.txt", folder / "points3D.txt"]
+    for path, lines in zip(paths, (cameras, images, ["# POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[]"])):
+        path.write_text("\n".join(lines) + "\n")
+    return paths
+
+
+def _distortion(camera: Camera) -> np.ndarray:
+    return np.zeros((1, 5)) if camera.dist is None else camera.dist.reshape(1, -1)
+
+
+def _colmap_camera(camera: Camera) -> str:
+    """MODEL WIDTH HEIGHT PARAMS: PINHOLE without distortion, else FULL_OPENCV (k1 k2 p1 p2 k3 k4 k5 k6)."""
+    K = camera.K
+    width, height = camera.resolution if camera.resolution is not None else (round(2 * K[0, 2] + 1),
+                                                                              round(2 * K[1, 2] + 1))
+    # COLMAP puts the first pixel's centre at (0.5, 0.5), camsync and OpenCV at (0, 0).
+    intrinsics = [K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5]
+    if camera.dist is None or not camera.dist.any():
+        return f"PINHOLE {width} {height} " + " ".join(f"{v:.12g}" for v in intrinsics)
+    coefficients = np.zeros(8)
+    coefficients[:len(camera.dist)] = camera.dist
+    return f"FULL_OPENCV {width} {height} " + " ".join(f"{v:.12g}" for v in (*intrinsics, *coefficients))
