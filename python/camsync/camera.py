@@ -1,7 +1,9 @@
 """Camera intrinsics, lens distortion and frame rate: camsync.Camera.
 
-Points are undistorted with OpenCV (cv2.undistortPoints with P = K), so they stay in pixels of
-the same camera and the pixel thresholds keep their meaning.
+Points are undistorted with OpenCV (cv2.undistortPoints with P = K, or cv2.fisheye's for the
+fisheye model), so they stay in pixels of the same camera and the pixel thresholds keep their
+meaning. Calibration files: camsync's JSON, OpenCV FileStorage (YAML or XML) and COLMAP's
+cameras.txt (camsync.calibration).
 """
 
 from __future__ import annotations
@@ -15,16 +17,21 @@ import numpy as np
 from .tracks import Tracks
 
 
+MODELS = ("opencv", "fisheye")
+
+
 @dataclass
 class Camera:
-    """K: 3x3 intrinsics; dist: OpenCV distortion [k1, k2, p1, p2[, k3[, k4, k5, k6]]] or None;
-    fps: nominal frame rate; resolution: (width, height) in pixels."""
+    """K: 3x3 intrinsics; dist: OpenCV distortion [k1, k2, p1, p2[, k3[, k4, k5, k6]]] (model
+    "opencv") or the fisheye model's [k1, k2, k3, k4] (model "fisheye"), or None; fps: nominal
+    frame rate; resolution: (width, height) in pixels."""
 
     K: np.ndarray
     dist: np.ndarray | None = None
     fps: float | None = None
     resolution: tuple[int, int] | None = None
     name: str = "camera"
+    model: str = "opencv"
 
     def __post_init__(self):
         self.K = np.asarray(self.K, dtype=np.float64)
@@ -33,17 +40,36 @@ class Camera:
         if self.K[0, 0] <= 0 or self.K[1, 1] <= 0 or self.K[2, 2] == 0:
             raise ValueError(f"{self.name}: K must have positive focal lengths and K[2, 2] != 0")
         self.K = self.K / self.K[2, 2]
+        if self.model not in MODELS:
+            raise ValueError(f"{self.name}: model must be one of {MODELS}, got {self.model!r}")
         if self.dist is not None:
             self.dist = np.asarray(self.dist, dtype=np.float64).ravel()
-            if len(self.dist) not in (4, 5, 8) or not np.isfinite(self.dist).all():
-                raise ValueError(f"{self.name}: dist must hold 4, 5 or 8 finite OpenCV coefficients, "
-                                 f"got {len(self.dist)}")
+            counts = (4,) if self.model == "fisheye" else (4, 5, 8)
+            if len(self.dist) not in counts or not np.isfinite(self.dist).all():
+                raise ValueError(f"{self.name}: dist must hold {' or '.join(map(str, counts))} finite coefficients "
+                                 f"of the {self.model} model, got {len(self.dist)}")
         if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
             raise ValueError(f"{self.name}: fps must be a positive number, got {self.fps}")
 
     @classmethod
+    def from_file(cls, path, camera_id: int | None = None) -> "Camera":
+        """A calibration file by its kind: camsync's JSON (.json), an OpenCV FileStorage (.yaml,
+        .yml, .xml) or COLMAP's cameras.txt (.txt; camera_id: which camera, default the first)."""
+        from .calibration import read_colmap, read_opencv
+
+        suffix = Path(path).suffix.lower()
+        if suffix == ".json":
+            return cls.from_json(path)
+        if suffix in (".yaml", ".yml", ".xml"):
+            return read_opencv(path)
+        if suffix == ".txt":
+            return read_colmap(path, camera_id)
+        raise ValueError(f"{path}: unknown calibration format (expected .json, .yaml, .yml, .xml or COLMAP's .txt)")
+
+    @classmethod
     def from_json(cls, path) -> "Camera":
-        """A calibration file with "K-matrix", optional "distCoeff", "fps" and "resolution"."""
+        """A calibration file with "K-matrix", optional "distCoeff", "fps", "resolution" and
+        "model" ("opencv" or "fisheye")."""
         path = Path(path)
         try:
             with open(path) as f:
@@ -58,7 +84,7 @@ class Camera:
             resolution = data.get("resolution")
             return cls(K=data["K-matrix"], dist=data.get("distCoeff"), fps=data.get("fps"),
                        resolution=None if resolution is None else (int(resolution[0]), int(resolution[1])),
-                       name=str(path))
+                       name=str(path), model=data.get("model", "opencv"))
         except (TypeError, ValueError, IndexError) as error:
             message = str(error)
             raise ValueError(message if message.startswith(str(path)) else f"{path}: {message}") from None
@@ -72,6 +98,9 @@ class Camera:
 
         # Iterate longer than OpenCV's default 5 steps: strong wide-angle distortion needs it.
         criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 30, 1e-6)
+        if self.model == "fisheye":
+            return cv2.fisheye.undistortPoints(points.reshape(-1, 1, 2), self.K, self.dist, R=np.eye(3), P=self.K,
+                                               criteria=criteria).reshape(-1, 2)
         return cv2.undistortPoints(points.reshape(-1, 1, 2), self.K, self.dist, R=None, P=self.K,
                                    criteria=criteria).reshape(-1, 2)
 

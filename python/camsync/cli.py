@@ -168,8 +168,9 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--fps1", type=float, help="Frame rate of camera 1 (default: from --calib1).")
 @click.option("--fps2", type=float, help="Frame rate of camera 2 (default: from --calib2).")
 @click.option("--calib1", type=click.Path(dir_okay=False),
-              help="Calibration JSON of camera 1 (K-matrix, distCoeff, fps): points are undistorted.")
-@click.option("--calib2", type=click.Path(dir_okay=False), help="Calibration JSON of camera 2.")
+              help="Calibration of camera 1: camsync JSON (K-matrix, distCoeff, fps), OpenCV YAML/XML or COLMAP "
+                   "cameras.txt; points are undistorted.")
+@click.option("--calib2", type=click.Path(dir_okay=False), help="Calibration of camera 2 (as --calib1).")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
               help="F for a general scene, H for points on a plane (or a distant scene).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
@@ -215,8 +216,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
       camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
       camsync sync phone.mp4 gopro.mp4 --report out/sync
     """
-    camera1 = Camera.from_json(calib1) if calib1 else None
-    camera2 = Camera.from_json(calib2) if calib2 else None
+    camera1 = Camera.from_file(calib1) if calib1 else None
+    camera2 = Camera.from_file(calib2) if calib2 else None
     tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache)
                         for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
@@ -249,7 +250,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 @click.argument("tracks", metavar="VIDEO_OR_TRACKS", type=click.Path(dir_okay=False))
 @click.argument("log", metavar="LOG", type=click.Path(dir_okay=False))
 @click.option("--calib", type=click.Path(dir_okay=False),
-              help="Calibration JSON of the camera (K, distortion, fps); without it the focal length is estimated.")
+              help="Calibration of the camera (camsync JSON, OpenCV YAML/XML or COLMAP cameras.txt); without it "
+                   "the focal length is estimated.")
 @click.option("--fps", type=float, help="The camera's frame rate (default: from --calib, or the video's clock).")
 @click.option("--rate", type=float, help="The log's time units per second (default: the common log rates are tried).")
 @click.option("--rho", type=float, help="The log's time units per camera frame, if known.")
@@ -280,7 +282,7 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
     """
     from .sync3d import synchronize_3d
 
-    camera = Camera.from_json(calib) if calib else None
+    camera = Camera.from_file(calib) if calib else None
     samples = _camera_tracks(tracks, file_format, quiet, cache_dir, no_cache)
     progress, close = progress_bar(not quiet)
     try:

@@ -51,7 +51,8 @@ class CameraEntry(BaseModel):
     end: float | None = Field(default=None, description="video: the time to stop at, seconds")
     format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
     fps: float | None = Field(default=None, description="frame rate; optional when the calibration has it")
-    calibration: str | None = Field(default=None, description="a calibration JSON: K-matrix, distCoeff, fps")
+    calibration: str | None = Field(default=None, description="a calibration file: camsync JSON (K-matrix, distCoeff, "
+                                                              "fps), OpenCV YAML/XML or COLMAP cameras.txt")
     trajectory: str | None = Field(default=None, description="instead of a camera: a 3D log of the filmed object, "
                                                              "rows 'sample x y z' on its own clock")
     max_gap: float | None = Field(default=None, description="trajectory: its longest gap interpolated across, in "
@@ -195,7 +196,7 @@ def read_config(path, track_video=None) -> NetworkConfig:
             logs.append(read_trajectory(_resolve(path.parent, entry.trajectory), entry.max_gap))
             log_names.append(entry.name if entry.name is not None else f"trajectory{len(logs) - 1}")
             continue
-        camera = Camera.from_json(_resolve(path.parent, entry.calibration)) if entry.calibration else None
+        camera = Camera.from_file(_resolve(path.parent, entry.calibration)) if entry.calibration else None
         rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
         names.append(entry.name if entry.name is not None else f"cam{len(names)}")
         if track_video is None and entry.video is not None:

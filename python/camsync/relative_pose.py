@@ -110,7 +110,8 @@ def _distortion(camera: Camera) -> np.ndarray:
 
 
 def _colmap_camera(camera: Camera) -> str:
-    """MODEL WIDTH HEIGHT PARAMS: PINHOLE without distortion, else FULL_OPENCV (k1 k2 p1 p2 k3 k4 k5 k6)."""
+    """MODEL WIDTH HEIGHT PARAMS: PINHOLE without distortion, OPENCV_FISHEYE for the fisheye model,
+    else FULL_OPENCV (k1 k2 p1 p2 k3 k4 k5 k6)."""
     K = camera.K
     width, height = camera.resolution if camera.resolution is not None else (round(2 * K[0, 2] + 1),
                                                                               round(2 * K[1, 2] + 1))
@@ -118,6 +119,8 @@ def _colmap_camera(camera: Camera) -> str:
     intrinsics = [K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5]
     if camera.dist is None or not camera.dist.any():
         return f"PINHOLE {width} {height} " + " ".join(f"{v:.12g}" for v in intrinsics)
+    if camera.model == "fisheye":
+        return f"OPENCV_FISHEYE {width} {height} " + " ".join(f"{v:.12g}" for v in (*intrinsics, *camera.dist))
     coefficients = np.zeros(8)
     coefficients[:len(camera.dist)] = camera.dist
     return f"FULL_OPENCV {width} {height} " + " ".join(f"{v:.12g}" for v in (*intrinsics, *coefficients))

@@ -1,0 +1,134 @@
+"""Calibration files of other tools as camsync.Camera: OpenCV FileStorage and COLMAP's cameras.txt.
+
+OpenCV FileStorage (YAML or XML, what cv2.calibrateCamera's samples and most robotics tools
+write): the intrinsics under `camera_matrix` (or `cameraMatrix`, `K`), the distortion under
+`distortion_coefficients` (or `distCoeffs`, `dist_coeffs`, `D`), optional `image_width` and
+`image_height` (or `image_size`), `fps`, and `distortion_model: fisheye` (or `equidistant`) for
+OpenCV's fisheye model.
+
+COLMAP's cameras.txt: one camera per line, `CAMERA_ID MODEL WIDTH HEIGHT PARAMS...` with the models
+SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, FULL_OPENCV and OPENCV_FISHEYE. COLMAP puts
+the first pixel's centre at (0.5, 0.5), camsync and OpenCV at (0, 0): the principal point moves by
+half a pixel.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .camera import Camera
+
+MATRIX_KEYS = ("camera_matrix", "cameraMatrix", "K")
+DISTORTION_KEYS = ("distortion_coefficients", "distCoeffs", "dist_coeffs", "D")
+FISHEYE_NAMES = ("fisheye", "equidistant")
+
+# COLMAP model: (parameter count, how its parameters become fx, fy, cx, cy and OpenCV coefficients)
+COLMAP_MODELS = {
+    "SIMPLE_PINHOLE": (3, lambda p: ((p[0], p[0], p[1], p[2]), None, "opencv")),
+    "PINHOLE": (4, lambda p: ((p[0], p[1], p[2], p[3]), None, "opencv")),
+    "SIMPLE_RADIAL": (4, lambda p: ((p[0], p[0], p[1], p[2]), [p[3], 0.0, 0.0, 0.0], "opencv")),
+    "RADIAL": (5, lambda p: ((p[0], p[0], p[1], p[2]), [p[3], p[4], 0.0, 0.0], "opencv")),
+    "OPENCV": (8, lambda p: (tuple(p[:4]), list(p[4:8]), "opencv")),
+    "FULL_OPENCV": (12, lambda p: (tuple(p[:4]), list(p[4:12]), "opencv")),
+    "OPENCV_FISHEYE": (8, lambda p: (tuple(p[:4]), list(p[4:8]), "fisheye")),
+}
+
+
+def read_opencv(path) -> Camera:
+    """A camera from an OpenCV FileStorage file; ValueError naming the file and the key."""
+    import cv2
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such calibration file")
+    try:
+        storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
+    except (cv2.error, SystemError) as error:  # OpenCV's parser raises through a SystemError
+        cause = error.__cause__ if isinstance(error, SystemError) and error.__cause__ else error
+        raise ValueError(f"{path}: not an OpenCV FileStorage file: {getattr(cause, 'err', cause)}") from None
+    try:
+        if not storage.isOpened():
+            raise ValueError(f"{path}: not an OpenCV FileStorage file")
+        K = _matrix(storage, path, MATRIX_KEYS, required=True)
+        dist = _matrix(storage, path, DISTORTION_KEYS, required=False)
+        model_node = storage.getNode("distortion_model")
+        model = "fisheye" if not model_node.empty() and model_node.string().lower() in FISHEYE_NAMES else "opencv"
+        fps = _number(storage, "fps")
+        width, height = _number(storage, "image_width"), _number(storage, "image_height")
+        if width is None or height is None:
+            width, height = _size(storage.getNode("image_size"))
+    finally:
+        storage.release()
+    resolution = None if width is None or height is None else (int(width), int(height))
+    try:
+        return Camera(K=K, dist=None if dist is None else dist.ravel(), fps=fps, resolution=resolution,
+                      name=str(path), model=model)
+    except ValueError as error:
+        message = str(error)
+        raise ValueError(message if message.startswith(str(path)) else f"{path}: {message}") from None
+
+
+def _matrix(storage, path: Path, keys, required: bool):
+    for key in keys:
+        node = storage.getNode(key)
+        if not node.empty():
+            value = node.mat()
+            if value is None:
+                raise ValueError(f"{path}: '{key}' is not a matrix")
+            return np.asarray(value, dtype=np.float64)
+    if required:
+        raise ValueError(f"{path}: no camera matrix (expected one of the keys {', '.join(keys)})")
+    return None
+
+
+def _size(node) -> tuple[float | None, float | None]:
+    """(width, height) of an image_size written as a sequence [w, h] or as a matrix."""
+    if node.isSeq() and node.size() == 2:
+        return node.at(0).real(), node.at(1).real()
+    value = None if node.empty() else node.mat()
+    return (None, None) if value is None or value.size != 2 else tuple(float(v) for v in value.ravel())
+
+
+def _number(storage, key: str) -> float | None:
+    node = storage.getNode(key)
+    return None if node.empty() or not node.isReal() and not node.isInt() else float(node.real())
+
+
+def read_colmap(path, camera_id: int | None = None) -> Camera:
+    """Camera camera_id (default: the first) of a COLMAP cameras.txt; ValueError naming the file
+    and line."""
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such calibration file") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ValueError(f"{path}: cannot be read as text: {error}") from None
+    for number, line in enumerate(lines, start=1):
+        tokens = line.split("#", 1)[0].split()
+        if not tokens:
+            continue
+        if len(tokens) < 4:
+            raise ValueError(f"{path}:{number}: expected 'CAMERA_ID MODEL WIDTH HEIGHT PARAMS...'")
+        try:
+            found_id, width, height = int(tokens[0]), int(tokens[2]), int(tokens[3])
+            params = [float(t) for t in tokens[4:]]
+        except ValueError:
+            raise ValueError(f"{path}:{number}: not a number in {line.strip()!r}") from None
+        if camera_id is not None and found_id != camera_id:
+            continue
+        model = tokens[1].upper()
+        if model not in COLMAP_MODELS:
+            raise ValueError(f"{path}:{number}: camera model {tokens[1]!r} is not one of {', '.join(COLMAP_MODELS)}")
+        count, convert = COLMAP_MODELS[model]
+        if len(params) != count:
+            raise ValueError(f"{path}:{number}: {model} takes {count} parameters, got {len(params)}")
+        (fx, fy, cx, cy), dist, kind = convert(params)
+        K = np.array([[fx, 0.0, cx - 0.5], [0.0, fy, cy - 0.5], [0.0, 0.0, 1.0]])
+        try:
+            return Camera(K=K, dist=dist, resolution=(width, height), name=f"{path} camera {found_id}", model=kind)
+        except ValueError as error:
+            raise ValueError(f"{path}:{number}: {error}") from None
+    raise ValueError(f"{path}: no camera" + ("" if camera_id is None else f" with id {camera_id}"))
