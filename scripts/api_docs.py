@@ -9,12 +9,15 @@ import inspect
 from pathlib import Path
 
 import camsync
-from camsync import baselines, clock, drone, matching, report, synthetic, tracks, video
+from camsync import baselines, calibration, clock, drone, io, matching, relative_pose, report, synthetic, tracks, video
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),
     ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
                               "TrackerSettings", "TrackingRun"]),
+    ("camsync.io", io, ["read_tracks", "write_tracks", "write_frame_table"]),
+    ("camsync.calibration", calibration, ["read_opencv", "read_colmap"]),
+    ("camsync.relative_pose", relative_pose, ["RelativePose", "relative_pose", "write_opencv", "write_colmap"]),
     ("camsync.clock", clock, ["Clock", "on_clock"]),
     ("camsync.matching", matching, ["Matching", "TrackMatch", "match_tracks", "resolve_match"]),
     ("camsync.tracks", tracks, ["one_object"]),

@@ -91,3 +91,10 @@ def test_the_json_calibration_takes_the_fisheye_model(tmp_path):
     path = tmp_path / "camera.json"
     path.write_text(json.dumps({"K-matrix": K.tolist(), "distCoeff": [0.1, 0, 0, 0], "model": "fisheye"}))
     assert camsync.Camera.from_file(path).model == "fisheye"
+
+
+def test_a_binary_calibration_names_the_file(tmp_path):
+    path = tmp_path / "camera.json"
+    path.write_bytes(b"\xff\xfe\x00binary")
+    with pytest.raises(ValueError, match="camera.json: not a text file"):
+        camsync.Camera.from_file(path)

@@ -33,6 +33,34 @@ def test_text_format_drops_invisible_rows_and_reads_a_header(tmp_path):
     assert read_tracks(path).tracks[0].tolist() == [[2.0, 10.5, 20.5], [3.0, 11.5, 21.5]]
 
 
+def test_a_header_is_read_by_name_never_by_position(tmp_path):
+    path = tmp_path / "cam.csv"
+    path.write_text("frame,track,x,y\n0,7,10,20\n1,7,11,21\n0,3,50,60\n")
+    tracks = read_tracks(path)
+    assert [t.tolist() for t in tracks] == [[[0, 50, 60]], [[0, 10, 20], [1, 11, 21]]]
+    path.write_text("f,object,u,v\n0,1,10,20\n")
+    with pytest.raises(ValueError, match=r"cam.csv:1: header 'f,object,u,v': unknown column\(s\) f, object, u, v"):
+        read_tracks(path)
+    mapped = read_tracks(path, columns={"frame": "f", "track": "object", "x": "u", "y": "v"})
+    assert mapped.tracks[0].tolist() == [[0, 10, 20]]
+
+
+def test_mot_challenge_boxes_give_their_centre_or_bottom_centre(tmp_path):
+    path = tmp_path / "gt.txt"  # MOT17 ground truth: no header, 9 columns
+    path.write_text("1,1,100,200,20,40,1,1,1.0\n2,1,102,201,20,40,1,1,1.0\n1,2,300,50,10,10,1,1,0.5\n")
+    tracks = read_tracks(path)
+    assert tracks.tracks[0].tolist() == [[1, 110, 220], [2, 112, 221]] and tracks.tracks[1].tolist() == [[1, 305, 55]]
+    assert read_tracks(path, box_point="bottom").tracks[0].tolist() == [[1, 110, 240], [2, 112, 241]]
+    named = tmp_path / "det.csv"  # a header with MOT's names, world x y z ignored
+    named.write_text("frame,id,bb_left,bb_top,bb_width,bb_height,conf,x,y,z\n5,9,10,10,4,6,0.9,-1,-1,-1\n")
+    assert read_tracks(named).tracks[0].tolist() == [[5, 12, 13]]
+    result = CliRunner().invoke(main, ["convert", str(path), str(tmp_path / "out.csv"), "--box-point", "bottom"])
+    assert result.exit_code == 0, result.output
+    assert read_tracks(tmp_path / "out.csv").tracks[0].tolist() == [[1, 110, 240], [2, 112, 241]]
+    bad = CliRunner().invoke(main, ["convert", str(path), str(tmp_path / "o.csv"), "--columns", "frame"])
+    assert bad.exit_code == 2 and "NAME=COLUMN" in bad.output
+
+
 def test_csv_with_several_tracks(tmp_path):
     path = tmp_path / "cam.csv"
     path.write_text("frame,x,y,track\n0,1,2,0\n1,2,3,0\n0,5,6,1\n2,7,8,1\n")

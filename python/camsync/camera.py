@@ -78,6 +78,8 @@ class Camera:
             raise ValueError(f"{path}: no such calibration file") from None
         except json.JSONDecodeError as error:
             raise ValueError(f"{path}:{error.lineno}: not valid JSON: {error.msg}") from None
+        except UnicodeDecodeError as error:
+            raise ValueError(f"{path}: not a text file ({error.reason} at byte {error.start})") from None
         if not isinstance(data, dict) or "K-matrix" not in data:
             raise ValueError(f"{path}: a calibration needs a 'K-matrix' entry")
         try:

@@ -75,6 +75,24 @@ def main(ctx, verbose):
     ctx.obj = {"verbose": verbose}
 
 
+def _parse_columns(ctx, param, value):
+    """--columns frame=f,x=u,y=v as {"frame": "f", "x": "u", "y": "v"}."""
+    if not value:
+        return None
+    pairs = [item.split("=", 1) for item in value.split(",") if item.strip()]
+    if any(len(p) != 2 or not p[0].strip() or not p[1].strip() for p in pairs):
+        raise click.BadParameter(f"expected NAME=COLUMN[,NAME=COLUMN...], got {value!r}")
+    return {name.strip(): column.strip() for name, column in pairs}
+
+
+def _track_file_options(command):
+    command = click.option("--box-point", type=click.Choice(["centre", "bottom"]), default="centre",
+                           show_default=True, help="The point of a bounding box (MOTChallenge columns).")(command)
+    return click.option("--columns", callback=_parse_columns, metavar="NAME=COLUMN,...",
+                        help="A CSV header's names for frame, time, x, y, track, bb_left, ... "
+                             "(e.g. frame=f,track=object_id).")(command)
+
+
 @main.command()
 @click.argument("source", type=click.Path(dir_okay=False))
 @click.argument("target", type=click.Path(dir_okay=False))
@@ -82,7 +100,8 @@ def main(ctx, verbose):
               show_default=True, help="Format of SOURCE.")
 @click.option("--to", "target_format", type=click.Choice(["text", "csv", "twoview"]),
               help="Format of TARGET (default: csv for a .csv name, else text for one track, twoview for several).")
-def convert(source, target, source_format, target_format):
+@_track_file_options
+def convert(source, target, source_format, target_format, columns, box_point):
     """Convert a track file between the formats (text 'frame x y', CSV, TwoViewUnsynch).
 
     \b
@@ -90,7 +109,7 @@ def convert(source, target, source_format, target_format):
       camsync convert cam0.txt cam0.csv
       camsync convert tracks.csv tracks.txt --to twoview
     """
-    tracks = read_tracks(source, source_format)
+    tracks = read_tracks(source, source_format, columns=columns, box_point=box_point)
     if target_format is None:
         target_format = "csv" if target.lower().endswith(".csv") else "text" if len(tracks) == 1 else "twoview"
     write_tracks(tracks, target, target_format)
@@ -113,12 +132,13 @@ def _track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
         close()
 
 
-def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool):
+def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
+                   box_point: str = "centre"):
     """A camera's tracks from a track file, or from a video (tracked, through the cache)."""
     from .video import is_video
 
     if not is_video(path):
-        return read_tracks(path, file_format)
+        return read_tracks(path, file_format, columns=columns, box_point=box_point)
     return _track_video(path, quiet, cache_dir, no_cache).require_tracks()
 
 
@@ -197,10 +217,12 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
               help="With both calibrations: write K1, D1, K2, D2, R, T, E, F as an OpenCV FileStorage (.yaml or .xml).")
 @click.option("--export-colmap", "colmap_dir", type=click.Path(file_okay=False),
               help="With both calibrations: write the two views as a COLMAP text model (cameras.txt, images.txt).")
+@_track_file_options
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, mapping_path, opencv_path, colmap_dir, cache_dir, no_cache, quiet):
+         file_format, match, report_dir, mapping_path, opencv_path, colmap_dir, columns, box_point, cache_dir, no_cache,
+         quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -218,7 +240,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     """
     camera1 = Camera.from_file(calib1) if calib1 else None
     camera2 = Camera.from_file(calib2) if calib2 else None
-    tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache)
+    tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
                         for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
     try:
@@ -264,10 +286,11 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
               show_default=True, help="Format of a track file.")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
               help="Write the result as JSON (- for standard output).")
+@_track_file_options
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, seed, file_format, json_path,
-           cache_dir, no_cache, quiet):
+           columns, box_point, cache_dir, no_cache, quiet):
     """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
 
     LOG holds rows 'sample x y z' (or 'x y z', samples 0, 1, ...) on the log's own clock, in a
@@ -283,7 +306,7 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
     from .sync3d import synchronize_3d
 
     camera = Camera.from_file(calib) if calib else None
-    samples = _camera_tracks(tracks, file_format, quiet, cache_dir, no_cache)
+    samples = _camera_tracks(tracks, file_format, quiet, cache_dir, no_cache, columns, box_point)
     progress, close = progress_bar(not quiet)
     try:
         result = synchronize_3d(samples, log, camera=camera, rho=rho, rate=rate, fps=fps, resolution=resolution,

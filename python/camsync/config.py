@@ -50,6 +50,10 @@ class CameraEntry(BaseModel):
     start: float | None = Field(default=None, description="video: the first time to process, seconds")
     end: float | None = Field(default=None, description="video: the time to stop at, seconds")
     format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
+    columns: dict[str, str] | None = Field(default=None, description="a CSV header's names for camsync's columns, "
+                                                                     "e.g. {frame: f, track: object_id}")
+    box_point: Literal["centre", "bottom"] = Field(default="centre", description="the point of a bounding box "
+                                                                                  "(MOTChallenge columns)")
     fps: float | None = Field(default=None, description="frame rate; optional when the calibration has it")
     calibration: str | None = Field(default=None, description="a calibration file: camsync JSON (K-matrix, distCoeff, "
                                                               "fps), OpenCV YAML/XML or COLMAP cameras.txt")
@@ -70,10 +74,12 @@ class CameraEntry(BaseModel):
     @model_validator(mode="after")
     def _one_source(self):
         if self.trajectory is not None:
-            others = [key for key in ("detections", "video", "mask", "start", "end", "fps", "calibration")
+            others = [key for key in ("detections", "video", "mask", "start", "end", "fps", "calibration", "columns")
                       if getattr(self, key) is not None]
-            if others or self.format != "auto":
-                raise ValueError(f"a 'trajectory' entry takes only name and max_gap, got {', '.join(others or ['format'])}")
+            others += [key for key, default in (("format", "auto"), ("box_point", "centre"))
+                       if getattr(self, key) != default]
+            if others:
+                raise ValueError(f"a 'trajectory' entry takes only name and max_gap, got {', '.join(others)}")
             return self
         if self.max_gap is not None:
             raise ValueError("max_gap is for a 'trajectory'")
@@ -165,7 +171,8 @@ def _validated(path: Path, data) -> NetworkFile:
 
 def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
     if entry.video is None:
-        return read_tracks(_resolve(base, entry.detections), entry.format)
+        return read_tracks(_resolve(base, entry.detections), entry.format, columns=entry.columns,
+                           box_point=entry.box_point)
     mask = None if entry.mask is None else _resolve(base, entry.mask)
     return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask)
 

@@ -5,7 +5,10 @@ Formats (one file per camera):
   mean "not visible" and are dropped (the drone data set's convention).
 - "csv": rows ``frame,x,y[,track]``, or ``frame,time,x,y,track`` with each sample's time in seconds
   (what ``camsync track`` writes); a header line names the columns in any order (frame, x and y
-  required; time and track optional); no track column: one track.
+  required; time and track (or id) optional); no track column: one track. MOTChallenge files
+  (``frame,id,bb_left,bb_top,bb_width,bb_height,conf,...``, with or without that header) give each
+  box's centre, or its bottom centre (box_point="bottom"), as the point; their conf, class,
+  visibility and world x, y, z are ignored. ``columns`` maps camsync's names to a header's others.
 - "twoview": the TwoViewUnsynch track format, one line per frame (frame = line number, from 0):
   ``n id1 x1 y1 ... idn xn yn``, n points with their track ids.
 """
@@ -89,22 +92,43 @@ def _tracks_from_rows(rows_by_track, path, timed: bool = False) -> Tracks:
 
 
 CSV_COLUMNS = ("frame", "time", "x", "y", "track")
-CSV_DEFAULT_COLUMNS = {3: ("frame", "x", "y"), 4: ("frame", "x", "y", "track"), 5: CSV_COLUMNS}
+BOX = ("bb_left", "bb_top", "bb_width", "bb_height")
+IGNORED = ("conf", "class", "visibility", "z")  # MOTChallenge columns that say nothing of the point
+ALIASES = {"id": "track"}
+MOT = ("frame", "track") + BOX + ("conf",)
+CSV_DEFAULT_COLUMNS = {3: ("frame", "x", "y"), 4: ("frame", "x", "y", "track"), 5: CSV_COLUMNS,
+                       9: MOT + ("class", "visibility"), 10: MOT + ("x", "y", "z")}
+BOX_POINTS = ("centre", "bottom")
 
 
-def _csv_columns(header, path) -> tuple[str, ...]:
-    """The columns a CSV header names, or TrackFileError for unknown, missing or repeated ones
-    (a header is never read by position)."""
-    names = tuple(h.lower() for h in header)
-    unknown = [n for n in names if n not in CSV_COLUMNS]
-    missing = [n for n in ("frame", "x", "y") if n not in names]
-    if unknown or missing or len(set(names)) != len(names):
-        raise TrackFileError(path, 1, f"header {','.join(header)!r}: expected the columns frame,x,y "
-                                      f"and optionally time and track, each once")
+def _csv_columns(header, path, columns: dict[str, str] | None) -> tuple[str, ...]:
+    """The columns a CSV header names (renamed by columns: camsync name -> the header's), or
+    TrackFileError for unknown, missing or repeated ones (a header is never read by position)."""
+    renamed = {v.lower(): k for k, v in (columns or {}).items()}
+    names = tuple(ALIASES.get(n, n) for n in (renamed.get(h.lower(), h.lower()) for h in header))
+    known = CSV_COLUMNS + BOX + IGNORED
+    unknown = [h for h, n in zip(header, names) if n not in known]
+    boxed = all(b in names for b in BOX)
+    missing = [n for n in ("frame",) + (() if boxed else ("x", "y")) if n not in names]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if unknown or missing or repeated:
+        problem = (f"unknown column(s) {', '.join(unknown)}" if unknown else f"no {', '.join(missing)} column"
+                   if missing else f"{', '.join(repeated)} named twice")
+        raise TrackFileError(path, 1, f"header {','.join(header)!r}: {problem}; expected frame and x, y (or "
+                                      f"bb_left, bb_top, bb_width, bb_height), optionally time and track (or id); "
+                                      f"other names can be mapped (--columns frame=NAME,x=NAME,...)")
     return names
 
 
-def _read_csv(f, path, rows) -> bool:
+def _point(value: dict, box_point: str) -> tuple[float, float]:
+    """The sample's point: x, y, or a box's centre or bottom centre."""
+    if "bb_left" not in value:
+        return value["x"], value["y"]
+    x = value["bb_left"] + value["bb_width"] / 2
+    return x, value["bb_top"] + (value["bb_height"] if box_point == "bottom" else value["bb_height"] / 2)
+
+
+def _read_csv(f, path, rows, names: dict[str, str] | None, box_point: str) -> bool:
     """CSV rows into rows (track id -> [((frame, x, y[, time]), line)]); whether they carry times."""
     columns, first = None, True
     for number, fields in enumerate(csv.reader(f), start=1):
@@ -112,20 +136,20 @@ def _read_csv(f, path, rows) -> bool:
         if not fields or not any(fields):
             continue
         if first and _is_header(fields):
-            columns, first = _csv_columns(fields, path), False
+            columns, first = _csv_columns(fields, path, names), False
             continue
         first = False
         if columns is None:
             columns = CSV_DEFAULT_COLUMNS.get(len(fields))
             if columns is None:
-                raise TrackFileError(path, number, f"expected frame,x,y[,track] or frame,time,x,y,track, "
-                                                   f"got {len(fields)} columns")
+                raise TrackFileError(path, number, f"expected frame,x,y[,track], frame,time,x,y,track or "
+                                                   f"MOTChallenge's 9 or 10 columns, got {len(fields)} columns")
         if len(fields) != len(columns):
             raise TrackFileError(path, number, f"expected {len(columns)} columns ({','.join(columns)}), "
                                                f"got {len(fields)}")
         value = dict(zip(columns, _numbers(fields, path, number)))
         track = _track_id(value["track"], path, number) if "track" in value else 0
-        sample = (value["frame"], value["x"], value["y"]) + ((value["time"],) if "time" in value else ())
+        sample = (value["frame"], *_point(value, box_point)) + ((value["time"],) if "time" in value else ())
         rows[track].append((sample, number))
     return columns is not None and "time" in columns
 
@@ -137,8 +161,35 @@ def _track_id(value: float, path, line: int) -> int:
     return int(value)
 
 
-def read_tracks(path, format: str = "auto") -> Tracks:
-    """A camera's tracks from a file (see the module docstring for the formats)."""
+def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = None,
+                box_point: str = "centre") -> Tracks:
+    """A camera's tracks from a file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A track file (see the module docstring for the formats).
+    format : "auto", "text", "csv" or "twoview"
+        "auto": CSV for a .csv name or commas, "text" for 3 columns, else TwoViewUnsynch.
+    columns : dict, optional
+        A CSV header's names for camsync's columns, e.g. {"frame": "f", "track": "object"}.
+    box_point : "centre" or "bottom"
+        The point of a bounding box (MOTChallenge columns): its centre or its bottom centre.
+
+    Returns
+    -------
+    Tracks
+        One track per track id (one for files without ids), frames increasing; with a time
+        column, each sample's time.
+
+    Raises
+    ------
+    TrackFileError (a ValueError)
+        Naming the file and line: no such file, not text, an unknown format or header, a
+        non-number, frames or times that do not increase.
+    """
+    if box_point not in BOX_POINTS:
+        raise ValueError(f"box_point must be one of {BOX_POINTS}, got {box_point!r}")
     path = Path(path)
     if not path.is_file():
         raise TrackFileError(path, None, "no such file")
@@ -153,7 +204,7 @@ def read_tracks(path, format: str = "auto") -> Tracks:
     try:
         with open(path, newline="") as f:
             if format == "csv":
-                timed = _read_csv(f, path, rows)
+                timed = _read_csv(f, path, rows, columns, box_point)
             elif format == "text":
                 for number, line in enumerate(f, start=1):
                     tokens = line.split()
