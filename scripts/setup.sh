@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# Sets up camsync on a fresh Debian machine: Eigen 3 from apt (when missing), a venv in .venv,
+# Sets up camsync on a fresh Debian machine: Eigen 3 and ffmpeg from apt (when missing), a venv in .venv,
 # and the package with its test extras. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if [ ! -f /usr/include/eigen3/Eigen/Core ]; then
+# Eigen for the C++ core; ffmpeg for the commands that cut synchronized videos (and their test).
+MISSING=""
+[ -f /usr/include/eigen3/Eigen/Core ] || MISSING="$MISSING libeigen3-dev"
+command -v ffmpeg > /dev/null || MISSING="$MISSING ffmpeg"
+if [ -n "$MISSING" ]; then
     SUDO=""
     [ "$(id -u)" -ne 0 ] && SUDO="sudo"
     $SUDO apt-get update -qq
-    $SUDO apt-get install -y -qq libeigen3-dev
+    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $MISSING
 fi
 
 PYTHON="${PYTHON:-python3}"

@@ -3,6 +3,9 @@ synchronization (constant and variable frame rates), the cache, the commands, an
 Every video is rendered here, at test time."""
 
 import json
+import shlex
+import shutil
+import subprocess
 
 import cv2
 import numpy as np
@@ -269,3 +272,24 @@ def test_timed_tracks_of_single_samples_need_a_frame_rate():
     one = Tracks([np.array([[0, 1.0, 2.0]])], times=[[0.0]])
     with pytest.raises(ValueError, match="one sample per track: give the frame rate"):
         camsync.synchronize(one, one)
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
+def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
+    """Both clips cut by the printed commands start within one frame period of the same instant:
+    each cut's first frame is found among its original's frames by its pixels."""
+    paths = [str(v.path) for v in pair.videos]
+    result = CliRunner().invoke(main, ["sync", *paths, "--no-cache", "--quiet", "--ffmpeg", str(tmp_path / "clips")])
+    assert result.exit_code == 0, result.output
+    commands = [line for line in result.output.splitlines() if line.startswith("ffmpeg ")]
+    assert len(commands) == 2
+    for command in commands:
+        subprocess.run(shlex.split(command), check=True, timeout=120)
+    starts = []
+    for video in pair.videos:
+        first = next(frames(tmp_path / "clips" / f"{video.path.stem}.synced.mp4")).luma.astype(float)
+        originals = list(frames(video.path))
+        errors = [np.mean((f.luma.astype(float) - first) ** 2) for f in originals]
+        starts.append(originals[int(np.argmin(errors))].time)
+    # Camera 2's clock reads t1 + offset at camera 1's t1.
+    assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3

@@ -213,6 +213,9 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--mapping", "mapping_path", type=click.Path(dir_okay=False),
               help="Write a CSV frame1,time1,frame2,time2: each frame of camera 1 and camera 2's frame and "
                    "time at the same instant.")
+@click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
+              help="Two videos: print the ffmpeg commands that cut both to their common interval, into "
+                   "DIR/<name>.synced.mp4, so the clips play in sync (to a frame).")
 @click.option("--export-opencv", "opencv_path", type=click.Path(dir_okay=False),
               help="With both calibrations: write K1, D1, K2, D2, R, T, E, F as an OpenCV FileStorage (.yaml or .xml).")
 @click.option("--export-colmap", "colmap_dir", type=click.Path(file_okay=False),
@@ -221,8 +224,8 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, mapping_path, opencv_path, colmap_dir, columns, box_point, cache_dir, no_cache,
-         quiet):
+         file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, columns, box_point,
+         cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -237,6 +240,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
           --export-colmap out/colmap --export-opencv out/stereo.yaml
       camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
       camsync sync phone.mp4 gopro.mp4 --report out/sync
+      camsync sync phone.mp4 gopro.mp4 --ffmpeg out/clips | sh   # both cut to their common interval
     """
     camera1 = Camera.from_file(calib1) if calib1 else None
     camera2 = Camera.from_file(calib2) if calib2 else None
@@ -249,9 +253,12 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
                              match=match, progress=progress)
     finally:
         close()
-    _print_and_write(result, quiet, json_path)
+    _print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     if mapping_path:
         write_frame_table(result.frame_table(), mapping_path)
+    if ffmpeg_dir:
+        for cut in _pair_cuts(cam1, cam2, result, ffmpeg_dir):
+            click.echo(cut.shell())
     if opencv_path or colmap_dir:
         from .relative_pose import write_colmap, write_opencv
 
@@ -317,10 +324,22 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
-def _print_and_write(result, quiet: bool, json_path) -> None:
-    """The result's summary (on stderr when the JSON goes to standard output) and its JSON."""
+def _pair_cuts(path1, path2, result, folder):
+    """The cuts of two synchronized videos to their common interval (the folder made)."""
+    from .cut import common_cuts
+    from .video import is_video, probe
+
+    if not (is_video(path1) and is_video(path2)) or not result.timed or result.matrix is None:
+        raise ValueError("--ffmpeg needs two videos synchronized in time")
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), (result.rate, result.offset_seconds)],
+                       folder)
+
+
+def _print_and_write(result, quiet: bool, json_path, stdout_taken: bool = False) -> None:
+    """The result's summary (on stderr when the JSON or commands go to standard output) and its JSON."""
     if not quiet:
-        click.echo(result.summary(), err=json_path == "-")
+        click.echo(result.summary(), err=json_path == "-" or stdout_taken)
     if json_path:
         _write_json(json_path, result.to_dict())
 
