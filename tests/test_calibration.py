@@ -45,7 +45,7 @@ def test_fisheye_points_undistort_as_opencv_fisheye_does():
     normalised = np.linalg.solve(K, np.column_stack([ideal, np.ones(3)]).T).T[:, :2]
     distorted = cv2.fisheye.distortPoints(normalised.reshape(-1, 1, 2), K, D).reshape(-1, 2)
     assert np.allclose(camera.undistort_points(distorted), ideal, atol=1e-3)
-    with pytest.raises(ValueError, match="4 finite coefficients of the fisheye model"):
+    with pytest.raises(ValueError, match="4 finite fisheye coefficients"):
         camsync.Camera(K, DIST, model="fisheye")
 
 

@@ -49,8 +49,22 @@ def test_sync_report_of_the_demo_scene_through_the_cli(tmp_path):
     result = CliRunner().invoke(main, ["sync", str(tmp_path / "a.txt"), str(tmp_path / "b.txt"), "--fps1", "30",
                                        "--fps2", "30", "--report", str(tmp_path / "report"), "--quiet"])
     assert result.exit_code == 0, result.output
-    text = check_report(tmp_path / "report" / "report.html", {"trajectories.png", "search.png", "residuals.png"})
-    assert "beta" in text and "reliable" in text and "yes" in text
+    text = check_report(tmp_path / "report" / "report.html", {"trajectories.png", "search.png", "residuals.png",
+                                                                 "optimum.png", "local_shift.png", "before_after.png"})
+    assert "beta" in text and "reliable" in text and "yes" in text and "Not reliable" not in text
+    # Where it came from: both files with their hashes, the command, the seed.
+    assert "Where it came from" in text and text.count("sha256") == 2
+    assert "camsync sync" in text and "--report" in text and "run time" in text
+
+
+def test_an_unreliable_report_says_so_first(tmp_path):
+    scene = make_scene(600, beta=4.0, seed=5)
+    other = make_scene(600, beta=4.0, seed=6)  # an unrelated second camera
+    r = camsync.synchronize(scene.cam1, other.cam2, rho=1.0, seed=0)
+    assert not r.reliable
+    html = write_sync_report(tmp_path, r).read_text()
+    banner = html.index("Not reliable.")
+    assert banner < html.index("<table>") and all(reason in html for reason in r.reasons)
 
 
 def test_iterative_report_shows_the_trace(tmp_path):

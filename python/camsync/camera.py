@@ -44,10 +44,9 @@ class Camera:
             raise ValueError(f"{self.name}: model must be one of {MODELS}, got {self.model!r}")
         if self.dist is not None:
             self.dist = np.asarray(self.dist, dtype=np.float64).ravel()
-            counts = (4,) if self.model == "fisheye" else (4, 5, 8)
+            counts, kind = ((4,), "4 finite fisheye") if self.model == "fisheye" else ((4, 5, 8), "4, 5 or 8 finite OpenCV")
             if len(self.dist) not in counts or not np.isfinite(self.dist).all():
-                raise ValueError(f"{self.name}: dist must hold {' or '.join(map(str, counts))} finite coefficients "
-                                 f"of the {self.model} model, got {len(self.dist)}")
+                raise ValueError(f"{self.name}: dist must hold {kind} coefficients, got {len(self.dist)}")
         if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
             raise ValueError(f"{self.name}: fps must be a positive number, got {self.fps}")
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -242,6 +243,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
       camsync sync phone.mp4 gopro.mp4 --report out/sync
       camsync sync phone.mp4 gopro.mp4 --ffmpeg out/clips | sh   # both cut to their common interval
     """
+    start = time.perf_counter()
     camera1 = Camera.from_file(calib1) if calib1 else None
     camera2 = Camera.from_file(calib2) if calib2 else None
     tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
@@ -269,7 +271,11 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
     if report_dir:
         from .report import write_sync_report
 
-        path = write_sync_report(report_dir, result)
+        from .report import provenance
+
+        files = [("camera 1", cam1), ("camera 2", cam2), ("calibration 1", calib1), ("calibration 2", calib2)]
+        path = write_sync_report(report_dir, result, provenance=provenance(
+            files, _invocation(click.get_current_context()), time.perf_counter() - start))
         if not quiet:
             click.echo(f"report  {path}")
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
@@ -334,6 +340,24 @@ def _pair_cuts(path1, path2, result, folder):
     Path(folder).mkdir(parents=True, exist_ok=True)
     return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), (result.rate, result.offset_seconds)],
                        folder)
+
+
+def _invocation(ctx) -> str:
+    """The command as run: its arguments and every option that differs from its default."""
+    parts = ["camsync", *ctx.command_path.split()[1:]]
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if isinstance(param, click.Argument):
+            parts.append(str(value))
+        elif value not in (None, False, param.default):
+            option = max(param.opts, key=len)
+            if param.is_flag:
+                parts.append(option)
+            elif isinstance(value, dict):
+                parts += [option, ",".join(f"{k}={v}" for k, v in value.items())]
+            else:
+                parts += [option, *map(str, value if isinstance(value, (tuple, list)) else [value])]
+    return shlex.join(parts)
 
 
 def _print_and_write(result, quiet: bool, json_path, stdout_taken: bool = False) -> None:

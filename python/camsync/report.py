@@ -1,9 +1,12 @@
 """Reports a person can look at: DIR/report.html with PNG figures beside it (opens offline).
 
-write_sync_report: the summary, both trajectories before and after sync (H: camera 1 mapped into
-camera 2; F: epipolar lines with the synced points on them), the score over the search's
-candidate shifts, the walk's trace (method="iterative", as the paper's Fig. 7), the residual
-histogram with the threshold and the inlier ratio over time. write_network_report: every camera's
+write_sync_report: a banner when the result is unreliable, the summary and where it came from
+(input files with their hashes, calibrations, the command, run time), both trajectories before and
+after sync (H: camera 1 mapped into camera 2; F: epipolar lines with the synced points on them),
+the evidence near the optimum (inliers and robust cost against the shift, sub-frame steps), the
+score over the search's candidate shifts, the local shift along the recording against the fitted
+mapping, the walk's trace (method="iterative", as the paper's Fig. 7), the residual histogram with
+the threshold, the inlier ratio over time, and the residuals over time before and after sync. write_network_report: every camera's
 recording on the common clock and the pair graph with residuals.
 """
 
@@ -19,9 +22,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .models import errors  # noqa: E402
+from .timescale import local_shifts  # noqa: E402
 from .tracks import Tracks, trajectory_points  # noqa: E402
 
 DPI = 110
+NEAR = 5.0  # frames of camera 2 on each side of beta in the evidence near the optimum
+NEAR_STEP = 0.05
 
 
 def _save(fig, out: Path, name: str) -> str:
@@ -53,6 +59,10 @@ def figure_trajectories(result, out) -> str:
         ax.invert_yaxis()
         ax.set_aspect("equal", adjustable="datalim")
     fig.colorbar(sc, ax=axes[1], label="camera-1 frame")
+    pixels = "undistorted px" if result.pair.camera1 is not None or result.pair.camera2 is not None else "px"
+    for ax in axes:
+        ax.set_xlabel(f"x, {pixels}")
+        ax.set_ylabel(f"y, {pixels}")
     ax = axes[2]
     frames, p1, p2, valid = _synced(result)
     if result.matrix is None or not valid.any():
@@ -130,6 +140,94 @@ def _plot_prior(geometric_ax, speed_ax, prior, beta: float) -> None:
     speed_ax.set_title("and the correlation of both cameras' image speed (higher: the motion matches)")
 
 
+def _errors_at(result, shift: float) -> tuple[np.ndarray, np.ndarray]:
+    """Every camera-1 sample's error (px) with camera 2 at rho * i + beta + shift, the model fixed,
+    and which samples camera 2 reaches there."""
+    frames, p1 = result.pair.cam1.frames, result.pair.cam1.points
+    p2, valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, result.mapping(frames) + shift)
+    e = np.full(len(frames), np.inf)
+    e[valid] = errors(result.matrix, p1[valid], p2[valid], result.options.error)
+    return e, valid
+
+
+def figure_optimum(result, out) -> str | None:
+    """Inliers and robust (MSAC) cost against the shift around beta, the model fixed: a sharp single
+    optimum is what the synchronization rests on."""
+    if result.matrix is None:
+        return None
+    threshold = result.options.threshold
+    shifts = np.arange(-NEAR, NEAR + NEAR_STEP / 2, NEAR_STEP)
+    inliers, cost = [], []
+    for shift in shifts:
+        e, valid = _errors_at(result, shift)
+        inliers.append(int((e < threshold).sum()))
+        cost.append(float((np.minimum(e[valid], threshold) ** 2).sum() / max(valid.sum(), 1)))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 3.6))
+    for ax, values, label in ((axes[0], inliers, f"inliers (error < {threshold:g} px)"),
+                              (axes[1], cost, "robust cost: mean min(error, threshold)^2, px^2")):
+        ax.plot(result.beta + shifts, values, lw=1.2)
+        ax.axvline(result.beta, color="C3", lw=1, label=f"beta {result.beta:+.3f}")
+        if np.isfinite(result.beta_std) and result.beta_std > 0:
+            ax.axvspan(result.beta - 3 * result.beta_std, result.beta + 3 * result.beta_std, color="C3", alpha=0.15,
+                       label=f"+-3 standard errors ({result.beta_std:.3f})")
+        ax.set_xlim(result.beta - NEAR, result.beta + NEAR)
+        ax.set_xlabel("shift beta (frames of camera 2)")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    axes[0].set_title(f"evidence near the optimum, {result.model} fixed (undistorted pixels)")
+    axes[1].set_title("lower is better")
+    return _save(fig, out, "optimum.png")
+
+
+def figure_local_shift(result, out) -> str | None:
+    """The best shift in windows along the overlap against the fitted mapping: drift, a wrong rate
+    or a variable frame rate shows as a slope or a bend."""
+    if result.matrix is None:
+        return None
+    centres, offsets, counts = local_shifts(result.pair.cam1, result.pair.trajectory, result.matrix, result.beta,
+                                            result.rho, threshold=result.options.threshold,
+                                            error=result.options.error, max_offset=NEAR)
+    if len(centres) < 2:
+        return None
+    fig, ax = plt.subplots(figsize=(11, 3.4))
+    sign = "-" if result.beta < 0 else "+"
+    ax.axhline(0.0, color="C3", lw=1, label=f"the fitted mapping j = {result.rho:.6f} i {sign} {abs(result.beta):.3f}")
+    ax.scatter(centres, offsets, s=12 + 60 * counts / counts.max(), color="C0", label="best shift in a window (size: inliers)")
+    span = max(0.5, 1.5 * float(np.abs(offsets).max()))
+    ax.set_ylim(-span, span)
+    ax.set_xlabel("camera-1 frame (window centre)")
+    ax.set_ylabel("local shift - fitted (frames of camera 2)")
+    ax.set_title("the shift along the recording")
+    ax.legend(fontsize=8)
+    return _save(fig, out, "local_shift.png")
+
+
+def figure_before_after(result, out) -> str | None:
+    """The median residual over time with no shift (camera 2 at its own frame numbers, rho 1) and
+    at the estimate."""
+    if result.matrix is None:
+        return None
+    frames = result.pair.cam1.frames
+    synced, valid = _errors_at(result, 0.0)
+    p2, raw_valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, frames)
+    raw = np.full(len(frames), np.inf)
+    raw[raw_valid] = errors(result.matrix, result.pair.cam1.points[raw_valid], p2[raw_valid], result.options.error)
+    fig, ax = plt.subplots(figsize=(11, 3.4))
+    edges = np.linspace(frames.min(), frames.max() + 1e-9, 61)
+    for e, ok, label, colour in ((raw, raw_valid, "before: camera 2's frame = camera 1's", "0.5"),
+                                 (synced, valid, "after: j = rho * i + beta", "C0")):
+        which = np.digitize(frames[ok], edges) - 1
+        medians = [np.median(e[ok][which == b]) if (which == b).any() else np.nan for b in range(60)]
+        ax.plot((edges[:-1] + edges[1:]) / 2, medians, "o-", ms=3, lw=1, color=colour, label=label)
+    ax.axhline(result.options.threshold, color="C3", lw=1, ls="--", label=f"threshold {result.options.threshold:g} px")
+    ax.set_yscale("log")
+    ax.set_xlabel("camera-1 frame")
+    ax.set_ylabel(f"median {result.options.error} error, px")
+    ax.set_title(f"residuals of {result.model} over time, before and after the sync (undistorted pixels)")
+    ax.legend(fontsize=8)
+    return _save(fig, out, "before_after.png")
+
+
 def figure_trace(result, out) -> str | None:
     if not result.trace:
         return None
@@ -197,19 +295,29 @@ def figure_matches(result, out) -> str | None:
     return _save(fig, out, "matches.png")
 
 
-def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "") -> str:
-    rows = "\n".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in summary)
+def _table(rows: list[tuple[str, str]]) -> str:
+    body = "\n".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows)
+    return f"<table>\n{body}\n</table>\n"
+
+
+def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "",
+          warning: list[str] | None = None, provenance: list[tuple[str, str]] | None = None) -> str:
     figures = "\n".join(f'<p><img src="{html.escape(name)}" alt="{html.escape(name)}"></p>' for name in images)
+    banner = "" if not warning else (
+        '<div class="banner"><strong>Not reliable.</strong> ' + html.escape("; ".join(warning)) + "</div>\n")
+    origin = "" if not provenance else "<h2>Where it came from</h2>\n" + _table(provenance)
     return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
             "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
-            "th{text-align:left;padding-right:1em}img{max-width:100%}</style></head>\n"
-            f"<body><h1>{html.escape(title)}</h1>\n<table>\n{rows}\n</table>\n"
-            f"<p>{html.escape(note)}</p>\n{figures}\n</body></html>\n")
+            "th{text-align:left;padding-right:1em;vertical-align:top}img{max-width:100%}"
+            ".banner{background:#fde2e1;border:2px solid #c0392b;padding:0.8em;margin:1em 0}</style></head>\n"
+            f"<body><h1>{html.escape(title)}</h1>\n{banner}{_table(summary)}"
+            f"<p>{html.escape(note)}</p>\n{figures}\n{origin}</body></html>\n")
 
 
-def write_sync_report(out, result, title="camsync: two-camera synchronization") -> Path:
+def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
-    from (result.pair: undistorted, cleaned)."""
+    from (result.pair: undistorted, cleaned); provenance: (what, value) rows of where it came from
+    (camsync.report.provenance), the seed and version added."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
@@ -220,11 +328,28 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization") 
                ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
     summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
-    images = [figure_trajectories(result, out), figure_matches(result, out), figure_search(result, out),
-              figure_trace(result, out), figure_residuals(result, out)]
+    images = [figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
+              figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),
+              figure_residuals(result, out), figure_before_after(result, out)]
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
-    (out / "report.html").write_text(_page(title, summary, [i for i in images if i], note))
+    origin = list(provenance or []) + [("seed", str(result.seed)), ("camsync", result.version)]
+    page = _page(title, summary, [i for i in images if i], note, None if result.reliable else result.reasons, origin)
+    (out / "report.html").write_text(page)
     return out / "report.html"
+
+
+def provenance(files, command: str, seconds: float) -> list[tuple[str, str]]:
+    """Rows of where a result came from: each input file (role, path) with its SHA-256, the
+    command, and the run time."""
+    import hashlib
+
+    rows = []
+    for role, path in files:
+        if path is None:
+            continue
+        digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        rows.append((role, f"{path} (sha256 {digest[:16]}...)"))
+    return rows + [("command", command), ("run time", f"{seconds:.2f} s")]
 
 
 def figure_timeline(net, cams, out) -> str:
