@@ -192,3 +192,15 @@ def test_json_dash_prints_the_result_to_standard_output(tmp_path):
     assert result.exit_code == 0, result.output
     assert abs(json.loads(result.stdout)["beta"] - 3.0) < 0.2  # stdout holds the JSON alone
     assert "beta" in result.stderr and not (tmp_path / "-").exists()
+
+
+def test_every_phase_is_logged_on_standard_error_and_quiet_silences_it(tmp_path, scene):
+    a, b = write_pair(tmp_path, scene)
+    result = CliRunner().invoke(main, ["sync", a, b, "--fps1", "30", "--fps2", "30", "-v"])
+    assert result.exit_code == 0, result.output
+    for phase in ("prepare: done in", "shift prior: done in", "search: done in", "refine: done in", "assess: done in"):
+        assert f"camsync: {phase}" in result.stderr
+    assert "camsync: prepare ..." in result.stderr  # -v after the subcommand: the debug lines too
+    assert "beta" in result.stdout and "done in" not in result.stdout
+    quiet = CliRunner().invoke(main, ["sync", a, b, "--fps1", "30", "--fps2", "30", "-q"])
+    assert quiet.exit_code == 0 and quiet.output == ""

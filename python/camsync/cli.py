@@ -116,6 +116,25 @@ def convert(source, target, source_format, target_format, columns, box_point):
     write_tracks(tracks, target, target_format)
 
 
+def _set_verbose(ctx, param, value):
+    if value:
+        ctx.find_root().obj["verbose"] = True
+
+
+def _verbose_option(command):
+    """-v/--verbose after the subcommand too: debug logs and tracebacks."""
+    return click.option("--verbose", "-v", is_flag=True, expose_value=False, callback=_set_verbose,
+                        help="Debug logs and tracebacks on errors.")(command)
+
+
+def _start_logging(quiet: bool) -> None:
+    """Every phase on standard error with its time (nothing with --quiet, more with -v)."""
+    from .phases import configure
+
+    obj = click.get_current_context().find_root().obj or {}
+    configure(quiet, bool(obj.get("verbose")))
+
+
 def _cache_options(command):
     command = click.option("--no-cache", is_flag=True, help="Neither read nor write the track cache of videos.")(command)
     return click.option("--cache", "cache_dir", type=click.Path(file_okay=False),
@@ -155,6 +174,7 @@ def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: boo
               help="Write DIR/report.html: the tracks over a frame, detections per second, track lengths.")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@_verbose_option
 def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quiet):
     """Track the moving objects of one video from a static camera.
 
@@ -166,6 +186,7 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
       camsync track phone.mp4 -o phone.csv --report out/phone
       camsync track cam.mov --mask overlay.png --start 10 --end 70
     """
+    _start_logging(quiet)
     run = _track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask)
     if report_dir:
         from .report import write_tracking_report
@@ -224,6 +245,7 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @_track_file_options
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@_verbose_option
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
          file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, columns, box_point,
          cache_dir, no_cache, quiet):
@@ -243,6 +265,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
       camsync sync phone.mp4 gopro.mp4 --report out/sync
       camsync sync phone.mp4 gopro.mp4 --ffmpeg out/clips | sh   # both cut to their common interval
     """
+    _start_logging(quiet)
     start = time.perf_counter()
     camera1 = Camera.from_file(calib1) if calib1 else None
     camera2 = Camera.from_file(calib2) if calib2 else None
@@ -302,6 +325,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 @_track_file_options
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@_verbose_option
 def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, seed, file_format, json_path,
            columns, box_point, cache_dir, no_cache, quiet):
     """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
@@ -316,6 +340,7 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
       camsync sync3d cam5.txt rtk.txt --calib sonyG.json --json cam5.json
       camsync sync3d drone.mp4 flight.csv --rate 10 --resolution 1920 1080
     """
+    _start_logging(quiet)
     from .sync3d import synchronize_3d
 
     camera = Camera.from_file(calib) if calib else None
@@ -477,6 +502,7 @@ def network_json(net, names) -> dict:
               help="Write DIR/report.html with the timeline and the pair graph.")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@_verbose_option
 def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cache_dir, no_cache, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
@@ -491,6 +517,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cach
       camsync network cameras.yaml --json timeline.json
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """
+    _start_logging(quiet)
     cfg = read_config(config, lambda path, **part: _track_video(path, quiet, cache_dir, no_cache, **part).require_tracks())
     progress, close = progress_bar(not quiet, "pairs")
     try:

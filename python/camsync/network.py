@@ -27,6 +27,7 @@ from .camera import Camera
 from .clock import Clock, on_clock
 from .options import given_fps
 from .parallel import map_pairs
+from .phases import log
 from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
 from .result3d import Sync3DResult
 from .sync import SyncResult, synchronize
@@ -339,6 +340,9 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
                 pair_options.update(fps1=fps[a], fps2=fps[b])
             jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
         results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
+        for (a, b), (r, seconds) in zip(chosen, results):
+            log.info("pair %d-%d: beta %+.3f, rho %.6f, %s in %.2f s", a, b, r.beta, r.rho,
+                     "reliable" if r.reliable else "unreliable", seconds)
         return [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
                 for (a, b), (r, seconds) in zip(chosen, results)]
 
@@ -360,6 +364,9 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         jobs = [(cams[c], logs[k], cameras[c], None if fps is None else fps[c], seed + len(index) + m)
                 for m, (c, k) in enumerate(logged)]
         results = map_pairs(_sync_log, jobs, scheduler=scheduler, workers=workers, progress=progress)
+        for (c, k), (r, seconds) in zip(logged, results):
+            log.info("camera %d against trajectory %d: %s in %.2f s", c, k, "reliable" if r.reliable else "unreliable",
+                     seconds)
         links += [PairLink(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
                   for (c, k), (r, seconds) in zip(logged, results)]
     nodes = n + len(logs)

@@ -26,6 +26,7 @@ from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, runner_up_
 from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
+from .phases import phase
 from .prepare import PreparedPair
 from .prior import ShiftPrior, ShiftScores, segments
 from .refine import refine_mapping
@@ -213,17 +214,22 @@ class GlobalSearch:
     def search(self, progress=None) -> SearchResult:
         o = self.options
         d = scan_distance(self.trajectory)
-        prior = self._prior(o.search.rhos) if o.search.prior else []
+        with phase("shift prior", lambda: f"{len(prior)} time scale(s)"):
+            prior = self._prior(o.search.rhos) if o.search.prior else []
         spent = 0
         if prior:
-            result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
+            with phase("RANSACs on the prior's best shifts", lambda: f"{result.n_ransac} RANSACs, "
+                       + ("clear" if result.clear else "not clear: the full search follows")):
+                result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
             if result.clear:
                 result.prior, result.from_prior = prior, True
                 return result
             spent = result.n_ransac
         grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
                  for rho in o.search.rhos if (intervals := shift_intervals(self.cam1, self.pair.cam2, rho))]
-        result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES, progress)
+        with phase("full search", lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
+            result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES,
+                                  progress)
         result.n_ransac += spent
         result.prior = prior
         return result

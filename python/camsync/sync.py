@@ -15,6 +15,7 @@ from .clock import on_clock, pair_clocks
 from .iterative import Walk
 from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
 from .options import given_fps, sync_options
+from .phases import phase
 from .prepare import prepare
 from .result import SyncResult
 from .search import GlobalSearch
@@ -129,12 +130,17 @@ class _Run:
         from . import __version__
 
         options = self.options
-        pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
+        with phase("prepare", lambda: f"{pair.cam1.n_samples} and {pair.cam2.n_samples} samples"):
+            pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
         strategy = STRATEGIES[options.method](pair, options)
-        estimation, details = strategy.estimate(self.progress)
+        with phase("search" if options.method == "auto" else "walk",
+                   lambda: f"beta {estimation.beta:+.3f}, rho {estimation.rho:.6f}, {estimation.n_ransac} RANSACs"):
+            estimation, details = strategy.estimate(self.progress)
         if options.refine:
-            estimation = strategy.refine(estimation)
-        assessment = assess(pair, estimation, options, matching)
+            with phase("refine", lambda: f"beta {estimation.beta:+.3f} +- {estimation.beta_std:.3g}"):
+                estimation = strategy.refine(estimation)
+        with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
+            assessment = assess(pair, estimation, options, matching)
         return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
                           matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
                           options=options, pair=pair, version=__version__, clocks=self.clocks,

@@ -18,6 +18,7 @@ from .assess import (MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_OVERLAP_SHARE, M
                      MIN_TIME_CONTRAST, significant)
 from .camera import Camera
 from .clock import Clock, on_clock
+from .phases import phase
 from .pose import CameraPose, PoseFit, pose_from_projection, refine_pose, solved_pose
 from .prior3d import TrajectoryPrior
 from .result3d import Candidate3D, Sync3DResult
@@ -103,20 +104,24 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     if principal_point is None and camera is not None and camera.resolution is not None:
         principal_point = tuple(0.5 * (np.array(camera.resolution, dtype=float) - 1))
     rhos = candidate_rhos(rho, rate, prepared.fps)
-    # A short stretch of a smooth path fits almost any camera: a shift must meet a share of the
-    # recording.
-    prior = TrajectoryPrior(prepared.rows, prepared.trajectory, MIN_OVERLAP, MIN_OVERLAP_SHARE)
-    shifts = prior_shifts(prior, rhos, prepared, progress)
+    with phase("shift prior", lambda: f"{len(rhos)} time scale(s), {len(shifts)} candidate shifts"):
+        # A short stretch of a smooth path fits almost any camera: a shift must meet a share of
+        # the recording.
+        prior = TrajectoryPrior(prepared.rows, prepared.trajectory, MIN_OVERLAP, MIN_OVERLAP_SHARE)
+        shifts = prior_shifts(prior, rhos, prepared, progress)
     K = None if camera is None else camera.K
-    candidates = [fit_candidate(prepared, r, b, K, principal_point, threshold, seed + n)
-                  for n, (r, b) in enumerate(shifts)]
-    candidates.sort(key=lambda c: -c.support)
+    with phase("RANSACs of the candidates", lambda: f"best support {candidates[0].support if candidates else 0}"):
+        candidates = [fit_candidate(prepared, r, b, K, principal_point, threshold, seed + n)
+                      for n, (r, b) in enumerate(shifts)]
+        candidates.sort(key=lambda c: -c.support)
     options = dict(threshold=threshold, seed=seed, rho=rho, rate=rate, fps=prepared.fps,
                    calibrated=camera is not None, max_gap=prepared.trajectory.max_gap)
     if not candidates or candidates[0].pose is None:
         return Sync3DResult.failed(prepared, candidates, options, _no_fit_reason(prepared.trajectory))
-    fit, candidates = refined_best(prepared, candidates, threshold, free_focal=camera is None)
-    reasons = assess_3d(prepared, fit, candidates, threshold)
+    with phase("refine", lambda: f"rho {fit.rho:.8g}, beta {fit.beta:+.4f}, {int(fit.inliers.sum())} inliers"):
+        fit, candidates = refined_best(prepared, candidates, threshold, free_focal=camera is None)
+    with phase("assess", lambda: "reliable" if not reasons else "; ".join(reasons)):
+        reasons = assess_3d(prepared, fit, candidates, threshold)
     return Sync3DResult.of(prepared, fit, candidates, options, reasons)
 
 
