@@ -274,6 +274,12 @@ def test_timed_tracks_of_single_samples_need_a_frame_rate():
         camsync.synchronize(one, one)
 
 
+def _first_instant(clip, original) -> float:
+    """The time of the original's frame that the clip's first frame shows (nearest in pixels)."""
+    first = next(frames(clip)).luma.astype(float)
+    return min(frames(original), key=lambda f: np.mean((f.luma.astype(float) - first) ** 2)).time
+
+
 @pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
 def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     """Both clips cut by the printed commands start within one frame period of the same instant:
@@ -285,11 +291,21 @@ def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     assert len(commands) == 2
     for command in commands:
         subprocess.run(shlex.split(command), check=True, timeout=120)
-    starts = []
-    for video in pair.videos:
-        first = next(frames(tmp_path / "clips" / f"{video.path.stem}.synced.mp4")).luma.astype(float)
-        originals = list(frames(video.path))
-        errors = [np.mean((f.luma.astype(float) - first) ** 2) for f in originals]
-        starts.append(originals[int(np.argmin(errors))].time)
+    starts = [_first_instant(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", v.path) for v in pair.videos]
     # Camera 2's clock reads t1 + offset at camera 1's t1.
+    assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
+def test_network_ffmpeg_cuts_every_video_to_the_common_interval(tmp_path, pair):
+    config = tmp_path / "net.yaml"
+    config.write_text("cameras:\n" + "".join(f"  - {{name: {v.path.stem}, video: {v.path}}}\n" for v in pair.videos))
+    result = CliRunner().invoke(main, ["network", str(config), "--workers", "1", "--no-cache", "--quiet",
+                                       "--ffmpeg", str(tmp_path / "clips")])
+    assert result.exit_code == 0, result.output
+    commands = [line for line in result.output.splitlines() if line.startswith("ffmpeg ")]
+    assert len(commands) == 2 and all(f"{v.path.stem}.synced.mp4" in c for v, c in zip(pair.videos, commands))
+    for command in commands:
+        subprocess.run(shlex.split(command), check=True, timeout=120)
+    starts = [_first_instant(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", v.path) for v in pair.videos]
     assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3

@@ -367,6 +367,19 @@ def _pair_cuts(path1, path2, result, folder):
                        folder)
 
 
+def _network_cuts(net, videos, folder):
+    """The cuts of every placed video of a network to their common interval (the folder made)."""
+    from .cut import common_cuts
+    from .video import probe
+
+    placed = [(path, net.clock_mapping(k)) for k, path in enumerate(videos or []) if path is not None]
+    placed = [(path, clock) for path, clock in placed if clock is not None]
+    if len(placed) < 2:
+        raise ValueError("--ffmpeg needs two or more videos placed on the timeline")
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    return common_cuts([(path, probe(path)) for path, _ in placed], [clock for _, clock in placed], folder)
+
+
 def _invocation(ctx) -> str:
     """The command as run: its arguments and every option that differs from its default."""
     parts = ["camsync", *ctx.command_path.split()[1:]]
@@ -500,10 +513,13 @@ def network_json(net, names) -> dict:
                    f"evidence (auto: all up to {MAX_ALL_PAIRS} cameras).")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with the timeline and the pair graph.")
+@click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
+              help="Print the ffmpeg commands that cut every placed video to the common interval, into "
+                   "DIR/<name>.synced.mp4, so the clips play in sync (to a frame).")
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @_verbose_option
-def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cache_dir, no_cache, quiet):
+def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmpeg_dir, cache_dir, no_cache, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
@@ -528,9 +544,12 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, cach
     finally:
         close()
     if not quiet:
-        click.echo(net.summary(), err=json_path == "-")
+        click.echo(net.summary(), err=json_path == "-" or bool(ffmpeg_dir))
     if json_path:
         _write_json(json_path, network_json(net, net.names))
+    if ffmpeg_dir:
+        for cut in _network_cuts(net, cfg.videos, ffmpeg_dir):
+            click.echo(cut.shell())
     if report_dir:
         from .report import write_network_report
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -125,10 +126,16 @@ class NetworkConfig:
     reference: int | None = None
     trajectories: list[Trajectory3D] | None = None
     trajectory_names: list[str] | None = None
+    videos: list[Path | None] | None = None  # per camera: its video, None for a track file
 
 
 def _resolve(base: Path, value) -> Path:
-    return base / os.path.expandvars(os.path.expanduser(str(value)))
+    """A path of the file, ~ and $VARIABLES expanded; ValueError naming a variable that is not set."""
+    expanded = os.path.expandvars(os.path.expanduser(str(value)))
+    unset = re.findall(r"\$\{?([A-Za-z_][A-Za-z0-9_]*)", expanded)
+    if unset:
+        raise ValueError(f"{base / str(value)}: the environment variable {unset[0]} is not set")
+    return base / expanded
 
 
 def _error(path, message, line=None):
@@ -197,7 +204,7 @@ def read_config(path, track_video=None) -> NetworkConfig:
         raise _error(path, f"not valid YAML: {getattr(error, 'problem', error)}",
                      None if mark is None else mark.line + 1) from None
     config = _validated(path, data)
-    names, tracks, cameras, fps, logs, log_names = [], [], [], [], [], []
+    names, tracks, cameras, fps, logs, log_names, videos = [], [], [], [], [], [], []
     for k, entry in enumerate(config.cameras):
         if entry.trajectory is not None:
             logs.append(read_trajectory(_resolve(path.parent, entry.trajectory), entry.max_gap))
@@ -209,8 +216,10 @@ def read_config(path, track_video=None) -> NetworkConfig:
         if track_video is None and entry.video is not None:
             from .video import track as track_video
         tracks.append(_entry_tracks(path.parent, entry, track_video))
+        videos.append(None if entry.video is None else _resolve(path.parent, entry.video))
         cameras.append(camera)
         fps.append(None if rate is None else float(rate))
     if config.reference is not None and config.reference >= len(names):
         raise _error(path, f"reference: must be a camera index in [0, {len(names)}), got {config.reference}")
-    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference, logs or None, log_names or None)
+    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference, logs or None, log_names or None,
+                         videos)
