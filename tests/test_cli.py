@@ -135,7 +135,8 @@ def test_sync_reports_a_bad_file_in_one_line(tmp_path, scene, content, message):
 def test_sync_missing_file_and_usage_errors(tmp_path):
     result = CliRunner().invoke(main, ["sync", str(tmp_path / "nope.txt"), str(tmp_path / "nope.txt"),
                                        "--fps1", "30", "--fps2", "30"])
-    assert result.exit_code == 1 and "nope.txt: no such file" in result.output
+    assert result.exit_code == 2 and "nope.txt: no such file" in result.output  # a usage mistake
+    assert len(result.output.strip().splitlines()) == 1
     assert CliRunner().invoke(main, ["sync", "a.txt"]).exit_code == 2
 
 
@@ -158,7 +159,7 @@ def test_convert_between_formats(tmp_path, scene):
     back = read_tracks(tmp_path / "cam.tv", "twoview")
     assert np.allclose(back.tracks[0][:, 1:], scene.cam1.tracks[0][:, 1:], atol=1e-5)
     bad = runner.invoke(main, ["convert", str(tmp_path / "missing.txt"), str(tmp_path / "x.csv")])
-    assert bad.exit_code == 1 and "missing.txt: no such file" in bad.output
+    assert bad.exit_code == 2 and "missing.txt: no such file" in bad.output
 
 
 def test_help_and_version_and_verbose():

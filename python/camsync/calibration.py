@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .camera import Camera
+from .validate import MissingFile
 
 MATRIX_KEYS = ("camera_matrix", "cameraMatrix", "K")
 DISTORTION_KEYS = ("distortion_coefficients", "distCoeffs", "dist_coeffs", "D")
@@ -42,7 +43,7 @@ def read_opencv(path) -> Camera:
 
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"{path}: no such calibration file")
+        raise MissingFile(path, "calibration file")
     try:
         storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
     except (cv2.error, SystemError) as error:  # OpenCV's parser raises through a SystemError
@@ -103,7 +104,7 @@ def read_colmap(path, camera_id: int | None = None) -> Camera:
     try:
         lines = path.read_text().splitlines()
     except FileNotFoundError:
-        raise ValueError(f"{path}: no such calibration file") from None
+        raise MissingFile(path, "calibration file") from None
     except (OSError, UnicodeDecodeError) as error:
         raise ValueError(f"{path}: cannot be read as text: {error}") from None
     for number, line in enumerate(lines, start=1):

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .tracks import Tracks
+from .validate import MissingFile
 
 
 MODELS = ("opencv", "fisheye")
@@ -74,7 +75,7 @@ class Camera:
             with open(path) as f:
                 data = json.load(f)
         except FileNotFoundError:
-            raise ValueError(f"{path}: no such calibration file") from None
+            raise MissingFile(path, "calibration file") from None
         except json.JSONDecodeError as error:
             raise ValueError(f"{path}:{error.lineno}: not valid JSON: {error.msg}") from None
         except UnicodeDecodeError as error:

@@ -20,9 +20,10 @@ from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .selection import MAX_ALL_PAIRS, SELECTIONS
 from .sync import synchronize
+from .validate import MissingFile
 from .synthetic import make_scene
 
-EXIT_ERROR, EXIT_UNRELIABLE = 1, 3
+EXIT_ERROR, EXIT_USAGE, EXIT_UNRELIABLE = 1, 2, 3
 
 
 def _write_json(path, data: dict) -> None:
@@ -45,11 +46,12 @@ class _Group(click.Group):
         except Exception as error:  # noqa: BLE001 - the last line of defence of a command-line tool
             if ctx.obj and ctx.obj.get("verbose"):
                 raise
-            # Bad input (ValueError, TrackFileError) already names the file and line.
+            # Bad input (ValueError, TrackFileError) already names the file and line; a missing
+            # input file is a usage mistake.
             message = str(error) if isinstance(error, ValueError) else (
                 f"{type(error).__name__}: {error} (rerun with --verbose for details)")
             click.echo(f"camsync: error: {message}", err=True)
-            sys.exit(EXIT_ERROR)
+            sys.exit(EXIT_USAGE if isinstance(error, MissingFile) else EXIT_ERROR)
 
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
@@ -60,8 +62,9 @@ def main(ctx, verbose):
     """camsync: time shift, time scale and two-view geometry of unsynchronized cameras.
 
     Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta (beta in frames of
-    camera 2; offset in seconds = beta / fps2). Exit codes: 0 ok, 1 error, 2 usage, 3 ran but
-    the result is unreliable.
+    camera 2; offset in seconds = beta / fps2). Exit codes: 0 ok, 1 error (bad input, named with
+    its file and line), 2 usage (bad options, a missing input file), 3 ran but the result is
+    unreliable.
 
     \b
     Examples:

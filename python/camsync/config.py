@@ -36,6 +36,7 @@ from .camera import Camera
 from .io import FORMATS, read_tracks
 from .tracks import Tracks
 from .trajectory3d import Trajectory3D, read_trajectory
+from .validate import MissingFile
 
 
 class CameraEntry(BaseModel):
@@ -190,7 +191,7 @@ def read_config(path, track_video=None) -> NetworkConfig:
     track_video(path, start=, end=, mask=) -> Tracks (default: camsync.video.track, cached)."""
     path = Path(path)
     if not path.is_file():
-        raise _error(path, "no such configuration file")
+        raise MissingFile(path, "configuration file")
     try:
         text = path.read_text()
     except UnicodeDecodeError:
@@ -204,6 +205,13 @@ def read_config(path, track_video=None) -> NetworkConfig:
         raise _error(path, f"not valid YAML: {getattr(error, 'problem', error)}",
                      None if mark is None else mark.line + 1) from None
     config = _validated(path, data)
+    try:
+        return _read_entries(path, config, track_video)
+    except MissingFile as error:  # a file the configuration names: bad input, not a usage mistake
+        raise ValueError(f"{path}: {error}") from None
+
+
+def _read_entries(path: Path, config: NetworkFile, track_video) -> NetworkConfig:
     names, tracks, cameras, fps, logs, log_names, videos = [], [], [], [], [], [], []
     for k, entry in enumerate(config.cameras):
         if entry.trajectory is not None:

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .tracks import Tracks
+from .validate import MissingFile
 
 FORMATS = ("text", "csv", "twoview")
 
@@ -192,7 +193,7 @@ def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = 
         raise ValueError(f"box_point must be one of {BOX_POINTS}, got {box_point!r}")
     path = Path(path)
     if not path.is_file():
-        raise TrackFileError(path, None, "no such file")
+        raise MissingFile(path)
     try:
         format = detect_format(path) if format == "auto" else format
     except UnicodeDecodeError as error:

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .tracks import runs_spline
+from .validate import MissingFile
 
 GAP_STEPS = 3.0  # default max_gap: this many median sample steps
 
@@ -107,7 +108,7 @@ def read_trajectory(path, max_gap: float | None = None) -> Trajectory3D:
     try:
         lines = path.read_text().splitlines()
     except FileNotFoundError:
-        raise ValueError(f"{path}: no such trajectory file") from None
+        raise MissingFile(path, "trajectory file") from None
     except (OSError, UnicodeDecodeError) as error:
         raise ValueError(f"{path}: cannot be read as text: {error}") from None
     rows, numbers, columns = [], [], None

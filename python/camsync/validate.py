@@ -44,3 +44,10 @@ def check_count(value, name: str, minimum: int = 0) -> int:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or value < minimum:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+class MissingFile(ValueError):
+    """An input file that does not exist (the command line's usage error, exit code 2)."""
+
+    def __init__(self, path, what: str = "file"):
+        super().__init__(f"{path}: no such {what}")

@@ -14,6 +14,8 @@ from typing import Iterator
 import av
 import numpy as np
 
+from ..validate import MissingFile
+
 IRREGULAR_TOLERANCE = 0.01  # relative spread of the frame intervals above which timestamps are irregular
 
 
@@ -56,7 +58,7 @@ class Frame:
 def _open(path):
     path = Path(path)
     if not path.is_file():
-        raise VideoError(path, "no such file")
+        raise MissingFile(path)
     try:
         container = av.open(str(path))
     except (av.error.FFmpegError, UnicodeDecodeError) as error:
