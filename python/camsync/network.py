@@ -300,23 +300,55 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
                         reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
                         names: list[str] | None = None, progress=None, pairs="auto", trajectories=None,
                         trajectory_names: list[str] | None = None, **options) -> NetworkResult:
-    """Synchronize N cameras on one timeline.
+    """Synchronize N cameras (and trajectory logs) on one timeline.
 
-    cams: N tracks (camsync.Tracks or arrays); fps: N nominal frame rates (or from cameras);
-    timed tracks (videos) are placed by their clock frames (camsync.clock);
-    cameras: N camsync.Camera for undistortion (optional). Every pair (a < b) runs
-    camsync.synchronize with seed + pair index, in parallel: scheduler=None uses a local process
-    pool of `workers` processes (1: in this process), a Dask scheduler address or a
-    dask.distributed.Client runs them on that cluster, with identical results for the same seeds.
-    reference: the camera whose frames are the timeline; None (default) picks the camera with the
-    most reliable pairs in the largest connected group, so one bad camera cannot sink the rest.
-    pairs: "all" (every pair), "spanning" (a spanning set with redundancy from co-visibility
-    evidence, pairs added where a camera is reached once or cycles disagree: camsync.selection),
-    "auto" (all up to camsync.selection.MAX_ALL_PAIRS cameras, else spanning) or a list of (a, b).
-    Pair (a, b) uses seed + its index among all pairs, whichever are synchronized.
-    trajectories: 3D logs of the filmed object (camsync.Trajectory3D, paths or arrays), nodes N,
-    N + 1, ... of the timeline, each synchronized with every camera (camsync.synchronize_3d).
-    Other keyword options go to synchronize."""
+    Every pair (a < b) runs camsync.synchronize with seed + its index among all pairs (whichever
+    are synchronized), in parallel; camera k's frame is then rho[k] * t + beta[k], t the frames of
+    the reference camera.
+
+    Parameters
+    ----------
+    cams : list of camsync.Tracks or arrays
+        N cameras' tracks; timed tracks (videos) are placed by their clock frames (camsync.clock).
+    fps : list of float, optional
+        N nominal frame rates (default: from cameras).
+    cameras : list of camsync.Camera, optional
+        N calibrations for undistortion.
+    model : "F" or "H"
+    reference : int, optional
+        The camera whose frames are the timeline; None picks the camera with the most reliable
+        pairs in the largest connected group, so one bad camera cannot sink the rest.
+    seed : int
+    scheduler : str or dask.distributed.Client, optional
+        None: a local process pool of `workers` processes (1: in this process); a Dask scheduler
+        address or client runs the pairs on that cluster, with identical results for the same seeds.
+    workers : int, optional
+    names : list of str, optional
+    progress : callable, optional
+        progress(done, total) as pairs finish.
+    pairs : "auto", "all", "spanning" or a list of (a, b)
+        "all": every pair; "spanning": a spanning set with redundancy from co-visibility evidence,
+        pairs added where a camera is reached once or cycles disagree (camsync.selection); "auto":
+        all up to camsync.selection.MAX_ALL_PAIRS cameras, else spanning.
+    trajectories : list, optional
+        3D logs of the filmed object (camsync.Trajectory3D, paths or arrays): nodes N, N + 1, ...
+        of the timeline, each synchronized with every camera (camsync.synchronize_3d).
+    trajectory_names : list of str, optional
+    **options
+        Passed to camsync.synchronize.
+
+    Returns
+    -------
+    NetworkResult
+        rho, beta and reliable per node (NaN for an unplaced one), the reference, every pair's
+        link with its residual, the cycle errors, names, and each camera's clock in seconds.
+
+    Raises
+    ------
+    ValueError
+        On bad input: fewer than 2 cameras (or a camera and a trajectory), lists of the wrong
+        length, a reference out of range, bad tracks or options.
+    """
     n = len(cams)
     if n < 2 and not (n == 1 and trajectories):
         raise ValueError(f"a network needs at least 2 cameras, or a camera and a trajectory, got {n} cameras")

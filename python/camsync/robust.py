@@ -63,10 +63,39 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
 
     Camera-1 samples at frames i are matched with camera 2's trajectory at j0 = rho * i + beta0;
     the solver estimates the correction dbeta (frames of camera 2) and the model, so that
-    beta = beta0 + dbeta. d > 0 looks forward, d < 0 backward. error: "sampson" (default) or
-    "symmetric_epipolar" for F, "transfer" for H.
+    beta = beta0 + dbeta.
 
-    Raises ValueError on bad input (tracks, non-finite or out-of-range numbers, unknown names).
+    Parameters
+    ----------
+    cam1, cam2 : camsync.Tracks, (n, 3) arrays of rows [frame, x, y], or lists of them
+        Track k of both cameras sees the same point.
+    model : "F" or "H"
+    d : float
+        The interpolation distance in frames of camera 2 (> 0 forward, < 0 backward, not 0).
+    beta0, rho : float
+        The linearisation point j0 = rho * i + beta0.
+    solver : str, optional
+        A time-shift or classical solver (camsync.solvers; default f_beta_8pt or h_beta_5pt).
+    threshold : float, optional
+        Inlier threshold in pixels (default 2 for F, 4 for H).
+    seed : int
+        Random seed in [0, 2**64).
+    error : str, optional
+        "sampson" (default) or "symmetric_epipolar" for F, "transfer" for H.
+    interpolation, max_gap
+        Camera 2's interpolation ("linear" or "cubic") inside runs with gaps of at most max_gap frames.
+    max_iterations : int
+        RANSAC's iteration cap.
+
+    Returns
+    -------
+    Estimate
+        The model, beta and dbeta, the inlier mask and counts, iterations and score.
+
+    Raises
+    ------
+    ValueError
+        On bad input: tracks, non-finite or out-of-range numbers, unknown names.
     """
     model = check_model(model)
     solver = check_solver(model, solver)

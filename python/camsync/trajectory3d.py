@@ -102,8 +102,26 @@ class Trajectory3D:
 
 
 def read_trajectory(path, max_gap: float | None = None) -> Trajectory3D:
-    """A trajectory file: rows 'sample x y z' (or 'x y z': samples 0, 1, 2, ...), separated by
-    spaces, tabs or commas; '#' starts a comment; a first line of column names is skipped."""
+    """A trajectory file.
+
+    Parameters
+    ----------
+    path : str or Path
+        Rows 'sample x y z' (or 'x y z': samples 0, 1, 2, ...), separated by spaces, tabs or
+        commas; '#' starts a comment; a first line of column names is skipped.
+    max_gap : float, optional
+        The longest gap of samples interpolated across (default: 3 median steps).
+
+    Returns
+    -------
+    Trajectory3D
+
+    Raises
+    ------
+    ValueError
+        Naming the file and line: no such file, not text, a non-number, a wrong column count, a
+        non-finite value, samples that do not increase.
+    """
     path = Path(path)
     try:
         lines = path.read_text().splitlines()

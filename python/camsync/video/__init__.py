@@ -25,18 +25,36 @@ def track(path, *, start: float | None = None, end: float | None = None, mask=No
           cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None) -> Tracks:
     """The tracks of the moving objects seen by a static camera, with every sample's time.
 
-    start, end: the part of the file to process, seconds on the container's clock. mask: the
-    path of an image of the displayed picture, not black where nothing is to be detected.
-    detector, tracker: their settings. Tracks are cached under cache_folder (default
-    camsync.video.cache.default_folder()) by the file's content and these settings;
-    use_cache=False neither reads nor writes the cache. threads: decoder threads (0: FFmpeg's
-    choice). progress(done, total) is called as the frames go by.
+    Parameters
+    ----------
+    path : str or Path
+        A video file (any container and codec FFmpeg reads).
+    start, end : float, optional
+        The part of the file to process, seconds on the container's clock.
+    mask : str or Path, optional
+        An image of the displayed picture, not black where nothing is to be detected.
+    detector, tracker : DetectorSettings, TrackerSettings, optional
+        Background subtraction and track linking settings.
+    cache_folder : str or Path, optional
+        Where tracks are cached by the file's content and these settings (default
+        camsync.video.cache.default_folder()); use_cache=False neither reads nor writes it.
+    threads : int
+        Decoder threads (0: FFmpeg's choice).
+    progress : callable, optional
+        progress(done, total) as the frames go by.
 
-    Samples are (frame index, x, y) in the picture as displayed (rotation metadata applied),
-    pixel centres at integers, with times in seconds; Tracks.fps is the stream's nominal rate.
+    Returns
+    -------
+    Tracks
+        Samples (frame index, x, y) in the picture as displayed (rotation metadata applied),
+        pixel centres at integers, with times in seconds; Tracks.fps is the stream's nominal rate.
 
-    Raises ValueError (VideoError naming the file) for a file that is not a readable video, a bad
-    mask or settings, and when no moving object is tracked."""
+    Raises
+    ------
+    ValueError
+        A file that is not a readable video (VideoError, naming it), a bad mask or settings, bad
+        start and end, and when no moving object is tracked.
+    """
     return run_tracking(path, start=start, end=end, mask=mask, detector=detector, tracker=tracker,
                         cache_folder=cache_folder, use_cache=use_cache, threads=threads,
                         progress=progress).require_tracks()

@@ -106,8 +106,23 @@ def _rotation(container, stream) -> int:
 
 
 def probe(path) -> VideoInfo:
-    """A video's nominal rate, frame count, size as displayed, duration, rotation and whether its
-    timestamps are irregular. VideoError (a ValueError) for a file that is not a readable video."""
+    """A video's properties without decoding it whole.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    VideoInfo
+        The nominal rate, frame count, size as displayed, duration, rotation, whether the
+        timestamps are irregular, the codec and the first frame's time.
+
+    Raises
+    ------
+    VideoError (a ValueError)
+        A file that is not a readable video, naming it.
+    """
     return inspect(path)[0]
 
 
