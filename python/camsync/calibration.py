@@ -38,7 +38,18 @@ COLMAP_MODELS = {
 
 
 def read_opencv(path) -> Camera:
-    """A camera from an OpenCV FileStorage file; ValueError naming the file and the key."""
+    """A camera from an OpenCV FileStorage file (YAML or XML; the keys in the module docstring).
+
+    Returns
+    -------
+    Camera
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the key: no such file, not a FileStorage, no camera matrix, a key
+        that is not a matrix, coefficients that do not fit the model.
+    """
     import cv2
 
     path = Path(path)
@@ -98,8 +109,25 @@ def _number(storage, key: str) -> float | None:
 
 
 def read_colmap(path, camera_id: int | None = None) -> Camera:
-    """Camera camera_id (default: the first) of a COLMAP cameras.txt; ValueError naming the file
-    and line."""
+    """A camera of a COLMAP cameras.txt.
+
+    Parameters
+    ----------
+    path : str or Path
+    camera_id : int, optional
+        Which camera (default: the first).
+
+    Returns
+    -------
+    Camera
+        The principal point moved by half a pixel to camsync's convention.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and line: no such file, not text, a non-number, an unknown model, a
+        wrong parameter count, no camera (with that id).
+    """
     path = Path(path)
     try:
         lines = path.read_text().splitlines()

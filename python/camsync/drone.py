@@ -28,7 +28,14 @@ CALIBRATION_FILES = {
 
 
 def data_root() -> Path | None:
-    """The drone data folder, or None when it is not on this machine."""
+    """The drone data folder: $CAMSYNC_DATA, else ../shared/data/drone beside the working directory
+    or the source tree.
+
+    Returns
+    -------
+    Path or None
+        None when it is not on this machine.
+    """
     candidates = []
     if os.environ.get("CAMSYNC_DATA"):
         candidates.append(Path(os.environ["CAMSYNC_DATA"]))
@@ -78,7 +85,25 @@ def _calibration(root: Path, dataset: str, device: str) -> Path:
 
 
 def load(dataset: str = "dataset4", root=None) -> DroneDataset:
-    """One drone data set: cameras (calibration, fps), raw detections, ground truth if any."""
+    """One drone data set.
+
+    Parameters
+    ----------
+    dataset : "dataset4", "dataset1" or "dataset2"
+    root : str or Path, optional
+        The data folder (default: data_root()).
+
+    Returns
+    -------
+    DroneDataset
+        Devices, cameras (calibration, fps), raw (distorted) detections, and for dataset4 the
+        published ground-truth tables.
+
+    Raises
+    ------
+    ValueError
+        No data folder, or a file of the data set missing or malformed (naming it).
+    """
     root = Path(root) if root is not None else data_root()
     if root is None:
         raise ValueError("drone data not found: set CAMSYNC_DATA to the folder holding calibration/ and datasetK/")

@@ -235,7 +235,21 @@ def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = 
 
 
 def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
-    """Write tracks in one of FORMATS ("text" holds a single track)."""
+    """Write tracks to a file.
+
+    Parameters
+    ----------
+    tracks : Tracks
+    path : str or Path
+    format : "text", "csv" or "twoview"
+        "text" holds a single track; "csv" writes frame,time,x,y,track when the tracks carry
+        times, else frame,x,y,track.
+
+    Raises
+    ------
+    ValueError
+        An unknown format, or several tracks for "text".
+    """
     path = Path(path)
     if format == "text":
         if len(tracks) != 1:
@@ -270,8 +284,17 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
 
 
 def write_frame_table(table: np.ndarray, path, names=("frame1", "time1", "frame2", "time2")) -> None:
-    """A frame-mapping CSV (SyncResult.frame_table): a header, then one row per frame; an unknown
-    time is an empty field."""
+    """A frame-mapping CSV.
+
+    Parameters
+    ----------
+    table : (n, 4) array
+        Rows [frame1, time1, frame2, time2] (SyncResult.frame_table); NaN for an unknown time.
+    path : str or Path
+    names : the header's four column names
+
+    The file holds the header, then one row per frame; an unknown time is an empty field.
+    """
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(names)

@@ -34,8 +34,18 @@ class RelativePose:
 
 
 def relative_pose(result) -> RelativePose | None:
-    """The pose from a SyncResult with model F and both cameras' calibrations (None otherwise, or
-    with fewer than 5 inliers)."""
+    """The relative pose of a synchronized calibrated pair.
+
+    Parameters
+    ----------
+    result : SyncResult
+        With model F and both cameras' calibrations.
+
+    Returns
+    -------
+    RelativePose or None
+        None without F or a calibration, or with fewer than 5 inliers.
+    """
     pair = result.pair
     if result.model != "F" or result.matrix is None or pair.camera1 is None or pair.camera2 is None:
         return None
@@ -67,7 +77,13 @@ def _required(result) -> tuple[Camera, Camera, RelativePose]:
 
 def write_opencv(result, path) -> None:
     """An OpenCV FileStorage (YAML or XML by the name) in the names of cv2.stereoCalibrate: K1, D1,
-    K2, D2, R, T (unit length), E, F, image sizes, and the time mapping j = rho * i + beta."""
+    K2, D2, R, T (unit length), E, F, image sizes, and the time mapping j = rho * i + beta.
+
+    Raises
+    ------
+    ValueError
+        Without model F, both calibrations and a model with inliers.
+    """
     camera1, camera2, pose = _required(result)
     storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
     try:
@@ -86,7 +102,18 @@ def write_opencv(result, path) -> None:
 
 def write_colmap(result, folder) -> list[Path]:
     """COLMAP's text model of the two views (cameras.txt, images.txt, an empty points3D.txt):
-    image 1 at the origin, image 2 at (R, t) with a unit baseline, to seed a reconstruction."""
+    image 1 at the origin, image 2 at (R, t) with a unit baseline, to seed a reconstruction.
+
+    Returns
+    -------
+    list of Path
+        The three files written (folder made when missing).
+
+    Raises
+    ------
+    ValueError
+        Without model F, both calibrations and a model with inliers.
+    """
     camera1, camera2, pose = _required(result)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

@@ -316,8 +316,23 @@ def _page(title: str, summary: list[tuple[str, str]], images: list[str], note: s
 
 def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
-    from (result.pair: undistorted, cleaned); provenance: (what, value) rows of where it came from
-    (camsync.report.provenance), the seed and version added."""
+    from (result.pair: undistorted, cleaned).
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder (made when missing) of report.html and its PNG figures.
+    result : SyncResult
+    title : str
+    provenance : list of (str, str), optional
+        Rows of where the result came from (camsync.report.provenance); the seed and the
+        version are added.
+
+    Returns
+    -------
+    Path
+        The report's path.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
@@ -408,6 +423,22 @@ def _placed_row(net, k: int) -> str:
 
 
 def write_network_report(out, net, cams, title="camsync: camera network") -> Path:
+    """DIR/report.html for a NetworkResult.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder (made when missing) of report.html and its PNG figures.
+    net : NetworkResult
+    cams : list of Tracks
+        The cameras' tracks the network was computed from (for the timeline figure).
+    title : str
+
+    Returns
+    -------
+    Path
+        The report's path.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
@@ -474,7 +505,20 @@ def figure_tracking_activity(run, out) -> str:
 
 def write_tracking_report(out, run, title="camsync: moving objects of one video") -> Path:
     """DIR/report.html for a camsync.video.TrackingRun: the tracks drawn over a frame, detections
-    per second and track lengths."""
+    per second and track lengths.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder (made when missing) of report.html and its PNG figures.
+    run : TrackingRun
+    title : str
+
+    Returns
+    -------
+    Path
+        The report's path.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     info, tracks = run.info, run.tracks

@@ -149,8 +149,28 @@ def inspect(path) -> tuple[VideoInfo, np.ndarray]:
 
 def frames(path, start: float | None = None, end: float | None = None, threads: int = 0,
            times: np.ndarray | None = None) -> Iterator[Frame]:
-    """The frames with start <= time < end (seconds, the container's times), one at a time.
-    threads: decoder threads (0: FFmpeg's choice); times: presentation_times(path), if known."""
+    """The decoded frames of a video, one at a time.
+
+    Parameters
+    ----------
+    path : str or Path
+    start, end : float, optional
+        Only the frames with start <= time < end (seconds, the container's times).
+    threads : int
+        Decoder threads (0: FFmpeg's choice).
+    times : array, optional
+        presentation_times(path), if known (saves a pass over the packets).
+
+    Yields
+    ------
+    Frame
+        index, time in seconds, luma as coded (before rotation), the stream's nominal rate.
+
+    Raises
+    ------
+    VideoError (a ValueError)
+        A file that is not a readable video, naming it.
+    """
     times = presentation_times(path) if times is None else times
     with _open(path) as container:
         stream = container.streams.video[0]

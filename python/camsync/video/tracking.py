@@ -56,7 +56,24 @@ def read_mask(path, info: VideoInfo) -> np.ndarray:
 def run_tracking(path, *, start: float | None = None, end: float | None = None, mask=None,
                  detector: DetectorSettings | None = None, tracker: TrackerSettings | None = None,
                  cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None) -> TrackingRun:
-    """camsync.video.track's work, with the detections per frame (see track)."""
+    """camsync.video.track's work, with everything it saw.
+
+    Parameters
+    ----------
+    path, start, end, mask, detector, tracker, cache_folder, use_cache, threads, progress
+        As camsync.video.track.
+
+    Returns
+    -------
+    TrackingRun
+        The video's VideoInfo, the tracks (None when no moving object was tracked), every
+        frame's time and every detection (for the tracking report).
+
+    Raises
+    ------
+    ValueError
+        As camsync.video.track, except that no track is a TrackingRun without tracks.
+    """
     detector = detector or DetectorSettings()
     tracker = tracker or TrackerSettings()
     start = None if start is None else check_finite(start, "start")
