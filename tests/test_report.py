@@ -93,3 +93,15 @@ def test_sync_report_of_a_dataset4_pair(tmp_path):
     path = write_sync_report(tmp_path, r)
     assert np.isfinite(r.beta)
     check_report(path, {"trajectories.png", "search.png", "residuals.png"})
+
+
+def test_network_report_with_a_trajectory_log(tmp_path):
+    from camsync.synthetic import make_logged_cameras
+
+    scenes = make_logged_cameras([30.0, 45.0], 1200, seed=8, outlier_ratio=0.05)
+    net = camsync.synchronize_network([s.tracks for s in scenes], fps=[30.0, 30.0], workers=1,
+                                      trajectories=[scenes[0].trajectory], trajectory_names=["log"])
+    assert net.reliable.all() and net.is_trajectory(2)
+    text = check_report(write_network_report(tmp_path, net, [s.tracks for s in scenes],
+                                             trajectories=[scenes[0].trajectory]), {"timeline.png", "graph.png"})
+    assert "log (trajectory)" in text and "offset" in text and "Not reliable" not in text

@@ -23,9 +23,29 @@ MODELS = ("opencv", "fisheye")
 
 @dataclass
 class Camera:
-    """K: 3x3 intrinsics; dist: OpenCV distortion [k1, k2, p1, p2[, k3[, k4, k5, k6]]] (model
-    "opencv") or the fisheye model's [k1, k2, k3, k4] (model "fisheye"), or None; fps: nominal
-    frame rate; resolution: (width, height) in pixels."""
+    """A camera's intrinsics, lens distortion and frame rate.
+
+    Parameters
+    ----------
+    K : (3, 3) array
+        Intrinsics with positive focal lengths (scaled so that K[2, 2] = 1).
+    dist : array, optional
+        OpenCV's distortion [k1, k2, p1, p2[, k3[, k4, k5, k6]]] (model "opencv") or the fisheye
+        model's [k1, k2, k3, k4] (model "fisheye").
+    fps : float, optional
+        The nominal frame rate.
+    resolution : (width, height), optional
+        In pixels.
+    name : str
+        Named in error messages.
+    model : "opencv" or "fisheye"
+
+    Raises
+    ------
+    ValueError
+        Naming the camera: a K that is not a finite 3x3 with positive focal lengths, coefficients
+        that do not fit the model, a bad fps or model.
+    """
 
     K: np.ndarray
     dist: np.ndarray | None = None

@@ -556,7 +556,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     if report_dir:
         from .report import write_network_report
 
-        path = write_network_report(report_dir, net, cfg.tracks)
+        path = write_network_report(report_dir, net, cfg.tracks, trajectories=cfg.trajectories)
         if not quiet:
             click.echo(f"report  {path}")
     sys.exit(0 if net.reliable.all() else EXIT_UNRELIABLE)

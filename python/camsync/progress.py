@@ -14,6 +14,10 @@ def progress_bar(enabled: bool, desc: str = "sync"):
     bar = tqdm(desc=desc, leave=False, file=sys.stderr)
 
     def update(done, total):
+        # A finished stage closes its bar rather than sit at 100 %: the phase log says what follows.
+        if done >= total:
+            bar.close()
+            return
         bar.total = total
         bar.n = done
         bar.refresh()

@@ -367,18 +367,19 @@ def provenance(files, command: str, seconds: float) -> list[tuple[str, str]]:
     return rows + [("command", command), ("run time", f"{seconds:.2f} s")]
 
 
-def figure_timeline(net, cams, out) -> str:
-    """The placed cameras' recordings on the reference camera's clock (unplaced ones are listed
-    in the report's table, not drawn at invented places)."""
-    placed = [k for k in range(len(cams)) if net.reliable[k]]
+def figure_timeline(net, cams, out, trajectories=None) -> str:
+    """The placed cameras' recordings (and trajectory logs, orange) on the reference camera's
+    clock; unplaced ones are listed in the report's table, not drawn at invented places."""
+    samples = [c.frames for c in cams] + [t.samples for t in trajectories or []]
+    placed = [k for k in range(len(samples)) if k < len(net.rho) and net.reliable[k]]
     fig, ax = plt.subplots(figsize=(11, 0.6 * max(len(placed), 1) + 1.5))
     for row, k in enumerate(placed):
-        t = (cams[k].frames - net.beta[k]) / net.rho[k]  # on the reference camera's clock
-        ax.barh(row, t.max() - t.min(), left=t.min(), color="C0", height=0.5)
+        t = (samples[k] - net.beta[k]) / net.rho[k]  # on the reference camera's clock
+        ax.barh(row, t.max() - t.min(), left=t.min(), color="C1" if net.is_trajectory(k) else "C0", height=0.5)
         ax.plot(t, np.full(len(t), row), "|", color="k", ms=4, alpha=0.05)
     ax.set_yticks(range(len(placed)), [net.name(k) for k in placed])
     ax.invert_yaxis()
-    unplaced = len(cams) - len(placed)
+    unplaced = len(samples) - len(placed)
     ax.set_xlabel(f"frames of the reference camera {net.name(net.reference)}"
                   + (f" ({unplaced} camera(s) unplaced: see the table)" if unplaced else ""))
     ax.set_title("recordings on the common clock")
@@ -422,7 +423,7 @@ def _placed_row(net, k: int) -> str:
     return f"rho {net.rho[k]:.6f}, beta {net.beta[k]:+.2f}{seconds}"
 
 
-def write_network_report(out, net, cams, title="camsync: camera network") -> Path:
+def write_network_report(out, net, cams, title="camsync: camera network", trajectories=None) -> Path:
     """DIR/report.html for a NetworkResult.
 
     Parameters
@@ -433,6 +434,8 @@ def write_network_report(out, net, cams, title="camsync: camera network") -> Pat
     cams : list of Tracks
         The cameras' tracks the network was computed from (for the timeline figure).
     title : str
+    trajectories : list of Trajectory3D, optional
+        The network's trajectory logs, drawn on the timeline too.
 
     Returns
     -------
@@ -453,7 +456,7 @@ def write_network_report(out, net, cams, title="camsync: camera network") -> Pat
     for p in net.pairs:
         state = "used" if p.used else "reliable, rejected" if p.result.reliable else "unreliable: " + "; ".join(p.result.reasons)
         summary.append((f"pair {p.a}-{p.b}", f"beta {p.result.beta:+.2f}, rho {p.result.rho:.6f}, {state}"))
-    images = [figure_timeline(net, cams, out), figure_graph(net, out)]
+    images = [figure_timeline(net, cams, out, trajectories), figure_graph(net, out)]
     note = (f"Camera k's frame = rho_k * t + beta_k, t in frames of the reference camera {net.reference} "
             f"({net.name(net.reference)}); a trajectory's time likewise. Placed cameras first, then the unplaced.")
     unplaced = [net.name(k) for k in range(len(net.rho)) if not net.reliable[k]]

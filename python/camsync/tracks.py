@@ -23,10 +23,25 @@ VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points thi
 
 
 class Tracks:
-    """One camera's observations: a list of (n_k, 3) float arrays of rows [frame, x, y].
+    """One camera's observations.
 
-    times: optional, one (n_k,) array per track, each sample's time in seconds on the camera's
-    clock, increasing with the frames; fps: the camera's nominal frame rate, when known."""
+    Parameters
+    ----------
+    tracks : (n, 3) array, or a list of (n_k, 3) arrays
+        Rows [frame, x, y] per track, frames increasing, every value finite.
+    name : str
+        Named in error messages (a file's path, a camera's name).
+    times : list of (n_k,) arrays, optional
+        Each sample's time in seconds on the camera's clock, increasing with the frames.
+    fps : float, optional
+        The camera's nominal frame rate, when known.
+
+    Raises
+    ------
+    ValueError
+        Naming the track and row: wrong shapes, empty tracks, non-finite values, frames or times
+        that do not increase, a bad fps.
+    """
 
     def __init__(self, tracks, name: str = "tracks", times=None, fps: float | None = None):
         if isinstance(tracks, np.ndarray) and tracks.ndim == 2:
