@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .estimation import runner_up_contrast
-from .scoring import TimeContrast, median_speed, sample_masks, time_contrast
+from .scoring import TimeContrast, median_speed, refit_inliers, sample_masks, time_contrast
 from .tracks import trajectory_points
 
 MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
@@ -140,5 +140,17 @@ def assess(pair, estimation, options, matching=None) -> Assessment:
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None:
-        reasons += time_reasons(contrast)
+        reasons += time_reasons(contrast) or refit_reasons(pair, contrast, beta, rho, options)
     return result
+
+
+def refit_reasons(pair, contrast: TimeContrast, beta: float, rho: float, options) -> list[str]:
+    """A model refitted delta frames away must explain fewer samples than the estimate does, by
+    MIN_TIME_CONTRAST and beyond the noise: else the shift is not observable."""
+    shifted = max(refit_inliers(pair.cam1, pair.trajectory, options.model, beta + s * contrast.delta, rho,
+                                threshold=options.threshold, error=options.error, seed=options.seed)
+                  for s in (-1.0, 1.0))
+    if contrast.inliers < MIN_TIME_CONTRAST * shifted or not significant(contrast.inliers, shifted):
+        return [f"time is not observable: a {options.model} refitted {contrast.delta:.1f} frames away explains "
+                f"{shifted} samples against {contrast.inliers} at beta"]
+    return []

@@ -5,6 +5,11 @@ frames earlier or later; a hovering or degenerate stretch keeps them at any shif
 contrast of (model, beta) compares the inlier count at beta with the larger count at beta +- delta,
 the same model scored on a fixed footing (every camera-1 sample that overlaps, no refit), so that
 a ratio on a tiny overlap or a motionless stretch cannot pass for a synchronization.
+
+The refit contrast asks the same with the model refitted at beta +- delta (a classical RANSAC at
+that mapping): where some other model explains the samples as well a few frames away (slow or
+straight motion that any shift slides along), time is not observable, whatever the fixed model
+says.
 """
 
 from __future__ import annotations
@@ -78,3 +83,22 @@ def time_contrast(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: floa
     shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, threshold, error)[0]
                   for s in (-1.0, 1.0))
     return TimeContrast(inliers, shifted, n, delta)
+
+
+REFIT_ITERATIONS = 500  # of the classical RANSAC at each shifted mapping
+
+
+def refit_inliers(cam1: Tracks, trajectory: list[Trajectory], model: str, beta: float, rho: float, *,
+                  threshold: float, error: str, seed: int = 0) -> int:
+    """Inliers of the best classical model (7-point F or 4-point H, no time shift) refitted with
+    camera 2 at j = rho * i + beta, counted over every camera-1 sample that overlaps."""
+    from .robust import ransac
+
+    data = correspondences(cam1, trajectory, beta, rho, 1.0)
+    if len(data) < 8:
+        return 0
+    fit = ransac(data, model=model, solver="f_7pt" if model == "F" else "h_4pt", beta0=beta, d=1.0,
+                 threshold=threshold, seed=seed, error=error, max_iterations=REFIT_ITERATIONS)
+    if fit.matrix is None:
+        return 0
+    return inliers_at(cam1, trajectory, fit.matrix, beta, rho, threshold, error)[0]
