@@ -29,7 +29,7 @@ from scipy.ndimage import uniform_filter1d
 
 from . import _core
 from .prepare import PreparedPair
-from .tracks import Tracks, running_median
+from .tracks import running_median
 
 SEGMENT_GAP = 64.0  # frames: a shorter gap never starts a segment
 MIN_SEGMENT = 30  # samples of a segment the prior keeps
@@ -116,18 +116,21 @@ def grid(segment: np.ndarray, unit: float, max_gap: float, normalise) -> Grid | 
     speed_valid = valid * np.roll(valid, 1) * np.roll(valid, -1)
     speed_valid[[0, -1]] = 0.0
     speed = np.log(np.linalg.norm(np.gradient(xy, axis=0), axis=1) / unit + MIN_SPEED) * speed_valid
+    return Grid(first, points, valid, high_passed(speed, speed_valid), speed_valid)
+
+
+def high_passed(speed: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """The (masked) speed less its moving average over HIGH_PASS valid grid points."""
     average = uniform_filter1d(speed, HIGH_PASS, mode="constant")
-    weight = uniform_filter1d(speed_valid, HIGH_PASS, mode="constant")
-    speed = (speed - average / np.maximum(weight, 1e-9)) * speed_valid
-    return Grid(first, points, valid, speed, speed_valid)
+    weight = uniform_filter1d(valid, HIGH_PASS, mode="constant")
+    return (speed - average / np.maximum(weight, 1e-9)) * valid
 
 
-def normaliser(tracks: Tracks):
-    """Hartley's normalisation of a camera's points: centroid to 0, mean distance sqrt(2)."""
-    points = tracks.points
+def normaliser(points: np.ndarray):
+    """Hartley's normalisation of (n, d) points: centroid to 0, mean distance sqrt(d)."""
     centre = points.mean(axis=0)
-    scale = np.sqrt(2.0) / max(float(np.mean(np.linalg.norm(points - centre, axis=1))), 1e-12)
-    return lambda xy: (xy - centre) * scale
+    scale = np.sqrt(points.shape[1]) / max(float(np.mean(np.linalg.norm(points - centre, axis=1))), 1e-12)
+    return lambda x: (x - centre) * scale
 
 
 def speed_signals(g: Grid) -> np.ndarray:
@@ -135,17 +138,17 @@ def speed_signals(g: Grid) -> np.ndarray:
     return np.stack([g.speed_valid, g.speed, g.speed**2])
 
 
-def _signals(g: Grid) -> np.ndarray:
-    """The per-sample signals whose cross-correlations the scores need: 6 products of the
-    homogeneous point, then speed_signals."""
+def signals(g: Grid, products=PRODUCTS) -> np.ndarray:
+    """The per-sample signals whose cross-correlations the scores need: the products of the
+    homogeneous point's coordinates, then speed_signals."""
     p = g.points
-    return np.concatenate([np.stack([p[:, a] * p[:, b] for a, b in PRODUCTS]), speed_signals(g)])
+    return np.concatenate([np.stack([p[:, a] * p[:, b] for a, b in products]), speed_signals(g)])
 
 
 # The cross-correlations of speed_signals (camera 1's row, camera 2's row) that speed_z needs:
 # mask.mask, speed.mask, mask.speed, speed^2.mask, mask.speed^2, speed.speed.
 SPEED_PAIRS = ((0, 0), (1, 0), (0, 1), (2, 0), (0, 2), (1, 1))
-# Of _signals: the 36 point products (camera 1's product p, camera 2's q at 6 q + p), then the speed's.
+# Of signals: the 36 point products (camera 1's product p, camera 2's q at 6 q + p), then the speed's.
 PAIRS = [(p, q) for q in range(6) for p in range(6)] + [(6 + p, 6 + q) for p, q in SPEED_PAIRS]
 
 
@@ -160,9 +163,9 @@ def cross_sums(s1: np.ndarray, s2: np.ndarray, pairs) -> np.ndarray:
 
 
 def lag_sums(g1: Grid, g2: Grid) -> tuple[int, np.ndarray]:
-    """cross_sums of two segments' _signals for every PAIRS entry, with the first lag's index
+    """cross_sums of two segments' signals for every PAIRS entry, with the first lag's index
     (camera 2's grid index minus camera 1's)."""
-    return g2.first - (g1.first + len(g1.valid) - 1), cross_sums(_signals(g1), _signals(g2), PAIRS)
+    return g2.first - (g1.first + len(g1.valid) - 1), cross_sums(signals(g1), signals(g2), PAIRS)
 
 
 def summed(parts: list[tuple[int, np.ndarray]]) -> list[tuple[int, np.ndarray]]:
@@ -221,7 +224,7 @@ class ShiftPrior:
                        for t1, t2 in zip(pair.cam1, pair.cam2)]
         self.span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in self.pieces for s in p1)
         self.span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in self.pieces for s in p2)
-        self.normalise1, self.normalise2 = normaliser(pair.cam1), normaliser(pair.cam2)
+        self.normalise1, self.normalise2 = normaliser(pair.cam1.points), normaliser(pair.cam2.points)
         self.max_gap = max(pair.max_gap, MAX_GAP)
         self._grids1: dict[int, list[list[Grid]]] = {}
 
@@ -241,23 +244,33 @@ class ShiftPrior:
             grids2 = [g for s in p2 if (g := grid(s, step * rho, self.max_gap * step, self.normalise2))]
             parts += [lag_sums(g1, g2) for g1 in grids1 for g2 in grids2]
         # The lags where at least min_overlap of camera 1's frames are valid in both (the product 1 * 1).
-        kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
-                if len(lags := np.flatnonzero(sums[6 * 5 + 5] * step >= self.min_overlap))]
-        if not kept:
-            return None
-        lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
-        scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed_z(sums[36:]),
-                             sums[6 * 5 + 5] * step)
-        # The moment matrices change slowly with the shift (a valley of several frames around the
-        # right one): their eigenvalues at every COARSE_STRIDE-th shift, then at every shift near
-        # the best of those.
-        coarse = np.arange(0, len(lags), COARSE_STRIDE)
-        scores.geometric[coarse] = _geometric(sums[:, coarse], self.model)
-        near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
-                for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
-        fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
-        scores.geometric[fine] = _geometric(sums[:, fine], self.model)
-        return scores
+        return scored(parts, OVERLAP, 36, step, rho, self.min_overlap, lambda sums: _geometric(sums, self.model))
+
+
+OVERLAP = 6 * 5 + 5  # of the lag sums: 1 * 1, the samples valid in both
+
+
+def scored(parts: list[tuple[int, np.ndarray]], overlap: int, speed: int, step: int, rho: float, min_overlap: float,
+           geometric) -> ShiftScores | None:
+    """The ShiftScores of segment pairs' lag sums (lag_sums-like parts) at the lags where the
+    overlap row reaches min_overlap frames (None: none): the speed z-score from the rows from
+    `speed` on, and geometric(sums of some lags) -> scores. The moment matrices change slowly
+    with the shift (a valley of several frames around the right one): their eigenvalues are taken
+    at every COARSE_STRIDE-th shift, then at every shift near the best of those."""
+    kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
+            if len(lags := np.flatnonzero(sums[overlap] * step >= min_overlap))]
+    if not kept:
+        return None
+    lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
+    scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed_z(sums[speed:]),
+                         sums[overlap] * step)
+    coarse = np.arange(0, len(lags), COARSE_STRIDE)
+    scores.geometric[coarse] = geometric(sums[:, coarse])
+    near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
+            for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
+    fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
+    scores.geometric[fine] = geometric(sums[:, fine])
+    return scores
 
 
 def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float) -> ShiftScores | None:
@@ -269,7 +282,7 @@ def _geometric(sums: np.ndarray, model: str) -> np.ndarray:
     """Minus the smallest over the second smallest eigenvalue of the moment matrices."""
     if sums.shape[1] == 0:
         return np.zeros(0)
-    matrices = geometric_matrices(sums, model) / sums[6 * 5 + 5][:, None, None]
+    matrices = geometric_matrices(sums, model) / sums[OVERLAP][:, None, None]
     eigen = _core.smallest_eigenvalues(np.ascontiguousarray(matrices))
     return -eigen[:, 0] / np.maximum(eigen[:, 1], 1e-300)
 

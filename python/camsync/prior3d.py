@@ -12,13 +12,11 @@ the log image speed with the log 3D speed.
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import uniform_filter1d
 
 from . import _core
-from .prior import (COARSE_STRIDE, HIGH_PASS, MAX_GRID, MIN_SEGMENT, PRODUCTS, REFINED_PEAKS, SPEED_PAIRS, Grid,
-                    ShiftScores, cross_sums, grid, normaliser, segments, smoothed, speed_signals, speed_z, summed)
+from .prior import (MAX_GRID, MIN_SEGMENT, PRODUCTS, SPEED_PAIRS, Grid, ShiftScores, cross_sums, grid, high_passed,
+                    normaliser, scored, segments, signals, smoothed)
 from .trajectory3d import Trajectory3D
-from .tracks import Tracks
 
 # Products X_c X_d of homogeneous 3D points, c <= d.
 PRODUCTS_3D = tuple((c, d) for c in range(4) for d in range(c, 4))
@@ -27,13 +25,6 @@ PAIRS_3D = [(p, q) for q in range(len(PRODUCTS_3D)) for p in range(6)] + [(6 + a
 OVERLAP = 6 * PRODUCTS_3D.index((3, 3)) + PRODUCTS.index((2, 2))  # the sums of 1 * 1: samples in the overlap
 NOISE = 1e-3  # relative size of a negative eigenvalue taken for rounding
 MIN_SPEED_SHARE = 0.02  # of the median 3D speed, added before the logarithm
-
-
-def normaliser_3d(points: np.ndarray):
-    """Centroid to 0, mean distance sqrt(3)."""
-    centre = points.mean(axis=0)
-    scale = np.sqrt(3.0) / max(float(np.mean(np.linalg.norm(points - centre, axis=1))), 1e-12)
-    return lambda X: (X - centre) * scale
 
 
 def trajectory_grid(trajectory: Trajectory3D, run: tuple[float, float], unit: float, normalise,
@@ -48,15 +39,7 @@ def trajectory_grid(trajectory: Trajectory3D, run: tuple[float, float], unit: fl
     points = np.column_stack([normalise(X), np.ones(len(at))]) * valid[:, None]
     speed_valid = valid.copy()
     speed = np.log(np.linalg.norm(trajectory.velocity(at), axis=1) + min_speed) * speed_valid
-    average = uniform_filter1d(speed, HIGH_PASS, mode="constant")
-    weight = uniform_filter1d(speed_valid, HIGH_PASS, mode="constant")
-    speed = (speed - average / np.maximum(weight, 1e-9)) * speed_valid
-    return Grid(first, points, valid, speed, speed_valid)
-
-
-def _signals(g: Grid, products) -> np.ndarray:
-    p = g.points
-    return np.concatenate([np.stack([p[:, a] * p[:, b] for a, b in products]), speed_signals(g)])
+    return Grid(first, points, valid, high_passed(speed, speed_valid), speed_valid)
 
 
 def camera_matrices(sums: np.ndarray) -> np.ndarray:
@@ -91,8 +74,8 @@ class TrajectoryPrior:
         self.span1 = sum(s[-1, 0] - s[0, 0] for s in self.pieces)
         self.span2 = sum(b - a for a, b in self.runs)
         self.min_overlap = max(min_overlap, min_share * self.span1)
-        self.normalise1 = normaliser(Tracks([track]))
-        self.normalise2 = normaliser_3d(trajectory.points)
+        self.normalise1 = normaliser(track[:, 1:3])
+        self.normalise2 = normaliser(trajectory.points)
         speeds = np.linalg.norm(np.diff(trajectory.points, axis=0), axis=1) / np.diff(trajectory.samples)
         self.min_speed = max(MIN_SPEED_SHARE * float(np.median(speeds)), 1e-300)  # > 0 for a log that never moves
         self._grids1: dict[int, list[Grid]] = {}
@@ -110,24 +93,11 @@ class TrajectoryPrior:
                                                                      self.min_speed))]
         parts = []
         for g1 in self.grids1(step):
-            s1 = _signals(g1, PRODUCTS)
+            s1 = signals(g1)
             for g2 in grids2:
                 parts.append((g2.first - (g1.first + len(g1.valid) - 1),
-                              cross_sums(s1, _signals(g2, PRODUCTS_3D), PAIRS_3D)))
-        kept = [(low + lags, sums[:, lags]) for low, sums in summed(parts)
-                if len(lags := np.flatnonzero(sums[OVERLAP] * step >= self.min_overlap))]
-        if not kept:
-            return None
-        lags, sums = np.concatenate([k for k, _ in kept]), np.concatenate([s for _, s in kept], axis=1)
-        speed = speed_z(sums[6 * len(PRODUCTS_3D):])
-        scores = ShiftScores(rho, lags * step * rho, np.full(len(lags), -np.inf), speed, sums[OVERLAP] * step)
-        coarse = np.arange(0, len(lags), COARSE_STRIDE)
-        scores.geometric[coarse] = _geometric(sums[:, coarse])
-        near = [np.arange(k - COARSE_STRIDE + 1, k + COARSE_STRIDE)
-                for k in scores.peaks(scores.geometric, COARSE_STRIDE * step * rho, REFINED_PEAKS)]
-        fine = np.setdiff1d(np.clip(np.concatenate(near), 0, len(lags) - 1), coarse) if near else np.zeros(0, int)
-        scores.geometric[fine] = _geometric(sums[:, fine])
-        return scores
+                              cross_sums(s1, signals(g2, PRODUCTS_3D), PAIRS_3D)))
+        return scored(parts, OVERLAP, 6 * len(PRODUCTS_3D), step, rho, self.min_overlap, _geometric)
 
 
 def _geometric(sums: np.ndarray) -> np.ndarray:
