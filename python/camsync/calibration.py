@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .camera import Camera
-from .validate import MissingFile
+from .validate import MissingFile, text_lines
 
 MATRIX_KEYS = ("camera_matrix", "cameraMatrix", "K")
 DISTORTION_KEYS = ("distortion_coefficients", "distCoeffs", "dist_coeffs", "D")
@@ -129,12 +129,7 @@ def read_colmap(path, camera_id: int | None = None) -> Camera:
         wrong parameter count, no camera (with that id).
     """
     path = Path(path)
-    try:
-        lines = path.read_text().splitlines()
-    except FileNotFoundError:
-        raise MissingFile(path, "calibration file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ValueError(f"{path}: cannot be read as text: {error}") from None
+    lines = text_lines(path, "calibration file")
     for number, line in enumerate(lines, start=1):
         tokens = line.split("#", 1)[0].split()
         if not tokens:

@@ -100,9 +100,10 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     check_positive_or_none(rate, "rate")
     check_positive_or_none(rho, "rho")
     prepared = prepare_3d(tracks, trajectory, camera, fps, max_gap)
-    principal_point = None if resolution is None else (0.5 * (float(resolution[0]) - 1), 0.5 * (float(resolution[1]) - 1))
-    if principal_point is None and camera is not None and camera.resolution is not None:
-        principal_point = tuple(0.5 * (np.array(camera.resolution, dtype=float) - 1))
+    if resolution is None and camera is not None:
+        resolution = camera.resolution
+    # The picture's centre, pixel centres at integers.
+    principal_point = None if resolution is None else tuple(0.5 * (np.array(resolution, dtype=float)[:2] - 1))
     rhos = candidate_rhos(rho, rate, prepared.fps)
     with phase("shift prior", lambda: f"{len(rhos)} time scale(s), {len(shifts)} candidate shifts"):
         # A short stretch of a smooth path fits almost any camera: a shift must meet a share of

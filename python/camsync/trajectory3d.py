@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .tracks import runs_spline
-from .validate import MissingFile
+from .validate import text_lines
 
 GAP_STEPS = 3.0  # default max_gap: this many median sample steps
 
@@ -123,12 +123,7 @@ def read_trajectory(path, max_gap: float | None = None) -> Trajectory3D:
         non-finite value, samples that do not increase.
     """
     path = Path(path)
-    try:
-        lines = path.read_text().splitlines()
-    except FileNotFoundError:
-        raise MissingFile(path, "trajectory file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ValueError(f"{path}: cannot be read as text: {error}") from None
+    lines = text_lines(path, "trajectory file")
     rows, numbers, columns = [], [], None
     for number, line in enumerate(lines, start=1):
         tokens = [t for t in re.split(r"[\s,;]+", line.split("#", 1)[0].strip()) if t]

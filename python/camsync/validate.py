@@ -4,6 +4,7 @@ argument (never TypeError, never a silent default)."""
 from __future__ import annotations
 
 import numbers
+from pathlib import Path
 
 import numpy as np
 
@@ -51,3 +52,13 @@ class MissingFile(ValueError):
 
     def __init__(self, path, what: str = "file"):
         super().__init__(f"{path}: no such {what}")
+
+
+def text_lines(path, what: str) -> list[str]:
+    """A text file's lines; MissingFile, or ValueError naming the file when it is not text."""
+    try:
+        return Path(path).read_text().splitlines()
+    except FileNotFoundError:
+        raise MissingFile(path, what) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ValueError(f"{path}: cannot be read as text: {error}") from None
