@@ -140,12 +140,12 @@ def _plot_prior(geometric_ax, speed_ax, prior, beta: float) -> None:
     speed_ax.set_title("and the correlation of both cameras' image speed (higher: the motion matches)")
 
 
-def _errors_at(result, shift: float) -> tuple[np.ndarray, np.ndarray]:
-    """Every camera-1 sample's error (px) with camera 2 at rho * i + beta + shift, the model fixed,
-    and which samples camera 2 reaches there."""
-    frames, p1 = result.pair.cam1.frames, result.pair.cam1.points
-    p2, valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, result.mapping(frames) + shift)
-    e = np.full(len(frames), np.inf)
+def _errors_at(result, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every camera-1 sample's error (px) with camera 2 at its frames j (one per sample), the
+    model fixed, and which samples camera 2 reaches there."""
+    p1 = result.pair.cam1.points
+    p2, valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, j)
+    e = np.full(len(p1), np.inf)
     e[valid] = errors(result.matrix, p1[valid], p2[valid], result.options.error)
     return e, valid
 
@@ -158,8 +158,9 @@ def figure_optimum(result, out) -> str | None:
     threshold = result.options.threshold
     shifts = np.arange(-NEAR, NEAR + NEAR_STEP / 2, NEAR_STEP)
     inliers, cost = [], []
+    synced = result.mapping(result.pair.cam1.frames)
     for shift in shifts:
-        e, valid = _errors_at(result, shift)
+        e, valid = _errors_at(result, synced + shift)
         inliers.append(int((e < threshold).sum()))
         cost.append(float((np.minimum(e[valid], threshold) ** 2).sum() / max(valid.sum(), 1)))
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.6))
@@ -208,10 +209,8 @@ def figure_before_after(result, out) -> str | None:
     if result.matrix is None:
         return None
     frames = result.pair.cam1.frames
-    synced, valid = _errors_at(result, 0.0)
-    p2, raw_valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, frames)
-    raw = np.full(len(frames), np.inf)
-    raw[raw_valid] = errors(result.matrix, result.pair.cam1.points[raw_valid], p2[raw_valid], result.options.error)
+    synced, valid = _errors_at(result, result.mapping(frames))
+    raw, raw_valid = _errors_at(result, frames)
     fig, ax = plt.subplots(figsize=(11, 3.4))
     edges = np.linspace(frames.min(), frames.max() + 1e-9, 61)
     for e, ok, label, colour in ((raw, raw_valid, "before: camera 2's frame = camera 1's", "0.5"),
