@@ -359,19 +359,18 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
 
 
 def _pair_cuts(path1, path2, result, folder):
-    """The cuts of two synchronized videos to their common interval (the folder made)."""
+    """The cuts of two synchronized videos to their common interval."""
     from .cut import common_cuts
     from .video import is_video, probe
 
     if not (is_video(path1) and is_video(path2)) or not result.timed or result.matrix is None:
         raise ValueError("--ffmpeg needs two videos synchronized in time")
-    Path(folder).mkdir(parents=True, exist_ok=True)
     return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), (result.rate, result.offset_seconds)],
                        folder)
 
 
 def _network_cuts(net, videos, folder):
-    """The cuts of every placed video of a network to their common interval (the folder made)."""
+    """The cuts of every placed video of a network to their common interval."""
     from .cut import common_cuts
     from .video import probe
 
@@ -379,7 +378,6 @@ def _network_cuts(net, videos, folder):
     placed = [(path, clock) for path, clock in placed if clock is not None]
     if len(placed) < 2:
         raise ValueError("--ffmpeg needs two or more videos placed on the timeline")
-    Path(folder).mkdir(parents=True, exist_ok=True)
     return common_cuts([(path, probe(path)) for path, _ in placed], [clock for _, clock in placed], folder)
 
 

@@ -37,7 +37,8 @@ class Cut:
 
 def common_cuts(videos: list[tuple[Path, VideoInfo]], clocks: list[tuple[float, float]], folder) -> list[Cut]:
     """The cuts of every video (path, its probe) with its clock (rate, offset) against the
-    reference's, written to folder/<name>.synced.mp4; ValueError when the videos share no time."""
+    reference's, written to folder/<name>.synced.mp4 (the folder made); ValueError when the videos
+    share no time."""
     if len(videos) != len(clocks) or len(videos) < 2:
         raise ValueError("cutting to a common interval needs two or more videos, each with its clock")
     # Each video's span on the reference clock.
@@ -47,5 +48,6 @@ def common_cuts(videos: list[tuple[Path, VideoInfo]], clocks: list[tuple[float, 
     if not end > start:
         raise ValueError("the videos share no time: nothing to cut")
     folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
     return [Cut(Path(path), rate * start + offset, rate * (end - start), folder / f"{Path(path).stem}.synced.mp4")
             for (path, _), (rate, offset) in zip(videos, clocks)]
