@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "camsync/robust/ransac.h"
+#include "camsync/robust/refinement.h"
 #include "camsync/util/normalization.h"
 
 namespace camsync {
@@ -137,9 +138,7 @@ void TimedCameraEstimator::inliers(const TimedCamera &model, double squared_thre
 }
 
 void TimedCameraEstimator::refine(const std::vector<int> &inliers, TimedCamera *model) const {
-    std::vector<int> subset;
-    const double step = std::max(1.0, static_cast<double>(inliers.size()) / options_.max_refinement_points);
-    for (double k = 0.0; k < static_cast<double>(inliers.size()); k += step) subset.push_back(inliers[static_cast<size_t>(k)]);
+    const std::vector<int> subset = refinement_subset(inliers, options_.max_refinement_points);
     Points2D x;
     Points3D Y;
     for (const int r : subset) {

@@ -18,15 +18,6 @@ EarlyRejection rejection(const RansacOptions &options, double bail_out, int best
     return {bail_out, best_inliers, static_cast<size_t>(std::max(options.pretest_points, 0)), options.rejection_sigmas};
 }
 
-// At most max_points of the inliers, evenly spaced, so that refinement cost stays bounded.
-std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_points) {
-    if (static_cast<int>(inliers.size()) <= max_points) return inliers;
-    std::vector<int> subset;
-    const double step = static_cast<double>(inliers.size()) / max_points;
-    for (int k = 0; k < max_points; ++k) subset.push_back(inliers[static_cast<size_t>(k * step)]);
-    return subset;
-}
-
 // The squared error of a model over rows at its shifted points: Sampson for F, symmetric transfer
 // for H (infinite for a singular H).
 double squared_error_sum(const Correspondences &data, const std::vector<int> &rows, Geometry geometry,

@@ -281,4 +281,12 @@ RefinementReport refine_timed_model(const Correspondences &data, const std::vect
     return refine(Problem<RankTwoFundamental>(data, rows, time_offsets, options), options.max_iterations, model);
 }
 
+std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_points) {
+    if (static_cast<int>(inliers.size()) <= max_points) return inliers;
+    std::vector<int> subset;
+    const double step = static_cast<double>(inliers.size()) / max_points;
+    for (int k = 0; k < max_points; ++k) subset.push_back(inliers[static_cast<size_t>(k * step)]);
+    return subset;
+}
+
 }  // namespace camsync

@@ -42,6 +42,10 @@ struct RefinementReport {
     std::vector<double> residuals;  // at the end, per row: 1 (F) or 4 (H: forward x, y, backward x, y)
 };
 
+// At most max_points of the inliers, evenly spaced, so that the cost of a local optimisation
+// stays bounded.
+std::vector<int> refinement_subset(const std::vector<int> &inliers, int max_points);
+
 // Refines *model on the given rows of data (all rows when empty); time_offsets holds t per row of
 // data (or is empty: t = 0). model->beta is the shift correction of the linearisation, as the
 // solvers return it. The model is changed only when the robust cost decreases.
