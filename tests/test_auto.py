@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 
 import camsync
-from camsync.refine import residual_correlation
+from camsync.assess import mapping_std_reasons
+from camsync.estimation import Estimation
+from camsync.options import sync_options
+from camsync.prepare import prepare
+from camsync.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
 from camsync.search import scan_distance
 from camsync.synthetic import make_scene
 from camsync.timescale import common_ratios
@@ -108,3 +112,35 @@ def test_unrelated_tracks_are_unreliable():
     a, b = make_scene(1000, seed=1), make_scene(1000, seed=2)
     result = camsync.synchronize(a.cam1, b.cam2, rho=1.0, seed=1)
     assert not result.reliable and np.isfinite(result.beta) and result.reasons
+
+
+def test_the_refinement_has_one_optimum_on_slow_noisy_motion_not_one_per_frame():
+    # Through interpolated noisy samples the cost had a local minimum about every frame: starts a
+    # frame apart ended a frame apart, each with a standard error of 0.02 frames.
+    scene = make_scene(400, model="H", beta=31.0, seed=420, noise=0.5, outlier_ratio=0.0, speed=1.0)
+    options = sync_options(model="H", rho=1.0, seed=0)
+    pair = prepare(scene.cam1, scene.cam2, options)
+    betas = [refine_mapping(pair, scene.matrix, 31.0 + start, 1.0, model="H", threshold=options.threshold,
+                            error=options.error).beta for start in (-1.5, -0.5, 0.5, 1.5)]
+    assert np.ptp(betas) < 0.05, betas
+
+
+def test_a_nominal_rho_weighs_in_by_its_standard_error():
+    covariance = np.array([[4e-6, -4e-4], [-4e-4, 0.05]])  # of (rho, beta): rho's standard error 2e-3
+    short = Refinement(np.eye(3), 10.0, 1.004, covariance, 0.5, 100, True)
+    weighed = with_nominal_rho(short, 1.0, refit=lambda moved: moved)
+    weights = np.array([1 / 4e-6, 1 / (NOMINAL_RHO_STD**2)])  # the refined rho's and the nominal's
+    assert weighed.rho == pytest.approx(weights @ [1.004, 1.0] / weights.sum())
+    assert weighed.rho_std == pytest.approx(np.sqrt(1 / weights.sum()))
+    assert weighed.beta_std < short.beta_std
+    # beta moves along its correlation with rho: -100 frames per unit of rho here
+    assert weighed.beta - 10.0 == pytest.approx(-100 * (weighed.rho - 1.004))
+    long = Refinement(np.eye(3), 10.0, 1.004, covariance * 1e-6, 0.5, 100, True)
+    assert with_nominal_rho(long, 1.0, refit=lambda moved: moved) is long
+
+
+def test_a_mapping_uncertain_by_more_than_a_frame_is_unreliable():
+    estimation = Estimation(np.eye(3), 0.0, 1.0, 1, clock_cov=np.diag([1e-6, 0.04]))
+    assert not mapping_std_reasons(estimation, np.array([0.0, 500.0]))  # 0.2 and 0.54 frames
+    assert mapping_std_reasons(estimation, np.array([0.0, 1000.0]))  # 1.02 frames at frame 1000
+    assert not mapping_std_reasons(Estimation(np.eye(3), 0.0, 1.0, 1), np.array([0.0, 1e6]))  # none known

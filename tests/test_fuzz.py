@@ -155,41 +155,36 @@ def reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed):
 
 @pytest.mark.parametrize("model", ["F", "H"])
 @given(seed=st.integers(0, 10**6), beta=st.floats(-60, 60), noise=st.sampled_from([0.0, 0.5, 1.0]),
-       outliers=st.sampled_from([0.0, 0.05, 0.1, 0.3]), speed=st.sampled_from([0.05, 4.0, 8.0]))
+       outliers=st.sampled_from([0.0, 0.05, 0.1, 0.3]), speed=st.sampled_from([0.05, 1.0, 4.0, 8.0]))
 def test_a_reliable_result_is_within_a_frame_of_the_truth(model, seed, beta, noise, outliers, speed):
     reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed)
 
 
-# Confident-wrong cases the fuzz suite found, each reliable and frames off before the refit
-# contrast (camsync.scoring.refit_inliers): with 30 % outliers in each camera the search's short
-# RANSACs rarely draw a clean sample and miss the true shift, and the wrong shift they keep is one
-# that a model refitted a few frames away explains as well. They now come out unreliable.
+# Confident-wrong cases the fuzz suite found, each reliable and more than a frame off before the
+# fix its comment names; each now comes out right or unreliable.
 FORMERLY_CONFIDENT_WRONG = [
+    # The first three, before the refit contrast (camsync.scoring.refit_inliers): with 30 % outliers
+    # in each camera the search's short RANSACs rarely draw a clean sample and miss the true shift,
+    # and the wrong shift they keep is one that a model refitted a few frames away explains as well.
     # slow motion: a shift 172 frames off fitted most of its overlap
     dict(seed=0, beta=0.0, noise=0.0, outliers=0.3, speed=1.0),
     # noise as large as the threshold: F and beta settled 5 frames off, beta_std 0.3
     dict(seed=1497, beta=15.0, noise=2.0, outliers=0.3, speed=4.0),
     # the true shift was never confirmed; one 179 frames off (34 against a runner-up of 19) passed
     dict(seed=0, beta=25.09375, noise=1.0, outliers=0.3, speed=8.0),
+    # H with slow motion (1 px per frame), noise half a pixel: beta settled 1.4 frames off with
+    # beta_std 0.04. Interpolating camera 2's noisy samples made the refinement's cost ripple with
+    # the fractional shift (a local minimum every frame) and its covariance take the interpolant's
+    # noisy derivative for information; camera 2's samples are smoothed for the refinement now.
+    dict(model="H", seed=420, beta=31.0, noise=0.5, outliers=0.0, speed=1.0),
+    # the same setting: 1.1 frames off with beta_std 0.45 after the smoothing, rho refined 2.6
+    # standard errors off over a 400-frame overlap; the nominal rho now weighs in the refinement
+    dict(model="H", seed=8, beta=-13.842217871555142, noise=0.5, outliers=0.0, speed=1.0),
 ]
 
 
 @pytest.mark.parametrize("case", FORMERLY_CONFIDENT_WRONG)
 def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
-    reliable_is_within_a_frame("F", **case)
+    reliable_is_within_a_frame(**{"model": "F", **case})
 
 
-# Confident-wrong cases the fuzz suite found and camsync does not handle yet; each fails until it is
-# fixed (strict), and then the property above widens to their setting.
-KNOWN_CONFIDENT_WRONG = [
-    # H with slow motion (1 px per frame): beta settles 1.4 frames off with beta_std 0.04; the
-    # homography absorbs part of the shift, and neither the fixed nor the refitted time contrast
-    # (16 frames away) sees a bias of a frame or two
-    dict(model="H", seed=420, beta=31.0, noise=0.5, outliers=0.0, speed=1.0),
-]
-
-
-@pytest.mark.xfail(strict=True, reason="a known confident-wrong answer (see KNOWN_CONFIDENT_WRONG)")
-@pytest.mark.parametrize("case", KNOWN_CONFIDENT_WRONG)
-def test_known_confident_wrong_cases(case):
-    reliable_is_within_a_frame(**case)

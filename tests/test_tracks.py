@@ -5,7 +5,8 @@ import pytest
 
 from camsync import Tracks
 from camsync.io import read_tracks
-from camsync.tracks import Trajectory, correspondences, sampled_correspondences, trajectories
+from camsync.tracks import (Trajectory, correspondences, run_index, sampled_correspondences, smoothed, smoothing_penalty,
+                             smoothing_spline_values, trajectories)
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
@@ -128,3 +129,44 @@ def test_the_cubic_trajectory_is_scipys_spline_in_every_run_and_the_chord_in_sho
         else:
             expected = np.column_stack([np.interp(j, frames[a:b], points[a:b, c]) for c in (0, 1)])
         np.testing.assert_allclose(got, expected, atol=1e-9)
+
+
+def test_the_smoothing_spline_is_scipys_in_every_run_for_any_penalty():
+    from scipy.interpolate import make_smoothing_spline
+
+    rng = np.random.default_rng(4)
+    frames = np.cumsum(rng.choice([1.0, 1.0, 1.5, 2.0, 7.0], 300))
+    points = rng.normal(size=(300, 2)).cumsum(axis=0)
+    run = run_index(frames, 2.0)
+    for penalty in (0.0, 0.01, 3.0, 1e4):
+        got = smoothing_spline_values(frames, points, run, penalty)
+        for r in np.unique(run):
+            rows = run == r
+            if rows.sum() < 3 or penalty == 0.0:  # nothing to smooth, or no penalty: the samples
+                np.testing.assert_allclose(got[rows], points[rows], atol=1e-9)
+            elif rows.sum() >= 5:  # as many as scipy's needs
+                expected = make_smoothing_spline(frames[rows], points[rows], lam=penalty)(frames[rows])
+                np.testing.assert_allclose(got[rows], expected, atol=1e-8)
+
+
+def test_smoothing_takes_the_noise_off_slow_motion_and_leaves_fast_motion_alone():
+    rng = np.random.default_rng(5)
+    frames = np.arange(600.0)
+    slow = np.column_stack([frames, 300 + 0.5 * frames, 200 + 20 * np.sin(frames / 90)])
+    fast = np.column_stack([frames, 500 + 300 * np.cos(frames / 6), 500 + 300 * np.sin(frames / 5)])
+    for truth, gain in ((slow, 0.5), (fast, 1.0)):
+        noisy = truth.copy()
+        noisy[:, 1:3] += rng.normal(0, 0.5, (600, 2))
+        error = np.linalg.norm(smoothed(Tracks(noisy), 2.0).tracks[0][:, 1:3] - truth[:, 1:3], axis=1)
+        raw = np.linalg.norm(noisy[:, 1:3] - truth[:, 1:3], axis=1)
+        assert np.sqrt(np.mean(error**2)) < gain * np.sqrt(np.mean(raw**2)) * 1.05
+
+
+def test_a_hovering_stretch_does_not_choose_the_smoothing_of_the_moving_one():
+    frames = np.arange(1000.0)
+    moving = np.column_stack([frames, 500 + 300 * np.cos(frames / 6), 500 + 300 * np.sin(frames / 5)])
+    moving[:700, 1:3] = moving[700, 1:3]  # still for 700 frames, then fast
+    moving[:, 1:3] += np.random.default_rng(6).normal(0, 0.5, (1000, 2))
+    still, fast = (smoothing_penalty(Tracks(part), 2.0) for part in (moving[:700], moving[700:]))
+    whole = smoothing_penalty(Tracks(moving), 2.0)
+    assert whole <= 10 * fast and 100 * whole <= still

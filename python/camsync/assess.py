@@ -25,6 +25,11 @@ MIN_SIGNIFICANCE = 3.0
 # (standard deviation across their main axis): points on a line, or all in one place, determine
 # neither F nor H, and any shift along such a trajectory can be absorbed by the model.
 MIN_SPREAD_THRESHOLDS = 5.0
+# The standard error of the mapping stays under a frame of camera 2 at both ends of the inliers:
+# where the motion is slow against the noise, or the model absorbs part of a shift, the
+# refinement's optimum is not a frame's worth of evidence. (On the drone recordings the fitting
+# pairs reach 0.9 frames at the ends of their overlaps, where rho's error counts most.)
+MAX_MAPPING_STD = 1.0
 
 
 @dataclass
@@ -141,7 +146,20 @@ def assess(pair, estimation, options, matching=None) -> Assessment:
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None:
         reasons += time_reasons(contrast) or refit_reasons(pair, contrast, beta, rho, options)
+    reasons += mapping_std_reasons(estimation, cam1.frames[mask])
     return result
+
+
+def mapping_std_reasons(estimation, inlier_frames: np.ndarray) -> list[str]:
+    """The mapping's standard error at the first and last inlier frame must stay within
+    MAX_MAPPING_STD (none known: no reason)."""
+    if not len(inlier_frames):
+        return []
+    std = float(np.max(estimation.mapping_std([inlier_frames.min(), inlier_frames.max()])))
+    if std > MAX_MAPPING_STD:
+        return [f"the mapping is uncertain: its standard error reaches {std:.2f} frames over the inliers "
+                f"(at most {MAX_MAPPING_STD:.2f})"]
+    return []
 
 
 def refit_reasons(pair, contrast: TimeContrast, beta: float, rho: float, options) -> list[str]:

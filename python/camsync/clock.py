@@ -16,6 +16,27 @@ from .tracks import Tracks
 from .validate import check_positive_or_none
 
 
+class ClockErrors:
+    """The standard errors of a mapping k = rho * i + beta from clock_cov, the (2, 2) covariance
+    of (rho, beta) (NaN where nothing determined them)."""
+
+    clock_cov: np.ndarray
+
+    @property
+    def rho_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[0, 0]))
+
+    @property
+    def beta_std(self) -> float:
+        return float(np.sqrt(self.clock_cov[1, 1]))
+
+    def mapping_std(self, i):
+        """The standard error of k at frame(s) i."""
+        i = np.asarray(i, dtype=float)
+        c = self.clock_cov
+        return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
+
+
 @dataclass(frozen=True)
 class Clock:
     """clock frame = origin + fps * t, t in seconds on the camera's clock."""

@@ -6,19 +6,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .clock import ClockErrors
+
 
 @dataclass
-class Estimation:
+class Estimation(ClockErrors):
     """Camera 1's frame i is camera 2's frame j = rho * i + beta; matrix F or H (None: no model).
-    beta_std, rho_std: standard errors of the final refinement (NaN without one). reasons: what
+    clock_cov: the (2, 2) covariance of (rho, beta) of the final refinement (NaN without one),
+    beta_std, rho_std and mapping_std(i) its standard errors. reasons: what
     the strategy itself found doubtful (the assess stage adds the common rules)."""
 
     matrix: np.ndarray | None
     beta: float
     rho: float
     n_ransac: int
-    beta_std: float = float("nan")
-    rho_std: float = float("nan")
+    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
     reasons: list[str] = field(default_factory=list)
     # method="auto": the search's support of the best candidate and of the best one elsewhere
     # (the runner-up; 0 when there is none), None for the walk.

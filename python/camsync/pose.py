@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
+from .clock import ClockErrors
 from .trajectory3d import Trajectory3D
 
 PASSES = 4  # LM runs, the inliers chosen anew at each estimate
@@ -41,27 +42,6 @@ class CameraPose:
         y = (X @ self.R.T + self.t) @ self.K.T
         front = y[:, 2] > 0
         return y[:, :2] / np.where(front, y[:, 2], 1.0)[:, None], front
-
-
-class ClockErrors:
-    """The standard errors of a clock k = rho * i + beta from clock_cov, the (2, 2) covariance
-    of (rho, beta)."""
-
-    clock_cov: np.ndarray
-
-    @property
-    def rho_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[0, 0]))
-
-    @property
-    def beta_std(self) -> float:
-        return float(np.sqrt(self.clock_cov[1, 1]))
-
-    def mapping_std(self, i):
-        """The standard error of k at frame(s) i."""
-        i = np.asarray(i, dtype=float)
-        c = self.clock_cov
-        return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
 
 
 @dataclass

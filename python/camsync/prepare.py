@@ -8,7 +8,7 @@ from functools import cached_property
 
 from .camera import Camera
 from .options import SyncOptions
-from .tracks import Tracks, Trajectory, trajectories, without_spikes
+from .tracks import Tracks, Trajectory, smoothed, trajectories, without_spikes
 
 SPIKE_THRESHOLDS = 5.0  # method="auto" drops camera-2 samples this many thresholds off their running median
 
@@ -17,7 +17,8 @@ SPIKE_THRESHOLDS = 5.0  # method="auto" drops camera-2 samples this many thresho
 class PreparedPair:
     """cam1, cam2: the tracks as the estimate saw them (undistorted with camera1/camera2 when
     given; camera 2 without gross spikes for method="auto"). trajectory: camera 2's interpolated
-    trajectory per track (the options' interpolation); spline: the cubic one of the refinement."""
+    trajectory per track (the options' interpolation); spline: the refinement's, a cubic spline
+    through camera 2's smoothed samples (camsync.tracks.smoothed)."""
 
     cam1: Tracks
     cam2: Tracks
@@ -28,7 +29,7 @@ class PreparedPair:
 
     @cached_property
     def spline(self) -> list[Trajectory]:
-        return trajectories(self.cam2, "cubic", self.max_gap)
+        return trajectories(smoothed(self.cam2, self.max_gap), "cubic", self.max_gap)
 
     def __repr__(self) -> str:
         return f"PreparedPair({self.cam1!r}, {self.cam2!r})"

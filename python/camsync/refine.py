@@ -1,13 +1,14 @@
 """Final refinement: (F or H, beta, rho) on the inliers by the core's one refiner.
 
-Camera 2's trajectory is a cubic spline, so beta and rho move continuously (sub-frame). The
+Camera 2's trajectory is a cubic spline through its samples smoothed (camsync.tracks.smoothed),
+so beta and rho move continuously (sub-frame) on a cost without a ripple at every frame. The
 mapping is fitted about camera 1's middle frame m, j = rho (i - m) + b_m, which decorrelates the
 two. Each round linearises the spline at the current mapping (its point u and derivative v at j)
 and hands the rows to the refiner (camsync._core.refine: F on its rank-2 manifold with Sampson
 residuals, H with symmetric transfer residuals, soft-L1 loss, analytic Jacobians), which corrects
 b_m and rho along u + (db + drho (i - m)) v; the rounds end when the correction is negligible.
 Standard errors come from the Gauss-Newton covariance at the optimum, widened for the correlation
-of neighbouring residuals.
+of neighbouring residuals. A nominal rho (from given frame rates) is one more measurement of rho.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
+from .clock import ClockErrors
 from .scoring import inlier_mask
 from .timescale import MAX_RELATIVE_CHANGE
 from .tracks import Tracks, Trajectory, trajectory_points, trajectory_velocities
@@ -26,15 +28,19 @@ ROUND_ITERATIONS = 10  # refiner iterations per round
 CONVERGED_FRAMES = 1e-4  # a round that moves the mapping less than this (frames of camera 2) ends them
 MAX_STRETCH = 64.0  # a round's time step is stretched up to this many times while the cost falls
 GATHER_THRESHOLDS = 3.0
+# A nominal rho (given, or the ratio of given frame rates) is a measurement of the time scale this
+# good, relative: frame rates hold their nominal values to about 0.1 %. Over a short overlap it
+# outweighs what the samples say of rho; over a long one the samples outweigh it.
+NOMINAL_RHO_STD = 1e-3
+MIN_NOMINAL_GAIN = 1e-3  # a nominal rho that would move the refined one less (in share) is left out
 
 
 @dataclass
-class Refinement:
+class Refinement(ClockErrors):
     matrix: np.ndarray
     beta: float
     rho: float
-    beta_std: float  # of beta (the shift at camera-1 frame 0)
-    rho_std: float
+    clock_cov: np.ndarray  # of (rho, beta), beta the shift at camera-1 frame 0
     rms: float  # residual, px
     n_points: int
     converged: bool
@@ -126,22 +132,21 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     c = residual_correlation(r, track[rows])
     sigma2 = float((r**2).sum()) / dof * (1 + c) / (1 - c)
     covariance = report["time_information_inverse"] * sigma2  # of (b_m, rho)
-    var_bm, var_rho, cov = covariance[0, 0], covariance[1, 1], covariance[0, 1]
-    beta_new = at_middle - rho * middle
-    var_beta = var_bm + middle**2 * var_rho - 2 * middle * cov
-    return Refinement(matrix=matrix, beta=float(beta_new), rho=float(rho),
-                      beta_std=float(np.sqrt(max(var_beta, 0.0))), rho_std=float(np.sqrt(max(var_rho, 0.0))),
-                      rms=float(np.sqrt(np.mean(r**2))), n_points=len(rows), converged=converged)
+    # (rho, beta = b_m - middle * rho) from (b_m, rho)
+    to_clock = np.array([[0.0, 1.0], [1.0, -middle]])
+    return Refinement(matrix=matrix, beta=float(at_middle - rho * middle), rho=float(rho),
+                      clock_cov=to_clock @ covariance @ to_clock.T, rms=float(np.sqrt(np.mean(r**2))), n_points=len(rows), converged=converged)
 
 
 def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, threshold: float, error: str,
-                   rounds: int = 4) -> Refinement | None:
+                   rounds: int = 4, nominal_rho: float | None = None) -> Refinement | None:
     """refine on the samples of a PreparedPair within GATHER_THRESHOLDS thresholds, then gather
     them again at the refined mapping and repeat while the inliers grow (a better rho brings back
     the ends of the overlap). Gathering wider than the threshold keeps the samples that a small
     error in beta pushes out, which are the very ones that tell beta; the robust loss tames the
-    rest."""
-    cam1, trajectory = pair.cam1, pair.trajectory
+    rest. The inliers are counted on the refinement's own trajectory (pair.spline). A nominal_rho
+    joins as a measurement of rho (`with_nominal_rho`)."""
+    cam1, trajectory = pair.cam1, pair.spline
 
     def inliers(matrix, beta, rho, scale=1.0):
         return inlier_mask(cam1, trajectory, matrix, beta, rho, scale * threshold, error)
@@ -149,7 +154,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     count = inliers(matrix, beta, rho).sum()
     mask, best = inliers(matrix, beta, rho, GATHER_THRESHOLDS), None
     for _ in range(rounds):
-        r = refine(cam1, pair.spline, matrix, beta, rho, mask, model=model, threshold=threshold)
+        r = refine(cam1, trajectory, matrix, beta, rho, mask, model=model, threshold=threshold)
         if r is None or abs(r.rho / rho - 1) > MAX_RELATIVE_CHANGE:  # clocks do not drift that much
             break
         grown = inliers(r.matrix, r.beta, r.rho).sum()
@@ -159,4 +164,29 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
         if grown <= 1.01 * count:
             break
         count, mask = grown, inliers(matrix, beta, rho, GATHER_THRESHOLDS)
-    return best
+    if best is None or nominal_rho is None:
+        return best
+    return with_nominal_rho(best, nominal_rho, lambda r: refine(
+        cam1, trajectory, best.matrix, r.beta, r.rho, inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
+        model=model, threshold=threshold, fix_rho=True))
+
+
+def with_nominal_rho(r: Refinement, nominal: float, refit) -> Refinement:
+    """The refinement with the nominal rho as a measurement of standard error NOMINAL_RHO_STD *
+    nominal: (rho, beta) and their covariance updated as a Kalman filter does (the refinement's
+    cost is quadratic in them near its optimum), then the model refitted at the updated rho by
+    refit(r) (a refinement with rho fixed, whose beta is the cost's optimum there: the updated beta
+    to first order). r as it is when the nominal changes it too little, or the refit fails."""
+    c = r.clock_cov
+    if not np.all(np.isfinite(c)):
+        return r
+    gain = c[:, 0] / (c[0, 0] + (NOMINAL_RHO_STD * nominal) ** 2)
+    if gain[0] < MIN_NOMINAL_GAIN:
+        return r
+    update = gain * (nominal - r.rho)
+    moved = Refinement(r.matrix, r.beta + update[1], r.rho + update[0], c - np.outer(gain, c[0]), r.rms,
+                       r.n_points, r.converged)
+    fixed = refit(moved)
+    if fixed is None:
+        return r
+    return Refinement(fixed.matrix, fixed.beta, moved.rho, moved.clock_cov, fixed.rms, fixed.n_points, fixed.converged)

@@ -10,7 +10,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .assess import Assessment
-from .clock import Clock
+from .clock import Clock, ClockErrors
 from .iterative import TraceStep
 from .matching import Matching
 from .options import SyncOptions
@@ -25,14 +25,15 @@ def finite_or_none(value):
 
 
 @dataclass(repr=False)
-class SyncResult:
+class SyncResult(ClockErrors):
     """Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta.
 
     beta: shift in frames of camera 2; offset_seconds = beta / fps2 when fps2 is known (positive:
     camera 2 started earlier). For timed tracks, frames are clock frames (camsync.clock) and
     clocks holds both cameras' clocks: t2 = rate * t1 + offset_seconds in seconds. matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
-    undistorted pixels when cameras were given. beta_std, rho_std: standard errors of the final
-    refinement (NaN when there was none). reliable is False when the evidence is too weak;
+    undistorted pixels when cameras were given. clock_cov: the covariance of (rho, beta) of the
+    final refinement, beta_std, rho_std and mapping_std(i) its standard errors (NaN when there was
+    none). reliable is False when the evidence is too weak;
     reasons says why and score() gives the numbers behind it. options (with the seed), version
     and pair (the prepared tracks and trajectories) say what it was computed from."""
 
@@ -46,8 +47,7 @@ class SyncResult:
     pair: PreparedPair
     version: str
     clocks: tuple[Clock, Clock] | None = None  # timed tracks: frames are these clocks' frames
-    beta_std: float = float("nan")
-    rho_std: float = float("nan")
+    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))  # of (rho, beta)
     runner_up_contrast: float = float("nan")  # method="auto"
     search: SearchResult | None = None  # method="auto"
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk

@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .clock import Clock
-from .pose import CameraPose, ClockErrors
+from .clock import ClockErrors
+from .pose import CameraPose
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 
 NAN = float("nan")

@@ -205,10 +205,10 @@ class GlobalSearch:
         if estimation.matrix is None:
             return estimation
         r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
-                           threshold=self.options.threshold, error=self.options.error)
+                           threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
         if r is None:
             return estimation
-        return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.beta_std, r.rho_std, estimation.reasons,
+        return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
                           estimation.supports)
 
     def search(self, progress=None) -> SearchResult:

@@ -49,7 +49,8 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
     method : "auto" or "iterative"
         "auto": a global search over every shift with enough overlap (beta0 is ignored), the time
         scale refined from local shifts, then with refine=True Levenberg-Marquardt over (model,
-        beta, rho) on a spline of camera 2's trajectory, giving beta_std and rho_std.
+        beta, rho) on a spline through camera 2's smoothed samples, a given rho weighing in as a
+        measurement good to 0.1 %, giving beta_std and rho_std (and mapping_std(i)).
         "iterative": the paper's Algorithm 1 from beta0 at a fixed rho (default 1), then with
         refine=True one more RANSAC with local optimisation linearised at the estimate.
     beta0, p_min, p_max, k_max, variant : method="iterative" only
@@ -144,7 +145,7 @@ class _Run:
         return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
                           matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
                           options=options, pair=pair, version=__version__, clocks=self.clocks,
-                          beta_std=estimation.beta_std, rho_std=estimation.rho_std,
+                          clock_cov=estimation.clock_cov,
                           runner_up_contrast=estimation.runner_up_contrast,
                           search=details if options.method == "auto" else None,
                           trace=details.trace if options.method == "iterative" else [], matching=matching)
