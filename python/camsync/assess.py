@@ -15,6 +15,11 @@ from .tracks import trajectory_points
 MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
 MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
 MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.scoring)
+# The refit contrast shifts by this many deltas: a refitted model absorbs part of a shift, so that
+# at one delta a slowly moving drone (dataset1's pair 1-2) kept 83 % of its inliers; at two, 67 %.
+# (Each right pair of the drone recordings keeps at most 67 % there, the confident-wrong answers
+# the fuzz suite found 109-112 %, or too few inliers to tell.)
+REFIT_DELTAS = 2.0
 MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": support of the best over the best elsewhere
 MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
 MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
@@ -163,12 +168,13 @@ def mapping_std_reasons(estimation, inlier_frames: np.ndarray) -> list[str]:
 
 
 def refit_reasons(pair, contrast: TimeContrast, beta: float, rho: float, options) -> list[str]:
-    """A model refitted delta frames away must explain fewer samples than the estimate does, by
-    MIN_TIME_CONTRAST and beyond the noise: else the shift is not observable."""
-    shifted = max(refit_inliers(pair.cam1, pair.trajectory, options.model, beta + s * contrast.delta, rho,
+    """A model refitted REFIT_DELTAS deltas away must explain fewer samples than the estimate does,
+    by MIN_TIME_CONTRAST and beyond the noise: else the shift is not observable."""
+    shift = REFIT_DELTAS * contrast.delta
+    shifted = max(refit_inliers(pair.cam1, pair.trajectory, options.model, beta + s * shift, rho,
                                 threshold=options.threshold, error=options.error, seed=options.seed)
                   for s in (-1.0, 1.0))
     if contrast.inliers < MIN_TIME_CONTRAST * shifted or not significant(contrast.inliers, shifted):
-        return [f"time is not observable: a {options.model} refitted {contrast.delta:.1f} frames away explains "
+        return [f"time is not observable: a {options.model} refitted {shift:.1f} frames away explains "
                 f"{shifted} samples against {contrast.inliers} at beta"]
     return []
