@@ -12,7 +12,8 @@ from camsync.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual
 from camsync.search import scan_distance
 from camsync.synthetic import make_scene
 from camsync.timescale import common_ratios
-from camsync.tracks import trajectories
+from camsync.synthetic.area import make_area_network
+from camsync.tracks import correspondences, trajectories
 
 
 def test_auto_is_the_default_and_reaches_any_offset():
@@ -144,3 +145,14 @@ def test_a_mapping_uncertain_by_more_than_a_frame_is_unreliable():
     assert not mapping_std_reasons(estimation, np.array([0.0, 500.0]))  # 0.2 and 0.54 frames
     assert mapping_std_reasons(estimation, np.array([0.0, 1000.0]))  # 1.02 frames at frame 1000
     assert not mapping_std_reasons(Estimation(np.eye(3), 0.0, 1.0, 1), np.array([0.0, 1e6]))  # none known
+
+
+def test_a_chance_fit_of_cameras_that_never_saw_the_object_at_once_is_unreliable():
+    # Two cameras of an area network whose views of the object never overlap in time: a shift 426
+    # frames off lets an F fit 83 % of a 278-sample overlap, with clear contrasts, but the
+    # refinement of that chance fit loses its inliers.
+    scene = make_area_network(100, seed=1)
+    rho, beta = scene.mapping(0, 52)
+    assert len(correspondences(scene.cams[0], trajectories(scene.cams[52]), beta, rho, 1.0)) == 0
+    result = camsync.synchronize(scene.cams[0], scene.cams[52], fps1=scene.fps[0], fps2=scene.fps[52], seed=51)
+    assert not result.reliable and "the refinement lost the inliers of the estimate" in result.reasons

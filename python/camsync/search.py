@@ -206,8 +206,10 @@ class GlobalSearch:
             return estimation
         r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
                            threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
-        if r is None:
-            return estimation
+        if r is None:  # a chance fit of a short overlap rarely survives its own refinement
+            return Estimation(estimation.matrix, estimation.beta, estimation.rho, estimation.n_ransac,
+                              reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"],
+                              supports=estimation.supports)
         return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
                           estimation.supports)
 
