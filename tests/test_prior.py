@@ -120,12 +120,15 @@ def test_far_frame_numbers_cost_nothing_and_change_nothing(where):
         far = camsync.synchronize(np.vstack([a, [[1e9, 10.0, 10.0]]]), np.vstack([b, [[1e12, 5.0, 5.0]]]),
                                   rho=1.0, seed=1)
         assert far.beta == pytest.approx(plain.beta, abs=1e-6)
+        assert far.reliable and far.search.from_prior
+        assert far.n_ransac < 50  # the prior path, as for the plain pair
     else:  # the second half of camera 1 a billion frames later: it maps there, or the first half does
         moved = a.copy()
         moved[1500:, 0] += 1e9
         far = camsync.synchronize(moved, b, rho=1.0, seed=1)
         i = moved[1500, 0] if far.beta < -1e8 else a[0, 0]
         true_j = (i - 1e9 if far.beta < -1e8 else i) + beta
-        assert far.mapping(i) == pytest.approx(true_j, abs=0.05)
-    assert far.reliable and far.search.from_prior
-    assert far.n_ransac < 50  # the prior path, as for the plain pair
+        assert far.reliable and far.mapping(i) == pytest.approx(true_j, abs=0.05)
+        # The halves are rival answers (1.5 times the other's support), too close for the prior's
+        # path alone: the full search runs, on the shifts where the halves overlap camera 2 only.
+        assert len(far.search.scan) < 2 * 2 * len(b) / far.search.d

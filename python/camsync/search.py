@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, runner_up_reasons, time_reasons
-from .estimation import Estimation
+from .estimation import Estimation, runner_up_contrast
 from .models import errors
 from .options import SyncOptions
 from .phases import phase
@@ -66,6 +66,11 @@ PRIOR_CENTRAL = 0
 # a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by the geometric score, 6th by speed).
 SCREEN_STEP = 8
 SCREEN_RHOS = 3
+# The prior's answer stands only when it beats its runner-up this many times: that runner-up is the
+# best of a few peaks, not of every shift. (A short overlap in an area network had 145 against 85
+# among the peaks, and 144 against 143 over every shift; the drone pairs the prior settles beat
+# theirs at least 3.1 times.)
+PRIOR_RUNNER_UP_CONTRAST = 2.0
 
 
 @dataclass(frozen=True)
@@ -126,9 +131,11 @@ class SearchResult:
     @property
     def clear(self) -> bool:
         """Whether the best passes the reliability rules the search can judge (camsync.assess): it
-        beats the runner-up, most of its overlap are inliers, and time matters."""
+        beats the runner-up (PRIOR_RUNNER_UP_CONTRAST times), most of its overlap are inliers, and
+        time matters."""
         contrast = None if self.best is None else self.best.contrast
-        return (contrast is not None and not runner_up_reasons(*self.supports) and not time_reasons(contrast)
+        return (contrast is not None and not runner_up_reasons(*self.supports)
+                and runner_up_contrast(*self.supports) >= PRIOR_RUNNER_UP_CONTRAST and not time_reasons(contrast)
                 and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
 
 
