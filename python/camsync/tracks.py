@@ -22,7 +22,7 @@ INTERPOLATIONS = ("linear", "cubic")
 VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points this far on either side
 # The smoothing of camera 2's samples (`smoothed`): the penalties tried, a log grid (units of
 # frames^3), and the stretches of samples on which generalised cross-validation picks one.
-SMOOTHING_PENALTIES = np.logspace(-3, 5, 17)
+SMOOTHING_PENALTIES = np.logspace(-3, 5, 9)
 SMOOTHING_STRETCHES = 4
 SMOOTHING_SAMPLES = 120
 MIN_GCV_SAMPLES = 10
