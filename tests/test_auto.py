@@ -156,3 +156,14 @@ def test_a_chance_fit_of_cameras_that_never_saw_the_object_at_once_is_unreliable
     assert len(correspondences(scene.cams[0], trajectories(scene.cams[52]), beta, rho, 1.0)) == 0
     result = camsync.synchronize(scene.cams[0], scene.cams[52], fps1=scene.fps[0], fps2=scene.fps[52], seed=51)
     assert not result.reliable and "the refinement lost the inliers of the estimate" in result.reasons
+
+
+def test_a_wrong_shift_that_only_beats_the_priors_other_peaks_is_not_settled_by_them():
+    # Two area-network cameras that share 222 samples of slow motion: a shift 88 frames off beat
+    # the runner-up among the prior's peaks 1.7 times (145 against 85), and another shift over
+    # every shift matches it (144 against 143).
+    scene = make_area_network(100, seed=1)
+    rho, beta = scene.mapping(19, 20)
+    result = camsync.synchronize(scene.cams[19], scene.cams[20], fps1=scene.fps[19], fps2=scene.fps[20], seed=99)
+    assert not result.search.from_prior
+    assert result.reliable is False or abs(result.beta - beta) < 1.0, result

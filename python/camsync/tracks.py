@@ -274,15 +274,22 @@ def stretch(run: np.ndarray, centre: int) -> np.ndarray:
 
 def cross_validated_penalty(samples: np.ndarray) -> float:
     """The penalty among SMOOTHING_PENALTIES whose smoothing spline of one run's rows [frame, x, y]
-    has the least generalised cross-validation score n RSS / (n - trace of the hat matrix)^2."""
+    has the least generalised cross-validation score n RSS / (n - trace of the hat matrix)^2. The
+    hat matrix is (I + penalty K)^-1 with K = Q R^-1 Q^T (Reinsch's matrices, as in
+    `smoothing_spline_values`): one eigendecomposition of K gives every penalty's score."""
     x, y, n = samples[:, 0], samples[:, 1:3], len(samples)
-    one_run = np.zeros(n, int)
-
-    def score(penalty):
-        hat = smoothing_spline_values(x, np.eye(n), one_run, penalty)
-        return n * float(((y - hat @ y) ** 2).sum()) / (n - np.trace(hat)) ** 2
-
-    return float(min(SMOOTHING_PENALTIES, key=score))
+    h = np.diff(x)
+    c = np.arange(n - 2)
+    q = np.zeros((n, n - 2))
+    q[c, c], q[c + 1, c], q[c + 2, c] = 1.0 / h[:-1], -1.0 / h[:-1] - 1.0 / h[1:], 1.0 / h[1:]
+    r = np.diag((h[:-1] + h[1:]) / 3) + np.diag(h[1:-1] / 6, 1) + np.diag(h[1:-1] / 6, -1)
+    mu, u = np.linalg.eigh(q @ np.linalg.solve(r, q.T))
+    mu = np.clip(mu, 0.0, None)
+    power = ((u.T @ y) ** 2).sum(axis=1)  # of the samples along each eigenvector
+    kept = 1.0 / (1.0 + SMOOTHING_PENALTIES[:, None] * mu)  # the hat matrix's eigenvalues per penalty
+    rss = ((1.0 - kept) ** 2 * power).sum(axis=1)
+    score = n * rss / (n - kept.sum(axis=1)) ** 2
+    return float(SMOOTHING_PENALTIES[int(np.argmin(score))])
 
 
 def smoothed(tracks: Tracks, max_gap: float) -> Tracks:
