@@ -304,8 +304,9 @@ def smoothed(tracks: Tracks, max_gap: float) -> Tracks:
         return tracks
     out = []
     for track in tracks:
-        run = run_index(track[:, 0], max_gap)
-        out.append(np.column_stack([track[:, 0], smoothing_spline_values(track[:, 0], track[:, 1:3], run, penalty)]))
+        values = smoothing_spline_values(track[:, 0], track[:, 1:3], run_index(track[:, 0], max_gap), penalty)
+        # frames a hair apart make the system singular: such a track keeps its samples
+        out.append(np.column_stack([track[:, 0], values]) if np.isfinite(values).all() else track)
     return Tracks(out, tracks.name, tracks.times, tracks.fps)
 
 
