@@ -13,6 +13,7 @@ from camsync.search import scan_distance
 from camsync.synthetic import make_scene
 from camsync.timescale import common_ratios
 from camsync.synthetic.area import make_area_network
+from test_sync import line_scene
 from camsync.tracks import correspondences, trajectories
 
 
@@ -167,3 +168,27 @@ def test_a_wrong_shift_that_only_beats_the_priors_other_peaks_is_not_settled_by_
     result = camsync.synchronize(scene.cams[19], scene.cams[20], fps1=scene.fps[19], fps2=scene.fps[20], seed=99)
     assert not result.search.from_prior
     assert result.reliable is False or abs(result.beta - beta) < 1.0, result
+
+
+def test_the_full_search_decides_where_the_priors_answer_fails_the_rules(monkeypatch):
+    # A shift along a straight line at constant speed looks clear to the search (the prior's path)
+    # and fails the rules at the estimate; then the full search runs, as it does for a video pair
+    # of the drone recordings whose prior's peaks all missed the right shift.
+    from camsync.search import GlobalSearch
+
+    searches = []
+    search = GlobalSearch.search
+
+    def counted(self, progress=None):
+        result = search(self, progress)
+        searches.append((self.options.search.prior, result.from_prior))
+        return result
+
+    monkeypatch.setattr(GlobalSearch, "search", counted)
+    cam1, cam2 = line_scene(300, -20.0, 4, "H")
+    assert not camsync.synchronize(cam1, cam2, model="H", rho=1.0, seed=4).reliable
+    assert searches == [(True, True), (False, False)]
+    searches.clear()
+    scene = make_scene(600, beta=4.0, seed=5)
+    assert camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=0).reliable
+    assert searches == [(True, True)]

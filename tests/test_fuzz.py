@@ -188,3 +188,21 @@ def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
     reliable_is_within_a_frame(**{"model": "F", **case})
 
 
+
+
+# Confident-wrong cases the fuzz suite found and camsync does not handle yet; each fails until it is
+# fixed (strict).
+KNOWN_CONFIDENT_WRONG = [
+    # H, slow motion (1 px per frame), 1 px noise, 10 % outliers (the long profile found it): rho
+    # comes out 0.990 +- 0.0009 from the samples (0.994 with the nominal's weight), 11 standard
+    # errors from the truth, and the mapping is 1.4 frames off at the start of the overlap with a
+    # standard error of 0.17. On a gently curving path a homography absorbs most of a change of
+    # time scale, and the covariance does not see how little the samples say of rho.
+    dict(model="H", seed=315, beta=8.0, noise=1.0, outliers=0.1, speed=1.0),
+]
+
+
+@pytest.mark.xfail(strict=True, reason="a known confident-wrong answer (see KNOWN_CONFIDENT_WRONG)")
+@pytest.mark.parametrize("case", KNOWN_CONFIDENT_WRONG)
+def test_known_confident_wrong_cases(case):
+    reliable_is_within_a_frame(**case)

@@ -9,6 +9,8 @@ reliability rule: camsync.assess) -> SyncResult (camsync.result).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .assess import assess
 from .camera import Camera
 from .clock import on_clock, pair_clocks
@@ -133,6 +135,25 @@ class _Run:
         options = self.options
         with phase("prepare", lambda: f"{pair.cam1.n_samples} and {pair.cam2.n_samples} samples"):
             pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
+        estimation, details, assessment = self._stages(pair, options, matching)
+        if not assessment.reliable and getattr(details, "from_prior", False):
+            # The prior's few peaks can miss the right shift and still look clear to the search;
+            # the rules at the estimate see it first. Then the full search decides.
+            spent, prior = estimation.n_ransac, details.prior
+            full = replace(options, search=replace(options.search, prior=False))
+            estimation, details, assessment = self._stages(pair, full, matching)
+            estimation.n_ransac += spent
+            details.prior = prior  # for the report
+        return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
+                          matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
+                          options=options, pair=pair, version=__version__, clocks=self.clocks,
+                          clock_cov=estimation.clock_cov,
+                          runner_up_contrast=estimation.runner_up_contrast,
+                          search=details if options.method == "auto" else None,
+                          trace=details.trace if options.method == "iterative" else [], matching=matching)
+
+    def _stages(self, pair, options, matching):
+        """estimate, refine and assess: (Estimation, the strategy's details, Assessment)."""
         strategy = STRATEGIES[options.method](pair, options)
         with phase("search" if options.method == "auto" else "walk",
                    lambda: f"beta {estimation.beta:+.3f}, rho {estimation.rho:.6f}, {estimation.n_ransac} RANSACs"):
@@ -142,10 +163,4 @@ class _Run:
                 estimation = strategy.refine(estimation)
         with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
             assessment = assess(pair, estimation, options, matching)
-        return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
-                          matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
-                          options=options, pair=pair, version=__version__, clocks=self.clocks,
-                          clock_cov=estimation.clock_cov,
-                          runner_up_contrast=estimation.runner_up_contrast,
-                          search=details if options.method == "auto" else None,
-                          trace=details.trace if options.method == "iterative" else [], matching=matching)
+        return estimation, details, assessment
