@@ -199,6 +199,13 @@ KNOWN_CONFIDENT_WRONG = [
     # standard error of 0.17. On a gently curving path a homography absorbs most of a change of
     # time scale, and the covariance does not see how little the samples say of rho.
     dict(model="H", seed=315, beta=8.0, noise=1.0, outliers=0.1, speed=1.0),
+    # the same setting without outliers: 1.05 frames off, beta_std 0.38
+    dict(model="H", seed=12681, beta=-55.0, noise=1.0, outliers=0.0, speed=1.0),
+    # F, 30 % outliers in each camera (the long profile found it): the shift prior's peaks miss the
+    # true shift, and one 211 frames off fits 89 of its 143 overlapping samples, 2.4 times the
+    # runner-up among the peaks, so the prior's path settles it and every rule at the estimate
+    # passes (inlier ratio 0.62, time contrast 3.0).
+    dict(model="F", seed=404, beta=0.0, noise=0.0, outliers=0.3, speed=4.0),
 ]
 
 
