@@ -16,6 +16,11 @@ from .tracks import Tracks
 from .validate import check_positive_or_none
 
 
+def unknown_clock_cov() -> np.ndarray:
+    """The covariance of a mapping nothing determined: NaN."""
+    return np.full((2, 2), np.nan)
+
+
 class ClockErrors:
     """The standard errors of a mapping k = rho * i + beta from clock_cov, the (2, 2) covariance
     of (rho, beta) (NaN where nothing determined them)."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .clock import ClockErrors
+from .clock import ClockErrors, unknown_clock_cov
 
 
 @dataclass
@@ -20,7 +20,7 @@ class Estimation(ClockErrors):
     beta: float
     rho: float
     n_ransac: int
-    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
+    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)
     reasons: list[str] = field(default_factory=list)
     # method="auto": the search's support of the best candidate and of the best one elsewhere
     # (the runner-up; 0 when there is none), None for the walk.

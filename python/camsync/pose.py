@@ -16,7 +16,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from .clock import ClockErrors
+from .clock import ClockErrors, unknown_clock_cov
 from .trajectory3d import Trajectory3D
 
 PASSES = 4  # LM runs, the inliers chosen anew at each estimate
@@ -172,7 +172,7 @@ def _bounds(p: np.ndarray, free_focal: bool) -> tuple[np.ndarray, np.ndarray]:
 def _standard_errors(model: _Model, p: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, float]:
     """The covariance of (rho, shift at i0) and the focal length's standard error from the
     Jacobian on all inliers (NaN where singular or too few)."""
-    nan = (np.full((2, 2), np.nan), float("nan"))
+    nan = (unknown_clock_cov(), float("nan"))
     if len(rows) <= len(p):
         return nan
     r = model.residuals(p, rows)

@@ -135,7 +135,8 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     # (rho, beta = b_m - middle * rho) from (b_m, rho)
     to_clock = np.array([[0.0, 1.0], [1.0, -middle]])
     return Refinement(matrix=matrix, beta=float(at_middle - rho * middle), rho=float(rho),
-                      clock_cov=to_clock @ covariance @ to_clock.T, rms=float(np.sqrt(np.mean(r**2))), n_points=len(rows), converged=converged)
+                      clock_cov=to_clock @ covariance @ to_clock.T, rms=float(np.sqrt(np.mean(r**2))),
+                      n_points=len(rows), converged=converged)
 
 
 def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, threshold: float, error: str,

@@ -10,7 +10,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .assess import Assessment
-from .clock import Clock, ClockErrors
+from .clock import Clock, ClockErrors, unknown_clock_cov
 from .iterative import TraceStep
 from .matching import Matching
 from .options import SyncOptions
@@ -47,7 +47,7 @@ class SyncResult(ClockErrors):
     pair: PreparedPair
     version: str
     clocks: tuple[Clock, Clock] | None = None  # timed tracks: frames are these clocks' frames
-    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))  # of (rho, beta)
+    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, beta)
     runner_up_contrast: float = float("nan")  # method="auto"
     search: SearchResult | None = None  # method="auto"
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk

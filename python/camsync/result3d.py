@@ -6,8 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .clock import Clock
-from .clock import ClockErrors
+from .clock import Clock, ClockErrors, unknown_clock_cov
 from .pose import CameraPose
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 
@@ -45,7 +44,7 @@ class Sync3DResult(ClockErrors):
     options: dict
     fps: float | None = None
     clock: Clock | None = None
-    clock_cov: np.ndarray = field(default_factory=lambda: np.full((2, 2), NAN))  # of (rho, beta)
+    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, beta)
     focal_std: float = NAN
     n_samples: int = 0
     n_overlap: int = 0

@@ -18,7 +18,7 @@ exhaustive search; with a clear prior, a few dozen RANSACs whatever the range.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -214,9 +214,7 @@ class GlobalSearch:
         r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
                            threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
         if r is None:  # a chance fit of a short overlap rarely survives its own refinement
-            return Estimation(estimation.matrix, estimation.beta, estimation.rho, estimation.n_ransac,
-                              reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"],
-                              supports=estimation.supports)
+            return replace(estimation, reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"])
         return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
                           estimation.supports)
 

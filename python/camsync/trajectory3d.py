@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .tracks import runs_spline
+from .tracks import run_starts, runs_spline
 from .validate import text_lines
 
 GAP_STEPS = 3.0  # default max_gap: this many median sample steps
@@ -69,8 +69,7 @@ class Trajectory3D:
 
     def runs(self, min_samples: int = 2) -> list[tuple[float, float]]:
         """(first, last) sample of each run of at least min_samples samples."""
-        cuts = np.flatnonzero(np.diff(self.samples) > self.max_gap) + 1
-        pieces = np.split(self.samples, cuts)
+        pieces = np.split(self.samples, run_starts(self.samples, self.max_gap))
         return [(float(p[0]), float(p[-1])) for p in pieces if len(p) >= min_samples]
 
     def valid(self, k) -> np.ndarray:
