@@ -180,6 +180,16 @@ FORMERLY_CONFIDENT_WRONG = [
     # the same setting: 1.1 frames off with beta_std 0.45 after the smoothing, rho refined 2.6
     # standard errors off over a 400-frame overlap; the nominal rho now weighs in the refinement
     dict(model="H", seed=8, beta=-13.842217871555142, noise=0.5, outliers=0.0, speed=1.0),
+    # H, 1 px per frame, 1 px noise, 10 % outliers: rho 11 standard errors off and the mapping 1.4
+    # frames off at the start of the overlap. Camera 2's last sample was an outlier, which the
+    # running median (its window repeats an end sample three times) never flagged, and the spline
+    # bent to it; the ends of a track are now checked against the line through their neighbours.
+    dict(model="H", seed=315, beta=8.0, noise=1.0, outliers=0.1, speed=1.0),
+    # F, 30 % outliers in each camera: the shift prior's peaks missed the true shift, and one 211
+    # frames off (89 of its 143 overlapping samples, 2.4 times the runner-up among the peaks)
+    # passed every rule. The running median of 5 samples is itself an outlier for 16 % of the
+    # samples at that rate, which left the prior flat; camera 1's spikes are dropped before it now.
+    dict(seed=404, beta=0.0, noise=0.0, outliers=0.3, speed=4.0),
 ]
 
 
@@ -188,24 +198,16 @@ def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
     reliable_is_within_a_frame(**{"model": "F", **case})
 
 
-
-
 # Confident-wrong cases the fuzz suite found and camsync does not handle yet; each fails until it is
 # fixed (strict).
 KNOWN_CONFIDENT_WRONG = [
-    # H, slow motion (1 px per frame), 1 px noise, 10 % outliers (the long profile found it): rho
-    # comes out 0.990 +- 0.0009 from the samples (0.994 with the nominal's weight), 11 standard
-    # errors from the truth, and the mapping is 1.4 frames off at the start of the overlap with a
-    # standard error of 0.17. On a gently curving path a homography absorbs most of a change of
-    # time scale, and the covariance does not see how little the samples say of rho.
-    dict(model="H", seed=315, beta=8.0, noise=1.0, outliers=0.1, speed=1.0),
-    # the same setting without outliers: 1.05 frames off, beta_std 0.38
+    # H, slow motion (1 px per frame), 1 px noise (the long profile found it): 1.05 frames off with
+    # beta_std 0.38. The path is nearly a conic in both images, and a homography maps a conic onto
+    # itself while sliding points along it (uniform motion on a circle is exactly degenerate): the
+    # model absorbs most of the time signal (the marginal variance of the shift is 34 times its
+    # variance with the model known), and over repeated noise the errors are 2.6 times the
+    # standard error, biased by camera 1's noise.
     dict(model="H", seed=12681, beta=-55.0, noise=1.0, outliers=0.0, speed=1.0),
-    # F, 30 % outliers in each camera (the long profile found it): the shift prior's peaks miss the
-    # true shift, and one 211 frames off fits 89 of its 143 overlapping samples, 2.4 times the
-    # runner-up among the peaks, so the prior's path settles it and every rule at the estimate
-    # passes (inlier ratio 0.62, time contrast 3.0).
-    dict(model="F", seed=404, beta=0.0, noise=0.0, outliers=0.3, speed=4.0),
 ]
 
 

@@ -6,7 +6,7 @@ import pytest
 import camsync
 from camsync import _core
 from camsync.options import sync_options
-from camsync.prepare import prepare
+from camsync.prepare import SPIKE_THRESHOLDS, prepare
 from camsync.prior import PAIRS, Grid, geometric_matrices, lag_sums, segments, shift_scores
 from camsync.search import PRIOR_PEAKS, GlobalSearch
 from camsync.synthetic import make_scene
@@ -70,7 +70,7 @@ def test_segments_cut_at_long_gaps_and_drop_stray_samples():
 def _scores(scene, rho, model="F"):
     options = sync_options(model=model, rho=rho, seed=1)
     pair = prepare(scene.cam1, scene.cam2, options)
-    return shift_scores(pair, rho, model, 0.1 * pair.cam1.n_samples)
+    return shift_scores(pair, rho, model, 0.1 * pair.cam1.n_samples, SPIKE_THRESHOLDS * options.threshold)
 
 
 @pytest.mark.parametrize("model, rho, beta", [("F", 1.0, -1234.5), ("F", 2.0, 800.2), ("H", 0.5, 301.7)])
@@ -79,6 +79,14 @@ def test_the_best_geometric_peak_is_the_true_shift_on_noise_free_data(model, rho
     scores = _scores(scene, rho, model)
     best = scores.beta[scores.peaks(scores.geometric, 8.0, 1)[0]]
     assert abs(best - beta) <= rho  # within one step of the grid of shifts (multiples of rho)
+
+
+def test_the_prior_peaks_at_the_true_shift_with_30_percent_outliers_in_each_camera():
+    # The running median of 5 samples alone is an outlier itself for 16 % of the samples here, and
+    # left the best speed peak 146 frames off; the spikes are dropped first.
+    scene = make_scene(400, beta=0.0, seed=404, noise=0.0, outlier_ratio=0.3, speed=4.0)
+    scores = _scores(scene, 1.0)
+    assert abs(scores.beta[scores.peaks(scores.speed, 8.0, 1)[0]]) <= 2.0
 
 
 @pytest.mark.parametrize("seed", range(5))

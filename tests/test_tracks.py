@@ -6,7 +6,7 @@ import pytest
 from camsync import Tracks
 from camsync.io import read_tracks
 from camsync.tracks import (Trajectory, correspondences, run_index, sampled_correspondences, smoothed, smoothing_penalty,
-                             smoothing_spline_values, trajectories)
+                             smoothing_spline_values, trajectories, without_spikes)
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
@@ -170,3 +170,12 @@ def test_a_hovering_stretch_does_not_choose_the_smoothing_of_the_moving_one():
     still, fast = (smoothing_penalty(Tracks(part), 2.0) for part in (moving[:700], moving[700:]))
     whole = smoothing_penalty(Tracks(moving), 2.0)
     assert whole <= 10 * fast and 100 * whole <= still
+
+
+@pytest.mark.parametrize("spikes, velocity", [([0, 40, 99], (4.0, -3.0)),
+                                              ([], (20.0, -15.0))])  # 25 px per frame: the fast ends stay
+def test_spikes_are_dropped_at_the_ends_of_a_track_too(spikes, velocity):
+    track = linear_track(np.arange(100), velocity=velocity)
+    track[spikes, 1:3] += 300.0
+    kept = without_spikes(Tracks(track), 10.0).tracks[0]
+    np.testing.assert_array_equal(kept[:, 0], np.delete(np.arange(100), spikes))

@@ -29,7 +29,7 @@ from scipy.ndimage import uniform_filter1d
 
 from . import _core
 from .prepare import PreparedPair
-from .tracks import running_median
+from .tracks import running_median, without_spikes
 
 SEGMENT_GAP = 64.0  # frames: a shorter gap never starts a segment
 MIN_SEGMENT = 30  # samples of a segment the prior keeps
@@ -216,15 +216,21 @@ def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
 
 class ShiftPrior:
     """The prior of one prepared pair: its segments smoothed and camera 1's grids built once, the
-    scores at any rho (camera 2's grid is the one part that depends on rho)."""
+    scores at any rho (camera 2's grid is the one part that depends on rho).
 
-    def __init__(self, pair: PreparedPair, model: str, min_overlap: float):
+    Camera 1's samples farther than max_deviation px from their running median are dropped first,
+    as the pair's camera 2 already is (camsync.prepare): with 30 % gross outliers, 3 of 5 samples
+    are outliers often enough (16 %) that the running median alone leaves both scores flat and
+    their peaks anywhere."""
+
+    def __init__(self, pair: PreparedPair, model: str, min_overlap: float, max_deviation: float):
         self.model, self.min_overlap = model, min_overlap
+        cam1, cam2 = without_spikes(pair.cam1, max_deviation), pair.cam2
         self.pieces = [([smoothed(s) for s in segments(t1)], [smoothed(s) for s in segments(t2)])
-                       for t1, t2 in zip(pair.cam1, pair.cam2)]
+                       for t1, t2 in zip(cam1, cam2)]
         self.span1 = sum(s[-1, 0] - s[0, 0] for p1, _ in self.pieces for s in p1)
         self.span2 = sum(s[-1, 0] - s[0, 0] for _, p2 in self.pieces for s in p2)
-        self.normalise1, self.normalise2 = normaliser(pair.cam1.points), normaliser(pair.cam2.points)
+        self.normalise1, self.normalise2 = normaliser(cam1.points), normaliser(cam2.points)
         self.max_gap = max(pair.max_gap, MAX_GAP)
         self._grids1: dict[int, list[list[Grid]]] = {}
 
@@ -273,9 +279,10 @@ def scored(parts: list[tuple[int, np.ndarray]], overlap: int, speed: int, step: 
     return scores
 
 
-def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float) -> ShiftScores | None:
+def shift_scores(pair: PreparedPair, rho: float, model: str, min_overlap: float,
+                 max_deviation: float) -> ShiftScores | None:
     """The prior's scores of one pair at one rho (ShiftPrior.scores)."""
-    return ShiftPrior(pair, model, min_overlap).scores(rho)
+    return ShiftPrior(pair, model, min_overlap, max_deviation).scores(rho)
 
 
 def _geometric(sums: np.ndarray, model: str) -> np.ndarray:

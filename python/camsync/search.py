@@ -27,7 +27,7 @@ from .estimation import Estimation, runner_up_contrast
 from .models import errors
 from .options import SyncOptions
 from .phases import phase
-from .prepare import PreparedPair
+from .prepare import SPIKE_THRESHOLDS, PreparedPair
 from .prior import ShiftPrior, ShiftScores, segments
 from .refine import refine_mapping
 from .robust import Estimate, ransac
@@ -244,7 +244,8 @@ class GlobalSearch:
     def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
         """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
         first, and the full one at the SCREEN_RHOS best."""
-        prior = ShiftPrior(self.pair, self.options.model, self.min_overlap)
+        prior = ShiftPrior(self.pair, self.options.model, self.min_overlap,
+                           SPIKE_THRESHOLDS * self.options.threshold)
         if len(rhos) > SCREEN_RHOS:
             screened = [p for rho in rhos if (p := prior.scores(rho, SCREEN_STEP)) is not None]
             rhos = [p.rho for p in sorted(screened, key=lambda p: -p.best[0])[:SCREEN_RHOS]]
