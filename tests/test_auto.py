@@ -76,6 +76,22 @@ def test_standard_errors_match_the_spread_over_noise_draws():
     assert 0.3 * typical < rms < 3 * typical, (rms, typical)
 
 
+def test_homography_standard_errors_match_the_spread_over_noise_draws_on_one_path():
+    # H's forward and backward residuals of a sample measure the same noise: counted as four
+    # independent residuals, they made beta_std 1.5 times too small here.
+    clean = make_scene(400, model="H", beta=10.0, noise=0.0, outlier_ratio=0.0, seed=0)
+    rng = np.random.default_rng(5)
+    errors, stds = [], []
+    for seed in range(40):
+        cam1, cam2 = (np.column_stack([c.frames, c.points + rng.normal(size=c.points.shape)])
+                      for c in (clean.cam1, clean.cam2))
+        result = camsync.synchronize(cam1, cam2, model="H", rho=1.0, seed=seed)
+        errors.append(result.beta - 10.0)
+        stds.append(result.beta_std)
+    rms, typical = np.sqrt(np.mean(np.square(errors))), np.median(stds)
+    assert 0.75 * typical < rms < 1.3 * typical, (rms, typical)
+
+
 def test_residual_correlation_is_the_lag_one_autocorrelation_within_tracks():
     rng = np.random.default_rng(0)
     white = rng.normal(size=20_000)

@@ -201,13 +201,14 @@ def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
 # Confident-wrong cases the fuzz suite found and camsync does not handle yet; each fails until it is
 # fixed (strict).
 KNOWN_CONFIDENT_WRONG = [
-    # H, slow motion (1 px per frame), 1 px noise (the long profile found it): 1.05 frames off with
-    # beta_std 0.38. The path is nearly a conic in both images, and a homography maps a conic onto
-    # itself while sliding points along it (uniform motion on a circle is exactly degenerate): the
-    # model absorbs most of the time signal (the marginal variance of the shift is 34 times its
-    # variance with the model known), and over repeated noise the errors are 2.6 times the
-    # standard error, biased by camera 1's noise.
-    dict(model="H", seed=12681, beta=-55.0, noise=1.0, outliers=0.0, speed=1.0),
+    # H, slow motion (1 px per frame), 1 px noise, 10 % outliers: 1.68 frames off with beta_std
+    # 0.44 (1.47 without the outliers). The path is nearly a conic in both images, and a
+    # homography maps a conic onto itself while sliding points along it (uniform motion on a
+    # circle is exactly degenerate): the model absorbs most of the time signal, and camera 1's
+    # noise, passed through it, biases the shift. (Another path of this kind, seed 12681 at beta
+    # -55, came out 0.97 frames off with beta_std 0.49: over repeated noise its errors averaged
+    # -1.3 frames with a spread of 1.3.)
+    dict(model="H", seed=274530, beta=-24.6, noise=1.0, outliers=0.1, speed=1.0),
 ]
 
 

@@ -8,7 +8,7 @@ and hands the rows to the refiner (camsync._core.refine: F on its rank-2 manifol
 residuals, H with symmetric transfer residuals, soft-L1 loss, analytic Jacobians), which corrects
 b_m and rho along u + (db + drho (i - m)) v; the rounds end when the correction is negligible.
 Standard errors come from the Gauss-Newton covariance at the optimum, widened for the correlation
-of neighbouring residuals. A nominal rho (from given frame rates) is one more measurement of rho.
+of neighbouring residuals and for H's residuals that measure the same noise twice. A nominal rho (from given frame rates) is one more measurement of rho.
 """
 
 from __future__ import annotations
@@ -33,6 +33,10 @@ GATHER_THRESHOLDS = 3.0
 # outweighs what the samples say of rho; over a long one the samples outweigh it.
 NOMINAL_RHO_STD = 1e-3
 MIN_NOMINAL_GAIN = 1e-3  # a nominal rho that would move the refined one less (in share) is left out
+# Residuals per row over the independent noise terms they measure: H's forward and backward
+# transfer residuals of a row both measure the same two (camera 1's and camera 2's noise), so its
+# four residuals carry the information of two; F's one Sampson residual is one.
+RESIDUAL_REDUNDANCY = {"F": 1.0, "H": 2.0}
 
 
 @dataclass
@@ -130,7 +134,7 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     # residuals are correlated, which leaves fewer independent samples than rows. The variance of
     # a mean of AR(1) residuals grows by (1 + c) / (1 - c).
     c = residual_correlation(r, track[rows])
-    sigma2 = float((r**2).sum()) / dof * (1 + c) / (1 - c)
+    sigma2 = float((r**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
     covariance = report["time_information_inverse"] * sigma2  # of (b_m, rho)
     # (rho, beta = b_m - middle * rho) from (b_m, rho)
     to_clock = np.array([[0.0, 1.0], [1.0, -middle]])
