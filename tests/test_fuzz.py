@@ -190,6 +190,11 @@ FORMERLY_CONFIDENT_WRONG = [
     # passed every rule. The running median of 5 samples is itself an outlier for 16 % of the
     # samples at that rate, which left the prior flat; camera 1's spikes are dropped before it now.
     dict(seed=404, beta=0.0, noise=0.0, outliers=0.3, speed=4.0),
+    # F on a looping path that runs mostly along the epipolar lines, noise-free: an alias one loop
+    # (57 frames) off fitted 216 of its 342 samples and beat the right shift, which fits all 400,
+    # on support: 2 frames away the right shift still kept 73 % of its inliers. The search's support
+    # now counts the inliers lost half the candidates' spacing away.
+    dict(seed=564177, beta=0.0, noise=0.0, outliers=0.0, speed=4.0),
 ]
 
 

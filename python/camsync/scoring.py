@@ -75,10 +75,13 @@ def time_step(speed: float, threshold: float, max_delta: float) -> float:
 
 
 def time_contrast(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
-                  error: str, max_delta: float = 16.0, speed: float | None = None) -> TimeContrast:
-    """speed: camera 2's median_speed at (beta, rho) when the caller has it."""
-    speed = median_speed(cam1, trajectory, beta, rho) if speed is None else speed
-    delta = time_step(speed, threshold, max_delta)
+                  error: str, max_delta: float = 16.0, speed: float | None = None,
+                  delta: float | None = None) -> TimeContrast:
+    """speed: camera 2's median_speed at (beta, rho) when the caller has it; delta: the shift to
+    compare with (default: the time_step of that speed)."""
+    if delta is None:
+        speed = median_speed(cam1, trajectory, beta, rho) if speed is None else speed
+        delta = time_step(speed, threshold, max_delta)
     inliers, n = inliers_at(cam1, trajectory, matrix, beta, rho, threshold, error)
     shifted = max(inliers_at(cam1, trajectory, matrix, beta + s * delta, rho, threshold, error)[0]
                   for s in (-1.0, 1.0))

@@ -73,6 +73,14 @@ SCREEN_RHOS = 3
 PRIOR_RUNNER_UP_CONTRAST = 2.0
 
 
+# Round 2's support counts the inliers that a shift of half the candidates' spacing d loses (or of
+# the time contrast's delta, if larger). Samples that move along their epipolar lines stay inliers
+# a few frames away: on a looping path that runs along them the right shift kept 73 % of its
+# inliers 2 frames away and an alias one loop off kept 20 %, so the contrast's own delta ranked the
+# alias first; half of d away, 20 % against 12 %.
+SUPPORT_SHIFT = 0.5
+
+
 @dataclass(frozen=True)
 class RoundBudget:
     """The RANSAC of one round: iterations, correspondences kept, local optimisation."""
@@ -345,7 +353,9 @@ class GlobalSearch:
         def with_contrast(r: Candidate) -> Candidate:
             r.contrast = time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
                                        threshold=o.threshold, error=o.error, max_delta=d)
-            r.support = float(r.contrast.excess)
+            wide = max(r.contrast.delta, SUPPORT_SHIFT * d)
+            r.support = float(time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+                                            threshold=o.threshold, error=o.error, delta=wide).excess)
             return r
 
         # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
@@ -371,7 +381,8 @@ def _time_dependent_share(sample: Correspondences, e: Estimate, threshold: float
     """Share of the rows that are inliers at the estimate but not delta frames away, along the
     linearisation (camsync.scoring's time contrast, cheaply): degenerate stretches fit any shift
     and score 0."""
-    delta = time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0))
+    delta = max(time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0)),
+                SUPPORT_SHIFT * abs(d))
     counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, error) < threshold).sum())
               for s in (0.0, -delta, delta)]
     return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)
