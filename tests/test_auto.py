@@ -157,10 +157,10 @@ def test_a_nominal_rho_weighs_in_by_its_standard_error():
     assert with_nominal_rho(long, 1.0, refit=lambda moved: moved) is long
 
 
-def test_a_mapping_uncertain_by_more_than_a_frame_is_unreliable():
+def test_a_mapping_uncertain_by_more_than_half_a_frame_is_unreliable():
     estimation = Estimation(np.eye(3), 0.0, 1.0, 1, clock_cov=np.diag([1e-6, 0.04]))
-    assert not mapping_std_reasons(estimation, np.array([0.0, 500.0]))  # 0.2 and 0.54 frames
-    assert mapping_std_reasons(estimation, np.array([0.0, 1000.0]))  # 1.02 frames at frame 1000
+    assert not mapping_std_reasons(estimation, np.array([0.0, 400.0]))  # 0.2 and 0.45 frames
+    assert mapping_std_reasons(estimation, np.array([0.0, 500.0]))  # 0.54 frames at frame 500
     assert not mapping_std_reasons(Estimation(np.eye(3), 0.0, 1.0, 1), np.array([0.0, 1e6]))  # none known
 
 

@@ -195,29 +195,19 @@ FORMERLY_CONFIDENT_WRONG = [
     # on support: 2 frames away the right shift still kept 73 % of its inliers. The search's support
     # now counts the inliers lost half the candidates' spacing away.
     dict(seed=564177, beta=0.0, noise=0.0, outliers=0.0, speed=4.0),
+    # H, 1 px per frame, 1 px noise, on paths that are nearly conics in both images (a homography
+    # maps a conic onto itself while sliding points along it, so the model absorbs most of the
+    # time signal): 1.68, 1.33 and 1.05 frames off with beta_std 0.44-0.48. Over repeated noise the
+    # errors spread 1.5 times the standard error: the smoothed trajectory's residuals hide the
+    # slow part of camera 2's noise, the very part that moves beta. The noise is now judged on
+    # camera 2's measured samples, and a mapping whose standard error exceeds half a frame at an
+    # end of the inliers is unreliable (0.60-0.73 here).
+    dict(model="H", seed=274530, beta=-24.6, noise=1.0, outliers=0.1, speed=1.0),
+    dict(model="H", seed=1130, beta=0.0, noise=1.0, outliers=0.05, speed=1.0),
+    dict(model="H", seed=12681, beta=-55.0, noise=1.0, outliers=0.0, speed=1.0),
 ]
 
 
 @pytest.mark.parametrize("case", FORMERLY_CONFIDENT_WRONG)
 def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
     reliable_is_within_a_frame(**{"model": "F", **case})
-
-
-# Confident-wrong cases the fuzz suite found and camsync does not handle yet; each fails until it is
-# fixed (strict).
-KNOWN_CONFIDENT_WRONG = [
-    # H, slow motion (1 px per frame), 1 px noise, 10 % outliers: 1.68 frames off with beta_std
-    # 0.44 (1.47 without the outliers). The path is nearly a conic in both images, and a
-    # homography maps a conic onto itself while sliding points along it (uniform motion on a
-    # circle is exactly degenerate): the model absorbs most of the time signal, and camera 1's
-    # noise, passed through it, biases the shift. (Another path of this kind, seed 12681 at beta
-    # -55, came out 0.97 frames off with beta_std 0.49: over repeated noise its errors averaged
-    # -1.3 frames with a spread of 1.3.)
-    dict(model="H", seed=274530, beta=-24.6, noise=1.0, outliers=0.1, speed=1.0),
-]
-
-
-@pytest.mark.xfail(strict=True, reason="a known confident-wrong answer (see KNOWN_CONFIDENT_WRONG)")
-@pytest.mark.parametrize("case", KNOWN_CONFIDENT_WRONG)
-def test_known_confident_wrong_cases(case):
-    reliable_is_within_a_frame(**case)

@@ -30,11 +30,13 @@ MIN_SIGNIFICANCE = 3.0
 # (standard deviation across their main axis): points on a line, or all in one place, determine
 # neither F nor H, and any shift along such a trajectory can be absorbed by the model.
 MIN_SPREAD_THRESHOLDS = 5.0
-# The standard error of the mapping stays under a frame of camera 2 at both ends of the inliers:
-# where the motion is slow against the noise, or the model absorbs part of a shift, the
-# refinement's optimum is not a frame's worth of evidence. (On the drone recordings the fitting
-# pairs reach 0.9 frames at the ends of their overlaps, where rho's error counts most.)
-MAX_MAPPING_STD = 1.0
+# The standard error of the mapping stays under half a frame of camera 2 at both ends of the
+# inliers, so that an error of a frame is a two-sigma event: where the motion is slow against the
+# noise, or the model absorbs part of a shift, the refinement's optimum is not a frame's worth of
+# evidence. (On the drone recordings 3 of the 27 fitting pairs exceed it at an end of their
+# overlaps, where rho's error counts most: 0.51-0.86 frames, and there they are 1.2-2.0 frames off
+# the ground truth.)
+MAX_MAPPING_STD = 0.5
 
 
 @dataclass

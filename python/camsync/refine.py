@@ -21,7 +21,7 @@ from . import _core
 from .clock import ClockErrors
 from .scoring import inlier_mask
 from .timescale import MAX_RELATIVE_CHANGE
-from .tracks import Tracks, Trajectory, trajectory_points, trajectory_velocities
+from .tracks import Tracks, Trajectory, measured_points, trajectory_points, trajectory_velocities
 
 MAX_ROUNDS = 20  # relinearisations of the spline
 ROUND_ITERATIONS = 10  # refiner iterations per round
@@ -61,12 +61,14 @@ def residual_correlation(residuals: np.ndarray, track: np.ndarray) -> float:
 
 
 def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, inliers, *, model: str,
-           threshold: float, fix_rho: bool = False, robust: bool = True) -> Refinement | None:
+           threshold: float, fix_rho: bool = False, robust: bool = True,
+           measured: Tracks | None = None) -> Refinement | None:
     """Refine on the camera-1 samples where `inliers` (one mask over the concatenated samples);
     None when too few samples stay inside camera 2's trajectory. A cubic spline through a gross
     outlier rings over its neighbours and biases beta toward whole frames: build it from camera 2
     without spikes (camsync.tracks.without_spikes). A linear trajectory with fix_rho=True and
-    robust=False gives the Noguchi-Kato baseline (camsync.baselines)."""
+    robust=False gives the Noguchi-Kato baseline (camsync.baselines). measured: camera 2's samples
+    when the trajectory smooths them (`measured_points`)."""
     keep = np.asarray(inliers, bool)
     x1, frames, track = cam1.points[keep], cam1.frames[keep], cam1.track_ids[keep]
     n_model = 7 if model == "F" else 8
@@ -129,12 +131,24 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
             converged = True
             break
     r = report["residuals"].reshape(len(rows), -1)
-    dof = max(r.size - n_model - (1 if fix_rho else 2), 1)
+    noise, noise_rows = r, rows
+    if measured is not None:
+        # The noise is judged on camera 2's measured samples: the smoothed trajectory keeps only
+        # the noise's slow part, which is the part that moves beta, so its residuals understate
+        # what beta's error is made of (1.5 times over repeated noise on slow motion).
+        y, near = measured_points(measured, trajectory, track, rho * t + at_middle)
+        near = np.flatnonzero(near)
+        if len(near) >= 2 * (n_model + 2):
+            noise_rows = near
+            noise = _core.refine(matrix, 0.0, np.ascontiguousarray(x1[near]), y[near], np.zeros((len(near), 2)),
+                                 np.ascontiguousarray(t[near]), model, max_iterations=0,
+                                 loss_scale=loss_scale)["residuals"].reshape(len(near), -1)
+    dof = max(noise.size - n_model - (1 if fix_rho else 2), 1)
     # Neighbouring samples share camera 2's spline (and any slow drift of the detections): their
     # residuals are correlated, which leaves fewer independent samples than rows. The variance of
     # a mean of AR(1) residuals grows by (1 + c) / (1 - c).
-    c = residual_correlation(r, track[rows])
-    sigma2 = float((r**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
+    c = residual_correlation(noise, track[noise_rows])
+    sigma2 = float((noise**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
     covariance = report["time_information_inverse"] * sigma2  # of (b_m, rho)
     # (rho, beta = b_m - middle * rho) from (b_m, rho)
     to_clock = np.array([[0.0, 1.0], [1.0, -middle]])
@@ -159,7 +173,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     count = inliers(matrix, beta, rho).sum()
     mask, best = inliers(matrix, beta, rho, GATHER_THRESHOLDS), None
     for _ in range(rounds):
-        r = refine(cam1, trajectory, matrix, beta, rho, mask, model=model, threshold=threshold)
+        r = refine(cam1, trajectory, matrix, beta, rho, mask, model=model, threshold=threshold, measured=pair.cam2)
         if r is None or abs(r.rho / rho - 1) > MAX_RELATIVE_CHANGE:  # clocks do not drift that much
             break
         grown = inliers(r.matrix, r.beta, r.rho).sum()
@@ -173,7 +187,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
         return best
     return with_nominal_rho(best, nominal_rho, lambda r: refine(
         cam1, trajectory, best.matrix, r.beta, r.rho, inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
-        model=model, threshold=threshold, fix_rho=True))
+        model=model, threshold=threshold, fix_rho=True, measured=pair.cam2))
 
 
 def with_nominal_rho(r: Refinement, nominal: float, refit) -> Refinement:

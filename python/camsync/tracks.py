@@ -458,6 +458,27 @@ def trajectory_points(trajectory: list[Trajectory], track_ids: np.ndarray, j: np
     return points, valid
 
 
+def measured_points(cam2: Tracks, trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray):
+    """Camera 2's sample nearest to each frame j of track track_ids[k], moved to j along the
+    trajectory's velocity: the point at j with all the noise of one measurement (a smoothing
+    trajectory keeps only part of it). ((m, 2) points, valid: a sample within a frame of j and j
+    on the trajectory)."""
+    points, valid = trajectory_points(trajectory, track_ids, j)
+    velocity = trajectory_velocities(trajectory, track_ids, j)
+    for k, track in enumerate(cam2):
+        rows = np.flatnonzero((track_ids == k) & valid)
+        if len(track) < 2 or not len(rows):
+            valid[track_ids == k] = False
+            continue
+        frames = track[:, 0]
+        after = np.clip(np.searchsorted(frames, j[rows]), 1, len(frames) - 1)
+        near = np.where(j[rows] - frames[after - 1] < frames[after] - j[rows], after - 1, after)
+        offset = j[rows] - frames[near]
+        points[rows] = track[near, 1:3] + velocity[rows] * offset[:, None]
+        valid[rows] = np.abs(offset) <= 1.0
+    return points, valid
+
+
 def trajectory_velocities(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray) -> np.ndarray:
     """Camera 2's velocities ds'/dj at frames j, one per sample of track track_ids[k]: (m, 2)."""
     if len(trajectory) == 1:
