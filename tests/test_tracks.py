@@ -5,8 +5,8 @@ import pytest
 
 from camsync import Tracks
 from camsync.io import read_tracks
-from camsync.tracks import (Trajectory, correspondences, run_index, sampled_correspondences, smoothed, smoothing_penalty,
-                             smoothing_spline_values, trajectories, without_spikes)
+from camsync.tracks import (Trajectory, correspondences, measured_points, run_index, sampled_correspondences, smoothed,
+                             smoothing_penalty, smoothing_spline_values, trajectories, without_spikes)
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
@@ -179,3 +179,17 @@ def test_spikes_are_dropped_at_the_ends_of_a_track_too(spikes, velocity):
     track[spikes, 1:3] += 300.0
     kept = without_spikes(Tracks(track), 10.0).tracks[0]
     np.testing.assert_array_equal(kept[:, 0], np.delete(np.arange(100), spikes))
+
+
+def test_measured_points_move_the_nearest_sample_along_the_trajectory():
+    track = linear_track(np.concatenate([np.arange(50), np.arange(60, 100)]))
+    noisy = track.copy()
+    noisy[:, 1:3] += np.random.default_rng(0).normal(size=(len(track), 2))
+    spline = trajectories(Tracks(track), "cubic", 2.0)
+    j = np.array([10.3, 10.7, 49.0, 49.6, 55.0, 61.2])
+    points, valid = measured_points(Tracks(noisy), spline, np.zeros(len(j), int), j)
+    np.testing.assert_array_equal(valid, [True, True, True, False, False, True])  # 49.6: past the run's end
+    nearest = np.array([10, 11, 49, 61])  # row of the sample nearest each valid j
+    rows = np.array([10, 11, 49, 51])
+    moved = noisy[rows, 1:3] + np.outer(j[valid] - nearest, [3.0, -2.0])
+    np.testing.assert_allclose(points[valid], moved)
