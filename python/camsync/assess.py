@@ -34,8 +34,8 @@ MIN_SPREAD_THRESHOLDS = 5.0
 # inliers, so that an error of a frame is a two-sigma event: where the motion is slow against the
 # noise, or the model absorbs part of a shift, the refinement's optimum is not a frame's worth of
 # evidence. (On the drone recordings 3 of the 27 fitting pairs exceed it at an end of their
-# overlaps, where rho's error counts most: 0.51-0.86 frames, and there they are 1.2-2.0 frames off
-# the ground truth.)
+# overlaps, where rho's error counts most, with 0.51-0.86 frames; against the truth of the RTK
+# logs they are 0.18, 0.32 and 1.18 frames off there.)
 MAX_MAPPING_STD = 0.5
 
 
