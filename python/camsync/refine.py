@@ -7,8 +7,10 @@ two. Each round linearises the spline at the current mapping (its point u and de
 and hands the rows to the refiner (camsync._core.refine: F on its rank-2 manifold with Sampson
 residuals, H with symmetric transfer residuals, soft-L1 loss, analytic Jacobians), which corrects
 b_m and rho along u + (db + drho (i - m)) v; the rounds end when the correction is negligible.
-Standard errors come from the Gauss-Newton covariance at the optimum, widened for the correlation
-of neighbouring residuals and for H's residuals that measure the same noise twice. A nominal rho (from given frame rates) is one more measurement of rho.
+Standard errors come from the Gauss-Newton covariance at the optimum, with the residual noise
+judged on camera 2's measured samples (not the smoothed spline), widened for the correlation of
+neighbouring residuals and for H's residuals that measure the same noise twice. A nominal rho
+(from given frame rates) is one more measurement of rho.
 """
 
 from __future__ import annotations

@@ -73,11 +73,11 @@ SCREEN_RHOS = 3
 PRIOR_RUNNER_UP_CONTRAST = 2.0
 
 
-# Round 2's support counts the inliers that a shift of half the candidates' spacing d loses (or of
-# the time contrast's delta, if larger). Samples that move along their epipolar lines stay inliers
-# a few frames away: on a looping path that runs along them the right shift kept 73 % of its
-# inliers 2 frames away and an alias one loop off kept 20 %, so the contrast's own delta ranked the
-# alias first; half of d away, 20 % against 12 %.
+# Both rounds' support counts the inliers that a shift of half the candidates' spacing d loses (or
+# of the time contrast's delta, if larger). Samples that move along their epipolar lines stay
+# inliers a few frames away: on a looping path that runs along them the right shift kept 73 % of
+# its inliers 2 frames away and an alias one loop off kept 20 %, so the contrast's own delta ranked
+# the alias first; half of d away, 20 % against 12 %.
 SUPPORT_SHIFT = 0.5
 
 
