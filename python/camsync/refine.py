@@ -187,9 +187,11 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
         count, mask = grown, inliers(matrix, beta, rho, GATHER_THRESHOLDS)
     if best is None or nominal_rho is None:
         return best
+    # The refit's own covariance is not kept (with_nominal_rho keeps the updated one), so it needs
+    # no measured samples.
     return with_nominal_rho(best, nominal_rho, lambda r: refine(
         cam1, trajectory, best.matrix, r.beta, r.rho, inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
-        model=model, threshold=threshold, fix_rho=True, measured=pair.cam2))
+        model=model, threshold=threshold, fix_rho=True))
 
 
 def with_nominal_rho(r: Refinement, nominal: float, refit) -> Refinement:
