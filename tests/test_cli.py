@@ -92,7 +92,11 @@ def test_sync_end_to_end_writes_json(tmp_path, scene):
     for key in ("beta", "rho", "offset_seconds", "model", "matrix", "inlier_ratio", "reliable", "n_ransac",
                 "schema_version"):
         assert key in data
-    assert abs(data["beta"] - 7.4) < 0.25 and data["offset_seconds"] == pytest.approx(data["beta"] / 25)
+    assert abs(data["beta"] - 7.4) < 0.25
+    ref = data["reference"]  # the offset is t2 - t1 at camera 1's inlier centre
+    assert ref["frame2"] == pytest.approx(data["rho"] * ref["frame1"] + data["beta"])
+    assert ref["time1"] == pytest.approx(ref["frame1"] / 30) and ref["time2"] == pytest.approx(ref["frame2"] / 25)
+    assert data["offset_seconds"] == pytest.approx(ref["time2"] - ref["time1"])
     assert np.array(data["matrix"]).shape == (3, 3) and data["reliable"] is True
 
 

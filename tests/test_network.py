@@ -101,7 +101,7 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1"])
     assert result.exit_code == 0, result.output
     timeline = json.loads(out.read_text())
-    assert timeline["schema_version"] == 1 and len(timeline["pairs"]) == 3
+    assert timeline["schema_version"] == 2 and len(timeline["pairs"]) == 3
     assert all(pair["seconds"] > 0 for pair in timeline["pairs"])
     betas = [c["beta"] for c in timeline["cameras"]]
     assert np.allclose(betas, scene.beta[:3], atol=0.1)

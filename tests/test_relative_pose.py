@@ -60,7 +60,8 @@ def test_exports_to_opencv_and_colmap(tmp_path, scene):
     assert np.allclose(storage.getNode("K1").mat(), K) and angle(storage.getNode("R").mat(), scene.R) < 0.5
     assert storage.getNode("beta").real() == pytest.approx(8.3, abs=0.1)
     storage.release()
-    cameras = (tmp_path / "colmap" / "cameras.txt").read_text().splitlines()[1:]
+    cameras = [line for line in (tmp_path / "colmap" / "cameras.txt").read_text().splitlines()
+               if not line.startswith("#")]
     assert [c.split()[:4] for c in cameras] == [["1", "PINHOLE", "1000", "1000"], ["2", "PINHOLE", "1000", "1000"]]
     assert float(cameras[0].split()[6]) == pytest.approx(K[0, 2] + 0.5)  # COLMAP's pixel centres at 0.5
     images = [line for line in (tmp_path / "colmap" / "images.txt").read_text().splitlines()

@@ -37,6 +37,11 @@ MIN_SPREAD_THRESHOLDS = 5.0
 # overlaps, where rho's error counts most, with 0.51-0.86 frames; against the truth of the RTK
 # logs they are 0.18, 0.32 and 1.18 frames off there.)
 MAX_MAPPING_STD = 0.5
+# Another shift (camsync.aliases) explains the data nearly as well when a model refitted there
+# explains this share of what the estimate does, each over its own overlap, with at least
+# MIN_CORRESPONDENCES inliers: a closed loop one lap off explains its overlap as well as the
+# estimate (the same share, up to the noise), a repeat that drifts a little per lap slightly less.
+MIN_ALIAS_SHARE = 0.8
 
 
 @dataclass
@@ -49,6 +54,7 @@ class Assessment:
     median_speed: float
     contrast: TimeContrast | None
     reasons: list[str] = field(default_factory=list)
+    aliases: list = field(default_factory=list)  # camsync.aliases.Alias: shifts that explain it nearly as well
 
     @property
     def n_inliers(self) -> int:
@@ -120,9 +126,27 @@ def matching_reasons(matching) -> list[str]:
     return []
 
 
-def assess(pair, estimation, options, matching=None) -> Assessment:
+def ambiguous_aliases(inlier_ratio: float, aliases) -> list:
+    """The aliases that explain their overlaps nearly as well as the estimate explains its own."""
+    return [a for a in aliases
+            if a.inliers >= MIN_CORRESPONDENCES and a.inlier_ratio >= MIN_ALIAS_SHARE * inlier_ratio]
+
+
+def alias_reasons(beta: float, inlier_ratio: float, aliases) -> list[str]:
+    """The answer must be unique: no alias explains the data nearly as well (ambiguous_aliases)."""
+    if not aliases:
+        return []
+    best = max(aliases, key=lambda a: a.inlier_ratio)
+    others = ", ".join(f"{a.shift:+.1f}" for a in aliases)
+    return [f"ambiguous: shifts {beta:+.1f} and {others} explain the data equally ({100 * inlier_ratio:.0f} % "
+            f"and {100 * best.inlier_ratio:.0f} % of their overlaps; periodic motion, period {best.period:.0f} "
+            f"frames of camera 2)"]
+
+
+def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
     """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
-    reasons (estimation.reasons) and the matching's (match="auto")."""
+    reasons (estimation.reasons) and the matching's (match="auto"); aliases: other shifts and what
+    a model refitted there explains (camsync.aliases)."""
     cam1, trajectory = pair.cam1, pair.trajectory
     beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
     speed = median_speed(cam1, trajectory, beta, rho)
@@ -148,6 +172,8 @@ def assess(pair, estimation, options, matching=None) -> Assessment:
         reasons.append(f"too little motion: median {speed:.2f} px/frame")
     if result.inlier_ratio < MIN_INLIER_RATIO:
         reasons.append(f"inlier ratio {result.inlier_ratio:.2f} below {MIN_INLIER_RATIO}")
+    result.aliases = ambiguous_aliases(result.inlier_ratio, aliases)
+    reasons += alias_reasons(beta, result.inlier_ratio, result.aliases)
     for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")

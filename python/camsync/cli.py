@@ -16,6 +16,7 @@ from .camera import Camera
 from .config import read_config
 from .io import read_tracks, write_frame_table, write_tracks
 from .network import synchronize_network
+from .outputs import OutputClash, atomic_write_text, check_folder_outputs, check_outputs
 from .progress import progress_bar
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .selection import MAX_ALL_PAIRS, SELECTIONS
@@ -31,8 +32,7 @@ def _write_json(path, data: dict) -> None:
     if path == "-":
         click.echo(json.dumps(data, indent=2))
         return
-    with open(path, "w") as f:
-        json.dump(data, f, indent=2)
+    atomic_write_text(path, json.dumps(data, indent=2) + "\n")
 
 
 class _Group(click.Group):
@@ -51,7 +51,7 @@ class _Group(click.Group):
             message = str(error) if isinstance(error, ValueError) else (
                 f"{type(error).__name__}: {error} (rerun with --verbose for details)")
             click.echo(f"camsync: error: {message}", err=True)
-            sys.exit(EXIT_USAGE if isinstance(error, MissingFile) else EXIT_ERROR)
+            sys.exit(EXIT_USAGE if isinstance(error, (MissingFile, OutputClash)) else EXIT_ERROR)
 
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
@@ -77,6 +77,16 @@ def main(ctx, verbose):
       camsync convert cam0.txt cam0.csv
     """
     ctx.obj = {"verbose": verbose}
+
+
+def _check_outputs(inputs: dict, files: dict, report_dir=None, colmap_dir=None) -> None:
+    """Before any work: no output file, nor a file a report or export folder gets, is an input."""
+    from .relative_pose import COLMAP_FILES
+    from .report import REPORT_FILES
+
+    check_outputs(inputs, files)
+    check_folder_outputs(inputs, report_dir, REPORT_FILES)
+    check_folder_outputs(inputs, colmap_dir, COLMAP_FILES)
 
 
 def _parse_columns(ctx, param, value):
@@ -113,6 +123,7 @@ def convert(source, target, source_format, target_format, columns, box_point):
       camsync convert cam0.txt cam0.csv
       camsync convert tracks.csv tracks.txt --to twoview
     """
+    check_outputs({"source": source}, {"target": target})
     tracks = read_tracks(source, source_format, columns=columns, box_point=box_point)
     if target_format is None:
         target_format = "csv" if target.lower().endswith(".csv") else "text" if len(tracks) == 1 else "twoview"
@@ -190,6 +201,8 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
       camsync track cam.mov --mask overlay.png --start 10 --end 70
     """
     _start_logging(quiet)
+    output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
+    _check_outputs({"video": video, "mask": mask}, {"--output": output}, report_dir)
     run = _track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask)
     if report_dir:
         from .report import write_tracking_report
@@ -198,7 +211,6 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
         if not quiet:
             click.echo(f"report  {path}")
     tracks = run.require_tracks()
-    output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
     write_tracks(tracks, output, "csv")
     if not quiet:
         info = run.info
@@ -244,13 +256,15 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--export-opencv", "opencv_path", type=click.Path(dir_okay=False),
               help="With both calibrations: write K1, D1, K2, D2, R, T, E, F as an OpenCV FileStorage (.yaml or .xml).")
 @click.option("--export-colmap", "colmap_dir", type=click.Path(file_okay=False),
-              help="With both calibrations: write the two views as a COLMAP text model (cameras.txt, images.txt).")
+              help="With both calibrations: write the two views as a COLMAP text model (cameras.txt, images.txt, "
+                   "points3D.txt); a folder that holds another model is refused without --force.")
+@click.option("--force", is_flag=True, help="--export-colmap: replace the model files of a folder that holds one.")
 @_track_file_options
 @_cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @_verbose_option
 def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, columns, box_point,
+         file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, force, columns, box_point,
          cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
@@ -269,6 +283,13 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
       camsync sync phone.mp4 gopro.mp4 --ffmpeg out/clips | sh   # both cut to their common interval
     """
     _start_logging(quiet)
+    _check_outputs({"camera 1's file": cam1, "camera 2's file": cam2, "--calib1 file": calib1, "--calib2 file": calib2},
+                   {"--json": json_path, "--mapping": mapping_path, "--export-opencv": opencv_path}, report_dir,
+                   colmap_dir)
+    if colmap_dir and not force:
+        from .relative_pose import check_colmap_folder
+
+        check_colmap_folder(colmap_dir)
     start = time.perf_counter()
     camera1 = Camera.from_file(calib1) if calib1 else None
     camera2 = Camera.from_file(calib2) if calib2 else None
@@ -293,7 +314,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
         if opencv_path:
             write_opencv(result, opencv_path)
         if colmap_dir:
-            write_colmap(result, colmap_dir)
+            write_colmap(result, colmap_dir, force=force)
     if report_dir:
         from .report import write_sync_report
 
@@ -344,6 +365,7 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
       camsync sync3d drone.mp4 flight.csv --rate 10 --resolution 1920 1080
     """
     _start_logging(quiet)
+    _check_outputs({"track file": tracks, "log": log, "--calib file": calib}, {"--json": json_path})
     from .sync3d import synchronize_3d
 
     camera = Camera.from_file(calib) if calib else None
@@ -365,7 +387,7 @@ def _pair_cuts(path1, path2, result, folder):
 
     if not (is_video(path1) and is_video(path2)) or not result.timed or result.matrix is None:
         raise ValueError("--ffmpeg needs two videos synchronized in time")
-    return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), (result.rate, result.offset_seconds)],
+    return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), result.clock_line],
                        folder)
 
 
@@ -535,7 +557,9 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     Exit code 3 when some camera could not be placed on the timeline reliably.
     """
     _start_logging(quiet)
-    cfg = read_config(config, lambda path, **part: _track_video(path, quiet, cache_dir, no_cache, **part).require_tracks())
+    _check_outputs({"configuration": config}, {"--json": json_path}, report_dir)
+    cfg = read_config(config, lambda path, **part: _track_video(path, quiet, cache_dir, no_cache, **part).require_tracks(),
+                      check_inputs=lambda inputs: _check_outputs(inputs, {"--json": json_path}, report_dir))
     progress, close = progress_bar(not quiet, "pairs")
     try:
         net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,

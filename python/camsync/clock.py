@@ -23,9 +23,12 @@ def unknown_clock_cov() -> np.ndarray:
 
 class ClockErrors:
     """The standard errors of a mapping k = rho * i + beta from clock_cov, the (2, 2) covariance
-    of (rho, beta) (NaN where nothing determined them)."""
+    of (rho, k(reference_frame)): the slope and the mapping at a frame i0 inside the data, where the
+    two are nearly independent (NaN where nothing determined them). About frame 0 they would be
+    correlated without bound for frame numbers far from 0 (timecode, epoch clocks)."""
 
     clock_cov: np.ndarray
+    reference_frame: float = 0.0
 
     @property
     def rho_std(self) -> float:
@@ -33,13 +36,26 @@ class ClockErrors:
 
     @property
     def beta_std(self) -> float:
+        """The standard error of the intercept beta = k(0), an extrapolation where frame 0 lies
+        far from the data."""
+        return float(self.mapping_std(0.0))
+
+    @property
+    def reference_std(self) -> float:
+        """The standard error of k at the reference frame."""
         return float(np.sqrt(self.clock_cov[1, 1]))
 
     def mapping_std(self, i):
         """The standard error of k at frame(s) i."""
-        i = np.asarray(i, dtype=float)
+        i = np.asarray(i, dtype=float) - self.reference_frame
         c = self.clock_cov
         return np.sqrt(np.maximum(c[0, 0] * i**2 + 2 * c[0, 1] * i + c[1, 1], 0.0))
+
+
+def moved_clock_cov(cov: np.ndarray, frame: float, to_frame: float) -> np.ndarray:
+    """The covariance of (rho, k(to_frame)) from that of (rho, k(frame)): k(to) = k(frame) + rho * (to - frame)."""
+    jacobian = np.array([[1.0, 0.0], [to_frame - frame, 1.0]])
+    return jacobian @ cov @ jacobian.T
 
 
 @dataclass(frozen=True)

@@ -157,6 +157,28 @@ def _where(data, location) -> str:
     return ": ".join(parts)
 
 
+# A configuration's nodes once its YAML aliases are expanded: a few per camera. A file that
+# expands beyond this (nested aliases grow exponentially) is refused before it is built.
+MAX_YAML_NODES = 100_000
+
+
+def _load_yaml(path: Path, text: str):
+    root = yaml.compose(text, Loader=yaml.SafeLoader)
+    if root is not None and _expanded_nodes(root, {}) > MAX_YAML_NODES:
+        raise _error(path, f"its YAML aliases expand to more than {MAX_YAML_NODES} nodes: not a network configuration")
+    return yaml.safe_load(text)
+
+
+def _expanded_nodes(node, sizes: dict) -> int:
+    """The node count of node with every alias expanded (each shared node counted once per use)."""
+    if id(node) not in sizes:
+        sizes[id(node)] = MAX_YAML_NODES + 1  # an alias to itself expands without end
+        children = node.value if isinstance(node.value, list) else []
+        items = [part for child in children for part in (child if isinstance(child, tuple) else (child,))]
+        sizes[id(node)] = min(1 + sum(_expanded_nodes(c, sizes) for c in items), MAX_YAML_NODES + 1)
+    return sizes[id(node)]
+
+
 def _validated(path: Path, data) -> NetworkFile:
     if not isinstance(data, dict):
         raise _error(path, "expected a mapping with a list 'cameras' of at least 2 entries")
@@ -185,10 +207,12 @@ def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
     return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask)
 
 
-def read_config(path, track_video=None) -> NetworkConfig:
+def read_config(path, track_video=None, check_inputs=None) -> NetworkConfig:
     """A network configuration, validated against its schema (ValueError naming the file, the
     camera and the key), with every track file and calibration read and every video tracked by
-    track_video(path, start=, end=, mask=) -> Tracks (default: camsync.video.track, cached)."""
+    track_video(path, start=, end=, mask=) -> Tracks (default: camsync.video.track, cached).
+    check_inputs({label: path}), when given, sees every file the configuration names before any
+    is read (the CLI refuses outputs that would replace one)."""
     path = Path(path)
     if not path.is_file():
         raise MissingFile(path, "configuration file")
@@ -197,7 +221,9 @@ def read_config(path, track_video=None) -> NetworkConfig:
     except UnicodeDecodeError:
         raise _error(path, "not a text file") from None
     try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
+        data = json.loads(text) if path.suffix.lower() == ".json" else _load_yaml(path, text)
+    except RecursionError:
+        raise _error(path, "nested too deeply to be a network configuration") from None
     except json.JSONDecodeError as error:
         raise _error(path, f"not valid JSON: {error.msg}", error.lineno) from None
     except yaml.YAMLError as error:
@@ -205,10 +231,22 @@ def read_config(path, track_video=None) -> NetworkConfig:
         raise _error(path, f"not valid YAML: {getattr(error, 'problem', error)}",
                      None if mark is None else mark.line + 1) from None
     config = _validated(path, data)
+    if check_inputs is not None:
+        check_inputs(_named_files(path, config))
     try:
         return _read_entries(path, config, track_video)
     except MissingFile as error:  # a file the configuration names: bad input, not a usage mistake
         raise ValueError(f"{path}: {error}") from None
+
+
+def _named_files(path: Path, config: NetworkFile) -> dict:
+    """{label: path} of every file the configuration names."""
+    files = {"configuration": path}
+    for k, entry in enumerate(config.cameras):
+        for key in ("detections", "video", "mask", "calibration", "trajectory"):
+            if getattr(entry, key) is not None:
+                files[f"camera {k}'s {key}"] = _resolve(path.parent, getattr(entry, key))
+    return files
 
 
 def _read_entries(path: Path, config: NetworkFile, track_video) -> NetworkConfig:

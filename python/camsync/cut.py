@@ -14,6 +14,7 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
+from .outputs import check_outputs, unique_stems
 from .video import VideoInfo
 
 
@@ -27,7 +28,8 @@ class Cut:
     output: Path
 
     def command(self) -> list[str]:
-        return ["ffmpeg", "-y", "-v", "error", "-seek_timestamp", "1", "-ss", f"{self.start:.6f}", "-i", str(self.path),
+        # -nostdin: in a script of several commands ffmpeg would read the next one as its input.
+        return ["ffmpeg", "-nostdin", "-y", "-v", "error", "-seek_timestamp", "1", "-ss", f"{self.start:.6f}", "-i", str(self.path),
                 "-t", f"{self.duration:.6f}", "-c:v", "libx264", "-crf", "18", "-pix_fmt", "yuv420p", "-c:a", "aac",
                 str(self.output)]
 
@@ -37,7 +39,8 @@ class Cut:
 
 def common_cuts(videos: list[tuple[Path, VideoInfo]], clocks: list[tuple[float, float]], folder) -> list[Cut]:
     """The cuts of every video (path, its probe) with its clock (rate, offset) against the
-    reference's, written to folder/<name>.synced.mp4 (the folder made); ValueError when the videos
+    reference's, written to folder/<name>.synced.mp4 (the folder made; names told apart by their
+    folders where videos share one, camsync.outputs.unique_stems); ValueError when the videos
     share no time."""
     if len(videos) != len(clocks) or len(videos) < 2:
         raise ValueError("cutting to a common interval needs two or more videos, each with its clock")
@@ -49,5 +52,9 @@ def common_cuts(videos: list[tuple[Path, VideoInfo]], clocks: list[tuple[float, 
         raise ValueError("the videos share no time: nothing to cut")
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    return [Cut(Path(path), rate * start + offset, rate * (end - start), folder / f"{Path(path).stem}.synced.mp4")
-            for (path, _), (rate, offset) in zip(videos, clocks)]
+    names = unique_stems([path for path, _ in videos])
+    cuts = [Cut(Path(path), rate * start + offset, rate * (end - start), folder / f"{name}.synced.mp4")
+            for (path, _), (rate, offset), name in zip(videos, clocks, names)]
+    check_outputs({f"video {k + 1}": path for k, (path, _) in enumerate(videos)},
+                  {"the clip": cut.output for cut in cuts})
+    return cuts

@@ -12,8 +12,8 @@ from .clock import ClockErrors, unknown_clock_cov
 @dataclass
 class Estimation(ClockErrors):
     """Camera 1's frame i is camera 2's frame j = rho * i + beta; matrix F or H (None: no model).
-    clock_cov: the (2, 2) covariance of (rho, beta) of the final refinement (NaN without one),
-    beta_std, rho_std and mapping_std(i) its standard errors. reasons: what
+    clock_cov: the (2, 2) covariance of (rho, k(reference_frame)) of the final refinement (NaN
+    without one), beta_std, rho_std and mapping_std(i) its standard errors. reasons: what
     the strategy itself found doubtful (the assess stage adds the common rules)."""
 
     matrix: np.ndarray | None
@@ -25,6 +25,7 @@ class Estimation(ClockErrors):
     # method="auto": the search's support of the best candidate and of the best one elsewhere
     # (the runner-up; 0 when there is none), None for the walk.
     supports: tuple[float, float] | None = None
+    reference_frame: float = 0.0  # camera 1's frame about which clock_cov is given
 
     @property
     def runner_up_contrast(self) -> float:

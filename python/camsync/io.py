@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .outputs import atomic_open
 from .tracks import Tracks
 from .validate import MissingFile
 
@@ -251,36 +252,54 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
         An unknown format, or several tracks for "text".
     """
     path = Path(path)
-    if format == "text":
-        if len(tracks) != 1:
-            raise ValueError(f"the text format holds one track, got {len(tracks)}: use csv or twoview")
-        np.savetxt(path, tracks.tracks[0], fmt=["%.10g", "%.6f", "%.6f"], header="frame x y", comments="")
-    elif format == "csv":
-        with open(path, "w") as f:
-            if tracks.timed:
-                f.write("frame,time,x,y,track\n")
-                for k, (t, seconds) in enumerate(zip(tracks, tracks.times)):
-                    for (frame, x, y), time in zip(t, seconds):
-                        f.write(f"{frame:.10g},{time:.9f},{x:.6f},{y:.6f},{k}\n")
-            else:
-                f.write("frame,x,y,track\n")
-                for k, t in enumerate(tracks):
-                    for frame, x, y in t:
-                        f.write(f"{frame:.10g},{x:.6f},{y:.6f},{k}\n")
-    elif format == "twoview":
-        by_frame = defaultdict(list)
+    if format not in FORMATS:
+        raise ValueError(f"unknown format {format!r} (expected one of {FORMATS})")
+    lines = {"text": _text_lines, "csv": _csv_lines, "twoview": _twoview_lines}[format](tracks)
+    with atomic_open(path) as f:
+        f.writelines(lines)
+
+
+def _text_lines(tracks: Tracks):
+    if len(tracks) != 1:
+        raise ValueError(f"the text format holds one track, got {len(tracks)}: use csv or twoview")
+    yield "frame x y\n"
+    for frame, x, y in tracks.tracks[0]:
+        yield f"{frame:.10g} {x:.6f} {y:.6f}\n"
+
+
+def _csv_lines(tracks: Tracks):
+    if tracks.timed:
+        yield "frame,time,x,y,track\n"
+        for k, (t, seconds) in enumerate(zip(tracks, tracks.times)):
+            for (frame, x, y), time in zip(t, seconds):
+                yield f"{frame:.10g},{time:.9f},{x:.6f},{y:.6f},{k}\n"
+    else:
+        yield "frame,x,y,track\n"
         for k, t in enumerate(tracks):
             for frame, x, y in t:
-                if not float(frame).is_integer() or frame < 0:
-                    raise ValueError("the twoview format needs integer frames >= 0")
-                by_frame[int(frame)].append((k, x, y))
-        last = max(by_frame) if by_frame else -1
-        with open(path, "w") as f:
-            for frame in range(last + 1):
-                points = by_frame.get(frame, [])
-                f.write(" ".join([str(len(points))] + [f"{k} {x:.6f} {y:.6f}" for k, x, y in points]) + "\n")
-    else:
-        raise ValueError(f"unknown format {format!r} (expected one of {FORMATS})")
+                yield f"{frame:.10g},{x:.6f},{y:.6f},{k}\n"
+
+
+# The twoview format spends a line on every frame from 0: frame numbers far beyond the samples
+# (timecode, millisecond timestamps) would make a file of mostly empty lines without bound.
+MAX_EMPTY_LINES_PER_SAMPLE = 100
+MAX_TWOVIEW_SLACK = 1_000_000
+
+
+def _twoview_lines(tracks: Tracks):
+    by_frame = defaultdict(list)
+    for k, t in enumerate(tracks):
+        for frame, x, y in t:
+            if not float(frame).is_integer() or frame < 0:
+                raise ValueError("the twoview format needs integer frames >= 0")
+            by_frame[int(frame)].append((k, x, y))
+    last = max(by_frame) if by_frame else -1
+    if last + 1 > MAX_TWOVIEW_SLACK + MAX_EMPTY_LINES_PER_SAMPLE * tracks.n_samples:
+        raise ValueError(f"the twoview format writes a line for every frame from 0, and the last frame is {last}: "
+                         f"{last + 1} lines for {tracks.n_samples} samples; use csv")
+    return [" ".join([str(len(by_frame.get(frame, [])))] +
+                     [f"{k} {x:.6f} {y:.6f}" for k, x, y in by_frame.get(frame, [])]) + "\n"
+            for frame in range(last + 1)]
 
 
 def write_frame_table(table: np.ndarray, path, names=("frame1", "time1", "frame2", "time2")) -> None:
@@ -295,7 +314,7 @@ def write_frame_table(table: np.ndarray, path, names=("frame1", "time1", "frame2
 
     The file holds the header, then one row per frame; an unknown time is an empty field.
     """
-    with open(path, "w", newline="") as f:
+    with atomic_open(path, newline="") as f:
         writer = csv.writer(f)
         writer.writerow(names)
         for row in table:

@@ -46,10 +46,11 @@ class Refinement(ClockErrors):
     matrix: np.ndarray
     beta: float
     rho: float
-    clock_cov: np.ndarray  # of (rho, beta), beta the shift at camera-1 frame 0
+    clock_cov: np.ndarray  # of (rho, k(reference_frame))
     rms: float  # residual, px
     n_points: int
     converged: bool
+    reference_frame: float = 0.0  # camera 1's middle inlier frame
 
 
 def residual_correlation(residuals: np.ndarray, track: np.ndarray) -> float:
@@ -152,11 +153,10 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
     c = residual_correlation(noise, track[noise_rows])
     sigma2 = float((noise**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
     covariance = report["time_information_inverse"] * sigma2  # of (b_m, rho)
-    # (rho, beta = b_m - middle * rho) from (b_m, rho)
-    to_clock = np.array([[0.0, 1.0], [1.0, -middle]])
+    swap = np.array([[0.0, 1.0], [1.0, 0.0]])  # to (rho, b_m), b_m the mapping at the middle frame
     return Refinement(matrix=matrix, beta=float(at_middle - rho * middle), rho=float(rho),
-                      clock_cov=to_clock @ covariance @ to_clock.T, rms=float(np.sqrt(np.mean(r**2))),
-                      n_points=len(rows), converged=converged)
+                      clock_cov=swap @ covariance @ swap, rms=float(np.sqrt(np.mean(r**2))),
+                      n_points=len(rows), converged=converged, reference_frame=middle)
 
 
 def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, threshold: float, error: str,
@@ -206,10 +206,11 @@ def with_nominal_rho(r: Refinement, nominal: float, refit) -> Refinement:
     gain = c[:, 0] / (c[0, 0] + (NOMINAL_RHO_STD * nominal) ** 2)
     if gain[0] < MIN_NOMINAL_GAIN:
         return r
-    update = gain * (nominal - r.rho)
-    moved = Refinement(r.matrix, r.beta + update[1], r.rho + update[0], c - np.outer(gain, c[0]), r.rms,
-                       r.n_points, r.converged)
+    update = gain * (nominal - r.rho)  # of (rho, k(reference_frame))
+    moved = Refinement(r.matrix, r.beta + update[1] - update[0] * r.reference_frame, r.rho + update[0],
+                       c - np.outer(gain, c[0]), r.rms, r.n_points, r.converged, r.reference_frame)
     fixed = refit(moved)
     if fixed is None:
         return r
-    return Refinement(fixed.matrix, fixed.beta, moved.rho, moved.clock_cov, fixed.rms, fixed.n_points, fixed.converged)
+    return Refinement(fixed.matrix, fixed.beta, moved.rho, moved.clock_cov, fixed.rms, fixed.n_points, fixed.converged,
+                      moved.reference_frame)

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .camera import Camera
+from .outputs import atomic_path, atomic_write_text
 from .tracks import trajectory_points
 
 
@@ -85,6 +86,11 @@ def write_opencv(result, path) -> None:
         Without model F, both calibrations and a model with inliers.
     """
     camera1, camera2, pose = _required(result)
+    with atomic_path(path) as partial:
+        _write_storage(partial, result, camera1, camera2, pose)
+
+
+def _write_storage(path, result, camera1: Camera, camera2: Camera, pose) -> None:
     storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
     try:
         for name, value in (("K1", camera1.K), ("D1", _distortion(camera1)), ("K2", camera2.K),
@@ -100,9 +106,17 @@ def write_opencv(result, path) -> None:
         storage.release()
 
 
-def write_colmap(result, folder) -> list[Path]:
+COLMAP_MARK = "# camsync two-view model"  # the first line of every file the COLMAP export writes
+COLMAP_FILES = ("cameras.txt", "images.txt", "points3D.txt")
+COLMAP_MODEL_FILES = COLMAP_FILES + ("cameras.bin", "images.bin", "points3D.bin")
+
+
+def write_colmap(result, folder, force: bool = False) -> list[Path]:
     """COLMAP's text model of the two views (cameras.txt, images.txt, an empty points3D.txt):
     image 1 at the origin, image 2 at (R, t) with a unit baseline, to seed a reconstruction.
+
+    A folder that holds another COLMAP model (a model file that this export did not write) is
+    refused unless force=True: its points3D.txt would be replaced by an empty one.
 
     Returns
     -------
@@ -116,20 +130,39 @@ def write_colmap(result, folder) -> list[Path]:
     """
     camera1, camera2, pose = _required(result)
     folder = Path(folder)
+    if not force:
+        check_colmap_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    cameras = ["# CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]"]
+    cameras = [COLMAP_MARK, "# CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]"]
     for k, camera in enumerate((camera1, camera2), start=1):
         cameras.append(f"{k} {_colmap_camera(camera)}")
-    images = ["# IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME", "# POINTS2D[] as (X, Y, POINT3D_ID)"]
+    images = [COLMAP_MARK, "# IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME", "# POINTS2D[] as (X, Y, POINT3D_ID)"]
     names = (Path(result.pair.cam1.name).stem or "camera1", Path(result.pair.cam2.name).stem or "camera2")
     for k, (R, t) in enumerate(((np.eye(3), np.zeros(3)), (pose.R, pose.t)), start=1):
         x, y, z, w = Rotation.from_matrix(R).as_quat()
         values = " ".join(f"{v:.12g}" for v in (w, x, y, z, *t))
         images += [f"{k} {values} {k} {names[k - 1]}", ""]
-    paths = [folder / "cameras.txt", folder / "images.txt", folder / "points3D.txt"]
-    for path, lines in zip(paths, (cameras, images, ["# POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[]"])):
-        path.write_text("\n".join(lines) + "\n")
+    paths = [folder / name for name in COLMAP_FILES]
+    for path, lines in zip(paths, (cameras, images, [COLMAP_MARK, "# POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[]"])):
+        atomic_write_text(path, "\n".join(lines) + "\n")
     return paths
+
+
+def check_colmap_folder(folder) -> None:
+    """ValueError when folder holds a COLMAP model file that the export did not write."""
+    for name in COLMAP_MODEL_FILES:
+        path = Path(folder) / name
+        if path.is_file() and not _written_by_export(path):
+            raise ValueError(f"{folder} holds a COLMAP model ({name}) that the export would replace: "
+                             f"choose an empty folder, or give --force")
+
+
+def _written_by_export(path: Path) -> bool:
+    try:
+        with open(path, errors="replace") as f:
+            return f.readline().rstrip("\n") == COLMAP_MARK
+    except OSError:
+        return False
 
 
 def _distortion(camera: Camera) -> np.ndarray:

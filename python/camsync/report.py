@@ -22,17 +22,22 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .models import errors  # noqa: E402
+from .outputs import atomic_path, atomic_write_text  # noqa: E402
 from .timescale import local_shifts  # noqa: E402
 from .tracks import Tracks, trajectory_points  # noqa: E402
 
 DPI = 110
+# Every file a report writes into its folder (the CLI refuses a folder where one is an input).
+REPORT_FILES = ("report.html", "trajectories.png", "search.png", "optimum.png", "local_shift.png", "before_after.png",
+                "trace.png", "residuals.png", "matches.png", "timeline.png", "graph.png", "tracks.png", "activity.png")
 NEAR = 5.0  # frames of camera 2 on each side of beta in the evidence near the optimum
 NEAR_STEP = 0.05
 
 
 def _save(fig, out: Path, name: str) -> str:
     fig.tight_layout()
-    fig.savefig(out / name, dpi=DPI)
+    with atomic_path(out / name) as partial:
+        fig.savefig(partial, dpi=DPI)
     plt.close(fig)
     return name
 
@@ -348,7 +353,7 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
     origin = list(provenance or []) + [("seed", str(result.seed)), ("camsync", result.version)]
     page = _page(title, summary, [i for i in images if i], note, None if result.reliable else result.reasons, origin)
-    (out / "report.html").write_text(page)
+    atomic_write_text(out / "report.html", page)
     return out / "report.html"
 
 
@@ -460,7 +465,7 @@ def write_network_report(out, net, cams, title="camsync: camera network", trajec
             f"({net.name(net.reference)}); a trajectory's time likewise. Placed cameras first, then the unplaced.")
     unplaced = [net.name(k) for k in range(len(net.rho)) if not net.reliable[k]]
     warning = [f"unplaced: {', '.join(unplaced)}"] if unplaced else None
-    (out / "report.html").write_text(_page(title, summary, images, note, warning))
+    atomic_write_text(out / "report.html", _page(title, summary, images, note, warning))
     return out / "report.html"
 
 
@@ -531,5 +536,5 @@ def write_tracking_report(out, run, title="camsync: moving objects of one video"
                ("processed", f"{len(run.frame_times)} frames, {int(run.detections.sum())} detections"),
                ("tracks", "none" if tracks is None else f"{len(tracks)}, {tracks.n_samples} samples")]
     images = [figure_tracks_on_frame(run, out), figure_tracking_activity(run, out)]
-    (out / "report.html").write_text(_page(title, summary, images, "x, y as displayed; times in seconds."))
+    atomic_write_text(out / "report.html", _page(title, summary, images, "x, y as displayed; times in seconds."))
     return out / "report.html"

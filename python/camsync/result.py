@@ -17,23 +17,45 @@ from .options import SyncOptions
 from .prepare import PreparedPair
 from .search import Candidate, SearchResult
 
-JSON_SCHEMA_VERSION = 1
+JSON_SCHEMA_VERSION = 2
 
 
 def finite_or_none(value):
     return float(value) if value is not None and np.isfinite(value) else None
 
 
+EPOCH_SECONDS = 1e8  # clock readings beyond this (three years) are taken as Unix time
+
+
+def clock_reading(seconds: float) -> str:
+    """A clock's reading as a person reads it: 12:00:07.50 (hours, minutes, seconds), or a UTC date
+    and time for Unix-epoch clocks."""
+    if abs(seconds) >= EPOCH_SECONDS:
+        from datetime import datetime, timezone
+
+        moment = datetime.fromtimestamp(seconds, tz=timezone.utc)
+        return moment.strftime("%Y-%m-%d %H:%M:%S.") + f"{moment.microsecond // 10000:02d} UTC"
+    sign, seconds = ("-" if seconds < 0 else ""), abs(seconds)
+    hours, rest = divmod(seconds, 3600.0)
+    minutes, secs = divmod(rest, 60.0)
+    if secs >= 59.995:  # would print as 60.00
+        minutes, secs = minutes + 1, 0.0
+    return f"{sign}{int(hours):d}:{int(minutes):02d}:{secs:05.2f}"
+
+
 @dataclass(repr=False)
 class SyncResult(ClockErrors):
     """Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta.
 
-    beta: shift in frames of camera 2; offset_seconds = beta / fps2 when fps2 is known (positive:
-    camera 2 started earlier). For timed tracks, frames are clock frames (camsync.clock) and
-    clocks holds both cameras' clocks: t2 = rate * t1 + offset_seconds in seconds. matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
-    undistorted pixels when cameras were given. clock_cov: the covariance of (rho, beta) of the
-    final refinement, beta_std, rho_std and mapping_std(i) its standard errors (NaN when there was
-    none). reliable is False when the evidence is too weak;
+    beta: shift in frames of camera 2, the intercept at camera 1's frame 0 (an extrapolation where
+    frame 0 lies far from the data: timecode, epoch clocks). The mapping is quoted where it was
+    measured, at the reference instant (camera 1's inlier centre, `reference`): offset_seconds is
+    t2 - t1 there (positive: camera 2's clock reads later, it started earlier), and
+    t2 = time2 + rate * (t1 - time1). For timed tracks, frames are clock frames (camsync.clock) and
+    clocks holds both cameras' clocks. matrix: F (x2^T F x1 = 0) or H (x2 ~ H x1), unit norm, on
+    undistorted pixels when cameras were given. clock_cov: the covariance of (rho, the mapping at
+    reference_frame) of the final refinement, beta_std, rho_std and mapping_std(i) its standard
+    errors (NaN when there was none). reliable is False when the evidence is too weak;
     reasons says why and score() gives the numbers behind it. options (with the seed), version
     and pair (the prepared tracks and trajectories) say what it was computed from."""
 
@@ -47,7 +69,8 @@ class SyncResult(ClockErrors):
     pair: PreparedPair
     version: str
     clocks: tuple[Clock, Clock] | None = None  # timed tracks: frames are these clocks' frames
-    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, beta)
+    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, k(reference_frame))
+    reference_frame: float = 0.0  # camera 1's frame of the reference instant
     runner_up_contrast: float = float("nan")  # method="auto"
     search: SearchResult | None = None  # method="auto"
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk
@@ -76,6 +99,11 @@ class SyncResult(ClockErrors):
     @property
     def reasons(self) -> list[str]:
         return self.assessment.reasons
+
+    @property
+    def aliases(self) -> list:
+        """Other shifts that explain the data nearly as well (camsync.aliases.Alias; empty: unique)."""
+        return self.assessment.aliases
 
     @property
     def inliers(self) -> np.ndarray:
@@ -108,24 +136,65 @@ class SyncResult(ClockErrors):
         """Whether the pair was synchronized on its samples' times."""
         return self.clocks is not None
 
+    def seconds1(self, frames):
+        """Camera 1's time in seconds at its frame(s), on its own clock (None without a frame rate)."""
+        if self.clocks is not None:
+            return self.clocks[0].seconds(frames)
+        return None if self.fps1 is None else np.asarray(frames, dtype=float) / self.fps1
+
+    def seconds2(self, frames):
+        """Camera 2's time in seconds at its frame(s), on its own clock (None without a frame rate)."""
+        if self.clocks is not None:
+            return self.clocks[1].seconds(frames)
+        return None if self.fps2 is None else np.asarray(frames, dtype=float) / self.fps2
+
+    @property
+    def reference(self) -> dict:
+        """The instant where the mapping is quoted: camera 1's frame1 (its inlier centre) and time1,
+        camera 2's frame2 and time2 at the same instant (times None without frame rates)."""
+        frame2 = float(self.mapping(self.reference_frame))
+        time1, time2 = self.seconds1(self.reference_frame), self.seconds2(frame2)
+        return {"frame1": float(self.reference_frame), "time1": finite_or_none(time1),
+                "frame2": frame2, "time2": finite_or_none(time2)}
+
     @property
     def offset_seconds(self) -> float | None:
-        """Camera 2's clock when camera 1's reads 0 s (t2 = rate * t1 + offset_seconds)."""
-        if self.clocks is not None:
-            first, second = self.clocks
-            return float(second.seconds(self.mapping(first.origin)))
-        return None if self.fps2 is None else self.beta / self.fps2
+        """t2 - t1 at the reference instant, seconds (positive: camera 2's clock reads later)."""
+        ref = self.reference
+        return None if ref["time1"] is None or ref["time2"] is None else ref["time2"] - ref["time1"]
+
+    @property
+    def offset_seconds_std(self) -> float | None:
+        fps2 = self.clocks[1].fps if self.clocks is not None else self.fps2
+        return None if fps2 is None or self.offset_seconds is None else finite_or_none(self.reference_std / fps2)
+
+    @property
+    def beta_is_extrapolation(self) -> bool:
+        """Whether camera 1's frame 0, where beta is the mapping, lies outside its samples' span."""
+        first, last = self.pair.cam1.frame_range
+        return not first <= 0.0 <= last
 
     @property
     def rate(self) -> float | None:
         """The clocks' rate dt2 / dt1 (1 for true clocks), when both frame rates are known."""
+        if self.clocks is not None:
+            return self.rho * self.clocks[0].fps / self.clocks[1].fps
         return None if self.fps1 is None or self.fps2 is None else self.rho * self.fps1 / self.fps2
 
     def time_mapping(self, t1):
-        """Camera-2 time(s) t2 in seconds for camera-1 time(s) t1 (needs both frame rates)."""
+        """Camera-2 time(s) t2 in seconds for camera-1 time(s) t1 (needs both frame rates):
+        t2 = time2 + rate * (t1 - time1) about the reference instant."""
         if self.rate is None:
             raise ValueError("the frame rates are unknown: no mapping in seconds")
-        return self.rate * np.asarray(t1, dtype=float) + self.offset_seconds
+        ref = self.reference
+        return ref["time2"] + self.rate * (np.asarray(t1, dtype=float) - ref["time1"])
+
+    @property
+    def clock_line(self) -> tuple[float, float] | None:
+        """(rate, intercept) with t2 = rate * t1 + intercept, or None without both frame rates."""
+        if self.rate is None:
+            return None
+        return self.rate, float(self.time_mapping(0.0))
 
     @property
     def scan(self) -> list[Candidate]:
@@ -175,9 +244,13 @@ class SyncResult(ClockErrors):
         """The documented JSON object (docs/JSON.md): numbers that do not exist are None."""
         return {
             "schema_version": JSON_SCHEMA_VERSION,
+            "kind": "pair",
             "beta": self.beta,
             "rho": self.rho,
+            "beta_is_extrapolation": self.beta_is_extrapolation,
+            "reference": self.reference,
             "offset_seconds": self.offset_seconds,
+            "offset_seconds_std": self.offset_seconds_std,
             "rate": self.rate,
             "time_source": "timestamps" if self.timed else "frames",
             "fps1": self.fps1,
@@ -189,6 +262,7 @@ class SyncResult(ClockErrors):
             "n_correspondences": self.n_correspondences,
             "reliable": self.reliable,
             "reasons": list(self.reasons),
+            "aliases": [a.to_dict() for a in self.aliases],
             "n_ransac": self.n_ransac,
             "method": self.method,
             "beta_std": finite_or_none(self.beta_std),
@@ -203,11 +277,16 @@ class SyncResult(ClockErrors):
 
     def summary(self) -> str:
         std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
-        lines = [f"beta    {self.beta:+.3f}{std} frames of camera 2"]
+        lines = [f"at      {self._reference_line()}"]
         if self.offset_seconds is not None:
-            lines.append(f"offset  {self.offset_seconds:+.4f} s (positive: camera 2 started earlier)")
-        if self.timed:
-            lines.append(f"rate    {self.rate:.6f} (t2 = rate * t1 + offset, from the timestamps)")
+            offset_std = "" if self.offset_seconds_std is None else f" +- {self.offset_seconds_std:.4f}"
+            lines.append(f"offset  {self.offset_seconds:+.4f}{offset_std} s there (t2 - t1; positive: camera 2's "
+                         f"clock reads later)")
+        if self.rate is not None:
+            source = "the timestamps" if self.timed else "the frame rates"
+            lines.append(f"rate    {self.rate:.6f} (t2 = time2 + rate * (t1 - time1), from {source})")
+        lines.append(f"beta    {self.beta:+.3f}{std} frames of camera 2 at camera 1's frame 0"
+                     + (" (an extrapolation)" if self.beta_is_extrapolation else ""))
         rho_std = "" if not np.isfinite(self.rho_std) else f" +- {self.rho_std:.2g}"
         lines += [
             f"rho     {self.rho:.6f}{rho_std}",
@@ -218,6 +297,13 @@ class SyncResult(ClockErrors):
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]
         return "\n".join(lines)
+
+    def _reference_line(self) -> str:
+        ref = self.reference
+        if ref["time1"] is None or ref["time2"] is None:
+            return f"camera 1's frame {ref['frame1']:.2f} is camera 2's frame {ref['frame2']:.2f}"
+        return (f"camera 1's {clock_reading(ref['time1'])} (frame {ref['frame1']:.2f}) camera 2 reads "
+                f"{clock_reading(ref['time2'])} (frame {ref['frame2']:.2f})")
 
     def _pose_line(self) -> str:
         pose = self.relative_pose

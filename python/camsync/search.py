@@ -53,7 +53,9 @@ WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed 
 # Round 1's evidence is a noisy ranking: on dataset2 pair 0-1 the right candidate ranks below 8th
 # in some seeds (18 of 18 seeds right with 12, 16 of 18 with 8).
 ROUND2_CANDIDATES = 12
-MIN_CANDIDATE_OVERLAP = 0.1  # share of camera 1's samples a candidate must overlap
+# The share of the shorter recording (in camera 1's samples) a candidate must overlap: either camera
+# may be the short clip.
+MIN_CANDIDATE_OVERLAP = 0.1
 REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
 # The prior's path: the best PRIOR_PEAKS shifts of each of its two scores at each rho, round 2 on
 # the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking). On dataset4
@@ -206,7 +208,8 @@ class GlobalSearch:
     def __init__(self, pair: PreparedPair, options: SyncOptions):
         self.pair, self.options = pair, options
         self.cam1, self.trajectory = pair.cam1, pair.trajectory
-        self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * pair.cam1.n_samples)
+        shorter = min(pair.cam1.n_samples, pair.cam2.n_samples / max(options.search.rhos))
+        self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * shorter)
 
     def estimate(self, progress=None) -> tuple[Estimation, SearchResult]:
         search = self.search(progress)
@@ -224,7 +227,7 @@ class GlobalSearch:
         if r is None:  # a chance fit of a short overlap rarely survives its own refinement
             return replace(estimation, reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"])
         return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
-                          estimation.supports)
+                          estimation.supports, r.reference_frame)
 
     def search(self, progress=None) -> SearchResult:
         o = self.options

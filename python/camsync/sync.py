@@ -11,9 +11,12 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
+from .aliases import find_aliases
 from .assess import assess
 from .camera import Camera
-from .clock import on_clock, pair_clocks
+from .clock import moved_clock_cov, on_clock, pair_clocks
 from .iterative import Walk
 from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
 from .options import given_fps, sync_options
@@ -122,6 +125,13 @@ def _matched(run: "_Run", cam1: Tracks, cam2: Tracks) -> SyncResult:
     return result
 
 
+def reference_frame(frames, inliers) -> float:
+    """The reference instant of a result: the median of camera 1's inlier frames (of all its frames
+    without inliers), inside the data wherever frame 0 is."""
+    chosen = frames[inliers] if np.any(inliers) else frames
+    return float(np.median(chosen)) if len(chosen) else 0.0
+
+
 class _Run:
     """The stages for matched tracks: prepare, estimate, refine, assess, SyncResult."""
 
@@ -144,10 +154,12 @@ class _Run:
             estimation, details, assessment = self._stages(pair, full, matching)
             estimation.n_ransac += spent
             details.prior = prior  # for the report
+        reference = reference_frame(pair.cam1.frames, assessment.inliers)
         return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
                           matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
                           options=options, pair=pair, version=__version__, clocks=self.clocks,
-                          clock_cov=estimation.clock_cov,
+                          clock_cov=moved_clock_cov(estimation.clock_cov, estimation.reference_frame, reference),
+                          reference_frame=reference,
                           runner_up_contrast=estimation.runner_up_contrast,
                           search=details if options.method == "auto" else None,
                           trace=details.trace if options.method == "iterative" else [], matching=matching)
@@ -161,6 +173,8 @@ class _Run:
         if options.refine:
             with phase("refine", lambda: f"beta {estimation.beta:+.3f} +- {estimation.beta_std:.3g}"):
                 estimation = strategy.refine(estimation)
+        with phase("aliases", lambda: f"{len(aliases)} other shift(s) a period proposes"):
+            aliases = find_aliases(pair, estimation, options)
         with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
-            assessment = assess(pair, estimation, options, matching)
+            assessment = assess(pair, estimation, options, matching, aliases)
         return estimation, details, assessment

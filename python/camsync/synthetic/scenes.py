@@ -52,6 +52,23 @@ def _smooth_curve(rng: np.random.Generator, n_terms: int = 6):
     return curve
 
 
+def _loop_curve(rng: np.random.Generator, drift: float = 0.0):
+    """A random closed loop c(t) of period 2 pi (three harmonics, ~4 m box), shifted by `drift`
+    metres along a random direction per lap."""
+    phases = rng.uniform(0, 2 * np.pi, (3, 3))
+    amplitudes = rng.uniform(0.5, 1.0, (3, 3)) / np.arange(1, 4)[:, None]
+    harmonics = np.arange(1, 4)[:, None]
+    direction = rng.standard_normal(3)
+    direction /= np.linalg.norm(direction)
+
+    def curve(t):
+        t = np.asarray(t)
+        loop = (amplitudes * np.sin(harmonics * t[:, None, None] + phases)).sum(axis=1)
+        return loop + drift * (t / (2 * np.pi))[:, None] * direction
+
+    return curve
+
+
 def _project(K, R, t, X):
     x = (X @ R.T + t) @ K.T
     return x[:, :2] / x[:, 2:]
@@ -73,26 +90,28 @@ def _corrupt(rng, x, noise: float, outlier_ratio: float) -> None:
 
 def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = None, rho: float = 1.0,
                noise: float = 0.5, outlier_ratio: float = 0.1, speed: float = 8.0, max_shift: float = 50.0,
-               seed: int | None = None) -> Scene:
+               seed: int | None = None, period: float | None = None, drift: float = 0.0) -> Scene:
     """Two cameras (1000x1000 px, focal 1000 px) observing one moving point for n_frames frames each.
 
     model "H" keeps the point on a plane. beta defaults to a uniform draw in [-max_shift, max_shift].
     noise: Gaussian pixel noise; outlier_ratio: fraction of each camera's samples replaced by random
-    image points; speed: median image speed in camera 1, px per frame.
+    image points; speed: median image speed in camera 1, px per frame. period: the point flies a
+    closed loop, once every `period` frames of camera 1 (speed then follows from the loop's size),
+    moving by `drift` metres per lap.
     """
     if model not in ("F", "H"):
         raise ValueError(f"model must be 'F' or 'H', got {model!r}")
     rng = np.random.default_rng(seed)
     beta = float(rng.uniform(-max_shift, max_shift)) if beta is None else float(beta)
     K, (R1, t1), (R2, t2) = _camera_pair(rng)
-    curve = _smooth_curve(rng)
+    curve = _smooth_curve(rng) if period is None else _loop_curve(rng, drift)
     normal = _plane_normal(rng) if model == "H" else None
     path = _on_plane(curve, normal)
 
     def project(R, t, X):
         return _project(K, R, t, X)
 
-    dt = _curve_step(lambda X: project(R1, t1, X), path, speed)
+    dt = _curve_step(lambda X: project(R1, t1, X), path, speed) if period is None else 2 * np.pi / period
 
     frames1 = np.arange(n_frames, dtype=float)
     frames2 = np.arange(n_frames, dtype=float)

@@ -6,10 +6,12 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
+from ..outputs import atomic_path
 from ..tracks import Tracks
 
 FORMAT = 1  # bump when the tracking changes what it computes for the same settings
@@ -48,7 +50,7 @@ def load(folder: Path, name: str, info):
         with np.load(file) as data:
             ids, rows, times = data["track"], data["rows"], data["time"]
             run = TrackingRun(info, None, data["frame_time"], data["detections"])
-    except (OSError, KeyError, ValueError):
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return None
     if len(ids):
         groups = [ids == k for k in np.unique(ids)]
@@ -60,9 +62,8 @@ def store(folder: Path, name: str, run) -> None:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     tracks = run.tracks
-    partial = folder / f"{name}.partial.npz"
-    np.savez(partial, track=np.zeros(0, int) if tracks is None else tracks.track_ids,
-             rows=np.zeros((0, 3)) if tracks is None else np.concatenate(tracks.tracks),
-             time=np.zeros(0) if tracks is None else tracks.sample_times, frame_time=run.frame_times,
-             detections=run.detections)
-    partial.replace(folder / f"{name}.npz")  # whole entries only, also when two runs race
+    with atomic_path(folder / f"{name}.npz") as partial:  # whole entries only, also when two runs race
+        np.savez(partial, track=np.zeros(0, int) if tracks is None else tracks.track_ids,
+                 rows=np.zeros((0, 3)) if tracks is None else np.concatenate(tracks.tracks),
+                 time=np.zeros(0) if tracks is None else tracks.sample_times, frame_time=run.frame_times,
+                 detections=run.detections)
