@@ -98,3 +98,22 @@ def test_a_binary_calibration_names_the_file(tmp_path):
     path.write_bytes(b"\xff\xfe\x00binary")
     with pytest.raises(ValueError, match="camera.json: not a text file"):
         camsync.Camera.from_file(path)
+
+
+@pytest.mark.parametrize("resolution, shown", [('"1920x1080"', "'1920x1080'"), ("[1e400, 5]", "[inf, 5]"),
+                                               ("[1920.5, 1080]", "[1920.5, 1080]"), ("[0, 1080]", "[0, 1080]")])
+def test_a_resolution_that_is_not_two_positive_integers_is_refused_in_one_line(tmp_path, resolution, shown):
+    path = tmp_path / "cam.json"
+    path.write_text('{"K-matrix": [[1000, 0, 500], [0, 1000, 500], [0, 0, 1]], "resolution": %s}' % resolution)
+    with pytest.raises(ValueError, match=r"cam.json: resolution must be \[width, height\]") as error:
+        camsync.Camera.from_file(path)
+    assert shown in str(error.value) and "\n" not in str(error.value)
+
+
+def test_an_opencv_matrix_whose_data_does_not_fill_it_is_refused_in_one_line(tmp_path):
+    path = tmp_path / "cam.yaml"
+    path.write_text("%YAML:1.0\n---\nK: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                    "   data: [ 1000., 0., 500., 0., 1000. ]\n")
+    with pytest.raises(ValueError, match="cam.yaml: 'K' is not a whole matrix") as error:
+        camsync.Camera.from_file(path)
+    assert "\n" not in str(error.value)

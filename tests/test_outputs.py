@@ -167,3 +167,22 @@ def test_json_nested_deeply_is_a_one_line_error(tmp_path):
     path.write_text("[" * 100_000 + "]" * 100_000)
     with pytest.raises(ValueError, match="deep.json: nested too deeply"):
         read_config(path)
+
+
+def test_an_unwritable_cache_folder_is_a_usage_error_before_any_tracking(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("a file, not a folder")
+    video = tmp_path / "a.mp4"
+    video.write_bytes(b"never decoded")
+    result = CliRunner().invoke(main, ["track", str(video), "--cache", str(blocker / "cache")])
+    assert result.exit_code == EXIT_USAGE and "cannot be made" in result.output
+
+
+def test_a_device_or_a_text_file_is_named_for_what_it_is(tmp_path, files):
+    _, g2 = files
+    result = CliRunner().invoke(main, ["sync", "/dev/null", str(g2), "-q"])
+    assert result.exit_code == EXIT_USAGE and "not a regular file" in result.output
+    readme = tmp_path / "README.md"
+    readme.write_text("# camsync\n\nSome words about it.\nMore words.\n")
+    result = CliRunner().invoke(main, ["sync", str(readme), str(g2), "-q"])
+    assert result.exit_code == 1 and "not a track file" in result.output

@@ -73,7 +73,7 @@ def read_opencv(path) -> Camera:
             width, height = _size(storage.getNode("image_size"))
     finally:
         storage.release()
-    resolution = None if width is None or height is None else (int(width), int(height))
+    resolution = None if width is None or height is None else (width, height)
     try:
         return Camera(K=K, dist=None if dist is None else dist.ravel(), fps=fps, resolution=resolution,
                       name=str(path), model=model)
@@ -83,10 +83,16 @@ def read_opencv(path) -> Camera:
 
 
 def _matrix(storage, path: Path, keys, required: bool):
+    import cv2
+
     for key in keys:
         node = storage.getNode(key)
         if not node.empty():
-            value = node.mat()
+            try:
+                value = node.mat()
+            except cv2.error:  # rows x cols that its data does not fill
+                raise ValueError(f"{path}: '{key}' is not a whole matrix (its rows and cols do not match its "
+                                 f"data)") from None
             if value is None:
                 raise ValueError(f"{path}: '{key}' is not a matrix")
             return np.asarray(value, dtype=np.float64)

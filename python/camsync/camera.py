@@ -21,6 +21,20 @@ from .validate import MissingFile
 MODELS = ("opencv", "fisheye")
 
 
+def checked_resolution(value, name: str) -> tuple[int, int]:
+    """(width, height) as two positive whole numbers; ValueError naming `name` otherwise (a string
+    such as "1920x1080" is not read digit by digit)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ValueError(f"{name}: resolution must be [width, height], two positive integers, got {value!r}")
+    try:
+        numbers = [float(v) for v in value]
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: resolution must be [width, height], two positive integers, got {value!r}") from None
+    if not all(np.isfinite(v) and v > 0 and float(v).is_integer() for v in numbers):
+        raise ValueError(f"{name}: resolution must be [width, height], two positive integers, got {value!r}")
+    return int(numbers[0]), int(numbers[1])
+
+
 @dataclass
 class Camera:
     """A camera's intrinsics, lens distortion and frame rate.
@@ -70,6 +84,8 @@ class Camera:
                 raise ValueError(f"{self.name}: dist must hold {kind} coefficients, got {len(self.dist)}")
         if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
             raise ValueError(f"{self.name}: fps must be a positive number, got {self.fps}")
+        if self.resolution is not None:
+            self.resolution = checked_resolution(self.resolution, self.name)
 
     @classmethod
     def from_file(cls, path, camera_id: int | None = None) -> "Camera":
@@ -98,16 +114,16 @@ class Camera:
             raise MissingFile(path, "calibration file") from None
         except json.JSONDecodeError as error:
             raise ValueError(f"{path}:{error.lineno}: not valid JSON: {error.msg}") from None
+        except RecursionError:
+            raise ValueError(f"{path}: nested too deeply to be a calibration") from None
         except UnicodeDecodeError as error:
             raise ValueError(f"{path}: not a text file ({error.reason} at byte {error.start})") from None
         if not isinstance(data, dict) or "K-matrix" not in data:
             raise ValueError(f"{path}: a calibration needs a 'K-matrix' entry")
         try:
-            resolution = data.get("resolution")
             return cls(K=data["K-matrix"], dist=data.get("distCoeff"), fps=data.get("fps"),
-                       resolution=None if resolution is None else (int(resolution[0]), int(resolution[1])),
-                       name=str(path), model=data.get("model", "opencv"))
-        except (TypeError, ValueError, IndexError) as error:
+                       resolution=data.get("resolution"), name=str(path), model=data.get("model", "opencv"))
+        except (TypeError, ValueError, IndexError, OverflowError) as error:
             message = str(error)
             raise ValueError(message if message.startswith(str(path)) else f"{path}: {message}") from None
 

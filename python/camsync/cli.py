@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shlex
 import sys
 import time
@@ -149,9 +150,22 @@ def _start_logging(quiet: bool) -> None:
     configure(quiet, bool(obj.get("verbose")))
 
 
+def _writable_folder(ctx, param, value):
+    """A folder that exists (made) and can be written, checked before any work is spent."""
+    if value is None:
+        return value
+    try:
+        Path(value).mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise click.BadParameter(f"{value}: cannot be made ({error.strerror})") from None
+    if not os.access(value, os.W_OK | os.X_OK):
+        raise click.BadParameter(f"{value}: not writable")
+    return value
+
+
 def _cache_options(command):
     command = click.option("--no-cache", is_flag=True, help="Neither read nor write the track cache of videos.")(command)
-    return click.option("--cache", "cache_dir", type=click.Path(file_okay=False),
+    return click.option("--cache", "cache_dir", type=click.Path(file_okay=False), callback=_writable_folder,
                         help="Track cache folder (default: $CAMSYNC_CACHE, else ~/.cache/camsync).")(command)
 
 

@@ -58,10 +58,12 @@ def detect_format(path) -> str:
     path = Path(path)
     if path.suffix.lower() == ".csv":
         return "csv"
+    headers = 0
     with open(path) as f:
         for line in f:
             tokens = line.replace(",", " ").split()
             if not tokens or _is_header(tokens):
+                headers += bool(tokens)
                 continue
             if "," in line:
                 return "csv"
@@ -70,6 +72,8 @@ def detect_format(path) -> str:
             if len(tokens) >= 1 and float(tokens[0]).is_integer() and len(tokens) == 1 + 3 * int(float(tokens[0])):
                 return "twoview"
             raise TrackFileError(path, None, f"unknown track format (a line has {len(tokens)} columns)")
+    if headers > 1:
+        raise TrackFileError(path, None, "not a track file: no line holds numbers (frame x y)")
     raise TrackFileError(path, None, "empty file: no track rows")
 
 

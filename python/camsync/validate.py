@@ -51,7 +51,9 @@ class MissingFile(ValueError):
     """An input file that does not exist (the command line's usage error, exit code 2)."""
 
     def __init__(self, path, what: str = "file"):
-        super().__init__(f"{path}: no such {what}")
+        exists = Path(path).exists()
+        super().__init__(f"{path}: not a regular file (a device, a folder or a pipe): expected a {what}" if exists
+                         else f"{path}: no such {what}")
 
 
 def text_lines(path, what: str) -> list[str]:

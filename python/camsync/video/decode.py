@@ -86,11 +86,28 @@ def _packet_times(path, container, stream) -> np.ndarray:
     return np.sort(np.array(pts, dtype=np.int64)) * float(stream.time_base)
 
 
-def _nominal_rate(path, stream, times: np.ndarray) -> float:
-    """The stream's nominal frame rate, else the median rate of its timestamps."""
-    rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+# A declared rate stands where it agrees with the typical frame interval to this share: a phone's
+# dropped frames or a gap in the recording change a count over the duration (average_rate), never
+# the typical interval.
+DECLARED_RATE_TOLERANCE = 0.05
+
+
+def nominal_rate(declared: list, times: np.ndarray) -> float:
+    """The nominal frame rate from the typical (median) frame interval of the timestamps, or the
+    first declared rate (the stream's guessed, base and average rates) that agrees with it; a
+    single frame takes the first declared rate. 0 when there is none."""
+    declared = [float(r) for r in declared if r and float(r) > 0]
     steps = np.diff(times)
-    fps = float(rate) if rate else (1.0 / float(np.median(steps)) if len(steps) else 0.0)
+    steps = steps[steps > 0]
+    if not len(steps):
+        return declared[0] if declared else 0.0
+    typical = 1.0 / float(np.median(steps))
+    agreeing = [r for r in declared if abs(r / typical - 1) <= DECLARED_RATE_TOLERANCE]
+    return agreeing[0] if agreeing else typical
+
+
+def _nominal_rate(path, stream, times: np.ndarray) -> float:
+    fps = nominal_rate([stream.guessed_rate, stream.base_rate, stream.average_rate], times)
     if not fps > 0:
         raise VideoError(path, "no frame rate")
     return fps
