@@ -7,6 +7,7 @@ packet table, so that it holds after a seek too).
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..validate import MissingFile
 
+log = logging.getLogger(__name__)
 IRREGULAR_TOLERANCE = 0.01  # relative spread of the frame intervals above which timestamps are irregular
 
 
@@ -76,6 +78,11 @@ def presentation_times(path) -> np.ndarray:
         return _packet_times(path, container, container.streams.video[0])
 
 
+# In decode order a frame's timestamp may precede the ones before it by a few frames (B-frames);
+# one that falls this far behind them starts the clock again (concatenated MPEG-TS files).
+RESTART_SECONDS = 1.0
+
+
 def _packet_times(path, container, stream) -> np.ndarray:
     try:
         pts = [p.pts for p in container.demux(stream) if p.pts is not None and p.size > 0]
@@ -83,7 +90,20 @@ def _packet_times(path, container, stream) -> np.ndarray:
         raise VideoError(path, f"cannot read the packets ({error})") from None
     if not pts:
         raise VideoError(path, "no video frames")
-    return np.sort(np.array(pts, dtype=np.int64)) * float(stream.time_base)
+    times = np.array(pts, dtype=np.int64) * float(stream.time_base)
+    latest = np.maximum.accumulate(times)
+    restart = np.flatnonzero(times[1:] < latest[:-1] - RESTART_SECONDS)
+    if len(restart):
+        k = restart[0] + 1
+        raise VideoError(path, f"the timestamps start again at {times[k]:.3f} s after {latest[k - 1]:.3f} s (joined "
+                               f"recordings?): cut the file there, or re-encode it with continuous timestamps")
+    times = np.sort(times)
+    repeated = np.flatnonzero(np.diff(times) == 0)
+    if len(repeated):
+        log.warning("%s: %d frame(s) repeat the timestamp of the frame before (first at %.3f s): each is dropped",
+                    path, len(repeated), times[repeated[0]])
+        times = np.delete(times, repeated + 1)
+    return times
 
 
 # A declared rate stands where it agrees with the typical frame interval to this share: a phone's
@@ -197,6 +217,7 @@ def frames(path, start: float | None = None, end: float | None = None, threads: 
         fps = _nominal_rate(path, stream, times)
         if start is not None and start > times[0]:
             container.seek(int(start / time_base), stream=stream, backward=True, any_frame=False)
+        previous = None
         try:
             for frame in container.decode(stream):
                 if frame.pts is None:
@@ -206,6 +227,9 @@ def frames(path, start: float | None = None, end: float | None = None, threads: 
                     continue
                 if end is not None and time >= end:
                     break
+                if time == previous:  # a repeated timestamp: the frame is dropped (see _packet_times)
+                    continue
+                previous = time
                 index = int(np.searchsorted(times, time - 0.5 * time_base))
                 yield Frame(index, time, _luma(frame), fps)
         except av.error.FFmpegError as error:
