@@ -1,11 +1,13 @@
 """Periodic motion: shifts a lap apart explain the data alike, and the answer says so instead of
 picking one of them with confidence."""
 
+import numpy as np
 import pytest
 
 from camsync import synchronize
 from camsync.aliases import self_similar_lags
 from camsync.synthetic import make_scene
+from camsync.tracks import Tracks
 
 
 @pytest.mark.parametrize("seed, period, drift", [(0, 750, 0.0), (1, 800, 0.05), (2, 700, 0.0)])
@@ -35,3 +37,11 @@ def test_a_path_that_never_repeats_has_no_alias(model):
         result = synchronize(scene.cam1, scene.cam2, seed=1, model=model, fps1=30.0, fps2=30.0)
         assert result.reliable and not result.aliases, result.reasons
         assert abs(result.beta - scene.beta) < 0.5
+
+
+def test_tracks_on_fractional_clock_frames_are_judged_like_frame_numbers():
+    scene = make_scene(1000, beta=0.0, seed=5, period=300)
+    rows = scene.cam1.tracks[0]
+    clock = Tracks(np.column_stack([rows[:, 0] * 1.0004 + 0.37, rows[:, 1:]]), "clock frames")
+    lags = self_similar_lags(clock)
+    assert lags and min(abs(lag - 300 * 1.0004) for lag in lags) <= 1.0

@@ -211,3 +211,23 @@ def test_drone_mate10_fits_no_clock_and_says_so():
     log = drone.data_root() / "dataset4" / "trajectory" / "rtk.txt"
     result = camsync.synchronize_3d(data.tracks[3], log, camera=data.cameras[3], seed=0)
     assert not result.reliable
+
+
+@pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
+@pytest.mark.parametrize("camera", [0, 1])
+def test_a_refit_from_the_result_on_its_own_inliers_moves_nothing(camera):
+    from camsync.experiments.rtk import log_path
+    from camsync.pose import refine_pose
+    from camsync.sync3d import prepare_3d
+
+    ds = drone.load("dataset4")
+    log = log_path("dataset4")
+    tracks, calibration = ds.tracks[camera], ds.cameras[camera]
+    result = camsync.synchronize_3d(tracks, log, camera=calibration, seed=camera)
+    prepared = prepare_3d(tracks, log, calibration, None, None)
+    again = refine_pose(prepared.rows[:, 0], prepared.rows[:, 1:3], prepared.trajectory, result.pose, result.rho,
+                        result.beta, threshold=result.options["threshold"], free_focal=False)
+    centre = result.reference_frame
+    assert abs(again.rho * centre + again.beta - result.mapping(centre)) < 0.1 * result.reference_std
+    assert again.rmse == pytest.approx(result.rmse, abs=0.01)
+    assert result.to_dict()["reference"]["frame"] == centre

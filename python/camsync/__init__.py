@@ -3,8 +3,9 @@
 Given videos (camsync.video) or 2D trajectories of moving points seen by two cameras, camsync
 estimates the time shift beta (and time scale rho) between the streams together with the
 fundamental matrix F or the homography H. Camera 1 samples at integer frames i, camera 2 at frames
-j; the clocks are related by j = rho * i + beta, beta in frames of camera 2, and for samples with
-timestamps by t2 = rate * t1 + offset_seconds. See docs/CONVENTIONS.md.
+j; the clocks are related by j = rho * i + beta, beta in frames of camera 2, and in seconds by
+t2 = time2 + rate * (t1 - time1) about a reference instant inside the data, where offset_seconds =
+time2 - time1. See docs/CONVENTIONS.md.
 """
 
 from importlib.metadata import PackageNotFoundError, version

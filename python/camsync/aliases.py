@@ -94,12 +94,12 @@ def self_similar_lags(tracks: Tracks) -> list[float]:
     a frame."""
     first, last = tracks.frame_range
     cell = max(1.0, (last - first) / GRID_CELLS)
-    n = int((last - first) / cell) + 1
+    n = int(np.ceil((last - first) / cell)) + 1
     weighted, counts = np.zeros(n), np.zeros(n, int)
     for t in sorted(tracks, key=len, reverse=True)[:MAX_TRACKS]:
         if len(t) < 2 * MIN_PAIRS:
             continue
-        index = np.round((t[:, 0] - t[0, 0]) / cell).astype(int)
+        index = np.minimum(np.round((t[:, 0] - t[0, 0]) / cell).astype(int), n - 1)
         points, present = np.zeros((index[-1] + 1, 2)), np.zeros(index[-1] + 1, bool)
         points[index], present[index] = running_median(t[:, 1:3]), True
         medians, pairs = _median_distances(points, present)

@@ -20,6 +20,11 @@ from .clock import ClockErrors, unknown_clock_cov
 from .trajectory3d import Trajectory3D
 
 PASSES = 4  # LM runs, the inliers chosen anew at each estimate
+# A refinement is run again from its own result until the mapping moves less than this many of its
+# standard errors: one round of passes can stop short (on dataset4's GoPro a refit from the result
+# moved the mapping by 4.7 standard errors and lowered the rms from 2.49 to 2.36 px).
+CONVERGED_STD = 0.1
+MAX_REFITS = 8
 RHO_RANGE = 1.5  # rho stays within this factor of the candidate's
 MAX_LM_POINTS = 4000  # LM uses an evenly spaced subset of the inliers beyond this
 
@@ -52,10 +57,11 @@ class PoseFit(ClockErrors):
     pose: CameraPose
     rho: float
     beta: float
-    clock_cov: np.ndarray  # (2, 2) covariance of (rho, beta)
+    clock_cov: np.ndarray  # (2, 2) covariance of (rho, k(reference_frame))
     focal_std: float
     inliers: np.ndarray
     rmse: float
+    reference_frame: float = 0.0  # the camera's median sample frame
 
 
 def pose_from_projection(P: np.ndarray, K: np.ndarray | None, principal_point) -> CameraPose | None:
@@ -135,6 +141,25 @@ class _Model:
 
 def refine_pose(frames: np.ndarray, points: np.ndarray, trajectory: Trajectory3D, pose: CameraPose, rho: float,
                 beta: float, *, threshold: float, free_focal: bool) -> PoseFit:
+    """_refined_once from its own result until it is a fixed point: the mapping at the inliers'
+    centre moves by less than CONVERGED_STD standard errors (at most MAX_REFITS times), so that
+    refitting the result on its own inliers moves nothing."""
+    fit = _refined_once(frames, points, trajectory, pose, rho, beta, threshold=threshold, free_focal=free_focal)
+    for _ in range(MAX_REFITS):
+        if not fit.inliers.any():
+            break
+        again = _refined_once(frames, points, trajectory, fit.pose, fit.rho, fit.beta, threshold=threshold,
+                              free_focal=free_focal)
+        centre = fit.reference_frame
+        move = abs(again.rho * centre + again.beta - (fit.rho * centre + fit.beta))
+        fit = again
+        if not move > CONVERGED_STD * fit.reference_std:  # NaN std: nothing to converge to
+            break
+    return fit
+
+
+def _refined_once(frames: np.ndarray, points: np.ndarray, trajectory: Trajectory3D, pose: CameraPose, rho: float,
+                  beta: float, *, threshold: float, free_focal: bool) -> PoseFit:
     """Levenberg-Marquardt over pose, (focal length,) rho and beta on the inliers, PASSES times
     with the inliers chosen anew (robust soft-L1 loss), then once more with squared loss for the
     standard errors."""
@@ -154,10 +179,8 @@ def refine_pose(frames: np.ndarray, points: np.ndarray, trajectory: Trajectory3D
     errors = model.errors(pose, rho, beta)
     inliers = errors < threshold
     shift_cov, focal_std = _standard_errors(model, p, np.flatnonzero(inliers))
-    # (rho, beta) from (rho, shift at i0): beta = shift - rho * i0.
-    J = np.array([[1.0, 0.0], [-model.i0, 1.0]])
     rmse = float(np.sqrt(np.mean(errors[inliers] ** 2))) if inliers.any() else float("nan")
-    return PoseFit(pose, float(rho), float(beta), J @ shift_cov @ J.T, focal_std, inliers, rmse)
+    return PoseFit(pose, float(rho), float(beta), shift_cov, focal_std, inliers, rmse, model.i0)
 
 
 def _bounds(p: np.ndarray, free_focal: bool) -> tuple[np.ndarray, np.ndarray]:

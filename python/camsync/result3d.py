@@ -44,7 +44,8 @@ class Sync3DResult(ClockErrors):
     options: dict
     fps: float | None = None
     clock: Clock | None = None
-    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, beta)
+    clock_cov: np.ndarray = field(default_factory=unknown_clock_cov)  # of (rho, k(reference_frame))
+    reference_frame: float = 0.0  # the camera's median sample frame, where the mapping is quoted
     focal_std: float = NAN
     n_samples: int = 0
     n_overlap: int = 0
@@ -58,7 +59,7 @@ class Sync3DResult(ClockErrors):
         k = fit.rho * prepared.rows[:, 0] + fit.beta
         return cls(rho=fit.rho, beta=fit.beta, pose=fit.pose, inliers=fit.inliers, rmse=fit.rmse, reasons=reasons,
                    candidates=candidates, options=options, fps=prepared.fps, clock=prepared.clock,
-                   clock_cov=fit.clock_cov, focal_std=fit.focal_std,
+                   clock_cov=fit.clock_cov, reference_frame=fit.reference_frame, focal_std=fit.focal_std,
                    n_samples=len(prepared.rows), n_overlap=int(prepared.trajectory.valid(k).sum()),
                    version=__version__, rows=prepared.rows)
 
@@ -95,6 +96,15 @@ class Sync3DResult(ClockErrors):
         """The camera frame(s) at the trajectory's time(s) k."""
         return (np.asarray(k, dtype=float) - self.beta) / self.rho
 
+    @property
+    def reference(self) -> dict:
+        """The instant where the mapping is quoted: the camera's frame (its median sample), the log's
+        time k there and its standard error (None without a fit)."""
+        if self.pose is None:
+            return {"frame": None, "k": None, "k_std": None}
+        return {"frame": float(self.reference_frame), "k": float(self.mapping(self.reference_frame)),
+                "k_std": finite_or_none(self.reference_std)}
+
     def time_mapping(self, seconds):
         """For timed tracks: the trajectory's time at the camera's time(s) in seconds."""
         if self.clock is None:
@@ -108,6 +118,7 @@ class Sync3DResult(ClockErrors):
             "kind": "camera_trajectory",
             "rho": finite_or_none(self.rho), "rho_std": finite_or_none(self.rho_std),
             "beta": finite_or_none(self.beta), "beta_std": finite_or_none(self.beta_std),
+            "reference": self.reference,
             "rate": finite_or_none(self.rate), "fps": finite_or_none(self.fps),
             "clock": None if self.clock is None else {"fps": self.clock.fps, "origin": self.clock.origin},
             "K": None if pose is None else pose.K.tolist(),
@@ -129,7 +140,9 @@ class Sync3DResult(ClockErrors):
             return f"no camera found against the trajectory: {'; '.join(self.reasons)}"
         rate = f", {self.rate:.6g} log units per second" if self.rate is not None else ""
         sign = "-" if self.beta < 0 else "+"
-        lines = [f"trajectory time k = {self.rho:.8g} * frame {sign} {abs(self.beta):.4f}  (beta std {self.beta_std:.3g}, "
+        ref = self.reference
+        lines = [f"at camera frame {ref['frame']:.2f} the trajectory's time is {ref['k']:.4f} (std {self.reference_std:.3g})",
+                 f"trajectory time k = {self.rho:.8g} * frame {sign} {abs(self.beta):.4f}  (beta std {self.beta_std:.3g}, "
                  f"rho std {self.rho_std:.2g}{rate})",
                  f"camera at {np.array2string(self.pose.centre, precision=2)}, focal {self.focal:.1f} px; "
                  f"{self.n_inliers} of {self.n_overlap} samples within {self.options['threshold']:g} px "

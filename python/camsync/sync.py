@@ -44,7 +44,8 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         With match="given", track k of both cameras sees the same point. Camera 1's frame i is camera 2's frame
         j = rho * i + beta. When both Tracks carry times (camsync.video.track gives them), the
         pair is synchronized in time, on clock frames (camsync.clock): the result's
-        offset_seconds and rate relate the clocks, t2 = rate * t1 + offset_seconds, exactly for a
+        offset_seconds and rate relate the clocks about the reference instant (result.reference),
+        t2 = time2 + rate * (t1 - time1) with offset_seconds = time2 - time1, exactly for a
         variable frame rate too.
     model : "F" or "H"
         A fundamental matrix (general scene) or a homography (a plane, or a distant scene).
