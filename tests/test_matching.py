@@ -78,3 +78,27 @@ def test_report_colours_the_matches(tmp_path):
     assert "matches.png" in page and (tmp_path / "matches.png").stat().st_size > 10_000
     groups = result.matching.objects()
     assert set(groups) == {m.track2 for m in result.matching.matches}
+
+
+def _formation(seed):
+    rng = np.random.default_rng(seed)
+    return make_scene(1500, seed=seed, max_shift=300, twin=rng.uniform(-1, 1, 3) * np.array([1, 0.3, 1]))
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_a_twin_in_formation_seen_by_one_camera_leaves_the_matching_unresolved_not_the_mapping(seed):
+    scene = _formation(seed)
+    only_object = Tracks([scene.cam2.tracks[1]], "cam2")  # camera 1 sees the object and its twin
+    result = camsync.synchronize(scene.cam1, only_object, seed=seed, fps1=30.0, fps2=30.0, match="auto")
+    assert result.reliable and abs(result.beta - scene.beta) < 0.1  # the mapping is the same either way
+    assert result.matching_reasons and "not unique" in result.matching_reasons[0]
+    data = result.to_dict()["matching"]
+    assert data["resolved"] is False and data["alternative"] > 0
+    assert result.relative_pose is None
+
+
+def test_twins_seen_by_both_cameras_are_told_apart():
+    scene = _formation(2)
+    result = camsync.synchronize(scene.cam1, scene.cam2, seed=2, fps1=30.0, fps2=30.0, match="auto")
+    assert result.reliable and not result.matching_reasons
+    assert sorted((m.track1, m.track2) for m in result.matching.matches) == [(0, 1), (1, 0)]

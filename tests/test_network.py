@@ -105,8 +105,10 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     assert all(pair["seconds"] > 0 for pair in timeline["pairs"])
     betas = [c["beta"] for c in timeline["cameras"]]
     assert np.allclose(betas, scene.beta[:3], atol=0.1)
+    instant = timeline["reference_instant"]
     for k, camera in enumerate(timeline["cameras"]):  # seconds on each camera's clock against camera 0's
-        assert camera["offset_seconds"] == pytest.approx(camera["beta"] / scene.fps[k])
+        frame_k = camera["rho"] * instant["frame"] + camera["beta"]  # at the reference instant
+        assert camera["offset_seconds"] == pytest.approx(frame_k / scene.fps[k] - instant["time"])
         assert camera["rate"] == pytest.approx(camera["rho"] * scene.fps[0] / scene.fps[k])
 
 

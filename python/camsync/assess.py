@@ -143,6 +143,20 @@ def alias_reasons(beta: float, inlier_ratio: float, aliases) -> list[str]:
             f"frames of camera 2)"]
 
 
+def matching_choice_reasons(matching) -> list[str]:
+    """match="auto": the matching must beat every other pairing of the tracks at the same mapping
+    (matching.alternative) by the contrast and significance of the runner-up rule. These judge the
+    matching and the relative pose only: the mapping is the same either way."""
+    if matching is None or not matching.matches or matching.alternative <= 0:
+        return []
+    if matching.support >= MIN_RUNNER_UP_CONTRAST * matching.alternative and \
+            significant(matching.support, matching.alternative):
+        return []
+    return [f"the matching is not unique: another pairing of the tracks explains {matching.alternative:.0f} "
+            f"inliers against {matching.support:.0f} at the same mapping (objects alike, such as a formation): "
+            f"the mapping holds, which track sees which object and the relative pose do not"]
+
+
 def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
     """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
     reasons (estimation.reasons) and the matching's (match="auto"); aliases: other shifts and what

@@ -514,10 +514,11 @@ def _video_demo(seed: int, model: str):
     return result
 
 
-def _clock_fields(clock) -> dict:
-    """A camera's clock against the reference's, seconds: t_k = rate * t_ref + offset_seconds."""
-    rate, offset = (None, None) if clock is None else clock
-    return {"offset_seconds": offset, "rate": rate}
+def _clock_fields(net, k: int) -> dict:
+    """A camera's clock against the reference camera's at the reference instant, seconds:
+    t_k = t_ref + offset_seconds there, and dt_k / dt_ref."""
+    clock, at = net.clock_mapping(k), net.offset_at_reference(k)
+    return {"offset_seconds": None if at is None else at[1], "rate": None if clock is None else clock[0]}
 
 
 def network_json(net, names) -> dict:
@@ -525,10 +526,11 @@ def network_json(net, names) -> dict:
         "schema_version": JSON_SCHEMA_VERSION,
         "kind": "network",
         "reference": net.reference,
+        "reference_instant": {"frame": net.reference_frame, "time": net.reference_time},
         "time_model": "camera k frame (a trajectory's time) = rho * t + beta, t in frames of the reference camera",
         "cameras": [{"name": name, "rho": finite_or_none(net.rho[k]), "beta": finite_or_none(net.beta[k]),
                      "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k),
-                     "trajectory": net.is_trajectory(k), **_clock_fields(net.clock_mapping(k))}
+                     "trajectory": net.is_trajectory(k), **_clock_fields(net, k)}
                     for k, name in enumerate(names)],
         "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
                        seconds=finite_or_none(p.seconds))

@@ -65,6 +65,9 @@ class Matching:
     beta: float = float("nan")  # the winning hypothesis
     rho: float = float("nan")
     tracks: tuple[Tracks, Tracks] | None = None  # every track of both cameras, as the model saw them
+    # The inliers of the best other matching at the same mapping (a model of its own pairs the
+    # tracks another way: a twin flying in formation, seen by one camera only, fits as well).
+    alternative: float = 0.0
 
     def objects(self) -> dict[int, int]:
         """Per camera-2 track of a match, an object number: the matches that share a track of
@@ -89,7 +92,8 @@ class Matching:
         return {"matches": [dict(track1=int(m.track1), track2=int(m.track2), overlap=int(m.overlap),
                                  inliers=int(m.inliers)) for m in self.matches],
                 "unmatched1": [int(k) for k in self.unmatched1], "unmatched2": [int(k) for k in self.unmatched2],
-                "support": float(self.support), "runner_up": float(self.runner_up), "hypotheses": self.hypotheses}
+                "support": float(self.support), "runner_up": float(self.runner_up),
+                "alternative": float(self.alternative), "hypotheses": self.hypotheses}
 
 
 @dataclass(frozen=True)
@@ -201,13 +205,29 @@ def rival_support(hypotheses: list[Hypothesis], supports: list[float], best: int
     return max(rivals, default=0.0)
 
 
+def conflicting(pairs, others) -> bool:
+    """Whether two matchings pair a track of either camera with different partners."""
+    partners1, partners2 = dict(pairs), {b: a for a, b in pairs}
+    return any((a in partners1 and partners1[a] != b) or (b in partners2 and partners2[b] != a) for a, b in others)
+
+
+def alternative_support(hypotheses: list[Hypothesis], evaluated, best: int, frames: np.ndarray) -> float:
+    """The largest support of a hypothesis at the best's mapping (within RIVAL_FRAMES at the median
+    of the given camera-1 frames) whose matching pairs the tracks another way (0 when none does)."""
+    winner, middle, pairs = hypotheses[best], float(np.median(frames)), evaluated[best][0]
+    return max((support for h, (others, support, _, _) in zip(hypotheses, evaluated)
+                if abs((h.rho - winner.rho) * middle + h.beta - winner.beta) <= RIVAL_FRAMES
+                and conflicting(pairs, others)), default=0.0)
+
+
 def build_matching(cam1: Tracks, cam2: Tracks, pairs, inliers, overlap, support: float, runner_up: float,
-                   hypotheses: int, hypothesis: Hypothesis | None) -> Matching:
+                   hypotheses: int, hypothesis: Hypothesis | None, alternative: float = 0.0) -> Matching:
     matches = [TrackMatch(a, b, int(overlap[a, b]), int(inliers[a, b])) for a, b in pairs]
     return Matching(matches, sorted(set(range(len(cam1))) - {a for a, _ in pairs}),
                     sorted(set(range(len(cam2))) - {b for _, b in pairs}), support, runner_up, hypotheses,
                     beta=np.nan if hypothesis is None else hypothesis.beta,
-                    rho=np.nan if hypothesis is None else hypothesis.rho, tracks=(cam1, cam2))
+                    rho=np.nan if hypothesis is None else hypothesis.rho, tracks=(cam1, cam2),
+                    alternative=alternative)
 
 
 def _single(tracks: Tracks, k: int) -> Tracks:
@@ -238,13 +258,15 @@ def candidate_batches(cam1: Tracks, cam2: Tracks) -> list[list[tuple[int, int]]]
     return [first, [p for p in candidate_pairs(cam1, cam2, CANDIDATES[1]) if p not in first]]
 
 
+def _matched_frames(cam1: Tracks, pairs) -> np.ndarray:
+    return np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
+
+
 def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float]:
     """The hypothesis with the most support and the support of its best rival."""
     supports = [support for _, support, _, _ in evaluated]
     best = int(np.argmax(supports))
-    pairs = evaluated[best][0]
-    frames = np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
-    return best, rival_support(hypotheses, supports, best, frames)
+    return best, rival_support(hypotheses, supports, best, _matched_frames(cam1, evaluated[best][0]))
 
 
 def _clear(support: float, runner_up: float) -> bool:
@@ -280,8 +302,9 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
         empty = np.zeros((len(cam1), len(cam2)), int)
         return build_matching(cam1, cam2, [], empty, empty, 0.0, 0.0, 0, None), []
     pairs, support, inliers, overlap = evaluated[best]
+    alternative = alternative_support(hypotheses, evaluated, best, _matched_frames(cam1, pairs))
     return build_matching(cam1, cam2, pairs, inliers, overlap, support, runner_up, len(hypotheses),
-                          hypotheses[best]), pairs
+                          hypotheses[best], alternative), pairs
 
 
 def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation,
@@ -292,4 +315,4 @@ def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation,
     hypothesis = Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
     pairs, _, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap)
     return build_matching(cam1, cam2, pairs, inliers, overlap, previous.support, previous.runner_up,
-                          previous.hypotheses, hypothesis), pairs
+                          previous.hypotheses, hypothesis, previous.alternative), pairs

@@ -66,6 +66,7 @@ class NetworkResult:
     evidence: np.ndarray | None = None  # the spanning selection's co-visibility evidence, (n, n)
     n_cameras: int | None = None  # None: every node is a camera
     clocks: list[Clock | None] = field(default_factory=list)  # per node: frames = clock frames (None: no rate)
+    reference_frame: float = 0.0  # the reference camera's median sample frame: where clocks are quoted
 
     def clock_mapping(self, k: int) -> tuple[float, float] | None:
         """(rate, offset_seconds) of camera k's clock against the reference camera's:
@@ -78,6 +79,21 @@ class NetworkResult:
         rate = self.rho[k] * reference.fps / clock.fps
         offset = (self.rho[k] * reference.origin + self.beta[k] - clock.origin) / clock.fps
         return float(rate), float(offset)
+
+    @property
+    def reference_time(self) -> float | None:
+        """The reference camera's clock at the reference instant (its median sample frame), seconds."""
+        clock = self.clocks[self.reference] if self.reference < len(self.clocks) else None
+        return None if clock is None else float(clock.seconds(self.reference_frame))
+
+    def offset_at_reference(self, k: int) -> tuple[float, float] | None:
+        """(t_ref, t_k - t_ref) in seconds at the reference instant: the reference camera's clock
+        there and camera k's offset from it, None when unplaced or without both frame rates
+        (docs/CONVENTIONS.md)."""
+        clock, t_ref = self.clock_mapping(k), self.reference_time
+        if clock is None or t_ref is None:
+            return None
+        return t_ref, clock[0] * t_ref + clock[1] - t_ref
 
     def is_trajectory(self, k: int) -> bool:
         return self.n_cameras is not None and k >= self.n_cameras
@@ -106,8 +122,8 @@ class NetworkResult:
         lines = [f"reference camera {self.reference}; camera k frame = rho_k * t + beta_k"]
         for k in range(len(self.rho)):
             if self.reliable[k]:
-                clock = self.clock_mapping(k)
-                seconds = "" if clock is None else f"  offset {clock[1]:+10.4f} s  rate {clock[0]:.6f}"
+                clock, at = self.clock_mapping(k), self.offset_at_reference(k)
+                seconds = "" if clock is None else f"  offset {at[1]:+10.4f} s  rate {clock[0]:.6f}"
                 lines.append(f"  {k} {self.name(k):<24} rho {self.rho[k]:.6f}  beta {self.beta[k]:+10.2f}{seconds}  reliable")
             else:
                 lines.append(f"  {k} {self.name(k):<24} unplaced: {self.unplaced_reason(k)}")
@@ -408,4 +424,4 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     names = list(names) + (list(trajectory_names) if trajectory_names else [log.name for log in logs])
     return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links), names,
                          selection if isinstance(selection, str) else "given", evidence,
-                         n if logs else None, clocks + [None] * len(logs))
+                         n if logs else None, clocks + [None] * len(logs), float(np.median(cams[reference].frames)))

@@ -422,8 +422,8 @@ def figure_graph(net, out) -> str:
 
 
 def _placed_row(net, k: int) -> str:
-    clock = net.clock_mapping(k)
-    seconds = "" if clock is None else f", offset {clock[1]:+.4f} s, rate {clock[0]:.6f}"
+    clock, at = net.clock_mapping(k), net.offset_at_reference(k)
+    seconds = "" if clock is None else f", offset {at[1]:+.4f} s at the reference instant, rate {clock[0]:.6f}"
     return f"rho {net.rho[k]:.6f}, beta {net.beta[k]:+.2f}{seconds}"
 
 

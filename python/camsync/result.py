@@ -9,7 +9,7 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .assess import Assessment
+from .assess import Assessment, matching_choice_reasons
 from .clock import Clock, ClockErrors, unknown_clock_cov
 from .iterative import TraceStep
 from .matching import Matching
@@ -99,6 +99,12 @@ class SyncResult(ClockErrors):
     @property
     def reasons(self) -> list[str]:
         return self.assessment.reasons
+
+    @property
+    def matching_reasons(self) -> list[str]:
+        """match="auto": why the matching (which track sees which object) is not unique, though the
+        mapping may be (empty: it is unique, or the matching was given)."""
+        return matching_choice_reasons(self.matching)
 
     @property
     def aliases(self) -> list:
@@ -208,10 +214,11 @@ class SyncResult(ClockErrors):
     @cached_property
     def relative_pose(self):
         """With model F and both cameras' calibrations: the essential matrix and camera 2's pose
-        against camera 1 (camsync.relative_pose.RelativePose), else None."""
+        against camera 1 (camsync.relative_pose.RelativePose), else None (also when the matching
+        is not unique: another pairing of the tracks gives another pose)."""
         from .relative_pose import relative_pose
 
-        return relative_pose(self)
+        return None if self.matching_reasons else relative_pose(self)
 
     def frame_table(self) -> np.ndarray:
         """Each frame of camera 1 (every frame over its samples' span; for timed tracks, each of its
@@ -271,7 +278,9 @@ class SyncResult(ClockErrors):
             "seed": self.seed,
             "version": self.version,
             "options": self.options.to_dict(),
-            "matching": None if self.matching is None else self.matching.to_dict(),
+            "matching": None if self.matching is None else dict(self.matching.to_dict(),
+                                                                resolved=not self.matching_reasons,
+                                                                reasons=self.matching_reasons),
             "relative_pose": None if self.relative_pose is None else self.relative_pose.to_dict(),
         }
 
@@ -293,6 +302,7 @@ class SyncResult(ClockErrors):
             f"model   {self.model}, inliers {self.n_inliers}/{self.n_correspondences} ({100 * self.inlier_ratio:.1f} %)",
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
             *([] if self.matching is None else [self._matching_line()]),
+            *[f"matching not unique: {reason}" for reason in self.matching_reasons],
             *([] if self.relative_pose is None else [self._pose_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]

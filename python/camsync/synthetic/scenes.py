@@ -90,14 +90,17 @@ def _corrupt(rng, x, noise: float, outlier_ratio: float) -> None:
 
 def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = None, rho: float = 1.0,
                noise: float = 0.5, outlier_ratio: float = 0.1, speed: float = 8.0, max_shift: float = 50.0,
-               seed: int | None = None, period: float | None = None, drift: float = 0.0) -> Scene:
+               seed: int | None = None, period: float | None = None, drift: float = 0.0,
+               twin=None) -> Scene:
     """Two cameras (1000x1000 px, focal 1000 px) observing one moving point for n_frames frames each.
 
     model "H" keeps the point on a plane. beta defaults to a uniform draw in [-max_shift, max_shift].
     noise: Gaussian pixel noise; outlier_ratio: fraction of each camera's samples replaced by random
     image points; speed: median image speed in camera 1, px per frame. period: the point flies a
     closed loop, once every `period` frames of camera 1 (speed then follows from the loop's size),
-    moving by `drift` metres per lap.
+    moving by `drift` metres per lap. twin: a 3D offset (metres) of a second object that flies the
+    same path rigidly translated (formation flight); each camera then has two tracks, camera 1
+    [object, twin] and camera 2 [twin, object].
     """
     if model not in ("F", "H"):
         raise ValueError(f"model must be 'F' or 'H', got {model!r}")
@@ -113,16 +116,16 @@ def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = N
 
     dt = _curve_step(lambda X: project(R1, t1, X), path, speed) if period is None else 2 * np.pi / period
 
-    frames1 = np.arange(n_frames, dtype=float)
-    frames2 = np.arange(n_frames, dtype=float)
-    x1 = project(R1, t1, path(frames1 * dt))
-    x2 = project(R2, t2, path((frames2 - beta) / rho * dt))
-    for x in (x1, x2):
-        _corrupt(rng, x, noise, outlier_ratio)
-
+    frames = np.arange(n_frames, dtype=float)
+    offsets = [np.zeros(3)] + ([] if twin is None else [np.asarray(twin, dtype=float)])
+    views = {1: [], 2: []}
+    for offset in offsets:
+        for camera, (R, t), time in ((1, (R1, t1), frames), (2, (R2, t2), (frames - beta) / rho)):
+            x = project(R, t, path(time * dt) + offset)
+            _corrupt(rng, x, noise, outlier_ratio)
+            views[camera].append(np.column_stack([frames, x]))
     R, t, matrix = _true_model(K, (R1, t1), (R2, t2), normal)
-    cam1 = Tracks(np.column_stack([frames1, x1]), "cam1")
-    cam2 = Tracks(np.column_stack([frames2, x2]), "cam2")
+    cam1, cam2 = Tracks(views[1], "cam1"), Tracks(views[2][::-1], "cam2")
     return Scene(cam1, cam2, model, matrix, beta, rho, K, R, t)
 
 
