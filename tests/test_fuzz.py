@@ -211,3 +211,65 @@ FORMERLY_CONFIDENT_WRONG = [
 @pytest.mark.parametrize("case", FORMERLY_CONFIDENT_WRONG)
 def test_formerly_confident_wrong_cases_are_right_or_unreliable(case):
     reliable_is_within_a_frame(**{"model": "F", **case})
+
+
+def truth_at_reference(result, scene, frames1=0.0, frames2=0.0) -> float:
+    """The result's mapping error at its reference instant, frames of camera 2 (both cameras'
+    frame numbers moved by frames1, frames2 from the scene's)."""
+    i = result.reference["frame1"]
+    return float(result.mapping(i) - (scene.rho * (i - frames1) + scene.beta + frames2))
+
+
+@given(seed=st.integers(0, 10**6), period=st.integers(250, 900), drift=st.sampled_from([0.0, 0.02, 0.1]),
+       laps=st.integers(-1, 1))
+def test_a_reliable_result_on_a_loop_is_within_a_frame_or_says_it_is_ambiguous(seed, period, drift, laps):
+    scene = make_scene(1000, beta=laps * period + 2.5, seed=seed, period=period, drift=drift)
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=seed)
+    finite_result(result)
+    if result.reliable:
+        assert abs(truth_at_reference(result, scene)) < 1.0, result
+
+
+@given(seed=st.integers(0, 10**6), start=st.sampled_from([0.0, 1_296_000.0, 1e9, 1e12]),
+       epoch=st.sampled_from([None, 0.0, 1.7e9]), beta=st.floats(-100, 100))
+def test_where_frame_0_and_time_0_are_changes_nothing_a_person_reads(seed, start, epoch, beta):
+    scene = make_scene(600, beta=beta, seed=seed)
+
+    def moved(tracks, seconds):
+        rows = [np.column_stack([t[:, 0] + start, t[:, 1:]]) for t in tracks]
+        times = None if seconds is None else [seconds + t[:, 0] / 30.0 for t in tracks]
+        return camsync.Tracks(rows, tracks.name, times, None if seconds is None else 30.0)
+
+    result = camsync.synchronize(moved(scene.cam1, epoch), moved(scene.cam2, None if epoch is None else epoch + 7.25),
+                                 fps1=30.0, fps2=30.0, seed=seed)
+    finite_result(result)
+    data = result.to_dict()
+    assert data["offset_seconds"] is None or np.isfinite(data["offset_seconds"])
+    if result.reliable:
+        if epoch is None:
+            assert abs(truth_at_reference(result, scene, start, start)) < 1.0, result
+        assert abs(data["offset_seconds"] - ((7.25 if epoch is not None else 0.0) + beta / 30.0)) * 30 < 1.0
+
+
+@given(seed=st.integers(0, 10**6), rate=st.floats(0.995, 1.005), beta=st.floats(-300, 300))
+def test_a_reliable_result_at_nominal_rates_slightly_off_is_within_a_frame(seed, rate, beta):
+    scene = make_scene(1500, beta=beta, rho=rate, seed=seed, max_shift=0)
+    result = camsync.synchronize(scene.cam1, scene.cam2, fps1=30.0, fps2=30.0, seed=seed)
+    finite_result(result)
+    if result.reliable:
+        assert abs(truth_at_reference(result, scene)) < 1.0, result
+
+
+@given(seed=st.integers(0, 10**6), length=st.integers(60, 300), start=st.integers(0, 2500),
+       short_first=st.booleans())
+def test_a_reliable_result_with_a_short_clip_on_either_side_is_within_a_frame(seed, length, start, short_first):
+    scene = make_scene(3000, beta=0.0, seed=seed, max_shift=0)
+    rows = scene.cam2.tracks[0]
+    clip = camsync.Tracks(rows[(rows[:, 0] >= start) & (rows[:, 0] < start + length)], "clip")
+    pair = (clip, scene.cam1) if short_first else (scene.cam1, clip)
+    result = answer(lambda: camsync.synchronize(*pair, fps1=30.0, fps2=30.0, seed=seed))
+    if result is not None:
+        finite_result(result)
+        if result.reliable:
+            i = result.reference["frame1"]
+            assert abs(float(result.mapping(i)) - i) < 1.0, result

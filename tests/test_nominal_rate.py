@@ -3,9 +3,9 @@ gaps or dropped frames."""
 
 from fractions import Fraction
 
-import av
 import numpy as np
 import pytest
+from videos import write_video
 
 from camsync.video import probe
 from camsync.video.decode import nominal_rate
@@ -37,16 +37,5 @@ def test_a_gap_in_the_recording_does_not_change_the_rate(gap):
 
 def test_a_video_with_a_gap_is_probed_at_its_frame_rate(tmp_path):
     path = tmp_path / "gap.mp4"
-    container = av.open(str(path), "w")
-    stream = container.add_stream("libx264", rate=30)
-    stream.width, stream.height, stream.pix_fmt = 64, 48, "yuv420p"
-    stream.time_base = Fraction(1, 90000)
-    stream.codec_context.time_base = Fraction(1, 90000)
-    for k, t in enumerate(_times(30.0, 60, gap_after=30, gap=3.0)):
-        frame = av.VideoFrame.from_ndarray(np.full((48, 64), 8 * (k % 30), np.uint8), format="gray")
-        frame = frame.reformat(format="yuv420p")
-        frame.pts, frame.time_base = int(round(t * 90000)), stream.time_base
-        container.mux(stream.encode(frame))
-    container.mux(stream.encode(None))
-    container.close()
+    write_video(path, _times(30.0, 60, gap_after=30, gap=3.0))
     assert probe(path).fps == pytest.approx(30.0, rel=1e-3)

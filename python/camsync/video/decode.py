@@ -97,7 +97,11 @@ def _packet_times(path, container, stream) -> np.ndarray:
         k = restart[0] + 1
         raise VideoError(path, f"the timestamps start again at {times[k]:.3f} s after {latest[k - 1]:.3f} s (joined "
                                f"recordings?): cut the file there, or re-encode it with continuous timestamps")
-    times = np.sort(times)
+    return without_repeats(path, np.sort(times))
+
+
+def without_repeats(path, times: np.ndarray) -> np.ndarray:
+    """Sorted times with each repeated timestamp dropped, and a warning naming the file."""
     repeated = np.flatnonzero(np.diff(times) == 0)
     if len(repeated):
         log.warning("%s: %d frame(s) repeat the timestamp of the frame before (first at %.3f s): each is dropped",
