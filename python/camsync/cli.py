@@ -194,7 +194,7 @@ def _camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: boo
 @click.argument("video", type=click.Path(dir_okay=False))
 @click.option("-o", "--output", type=click.Path(dir_okay=False),
               help="Track file to write, CSV frame,time,x,y,track (default: VIDEO's name with .tracks.csv).")
-@click.option("--mask", type=click.Path(dir_okay=False),
+@click.option("--mask", type=click.Path(dir_okay=False, exists=True),
               help="Image of the displayed picture, not black where nothing is to be detected.")
 @click.option("--start", type=float, help="First time to process, seconds on the video's clock.")
 @click.option("--end", type=float, help="Time to stop at, seconds on the video's clock.")

@@ -131,11 +131,15 @@ class NetworkConfig:
 
 
 def _resolve(base: Path, value) -> Path:
-    """A path of the file, ~ and $VARIABLES expanded; ValueError naming a variable that is not set."""
+    """A path of the file, ~ and $VARIABLES expanded (a file whose name holds a literal $ is taken
+    as it is); ValueError naming a variable that is not set."""
+    if "$" in str(value) and (base / str(value)).exists():
+        return base / str(value)
     expanded = os.path.expandvars(os.path.expanduser(str(value)))
     unset = re.findall(r"\$\{?([A-Za-z_][A-Za-z0-9_]*)", expanded)
     if unset:
-        raise ValueError(f"{base / str(value)}: the environment variable {unset[0]} is not set")
+        raise ValueError(f"{base / str(value)}: no such file, and the environment variable {unset[0]} that it "
+                         f"names is not set")
     return base / expanded
 
 

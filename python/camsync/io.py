@@ -154,6 +154,9 @@ def _read_csv(f, path, rows, names: dict[str, str] | None, box_point: str) -> bo
             raise TrackFileError(path, number, f"expected {len(columns)} columns ({','.join(columns)}), "
                                                f"got {len(fields)}")
         value = dict(zip(columns, _numbers(fields, path, number)))
+        if "bb_width" in value and not (value["bb_width"] > 0 and value["bb_height"] > 0):
+            raise TrackFileError(path, number, f"a box needs a positive width and height, got "
+                                               f"{value['bb_width']:g} x {value['bb_height']:g}")
         track = _track_id(value["track"], path, number) if "track" in value else 0
         sample = (value["frame"], *_point(value, box_point)) + ((value["time"],) if "time" in value else ())
         rows[track].append((sample, number))

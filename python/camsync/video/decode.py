@@ -85,9 +85,13 @@ RESTART_SECONDS = 1.0
 
 def _packet_times(path, container, stream) -> np.ndarray:
     try:
-        pts = [p.pts for p in container.demux(stream) if p.pts is not None and p.size > 0]
+        packets = [p.pts for p in container.demux(stream) if p.size > 0]
     except av.error.FFmpegError as error:
         raise VideoError(path, f"cannot read the packets ({error})") from None
+    pts = [t for t in packets if t is not None]
+    if packets and not pts:
+        raise VideoError(path, f"its frames carry no timestamps (a raw {stream.codec_context.name} stream, not in a "
+                               f"container?): wrap it first, e.g. ffmpeg -r RATE -i FILE -c copy out.mp4")
     if not pts:
         raise VideoError(path, "no video frames")
     times = np.array(pts, dtype=np.int64) * float(stream.time_base)
