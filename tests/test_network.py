@@ -161,7 +161,7 @@ def test_a_trajectory_entry_places_a_camera_no_other_camera_shares_time_with(tmp
     ("cameras:\n  - {detections: missing.txt}\n  - {detections: missing.txt}", "missing.txt: no such file"),
     ("cameras: [\n  {detections: a.txt", "net.yaml:2: not valid YAML"),
     ("cameras:\n  - {detections: $CAMSYNC_UNSET_ROOT/a.txt}\n  - {detections: a.txt}",
-     "the environment variable CAMSYNC_UNSET_ROOT is not set"),
+     "the environment variable CAMSYNC_UNSET_ROOT that it names is not set"),
 ])
 def test_network_cli_rejects_bad_configs_in_one_line(tmp_path, config, message):
     (tmp_path / "net.yaml").write_text(config)
