@@ -22,6 +22,7 @@ from .tracks import Tracks, correspondences, running_median
 
 GRID_CELLS = 256  # a camera's self-similarity is first judged on this many cells of its span
 MAX_TRACKS = 8  # the longest tracks of a camera judge its self-similarity
+MAX_SAMPLES = 2000  # samples whose distance to the tracks a lag later judge that lag
 MIN_PAIRS = 30  # sample pairs a lag needs (assess.MIN_CORRESPONDENCES)
 # A lag repeats the track when the median distance between its samples and theirs that lag later
 # is at most this share of the median distance over all lags (unrelated points of the track).
@@ -69,23 +70,28 @@ def _median_distances(points: np.ndarray, present: np.ndarray) -> tuple[np.ndarr
 
 
 def _lag_distance(tracks, lag: float) -> float:
-    """The median distance between the tracks' samples and the tracks themselves lag frames later
-    (interpolated), px."""
+    """The median distance between the tracks' samples (at most MAX_SAMPLES of them, evenly) and
+    the tracks themselves lag frames later (interpolated), px."""
     gaps = []
+    stride = max(1, sum(len(t) for t in tracks) // MAX_SAMPLES)
     for t in tracks:
-        later = t[:, 0] + lag
+        points = running_median(t[:, 1:3])
+        later = t[::stride, 0] + lag
         inside = later <= t[-1, 0]
         if inside.any():
-            points = running_median(t[:, 1:3])
             moved = np.column_stack([np.interp(later[inside], t[:, 0], points[:, c]) for c in (0, 1)])
-            gaps.append(np.linalg.norm(moved - points[inside], axis=1))
+            gaps.append(np.linalg.norm(moved - points[::stride][inside], axis=1))
     return float(np.median(np.concatenate(gaps))) if gaps else np.inf
 
 
 def _finer(tracks, lag: float, cell: float) -> float:
-    """The lag within a cell of `lag`, to a frame, where the tracks repeat best."""
-    lags = np.arange(lag - cell, lag + cell + 0.5)
-    return float(min(lags[lags > 0], key=lambda g: _lag_distance(tracks, g)))
+    """The lag within a cell of `lag`, to a frame, where the tracks repeat best: on steps of an
+    eighth of the cell, then frame by frame about the best of them."""
+    best = lag
+    for step, reach in ((max(1.0, cell / 8), cell), (1.0, max(1.0, cell / 8))):
+        lags = np.arange(best - reach, best + reach + 0.5 * step, step)
+        best = float(min(lags[lags > 0], key=lambda g: _lag_distance(tracks, g)))
+    return best
 
 
 def self_similar_lags(tracks: Tracks) -> list[float]:
