@@ -18,4 +18,7 @@ fi
 PYTHON="${PYTHON:-python3}"
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test]"
+# The build tools in the venv and no build isolation: the build folder (build/<wheel tag>) is then
+# kept between runs, and a run after a change recompiles only what changed.
+.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" cmake ninja
+.venv/bin/python -m pip install -q --no-build-isolation ".[test]"
