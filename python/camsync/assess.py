@@ -74,6 +74,12 @@ def significant(larger: float, smaller: float) -> bool:
     return larger - smaller >= MIN_SIGNIFICANCE * np.sqrt(max(smaller, 0.0) + 1.0)
 
 
+def clear_of(best: float, rival: float, contrast: float = MIN_RUNNER_UP_CONTRAST) -> bool:
+    """The rule of every comparison of two supports (the search's runner-up, a matching's rival
+    mapping, another pairing of the tracks): best is `contrast` times rival, beyond the noise."""
+    return runner_up_contrast(best, rival) >= contrast and significant(best, rival)
+
+
 def minor_spread(points: np.ndarray) -> float:
     """The standard deviation of points across their main axis, px (0 for fewer than 3)."""
     if len(points) < 3:
@@ -118,8 +124,9 @@ def matching_reasons(matching) -> list[str]:
         return []
     if not matching.matches:
         return ["no track of camera 1 matches a track of camera 2"]
-    if matching.contrast < MIN_RUNNER_UP_CONTRAST:
-        return [f"no clear matching: its inliers only {matching.contrast:.2f}x those of another mapping's"]
+    if runner_up_contrast(matching.support, matching.runner_up) < MIN_RUNNER_UP_CONTRAST:
+        return [f"no clear matching: its inliers only {runner_up_contrast(matching.support, matching.runner_up):.2f}x "
+                f"those of another mapping's"]
     if not significant(matching.support, matching.runner_up):
         return [f"no clear matching: {matching.support:.0f} inliers against {matching.runner_up:.0f} of another "
                 f"mapping's are within the noise"]
@@ -147,10 +154,7 @@ def matching_choice_reasons(matching) -> list[str]:
     """match="auto": the matching must beat every other pairing of the tracks at the same mapping
     (matching.alternative) by the contrast and significance of the runner-up rule. These judge the
     matching and the relative pose only: the mapping is the same either way."""
-    if matching is None or not matching.matches or matching.alternative <= 0:
-        return []
-    if matching.support >= MIN_RUNNER_UP_CONTRAST * matching.alternative and \
-            significant(matching.support, matching.alternative):
+    if matching is None or not matching.matches or clear_of(matching.support, matching.alternative):
         return []
     return [f"the matching is not unique: another pairing of the tracks explains {matching.alternative:.0f} "
             f"inliers against {matching.support:.0f} at the same mapping (objects alike, such as a formation): "

@@ -19,7 +19,6 @@ from .io import read_tracks, write_frame_table, write_tracks
 from .network import synchronize_network
 from .outputs import OutputClash, atomic_write_text, check_folder_outputs, check_outputs
 from .progress import progress_bar
-from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .selection import MAX_ALL_PAIRS, SELECTIONS
 from .sync import synchronize
 from .validate import MissingFile
@@ -514,32 +513,6 @@ def _video_demo(seed: int, model: str):
     return result
 
 
-def _clock_fields(net, k: int) -> dict:
-    """A camera's clock against the reference camera's at the reference instant, seconds:
-    t_k = t_ref + offset_seconds there, and dt_k / dt_ref."""
-    clock, at = net.clock_mapping(k), net.offset_at_reference(k)
-    return {"offset_seconds": None if at is None else at[1], "rate": None if clock is None else clock[0]}
-
-
-def network_json(net, names) -> dict:
-    return {
-        "schema_version": JSON_SCHEMA_VERSION,
-        "kind": "network",
-        "reference": net.reference,
-        "reference_instant": {"frame": net.reference_frame, "time": net.reference_time},
-        "time_model": "camera k frame (a trajectory's time) = rho * t + beta, t in frames of the reference camera",
-        "cameras": [{"name": name, "rho": finite_or_none(net.rho[k]), "beta": finite_or_none(net.beta[k]),
-                     "reliable": bool(net.reliable[k]), "unplaced": net.unplaced_reason(k),
-                     "trajectory": net.is_trajectory(k), **_clock_fields(net, k)}
-                    for k, name in enumerate(names)],
-        "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
-                       seconds=finite_or_none(p.seconds))
-                  for p in net.pairs],
-        "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in net.cycle_errors],
-        "selection": net.selection,
-    }
-
-
 @main.command()
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
@@ -587,7 +560,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     if not quiet:
         click.echo(net.summary(), err=json_path == "-" or bool(ffmpeg_dir))
     if json_path:
-        _write_json(json_path, network_json(net, net.names))
+        _write_json(json_path, net.to_dict())
     if ffmpeg_dir:
         for cut in _network_cuts(net, cfg.videos, ffmpeg_dir):
             click.echo(cut.shell())

@@ -17,7 +17,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .assess import MIN_RUNNER_UP_CONTRAST, significant
+from .assess import clear_of
+from .estimation import runner_up_contrast
 from .models import errors
 from .options import SearchOptions
 from .prepare import prepare
@@ -86,7 +87,8 @@ class Matching:
 
     @property
     def contrast(self) -> float:
-        return self.support / max(self.runner_up, 1.0)
+        """How many times the rival mapping's inliers the matching's are (camsync.estimation)."""
+        return runner_up_contrast(self.support, self.runner_up)
 
     def to_dict(self) -> dict:
         return {"matches": [dict(track1=int(m.track1), track2=int(m.track2), overlap=int(m.overlap),
@@ -269,11 +271,6 @@ def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float]:
     return best, rival_support(hypotheses, supports, best, _matched_frames(cam1, evaluated[best][0]))
 
 
-def _clear(support: float, runner_up: float) -> bool:
-    """The rule of camsync.assess for a matching: 1.5 times the rival's inliers, beyond the noise."""
-    return support >= MIN_RUNNER_UP_CONTRAST * max(runner_up, 1.0) and significant(support, runner_up)
-
-
 def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching of the best hypothesis and its track pairs (cam1, cam2: as the model sees
     them, undistorted). The second batch of candidate pairs is searched only when the first gives
@@ -294,7 +291,7 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
             hypotheses.append(hypothesis)
             evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
             best, runner_up = _best(hypotheses, evaluated, cam1)
-            clear = _clear(evaluated[best][1], runner_up)
+            clear = clear_of(evaluated[best][1], runner_up)
             explained = set(evaluated[best][0]) if clear else set()
         if clear:
             break

@@ -29,6 +29,7 @@ from .options import given_fps
 from .parallel import map_pairs
 from .phases import log
 from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
+from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .result3d import Sync3DResult
 from .sync import SyncResult, synchronize
 from .sync3d import synchronize_3d
@@ -94,6 +95,31 @@ class NetworkResult:
         if clock is None or t_ref is None:
             return None
         return t_ref, clock[0] * t_ref + clock[1] - t_ref
+
+    def _clock_fields(self, k: int) -> dict:
+        """Camera k's clock against the reference camera's at the reference instant, seconds:
+        t_k = t_ref + offset_seconds there, and dt_k / dt_ref."""
+        clock, at = self.clock_mapping(k), self.offset_at_reference(k)
+        return {"offset_seconds": None if at is None else at[1], "rate": None if clock is None else clock[0]}
+
+    def to_dict(self) -> dict:
+        """The documented JSON object (docs/JSON.md, "network")."""
+        return {
+            "schema_version": JSON_SCHEMA_VERSION,
+            "kind": "network",
+            "reference": self.reference,
+            "reference_instant": {"frame": self.reference_frame, "time": self.reference_time},
+            "time_model": "camera k frame (a trajectory's time) = rho * t + beta, t in frames of the reference camera",
+            "cameras": [{"name": self.name(k), "rho": finite_or_none(self.rho[k]), "beta": finite_or_none(self.beta[k]),
+                         "reliable": bool(self.reliable[k]), "unplaced": self.unplaced_reason(k),
+                         "trajectory": self.is_trajectory(k), **self._clock_fields(k)}
+                        for k in range(len(self.rho))],
+            "pairs": [dict(p.result.to_dict(), a=p.a, b=p.b, used=p.used, residual=finite_or_none(p.residual),
+                           seconds=finite_or_none(p.seconds))
+                      for p in self.pairs],
+            "cycle_errors": [{"cameras": list(c), "frames": e} for c, e in self.cycle_errors],
+            "selection": self.selection,
+        }
 
     def is_trajectory(self, k: int) -> bool:
         return self.n_cameras is not None and k >= self.n_cameras

@@ -22,8 +22,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, runner_up_reasons, time_reasons
-from .estimation import Estimation, runner_up_contrast
+from .assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, clear_of, time_reasons
+from .estimation import Estimation
 from .models import errors
 from .options import SyncOptions
 from .phases import phase
@@ -144,9 +144,8 @@ class SearchResult:
         beats the runner-up (PRIOR_RUNNER_UP_CONTRAST times), most of its overlap are inliers, and
         time matters."""
         contrast = None if self.best is None else self.best.contrast
-        return (contrast is not None and not runner_up_reasons(*self.supports)
-                and runner_up_contrast(*self.supports) >= PRIOR_RUNNER_UP_CONTRAST and not time_reasons(contrast)
-                and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
+        return (contrast is not None and clear_of(*self.supports, PRIOR_RUNNER_UP_CONTRAST)
+                and not time_reasons(contrast) and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:

@@ -6,8 +6,9 @@ from __future__ import annotations
 from ..tracks import Tracks
 from .decode import Frame, VideoError, VideoInfo, frames, presentation_times, probe
 from .detect import DetectorSettings
+from .run import TrackingRun
 from .tracker import TrackerSettings
-from .tracking import TrackingRun, read_mask, run_tracking
+from .tracking import read_mask, run_tracking
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm", ".mts", ".m2ts", ".3gp", ".ts")
 

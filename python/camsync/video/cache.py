@@ -13,6 +13,7 @@ import numpy as np
 
 from ..outputs import atomic_path
 from ..tracks import Tracks
+from .run import TrackingRun
 
 FORMAT = 1  # bump when the tracking changes what it computes for the same settings
 CHUNK = 1 << 20
@@ -41,8 +42,6 @@ def key(path, settings: dict) -> str:
 
 def load(folder: Path, name: str, info):
     """The TrackingRun stored under name, or None (missing or damaged: it is recomputed)."""
-    from .tracking import TrackingRun
-
     file = Path(folder) / f"{name}.npz"
     if not file.is_file():
         return None

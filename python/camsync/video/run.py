@@ -1,0 +1,32 @@
+"""What tracking a video gives (a value type: the tracker makes it, the cache stores it)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..tracks import Tracks
+from .decode import VideoError, VideoInfo
+
+
+@dataclass
+class TrackingRun:
+    """What tracking a video gave: its tracks (None when no object was tracked), and every
+    processed frame's time with its number of detections."""
+
+    info: VideoInfo
+    tracks: Tracks | None
+    frame_times: np.ndarray
+    detections: np.ndarray
+
+    def require_tracks(self) -> Tracks:
+        if not len(self.frame_times):
+            first, last = self.info.start_time, self.info.start_time + self.info.duration
+            raise VideoError(self.info.path, f"no frame between the start and end times asked for (the video "
+                                             f"runs from {first:.3f} s to {last:.3f} s)")
+        if self.tracks is None:
+            raise VideoError(self.info.path, f"no moving object tracked in {len(self.frame_times)} frames "
+                                             f"({int(self.detections.sum())} detections): a static scene, or "
+                                             f"objects too small, too faint or too short-lived")
+        return self.tracks
