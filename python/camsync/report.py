@@ -340,12 +340,19 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
-    summary = [("beta", f"{result.beta:+.3f}{std} frames of camera 2"),
-               ("offset", "unknown (no fps2)" if result.offset_seconds is None else f"{result.offset_seconds:+.4f} s"),
+    extrapolated = " (an extrapolation)" if result.beta_is_extrapolation else ""
+    summary = [("at", result.reference_line()),
+               ("offset", "unknown (no frame rates)" if result.offset_seconds is None
+                else f"{result.offset_seconds:+.4f} s there (t2 - t1)"),
+               ("beta", f"{result.beta:+.3f}{std} frames of camera 2 at camera 1's frame 0{extrapolated}"),
                ("rho", f"{result.rho:.6f}" + ("" if not np.isfinite(result.rho_std) else f" +- {result.rho_std:.2g}")),
                ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_correspondences} ({100 * result.inlier_ratio:.1f} %)"),
                ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
+    if result.aliases:
+        summary.append(("aliases", ", ".join(f"{a.shift:+.1f} ({a.inliers} of {a.overlap})" for a in result.aliases)))
+    if result.matching_reasons:
+        summary.append(("matching", "; ".join(result.matching_reasons)))
     summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
     images = [figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
               figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),

@@ -286,7 +286,7 @@ class SyncResult(ClockErrors):
 
     def summary(self) -> str:
         std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
-        lines = [f"at      {self._reference_line()}"]
+        lines = [f"at      {self.reference_line()}"]
         if self.offset_seconds is not None:
             offset_std = "" if self.offset_seconds_std is None else f" +- {self.offset_seconds_std:.4f}"
             lines.append(f"offset  {self.offset_seconds:+.4f}{offset_std} s there (t2 - t1; positive: camera 2's "
@@ -308,7 +308,8 @@ class SyncResult(ClockErrors):
         ]
         return "\n".join(lines)
 
-    def _reference_line(self) -> str:
+    def reference_line(self) -> str:
+        """Where the mapping is quoted, as a person reads it: at camera 1's clock reading, camera 2's."""
         ref = self.reference
         if ref["time1"] is None or ref["time2"] is None:
             return f"camera 1's frame {ref['frame1']:.2f} is camera 2's frame {ref['frame2']:.2f}"
