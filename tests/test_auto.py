@@ -76,6 +76,7 @@ def test_standard_errors_match_the_spread_over_noise_draws():
     assert 0.3 * typical < rms < 3 * typical, (rms, typical)
 
 
+@pytest.mark.slow
 def test_homography_standard_errors_match_the_spread_over_noise_draws_on_one_path():
     # H's forward and backward residuals of a sample measure the same noise: counted as four
     # independent residuals, they made beta_std 1.5 times too small here.

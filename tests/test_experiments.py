@@ -14,6 +14,7 @@ def _near(rows, beta, **where):
     return [r for r in rows if abs(r["beta_gt"] - beta) < 0.5 and all(r[k] == v for k, v in where.items())]
 
 
+@pytest.mark.slow
 def test_fig3_one_ransac_with_d1_recovers_a_few_frames_and_the_7pt_does_not(tmp_path):
     rows = paper.fig3(tmp_path, quick=True)
     assert (tmp_path / "fig3.csv").stat().st_size > 0 and (tmp_path / "fig3.png").stat().st_size > 10_000
@@ -33,6 +34,7 @@ def test_fig3_summary_lists_the_recovered_shifts_as_ranges_of_the_grid():
     assert paper.recovered_shifts(rows, solver="f_7pt") == "none"
 
 
+@pytest.mark.slow
 def test_fig5_sub_frame_accuracy_at_every_noise_level(tmp_path):
     rows = paper.fig5(tmp_path, quick=True)
     median = {n: np.median([r["error"] for r in rows if r["noise"] == n]) for n in {r["noise"] for r in rows}}
@@ -46,6 +48,7 @@ def test_fig8_pose_from_the_time_shift_solver_beats_the_7pt_away_from_zero(tmp_p
     assert np.median([r["rotation_deg"] for r in _near(rows, 5.3, solver="f_7pt")]) > 20.0
 
 
+@pytest.mark.slow
 def test_table1_pmax0_is_cheapest_and_wider_variants_reach_further(tmp_path):
     rows = paper.table1(tmp_path, quick=True, echo=lambda *_: None)
     cost = {v: np.mean([r["n_ransac"] for r in rows if r["variant"] == v]) for v in ("pmax0", "pmax6", "pmaxvar")}
@@ -57,6 +60,7 @@ def test_table1_pmax0_is_cheapest_and_wider_variants_reach_further(tmp_path):
     assert all(r["success"] for r in rows if r["bin"] == "0-10" and r["variant"] != "pmax0")
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
 def test_real_algorithm1_converges_from_far_where_the_baselines_do_not(tmp_path):
     rows = real.run(tmp_path, quick=True, echo=lambda *_: None)
@@ -65,6 +69,7 @@ def test_real_algorithm1_converges_from_far_where_the_baselines_do_not(tmp_path)
     assert rate["Algorithm 1 pmax6"] >= 0.9 and rate["T"] == 0.0 and rate["T_beta-lin"] < 0.5
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
 def test_rtk_log_truth_confirms_the_pairs_within_a_third_of_a_frame(tmp_path):
     from camsync.experiments import rtk

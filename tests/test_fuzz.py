@@ -83,6 +83,7 @@ PARAMETERS = st.fixed_dictionaries({}, optional={
 })
 
 
+@pytest.mark.slow
 @given(parameters=PARAMETERS)
 def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
     scene = make_scene(150, beta=3.0, seed=1)
@@ -156,6 +157,7 @@ def reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed):
 @pytest.mark.parametrize("model", ["F", "H"])
 @given(seed=st.integers(0, 10**6), beta=st.floats(-60, 60), noise=st.sampled_from([0.0, 0.5, 1.0]),
        outliers=st.sampled_from([0.0, 0.05, 0.1, 0.3]), speed=st.sampled_from([0.05, 1.0, 4.0, 8.0]))
+@pytest.mark.slow
 def test_a_reliable_result_is_within_a_frame_of_the_truth(model, seed, beta, noise, outliers, speed):
     reliable_is_within_a_frame(model, seed, beta, noise, outliers, speed)
 
@@ -222,6 +224,7 @@ def truth_at_reference(result, scene, frames1=0.0, frames2=0.0) -> float:
 
 @given(seed=st.integers(0, 10**6), period=st.integers(250, 900), drift=st.sampled_from([0.0, 0.02, 0.1]),
        laps=st.integers(-1, 1))
+@pytest.mark.slow
 def test_a_reliable_result_on_a_loop_is_within_a_frame_or_says_it_is_ambiguous(seed, period, drift, laps):
     scene = make_scene(1000, beta=laps * period + 2.5, seed=seed, period=period, drift=drift)
     result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=seed)
@@ -232,6 +235,7 @@ def test_a_reliable_result_on_a_loop_is_within_a_frame_or_says_it_is_ambiguous(s
 
 @given(seed=st.integers(0, 10**6), start=st.sampled_from([0.0, 1_296_000.0, 1e9, 1e12]),
        epoch=st.sampled_from([None, 0.0, 1.7e9]), beta=st.floats(-100, 100))
+@pytest.mark.slow
 def test_where_frame_0_and_time_0_are_changes_nothing_a_person_reads(seed, start, epoch, beta):
     scene = make_scene(600, beta=beta, seed=seed)
 
@@ -251,6 +255,7 @@ def test_where_frame_0_and_time_0_are_changes_nothing_a_person_reads(seed, start
         assert abs(data["offset_seconds"] - ((7.25 if epoch is not None else 0.0) + beta / 30.0)) * 30 < 1.0
 
 
+@pytest.mark.slow
 @given(seed=st.integers(0, 10**6), rate=st.floats(0.995, 1.005), beta=st.floats(-300, 300))
 def test_a_reliable_result_at_nominal_rates_slightly_off_is_within_a_frame(seed, rate, beta):
     scene = make_scene(1500, beta=beta, rho=rate, seed=seed, max_shift=0)
@@ -262,6 +267,7 @@ def test_a_reliable_result_at_nominal_rates_slightly_off_is_within_a_frame(seed,
 
 @given(seed=st.integers(0, 10**6), length=st.integers(60, 300), start=st.integers(0, 2500),
        short_first=st.booleans())
+@pytest.mark.slow
 def test_a_reliable_result_with_a_short_clip_on_either_side_is_within_a_frame(seed, length, start, short_first):
     scene = make_scene(3000, beta=0.0, seed=seed, max_shift=0)
     rows = scene.cam2.tracks[0]

@@ -15,6 +15,7 @@ def _pairs(result):
     return [(m.track1, m.track2) for m in result.matching.matches]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model,seed", [("F", 1), ("F", 2), ("F", 3), ("H", 1), ("H", 5)])
 def test_unmatched_tracks_of_several_objects(model, seed):
     """Objects seen by subsets of the cameras, fragments, clutter, ids shuffled: the shift within a
@@ -28,6 +29,7 @@ def test_unmatched_tracks_of_several_objects(model, seed):
     assert clutter1 <= set(result.matching.unmatched1)
 
 
+@pytest.mark.slow
 def test_no_object_seen_by_both_cameras_is_unreliable():
     first, second = make_multi_scene(seed=1), make_multi_scene(seed=2)
     result = camsync.synchronize(first.cam1, second.cam2, fps1=30, fps2=30, seed=0, match="auto")
@@ -57,6 +59,7 @@ def test_given_matching_is_unchanged():
     assert result.matching is None and result.to_dict()["matching"] is None
 
 
+@pytest.mark.slow
 def test_rendered_videos_of_two_objects(tmp_path):
     """A drone and a ball seen by two cameras: their tracks matched and the offset found in seconds."""
     cameras = [VideoCamera("a", 640, 360, 30.0, start=0.6), VideoCamera("b", 640, 360, 25.0, start=0.0)]
@@ -69,6 +72,7 @@ def test_rendered_videos_of_two_objects(tmp_path):
     assert len(result.matching.matches) >= 2
 
 
+@pytest.mark.slow
 def test_report_colours_the_matches(tmp_path):
     from camsync.report import write_sync_report
 

@@ -82,6 +82,7 @@ def test_unconnected_cameras_are_unreliable_not_guessed():
     assert "c                        unplaced: none of its 2 pairs is reliable" in net.summary()
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_local_result(scene, local):
     distributed = pytest.importorskip("dask.distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
@@ -112,6 +113,7 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
         assert camera["rate"] == pytest.approx(camera["rho"] * scene.fps[0] / scene.fps[k])
 
 
+@pytest.mark.slow
 def test_a_trajectory_entry_places_a_camera_no_other_camera_shares_time_with(tmp_path):
     # Cameras 0 and 1 film the first 50 s of the flight, camera 2 a later minute only.
     scenes = make_logged_cameras([30.0, 60.0, 900.0], 1500, seed=3, outlier_ratio=0.05)
@@ -183,6 +185,7 @@ def test_the_reference_defaults_to_the_best_connected_camera():
     assert list(reliable) == [False, True, True, True] and beta[1] == 0.0 and abs(beta[2] - 0.0) < 1e-9
 
 
+@pytest.mark.slow
 def test_network_cli_on_a_dask_scheduler_address_with_a_report(tmp_path, scene, local):
     distributed = pytest.importorskip("dask.distributed")
     cameras = []
@@ -267,6 +270,7 @@ def test_covisibility_ranks_cameras_that_share_their_view_above_those_that_do_no
     assert shared and apart and np.median(shared) > np.median(apart)
 
 
+@pytest.mark.slow
 def test_a_spanning_network_places_cameras_as_all_pairs_do_with_fewer_pairs():
     scene = make_area_network(14, seed=2)
     net = synchronize_network(scene.cams, fps=scene.fps, seed=0, workers=2)  # "auto": spanning beyond 12 cameras

@@ -125,7 +125,7 @@ def test_colmap_export_refuses_a_folder_with_another_model_and_rewrites_its_own(
     from camsync.relative_pose import write_colmap
 
     K = scene.K
-    result = synchronize(scene.cam1, scene.cam2, seed=1, camera1=Camera(K), camera2=Camera(K))
+    result = synchronize(scene.cam1, scene.cam2, seed=1, rho=1.0, camera1=Camera(K), camera2=Camera(K))
     model = tmp_path / "sparse"
     model.mkdir()
     (model / "points3D.txt").write_text("# 3D point list\n1 0 0 0 255 255 255 0.1 1 1\n")

@@ -118,6 +118,7 @@ def test_unrelated_tracks_fall_back_to_the_full_search():
     assert len(result.search.scan) > 100  # every shift with overlap, d apart
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("where", ["stray sample", "gap"])
 def test_far_frame_numbers_cost_nothing_and_change_nothing(where):
     beta = -500.3

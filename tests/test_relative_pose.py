@@ -81,6 +81,7 @@ def test_an_export_without_calibrations_is_one_line(tmp_path, scene):
     assert len(result.output.strip().splitlines()) == 1 and "calibrations" in result.output
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not on this machine")
 def test_drone_pair_pose_agrees_with_both_cameras_poses_against_the_rtk_log():
     data = drone.load("dataset4")

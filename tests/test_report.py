@@ -42,6 +42,7 @@ def check_report(path: Path, expected: set[str]) -> str:
     return " ".join(parser.text)
 
 
+@pytest.mark.slow
 def test_sync_report_of_the_demo_scene_through_the_cli(tmp_path):
     scene = make_scene(800, beta=-21.5, seed=3)
     write_tracks(scene.cam1, tmp_path / "a.txt")
@@ -57,6 +58,7 @@ def test_sync_report_of_the_demo_scene_through_the_cli(tmp_path):
     assert "camsync sync" in text and "--report" in text and "run time" in text
 
 
+@pytest.mark.slow
 def test_an_unreliable_report_says_so_first(tmp_path):
     scene = make_scene(600, beta=4.0, seed=5)
     other = make_scene(600, beta=4.0, seed=6)  # an unrelated second camera
@@ -67,12 +69,14 @@ def test_an_unreliable_report_says_so_first(tmp_path):
     assert banner < html.index("<table>") and all(reason in html for reason in r.reasons)
 
 
+@pytest.mark.slow
 def test_iterative_report_shows_the_trace(tmp_path):
     scene = make_scene(600, beta=6.0, seed=4)
     r = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=1)
     check_report(write_sync_report(tmp_path, r), {"trace.png", "trajectories.png"})
 
 
+@pytest.mark.slow
 def test_homography_report(tmp_path):
     scene = make_scene(600, model="H", beta=-9.0, seed=4)
     r = camsync.synchronize(scene.cam1, scene.cam2, model="H", rho=1.0, seed=1)
@@ -86,6 +90,7 @@ def test_network_report(tmp_path):
     assert "pair 0-1" in text
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
 def test_sync_report_of_a_dataset4_pair(tmp_path):
     ds = drone.load("dataset4")
@@ -95,6 +100,7 @@ def test_sync_report_of_a_dataset4_pair(tmp_path):
     check_report(path, {"trajectories.png", "search.png", "residuals.png"})
 
 
+@pytest.mark.slow
 def test_network_report_with_a_trajectory_log(tmp_path):
     from camsync.synthetic import make_logged_cameras
 

@@ -72,6 +72,7 @@ def test_estimate_recovers_the_fundamental_matrix_of_a_noise_free_scene():
 SEEDS = range(40)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["F", "H"])
 def test_synchronize_recovers_shifts_up_to_40_frames(model):
     recovered, confident_wrong = 0, 0
@@ -279,6 +280,7 @@ def test_a_runner_up_within_the_noise_of_the_best_is_not_a_clear_optimum():
     assert abs(result.beta - 2.0) < 1.0 or not result.reliable, result
 
 
+@pytest.mark.slow
 def test_an_explicit_time_scale_far_from_the_truth_is_not_reliable():
     # Both cameras run at the same rate; the caller claims 600 and 30 fps (rho 0.05).
     for seed in range(4):

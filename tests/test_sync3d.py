@@ -33,6 +33,7 @@ def test_noise_free_flight_gives_the_clock_and_pose_exactly():
     assert result.n_inliers == len(scene.tracks.frames)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [2, 3])
 def test_unknown_log_rate_is_found_on_noisy_data_with_outliers_and_gaps(seed):
     scene = make_logged_scene(seed=seed, noise=0.5, outlier_ratio=0.15, log_noise=0.02, gaps=4)
@@ -55,6 +56,7 @@ def test_uncalibrated_camera_gets_its_focal_length():
     assert result.beta == pytest.approx(scene.beta, abs=0.03)
 
 
+@pytest.mark.slow
 def test_pose_agrees_with_opencv_pnp_at_the_true_times():
     scene = make_logged_scene(seed=5, noise=0.5, outlier_ratio=0.0, log_noise=0.0, gaps=0)
     result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
@@ -103,6 +105,7 @@ def test_planar_or_still_logs_are_unreliable_and_say_why():
         assert json.loads(json.dumps(result.to_dict()))["beta"] is None
 
 
+@pytest.mark.slow
 def test_a_log_in_nanoseconds_is_found_among_the_log_rates():
     scene = make_logged_scene(seed=1)
     log = np.column_stack([scene.trajectory.samples * 1e8, scene.trajectory.points])  # 10 Hz in ns
@@ -192,6 +195,7 @@ def test_cli_sync3d_bad_log_is_one_line_and_unrelated_log_exits_3(tmp_path):
 DRONE_CAMERAS = {"sonyG": 5, "p20pro": 1}
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not on this machine")
 @pytest.mark.parametrize("device", sorted(DRONE_CAMERAS))
 def test_drone_cameras_fit_their_rtk_log_at_five_hertz(device):
@@ -205,6 +209,7 @@ def test_drone_cameras_fit_their_rtk_log_at_five_hertz(device):
     assert result.rmse < 2.5
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not on this machine")
 def test_drone_mate10_fits_no_clock_and_says_so():
     data = drone.load("dataset4")
@@ -213,6 +218,7 @@ def test_drone_mate10_fits_no_clock_and_says_so():
     assert not result.reliable
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
 @pytest.mark.parametrize("camera", [0, 1])
 def test_a_refit_from_the_result_on_its_own_inliers_moves_nothing(camera):

@@ -38,6 +38,7 @@ def _errors(tracks: Tracks, video) -> np.ndarray:
     return np.linalg.norm(rows[:, 1:3] - video.truth[0][rows[:, 0].astype(int)], axis=1)
 
 
+@pytest.mark.slow
 def test_decoded_timestamps_are_the_written_ones(pair):
     for video in pair.videos:
         decoded = [(f.index, f.time) for f in frames(video.path)]
@@ -79,6 +80,7 @@ def test_variable_frame_rate_pair_synchronizes_in_seconds(pair, tracked):
     assert abs(result.time_mapping(5.0) - (5.0 + pair.offset())) * fps2 < 0.1
 
 
+@pytest.mark.slow
 def test_constant_rate_pair_within_a_twentieth_of_a_frame(tmp_path):
     scene = render_pair(tmp_path, seed=2)
     tracks = [one_object(track(v.path, use_cache=False)) for v in scene.videos]
@@ -211,6 +213,7 @@ def test_a_video_without_motion(tmp_path):
     assert result.exit_code == 1 and "no moving object tracked" in result.output
 
 
+@pytest.mark.slow
 def test_track_and_sync_commands(tmp_path, pair):
     out = tmp_path / "cam2.csv"
     cache = str(tmp_path / "cache")
@@ -227,12 +230,14 @@ def test_track_and_sync_commands(tmp_path, pair):
     assert abs(data["offset_seconds"] - pair.offset()) * 25 < 0.1 and abs(data["rate"] - 1) < 2e-4
 
 
+@pytest.mark.slow
 def test_video_demo():
     result = CliRunner().invoke(main, ["demo", "--video", "--seed", "1"])
     assert result.exit_code == 0, result.output
     assert "truth   offset" in result.output and "reliable yes" in result.output
 
 
+@pytest.mark.slow
 def test_network_of_videos(tmp_path):
     """Three cameras (one phone-like) from a configuration listing videos: one timeline whose
     offsets in seconds match the truth."""
@@ -280,6 +285,7 @@ def _first_instant(clip, original) -> float:
     return min(frames(original), key=lambda f: np.mean((f.luma.astype(float) - first) ** 2)).time
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
 def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     """Both clips cut by the printed commands start within one frame period of the same instant:
@@ -296,6 +302,7 @@ def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
 def test_network_ffmpeg_cuts_every_video_to_the_common_interval(tmp_path, pair):
     config = tmp_path / "net.yaml"
