@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .assess import MIN_CORRESPONDENCES
 from .robust import ransac
 from .scoring import inliers_at
 from .tracks import Tracks, correspondences, running_median
@@ -23,7 +24,6 @@ from .tracks import Tracks, correspondences, running_median
 GRID_CELLS = 256  # a camera's self-similarity is first judged on this many cells of its span
 MAX_TRACKS = 8  # the longest tracks of a camera judge its self-similarity
 MAX_SAMPLES = 2000  # samples whose distance to the tracks a lag later judge that lag
-MIN_PAIRS = 30  # sample pairs a lag needs (assess.MIN_CORRESPONDENCES)
 # A lag repeats the track when the median distance between its samples and theirs that lag later
 # is at most this share of the median distance over all lags (unrelated points of the track).
 SELF_SIMILAR_SHARE = 0.15
@@ -94,16 +94,12 @@ def _finer(tracks, lag: float, cell: float) -> float:
     return best
 
 
-def self_similar_lags(tracks: Tracks) -> list[float]:
-    """Lags in frames at which the camera's own tracks repeat: the most self-similar local minima
-    of the median distance between samples that lag apart, on a grid of GRID_CELLS cells, then to
-    a frame."""
-    first, last = tracks.frame_range
-    cell = max(1.0, (last - first) / GRID_CELLS)
-    n = int(np.ceil((last - first) / cell)) + 1
+def _grid_distances(tracks, cell: float, n: int) -> np.ndarray:
+    """Per lag of 0..n-1 cells the median distance between the tracks' samples that lag apart
+    (their running medians, weighted by each track's pairs), inf where too few pairs meet."""
     weighted, counts = np.zeros(n), np.zeros(n, int)
-    for t in sorted(tracks, key=len, reverse=True)[:MAX_TRACKS]:
-        if len(t) < 2 * MIN_PAIRS:
+    for t in tracks:
+        if len(t) < 2 * MIN_CORRESPONDENCES:
             continue
         index = np.minimum(np.round((t[:, 0] - t[0, 0]) / cell).astype(int), n - 1)
         points, present = np.zeros((index[-1] + 1, 2)), np.zeros(index[-1] + 1, bool)
@@ -111,18 +107,28 @@ def self_similar_lags(tracks: Tracks) -> list[float]:
         medians, pairs = _median_distances(points, present)
         weighted[:len(pairs)] += np.nan_to_num(medians) * pairs
         counts[:len(pairs)] += pairs
-    valid = counts >= MIN_PAIRS
+    valid = counts >= MIN_CORRESPONDENCES
     valid[0] = False
-    if not valid.any():
+    return np.where(valid, weighted / np.maximum(counts, 1), np.inf)
+
+
+def self_similar_lags(tracks: Tracks) -> list[float]:
+    """Lags in frames at which the camera's own tracks repeat: the most self-similar local minima
+    of the median distance between samples that lag apart, on a grid of GRID_CELLS cells, then to
+    a frame."""
+    first, last = tracks.frame_range
+    cell = max(1.0, (last - first) / GRID_CELLS)
+    n = int(np.ceil((last - first) / cell)) + 1
+    longest = sorted(tracks, key=len, reverse=True)[:MAX_TRACKS]
+    distance = _grid_distances(longest, cell, n)
+    if not np.isfinite(distance).any():
         return []
-    distance = np.where(valid, weighted / np.maximum(counts, 1), np.inf)
-    typical = float(np.median(distance[valid]))
+    typical = float(np.median(distance[np.isfinite(distance)]))
     # Past the lags where the track is still near itself, the minima that come back near it.
     start = 1 + int(np.argmax(distance[1:] > 2 * SELF_SIMILAR_SHARE * typical))
-    minima = [k for k in range(start, n) if valid[k] and distance[k] <= SELF_SIMILAR_SHARE * typical
+    minima = [k for k in range(start, n) if distance[k] <= SELF_SIMILAR_SHARE * typical
               and distance[k] <= distance[k - 1] and distance[k] <= distance[min(k + 1, n - 1)]]
     minima.sort(key=lambda k: distance[k])
-    longest = sorted(tracks, key=len, reverse=True)[:MAX_TRACKS]
     return [_finer(longest, k * cell, cell) for k in minima[:MAX_PERIODS]]
 
 
@@ -142,7 +148,7 @@ def find_aliases(pair, estimation, options) -> list[Alias]:
     found: list[Alias] = []
     for k, (shift, period) in enumerate(alias_shifts(pair, estimation.beta, estimation.rho)):
         data = correspondences(cam1, trajectory, shift, estimation.rho, REACH)
-        if len(data) < MIN_PAIRS:
+        if len(data) < MIN_CORRESPONDENCES:
             continue
         fit = ransac(data.subset(ALIAS_ROWS), model=o.model, solver=o.solver, beta0=shift, d=REACH,
                      threshold=o.threshold,
@@ -150,7 +156,7 @@ def find_aliases(pair, estimation, options) -> list[Alias]:
         if fit.matrix is None:
             continue
         inliers, overlap = inliers_at(cam1, trajectory, fit.matrix, fit.beta, estimation.rho, o.threshold, o.error)
-        if overlap >= MIN_PAIRS:
+        if overlap >= MIN_CORRESPONDENCES:
             found.append(Alias(float(fit.beta), float(period), inliers, overlap))
     return distinct(found, estimation.beta)
 
