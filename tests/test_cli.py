@@ -193,10 +193,10 @@ def test_json_dash_prints_the_result_to_standard_output(tmp_path):
     for k, cam in enumerate((scene.cam1, scene.cam2)):
         paths.append(str(tmp_path / f"cam{k}.txt"))
         np.savetxt(paths[-1], cam.tracks[0], header="frame x y", comments="")
-    result = CliRunner().invoke(main, ["sync", *paths, "--rho", "1", "--json", "-"])
+    result = CliRunner().invoke(main, ["sync", *paths, "--rho", "1", "--json", "-", "--report", str(tmp_path / "r")])
     assert result.exit_code == 0, result.output
-    assert abs(json.loads(result.stdout)["beta"] - 3.0) < 0.2  # stdout holds the JSON alone
-    assert "beta" in result.stderr and not (tmp_path / "-").exists()
+    assert abs(json.loads(result.stdout)["beta"] - 3.0) < 0.2  # stdout holds the JSON alone, the report too
+    assert "beta" in result.stderr and "report.html" in result.stderr and not (tmp_path / "-").exists()
 
 
 def test_every_phase_is_logged_on_standard_error_and_quiet_silences_it(tmp_path, scene):

@@ -222,7 +222,7 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 
         path = write_tracking_report(report_dir, run)
         if not quiet:
-            click.echo(f"report  {path}")
+            click.echo(f"report  {path}", err=True)
     tracks = run.require_tracks()
     write_tracks(tracks, output, "csv")
     if not quiet:
@@ -337,7 +337,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
         path = write_sync_report(report_dir, result, provenance=provenance(
             files, _invocation(click.get_current_context()), time.perf_counter() - start))
         if not quiet:
-            click.echo(f"report  {path}")
+            click.echo(f"report  {path}", err=True)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
@@ -569,7 +569,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
 
         path = write_network_report(report_dir, net, cfg.tracks, trajectories=cfg.trajectories)
         if not quiet:
-            click.echo(f"report  {path}")
+            click.echo(f"report  {path}", err=True)
     sys.exit(0 if net.reliable.all() else EXIT_UNRELIABLE)
 
 
