@@ -117,3 +117,28 @@ def test_an_opencv_matrix_whose_data_does_not_fill_it_is_refused_in_one_line(tmp
     with pytest.raises(ValueError, match="cam.yaml: 'K' is not a whole matrix") as error:
         camsync.Camera.from_file(path)
     assert "\n" not in str(error.value)
+
+
+def test_a_stereo_export_reads_back_camera_by_camera(tmp_path):
+    from camsync.relative_pose import write_opencv
+    from camsync.synthetic import make_scene
+
+    scene = make_scene(600, beta=4.2, seed=12)
+    K2 = scene.K * np.array([[1.1, 1, 1], [1, 1.1, 1], [1, 1, 1]])
+    cameras = (camsync.Camera(scene.K, dist=[0.01, 0, 0, 0], resolution=(1000, 1000)),
+               camsync.Camera(K2, resolution=(1000, 1000)))
+    result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1, camera1=cameras[0], camera2=cameras[1])
+    path = tmp_path / "stereo.yaml"
+    write_opencv(result, path)
+    for k, expected in ((1, cameras[0]), (2, cameras[1])):
+        back = camsync.Camera.from_file(path, camera=k)
+        assert np.allclose(back.K, expected.K) and back.resolution == (1000, 1000)
+        assert np.allclose(back.dist if back.dist is not None else 0, expected.dist if expected.dist is not None else 0)
+    cv_stereo = tmp_path / "m.yaml"  # cv2.stereoCalibrate's own names: M1, D1, M2, D2
+    storage = cv2.FileStorage(str(cv_stereo), cv2.FILE_STORAGE_WRITE)
+    for name, value in (("M1", scene.K), ("D1", np.zeros((1, 5))), ("M2", K2), ("D2", np.zeros((1, 5)))):
+        storage.write(name, value)
+    storage.release()
+    assert np.allclose(read_opencv(cv_stereo, camera=2).K, K2)
+    with pytest.raises(ValueError, match="camera must be 1 or 2"):
+        read_opencv(cv_stereo, camera=3)

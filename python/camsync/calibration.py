@@ -4,7 +4,9 @@ OpenCV FileStorage (YAML or XML, what cv2.calibrateCamera's samples and most rob
 write): the intrinsics under `camera_matrix` (or `cameraMatrix`, `K`), the distortion under
 `distortion_coefficients` (or `distCoeffs`, `dist_coeffs`, `D`), optional `image_width` and
 `image_height` (or `image_size`), `fps`, and `distortion_model: fisheye` (or `equidistant`) for
-OpenCV's fisheye model.
+OpenCV's fisheye model. A stereo file (cv2.stereoCalibrate's names, as `camsync sync
+--export-opencv` writes them) holds both cameras: camera k's intrinsics under `K{k}` (or `M{k}`),
+its distortion under `D{k}` and its image size under `size{k}` ([width, height]).
 
 COLMAP's cameras.txt: one camera per line, `CAMERA_ID MODEL WIDTH HEIGHT PARAMS...` with the models
 SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, FULL_OPENCV and OPENCV_FISHEYE. COLMAP puts
@@ -23,6 +25,12 @@ from .validate import MissingFile, text_lines
 
 MATRIX_KEYS = ("camera_matrix", "cameraMatrix", "K")
 DISTORTION_KEYS = ("distortion_coefficients", "distCoeffs", "dist_coeffs", "D")
+STEREO_CAMERAS = (1, 2)
+
+
+def stereo_keys(camera: int) -> tuple[tuple[str, ...], tuple[str, ...], str]:
+    """A stereo file's keys of camera 1 or 2: intrinsics, distortion, image size."""
+    return (f"K{camera}", f"M{camera}"), (f"D{camera}",), f"size{camera}"
 FISHEYE_NAMES = ("fisheye", "equidistant")
 
 # COLMAP model: (parameter count, how its parameters become fx, fy, cx, cy and OpenCV coefficients)
@@ -37,8 +45,9 @@ COLMAP_MODELS = {
 }
 
 
-def read_opencv(path) -> Camera:
-    """A camera from an OpenCV FileStorage file (YAML or XML; the keys in the module docstring).
+def read_opencv(path, camera: int = 1) -> Camera:
+    """A camera from an OpenCV FileStorage file (YAML or XML; the keys in the module docstring):
+    of a stereo file, camera 1 or 2 (`camera`); of a single camera's file, that camera.
 
     Returns
     -------
@@ -63,20 +72,26 @@ def read_opencv(path) -> Camera:
     try:
         if not storage.isOpened():
             raise ValueError(f"{path}: not an OpenCV FileStorage file")
-        K = _matrix(storage, path, MATRIX_KEYS, required=True)
-        dist = _matrix(storage, path, DISTORTION_KEYS, required=False)
+        if camera not in STEREO_CAMERAS:
+            raise ValueError(f"{path}: camera must be 1 or 2, got {camera!r}")
+        matrix_keys, distortion_keys, size_key = stereo_keys(camera)
+        stereo = any(not storage.getNode(key).empty() for key in matrix_keys)
+        if not stereo:
+            matrix_keys, distortion_keys, size_key = MATRIX_KEYS, DISTORTION_KEYS, "image_size"
+        K = _matrix(storage, path, matrix_keys, required=True)
+        dist = _matrix(storage, path, distortion_keys, required=False)
         model_node = storage.getNode("distortion_model")
         model = "fisheye" if not model_node.empty() and model_node.string().lower() in FISHEYE_NAMES else "opencv"
         fps = _number(storage, "fps")
-        width, height = _number(storage, "image_width"), _number(storage, "image_height")
+        width, height = (None, None) if stereo else (_number(storage, "image_width"), _number(storage, "image_height"))
         if width is None or height is None:
-            width, height = _size(storage.getNode("image_size"))
+            width, height = _size(storage.getNode(size_key))
     finally:
         storage.release()
     resolution = None if width is None or height is None else (width, height)
     try:
         return Camera(K=K, dist=None if dist is None else dist.ravel(), fps=fps, resolution=resolution,
-                      name=str(path), model=model)
+                      name=f"{path} camera {camera}" if stereo else str(path), model=model)
     except ValueError as error:
         message = str(error)
         raise ValueError(message if message.startswith(str(path)) else f"{path}: {message}") from None

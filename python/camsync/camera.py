@@ -88,16 +88,17 @@ class Camera:
             self.resolution = checked_resolution(self.resolution, self.name)
 
     @classmethod
-    def from_file(cls, path, camera_id: int | None = None) -> "Camera":
+    def from_file(cls, path, camera_id: int | None = None, camera: int = 1) -> "Camera":
         """A calibration file by its kind: camsync's JSON (.json), an OpenCV FileStorage (.yaml,
-        .yml, .xml) or COLMAP's cameras.txt (.txt; camera_id: which camera, default the first)."""
+        .yml, .xml; of a stereo file, camera 1 or 2) or COLMAP's cameras.txt (.txt; camera_id:
+        which camera, default the first)."""
         from .calibration import read_colmap, read_opencv
 
         suffix = Path(path).suffix.lower()
         if suffix == ".json":
             return cls.from_json(path)
         if suffix in (".yaml", ".yml", ".xml"):
-            return read_opencv(path)
+            return read_opencv(path, camera)
         if suffix == ".txt":
             return read_colmap(path, camera_id)
         raise ValueError(f"{path}: unknown calibration format (expected .json, .yaml, .yml, .xml or COLMAP's .txt)")

@@ -238,9 +238,10 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--fps1", type=float, help="Frame rate of camera 1 (default: from --calib1).")
 @click.option("--fps2", type=float, help="Frame rate of camera 2 (default: from --calib2).")
 @click.option("--calib1", type=click.Path(dir_okay=False),
-              help="Calibration of camera 1: camsync JSON (K-matrix, distCoeff, fps), OpenCV YAML/XML or COLMAP "
-                   "cameras.txt; points are undistorted.")
-@click.option("--calib2", type=click.Path(dir_okay=False), help="Calibration of camera 2 (as --calib1).")
+              help="Calibration of camera 1: camsync JSON (K-matrix, distCoeff, fps), OpenCV YAML/XML (of a stereo "
+                   "file, K1/M1 and D1) or COLMAP cameras.txt; points are undistorted.")
+@click.option("--calib2", type=click.Path(dir_okay=False),
+              help="Calibration of camera 2 (as --calib1; of a stereo file, K2/M2 and D2).")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
               help="F for a general scene, H for points on a plane (or a distant scene).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
@@ -304,8 +305,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 
         check_colmap_folder(colmap_dir)
     start = time.perf_counter()
-    camera1 = Camera.from_file(calib1) if calib1 else None
-    camera2 = Camera.from_file(calib2) if calib2 else None
+    camera1 = Camera.from_file(calib1, camera=1) if calib1 else None
+    camera2 = Camera.from_file(calib2, camera=2) if calib2 else None
     tracks1, tracks2 = (_camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
                         for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
