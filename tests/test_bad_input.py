@@ -40,3 +40,14 @@ def test_a_configuration_path_with_a_literal_dollar_is_read_as_it_is(tmp_path):
     config.write_text("cameras:\n  - {detections: 'none$HOPEFULLY_UNSET.txt'}\n  - {detections: b.txt}\n")
     with pytest.raises(ValueError, match="no such file, and the environment variable HOPEFULLY_UNSET"):
         read_config(config)
+
+
+def test_format_mot_reads_boxes_and_refuses_other_column_counts(tmp_path):
+    path = tmp_path / "det.txt"
+    path.write_text("1,3,100,200,20,40,0.9,-1,-1,-1\n2,3,102,201,20,40,0.9,-1,-1,-1\n")
+    assert read_tracks(path, "mot").tracks[0].tolist() == [[1, 110, 220], [2, 112, 221]]
+    path.write_text("1,100,200\n2,101,201\n")
+    with pytest.raises(ValueError, match=r"det.txt:1: expected MOTChallenge's 9 or 10 columns"):
+        read_tracks(path, "mot")
+    result = CliRunner().invoke(main, ["convert", str(path), str(tmp_path / "o.csv"), "--from", "mot"])
+    assert result.exit_code == 1 and "MOTChallenge" in result.output

@@ -15,7 +15,7 @@ import numpy as np
 from . import __version__
 from .camera import Camera
 from .config import read_config
-from .io import read_tracks, write_frame_table, write_tracks
+from .io import READ_FORMATS, read_tracks, write_frame_table, write_tracks
 from .network import synchronize_network
 from .outputs import OutputClash, atomic_write_text, check_folder_outputs, check_outputs
 from .progress import progress_bar
@@ -110,7 +110,7 @@ def _track_file_options(command):
 @main.command()
 @click.argument("source", type=click.Path(dir_okay=False))
 @click.argument("target", type=click.Path(dir_okay=False))
-@click.option("--from", "source_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+@click.option("--from", "source_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
               show_default=True, help="Format of SOURCE.")
 @click.option("--to", "target_format", type=click.Choice(["text", "csv", "twoview"]),
               help="Format of TARGET (default: csv for a .csv name, else text for one track, twoview for several).")
@@ -254,7 +254,7 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
 @click.option("--variant", type=click.Choice(["pmax0", "pmax6", "pmaxvar"]), help="The paper's variant of Algorithm 1.")
 @click.option("--threshold", type=float, help="Inlier threshold in pixels.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
-@click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+@click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
               show_default=True, help="Track file format.")
 @click.option("--match", type=click.Choice(["auto", "given"]),
               help="given: track k of both cameras sees the same point; auto: found from geometry and time "
@@ -356,7 +356,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 @click.option("--threshold", type=float, help="Reprojection inlier threshold in pixels.")
 @click.option("--max-gap", type=float, help="Longest gap of the log interpolated across, in its time units.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
-@click.option("--format", "file_format", type=click.Choice(["auto", "text", "csv", "twoview"]), default="auto",
+@click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
               show_default=True, help="Format of a track file.")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
               help="Write the result as JSON (- for standard output).")

@@ -33,7 +33,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator, model_validator
 
 from .camera import Camera
-from .io import FORMATS, read_tracks
+from .io import READ_FORMATS, read_tracks
 from .tracks import Tracks
 from .trajectory3d import Trajectory3D, read_trajectory
 from .validate import MissingFile
@@ -51,7 +51,7 @@ class CameraEntry(BaseModel):
                                                        "nothing is to be detected")
     start: float | None = Field(default=None, description="video: the first time to process, seconds")
     end: float | None = Field(default=None, description="video: the time to stop at, seconds")
-    format: Literal[("auto",) + FORMATS] = "auto"  # type: ignore[valid-type]
+    format: Literal[("auto",) + READ_FORMATS] = "auto"  # type: ignore[valid-type]
     columns: dict[str, str] | None = Field(default=None, description="a CSV header's names for camsync's columns, "
                                                                      "e.g. {frame: f, track: object_id}")
     box_point: Literal["centre", "bottom"] = Field(default="centre", description="the point of a bounding box "

@@ -25,7 +25,8 @@ from .outputs import atomic_open
 from .tracks import Tracks
 from .validate import MissingFile
 
-FORMATS = ("text", "csv", "twoview")
+FORMATS = ("text", "csv", "twoview")  # written and read
+READ_FORMATS = FORMATS + ("mot",)  # "mot": MOTChallenge's CSV, its 9 or 10 columns required
 
 
 class TrackFileError(ValueError):
@@ -134,8 +135,9 @@ def _point(value: dict, box_point: str) -> tuple[float, float]:
     return x, value["bb_top"] + (value["bb_height"] if box_point == "bottom" else value["bb_height"] / 2)
 
 
-def _read_csv(f, path, rows, names: dict[str, str] | None, box_point: str) -> bool:
-    """CSV rows into rows (track id -> [((frame, x, y[, time]), line)]); whether they carry times."""
+def _read_csv(f, path, rows, names: dict[str, str] | None, box_point: str, mot: bool = False) -> bool:
+    """CSV rows into rows (track id -> [((frame, x, y[, time]), line)]); whether they carry times.
+    mot: MOTChallenge's columns are required (9 or 10 of them, or a header that names its boxes)."""
     columns, first = None, True
     for number, fields in enumerate(csv.reader(f), start=1):
         fields = [x.strip() for x in fields]
@@ -147,6 +149,9 @@ def _read_csv(f, path, rows, names: dict[str, str] | None, box_point: str) -> bo
         first = False
         if columns is None:
             columns = CSV_DEFAULT_COLUMNS.get(len(fields))
+            if mot and "bb_left" not in (columns or ()):
+                raise TrackFileError(path, number, f"expected MOTChallenge's 9 or 10 columns (frame,id,bb_left,"
+                                                   f"bb_top,bb_width,bb_height,conf,...), got {len(fields)}")
             if columns is None:
                 raise TrackFileError(path, number, f"expected frame,x,y[,track], frame,time,x,y,track or "
                                                    f"MOTChallenge's 9 or 10 columns, got {len(fields)} columns")
@@ -178,8 +183,9 @@ def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = 
     ----------
     path : str or Path
         A track file (see the module docstring for the formats).
-    format : "auto", "text", "csv" or "twoview"
-        "auto": CSV for a .csv name or commas, "text" for 3 columns, else TwoViewUnsynch.
+    format : "auto", "text", "csv", "twoview" or "mot"
+        "auto": CSV for a .csv name or commas, "text" for 3 columns, else TwoViewUnsynch; "mot":
+        MOTChallenge's CSV, whose 9 or 10 columns are then required.
     columns : dict, optional
         A CSV header's names for camsync's columns, e.g. {"frame": "f", "track": "object"}.
     box_point : "centre" or "bottom"
@@ -206,14 +212,14 @@ def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = 
         format = detect_format(path) if format == "auto" else format
     except UnicodeDecodeError as error:
         raise TrackFileError(path, None, f"not a text file ({error.reason} at byte {error.start})") from None
-    if format not in FORMATS:
-        raise TrackFileError(path, None, f"unknown format {format!r} (expected one of {FORMATS})")
+    if format not in READ_FORMATS:
+        raise TrackFileError(path, None, f"unknown format {format!r} (expected one of {READ_FORMATS})")
     rows = defaultdict(list)  # track id -> [((frame, x, y), line number)]
     timed = False
     try:
         with open(path, newline="") as f:
-            if format == "csv":
-                timed = _read_csv(f, path, rows, columns, box_point)
+            if format in ("csv", "mot"):
+                timed = _read_csv(f, path, rows, columns, box_point, mot=format == "mot")
             elif format == "text":
                 for number, line in enumerate(f, start=1):
                     tokens = line.split()
