@@ -231,10 +231,16 @@ def test_track_and_sync_commands(tmp_path, pair):
 
 
 @pytest.mark.slow
-def test_video_demo():
-    result = CliRunner().invoke(main, ["demo", "--video", "--seed", "1"])
+def test_video_demo(tmp_path):
+    result = CliRunner().invoke(main, ["demo", "--video", "--seed", "1", "--out", str(tmp_path / "demo")])
     assert result.exit_code == 0, result.output
     assert "truth   offset" in result.output and "reliable yes" in result.output
+    kept = sorted(p.name for p in (tmp_path / "demo").iterdir())
+    assert kept == ["cam1.mp4", "cam2.mp4"] and "try next:" in result.output
+    sync = next(line.strip() for line in result.output.splitlines() if line.strip().startswith("camsync sync"))
+    again = CliRunner().invoke(main, shlex.split(sync)[1:] + ["-q", "--no-cache"])
+    assert again.exit_code == 0, again.output
+    assert CliRunner().invoke(main, ["demo", "--out", str(tmp_path / "x")]).exit_code == 2  # --out needs --video
 
 
 @pytest.mark.slow

@@ -451,7 +451,9 @@ DEMO_DRIFT = 1.0005  # camera 2's true clock against the nominal 30 / 30 fps
 @click.option("--frames", type=int, default=3000, show_default=True, help="Frames per camera.")
 @click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True)
 @click.option("--video", is_flag=True, help="Render two videos of a drone instead, track them and synchronize them.")
-def demo(seed, frames, model, video):
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help="With --video: keep the rendered videos in this folder and print the commands to try on them.")
+def demo(seed, frames, model, video, out_dir):
     """Synchronize a synthetic pair with an unknown offset of up to half the recording.
 
     A point moves along a smooth random 3D curve in front of two 1000x1000 px cameras (~8 px per
@@ -466,10 +468,12 @@ def demo(seed, frames, model, video):
     \b
     Examples:
       camsync demo --seed 1
-      camsync demo --video --seed 1
+      camsync demo --video --seed 1 --out out/demo
     """
+    if out_dir and not video:
+        raise click.UsageError("--out keeps rendered videos: it needs --video")
     seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
-    result = _video_demo(seed, model) if video else _trajectory_demo(seed, frames, model)
+    result = _video_demo(seed, model, out_dir) if video else _trajectory_demo(seed, frames, model)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
@@ -488,13 +492,15 @@ def _trajectory_demo(seed: int, frames: int, model: str):
     return result
 
 
-def _video_demo(seed: int, model: str):
+def _video_demo(seed: int, model: str, out_dir=None):
     import tempfile
+    from contextlib import nullcontext
 
     from .synthetic import render_pair
     from .video import track as track_video
 
-    with tempfile.TemporaryDirectory() as folder:
+    kept = nullcontext(out_dir) if out_dir else tempfile.TemporaryDirectory()
+    with kept as folder:
         start = time.perf_counter()
         scene = render_pair(folder, seed=seed, variable=True)
         rendered = time.perf_counter()
@@ -511,6 +517,14 @@ def _video_demo(seed: int, model: str):
                f"({(result.offset_seconds - scene.offset()) * fps2:+.3f} frames of camera 2), "
                f"rate {result.rate - 1:+.1e}")
     click.echo(f"time    render {rendered - start:.1f} s, track {tracked - rendered:.1f} s, sync {done - tracked:.1f} s")
+    if out_dir:
+        first, second = (shlex.quote(str(v.path)) for v in scene.videos)
+        folder = shlex.quote(str(out_dir))
+        click.echo("try next:")
+        for command in (f"camsync track {first} --report {folder}/track1",
+                        f"camsync sync {first} {second} --report {folder}/sync --json {folder}/sync.json",
+                        f"camsync sync {first} {second} --ffmpeg {folder}/clips -q | sh"):
+            click.echo(f"  {command}")
     return result
 
 

@@ -324,8 +324,9 @@ class SyncResult(ClockErrors):
 
     def _matching_line(self) -> str:
         m = self.matching
+        evidence = "no rival mapping" if not np.isfinite(m.contrast) else f"contrast {m.contrast:.1f}x"
         return (f"matched {len(m.matches)} track pair(s); unmatched tracks: {len(m.unmatched1)} of camera 1, "
-                f"{len(m.unmatched2)} of camera 2 ({m.hypotheses} hypotheses, contrast {m.contrast:.1f}x)")
+                f"{len(m.unmatched2)} of camera 2 ({m.hypotheses} hypotheses, {evidence})")
 
     def __repr__(self) -> str:
         std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
