@@ -124,9 +124,9 @@ def matching_reasons(matching) -> list[str]:
         return []
     if not matching.matches:
         return ["no track of camera 1 matches a track of camera 2"]
-    if runner_up_contrast(matching.support, matching.runner_up) < MIN_RUNNER_UP_CONTRAST:
-        return [f"no clear matching: its inliers only {runner_up_contrast(matching.support, matching.runner_up):.2f}x "
-                f"those of another mapping's"]
+    contrast = runner_up_contrast(matching.support, matching.runner_up)
+    if contrast < MIN_RUNNER_UP_CONTRAST:
+        return [f"no clear matching: its inliers only {contrast:.2f}x those of another mapping's"]
     if not significant(matching.support, matching.runner_up):
         return [f"no clear matching: {matching.support:.0f} inliers against {matching.runner_up:.0f} of another "
                 f"mapping's are within the noise"]

@@ -202,9 +202,13 @@ def rival_support(hypotheses: list[Hypothesis], supports: list[float], best: int
     RIVAL_FRAMES at the median of the given camera-1 frames (0 when there is none). Not at their
     ends: a hypothesis from a short track pair has a less certain rate, and is no rival for it."""
     winner, middle = hypotheses[best], float(np.median(frames))
-    rivals = [s for h, s in zip(hypotheses, supports)
-              if abs((h.rho - winner.rho) * middle + h.beta - winner.beta) > RIVAL_FRAMES]
+    rivals = [s for h, s in zip(hypotheses, supports) if _mapping_gap(h, winner, middle) > RIVAL_FRAMES]
     return max(rivals, default=0.0)
+
+
+def _mapping_gap(h: Hypothesis, winner: Hypothesis, middle: float) -> float:
+    """How far two hypotheses map camera 1's frame `middle` apart, frames of camera 2."""
+    return abs((h.rho - winner.rho) * middle + h.beta - winner.beta)
 
 
 def conflicting(pairs, others) -> bool:
@@ -218,8 +222,7 @@ def alternative_support(hypotheses: list[Hypothesis], evaluated, best: int, fram
     of the given camera-1 frames) whose matching pairs the tracks another way (0 when none does)."""
     winner, middle, pairs = hypotheses[best], float(np.median(frames)), evaluated[best][0]
     return max((support for h, (others, support, _, _) in zip(hypotheses, evaluated)
-                if abs((h.rho - winner.rho) * middle + h.beta - winner.beta) <= RIVAL_FRAMES
-                and conflicting(pairs, others)), default=0.0)
+                if _mapping_gap(h, winner, middle) <= RIVAL_FRAMES and conflicting(pairs, others)), default=0.0)
 
 
 def build_matching(cam1: Tracks, cam2: Tracks, pairs, inliers, overlap, support: float, runner_up: float,

@@ -31,7 +31,7 @@ from .phases import log
 from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
 from .result import JSON_SCHEMA_VERSION, finite_or_none
 from .result3d import Sync3DResult
-from .sync import SyncResult, synchronize
+from .sync import SyncResult, inlier_or_all, synchronize
 from .sync3d import synchronize_3d
 from .tracks import Tracks
 from .trajectory3d import Trajectory3D
@@ -165,7 +165,7 @@ class NetworkResult:
 def inlier_frames(result: SyncResult | Sync3DResult) -> np.ndarray:
     """Camera 1's (the camera's) frames of the result's inliers (all its frames when there are none)."""
     frames = result.rows[:, 0] if isinstance(result, Sync3DResult) else result.pair.cam1.frames
-    return frames[result.inliers] if result.inliers.any() else frames
+    return inlier_or_all(frames, result.inliers)
 
 
 def _solve(n: int, links: list[PairLink], reference: int):

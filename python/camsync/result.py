@@ -171,8 +171,8 @@ class SyncResult(ClockErrors):
 
     @property
     def offset_seconds_std(self) -> float | None:
-        fps2 = self.clocks[1].fps if self.clocks is not None else self.fps2
-        return None if fps2 is None or self.offset_seconds is None else finite_or_none(self.reference_std / fps2)
+        """The standard error of offset_seconds (fps2 is the clock's rate for timed tracks)."""
+        return None if self.offset_seconds is None else finite_or_none(self.reference_std / self.fps2)
 
     @property
     def beta_is_extrapolation(self) -> bool:
@@ -182,9 +182,8 @@ class SyncResult(ClockErrors):
 
     @property
     def rate(self) -> float | None:
-        """The clocks' rate dt2 / dt1 (1 for true clocks), when both frame rates are known."""
-        if self.clocks is not None:
-            return self.rho * self.clocks[0].fps / self.clocks[1].fps
+        """The clocks' rate dt2 / dt1 (1 for true clocks), when both frame rates are known (for
+        timed tracks, fps1 and fps2 are the clocks' rates)."""
         return None if self.fps1 is None or self.fps2 is None else self.rho * self.fps1 / self.fps2
 
     def time_mapping(self, t1):

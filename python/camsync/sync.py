@@ -126,10 +126,15 @@ def _matched(run: "_Run", cam1: Tracks, cam2: Tracks) -> SyncResult:
     return result
 
 
+def inlier_or_all(frames: np.ndarray, inliers: np.ndarray) -> np.ndarray:
+    """The frames of the inliers, or all of them when there is none."""
+    return frames[inliers] if np.any(inliers) else frames
+
+
 def reference_frame(frames, inliers) -> float:
     """The reference instant of a result: the median of camera 1's inlier frames (of all its frames
     without inliers), inside the data wherever frame 0 is."""
-    chosen = frames[inliers] if np.any(inliers) else frames
+    chosen = inlier_or_all(frames, inliers)
     return float(np.median(chosen)) if len(chosen) else 0.0
 
 
