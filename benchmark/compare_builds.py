@@ -36,7 +36,7 @@ def load(directory: str):
     sys.path.insert(0, directory)
     try:
         package = importlib.import_module("camsync")
-        importlib.import_module("camsync.drone")  # while this build is the one "camsync" names
+        importlib.import_module("camsync.formats.drone")  # while this build is the one "camsync" names
         return package
     finally:
         sys.path.pop(0)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from camsync import synchronize_network
-from camsync.io import write_tracks
+from camsync.formats.track_files import write_tracks
 from camsync.synthetic.area import make_area_network
 
 

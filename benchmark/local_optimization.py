@@ -16,10 +16,10 @@ import time
 import numpy as np
 
 import camsync
-from camsync import robust
-from camsync.robust import ransac
+from camsync.geometry import robust
+from camsync.geometry.robust import ransac
 from camsync.synthetic import make_scene
-from camsync.tracks import correspondences, trajectories
+from camsync.tracks.trajectory import correspondences, trajectories
 
 MODES = {"each new best": True, "final only": False}
 

@@ -21,7 +21,7 @@ import numpy as np
 
 import camsync
 from camsync.synthetic import make_multi_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 
 
 def given_tracks(scene) -> tuple[Tracks, Tracks]:

@@ -2,10 +2,10 @@
 
     python benchmark/network.py [--workers 1 2] [--exhaustive]
 
-Needs the drone data (camsync.drone: $CAMSYNC_DATA); prints the wall time per worker count, in
+Needs the drone data (camsync.formats.drone: $CAMSYNC_DATA); prints the wall time per worker count, in
 one run, and how many cameras were placed reliably. Target: <= 30 s wall on 2 cores.
 --exhaustive adds pair 4-6 with method "auto" beside exhaustive search over every integer shift
-(camsync.baselines), both at the nominal rho, and their mapping error against the ground truth.
+(camsync.experiments.baselines), both at the nominal rho, and their mapping error against the ground truth.
 --no-fps adds pairs 4-6 and 0-1 synchronized with no frame rate known (rho=None).
 """
 
@@ -15,8 +15,8 @@ import argparse
 import time
 
 import camsync
-from camsync import drone
-from camsync.baselines import exhaustive_search
+from camsync.experiments.baselines import exhaustive_search
+from camsync.formats import drone
 
 
 def auto_vs_exhaustive(ds, a: int = 4, b: int = 6) -> None:

@@ -22,7 +22,7 @@ import cv2
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from camsync.solvers import p_beta_6pt, pose_beta_3p5pt
+from camsync.geometry.solvers import p_beta_6pt, pose_beta_3p5pt
 
 K = np.array([[1000.0, 0.0, 500.0], [0.0, 1000.0, 500.0], [0.0, 0.0, 1.0]])
 

@@ -16,7 +16,8 @@ import time
 
 import numpy as np
 
-from camsync import _benchmark, solvers
+from camsync import _benchmark
+from camsync.geometry import solvers
 
 PYTHON_CALLS = {
     "f_beta_8pt": lambda p: solvers.f_beta_8pt(p["x1"], p["x2"], p["v"]),

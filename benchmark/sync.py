@@ -4,7 +4,7 @@ baseline, and one RANSAC beside OpenCV.
     python benchmark/sync.py [--repeats 3] [--scenes 20] [--search-scenes 10] [--no-large]
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
-integer shift (camsync.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
+integer shift (camsync.experiments.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
 ("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift (and
 "auto" on that pair); Algorithm 1 over --scenes pairs of 10k with shifts of 45-50 frames; then one
 RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's F+beta
@@ -28,12 +28,12 @@ import tracemalloc
 import numpy as np
 
 import camsync
-from camsync.baselines import exhaustive_search
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
-from camsync.options import WALK_SOLVER
-from camsync.robust import ransac
+from camsync.experiments.baselines import exhaustive_search
+from camsync.geometry.robust import ransac
+from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
+from camsync.pair.options import WALK_SOLVER
 from camsync.synthetic import make_scene
-from camsync.tracks import correspondences, trajectories
+from camsync.tracks.trajectory import correspondences, trajectories
 
 
 def timed(call, repeats):

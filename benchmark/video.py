@@ -29,7 +29,7 @@ import numpy as np
 
 import camsync
 from camsync.synthetic import VideoCamera, render_pair, render_scene
-from camsync.tracks import one_object
+from camsync.tracks.container import one_object
 from camsync.video import track
 
 SECTIONS = ("centroids", "sync", "throughput", "memory")

@@ -6,7 +6,7 @@
 
 Each setting is ITERATIONS:CONFIDENCE[:SIGMAS] of every RANSAC of the walk (SIGMAS: the scoring's
 early-rejection test; default the walk's). By default the setting before this benchmark existed
-(500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.iterative WALK_*), with the
+(500 iterations, 0.9999, 3 sigmas) against the walk's own (camsync.pair.iterative WALK_*), with the
 walk's solver (WALK_SOLVER) or each --solver in turn. The same synthetic scenes (|shift| uniform in
 [min-shift, max-shift], either sign, from beta0 = 0) are walked with each setting in turn, in one
 run; success = the walk ends within 1 frame of the truth (the paper's Table 1).
@@ -20,11 +20,11 @@ import time
 
 import numpy as np
 
-from camsync.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
-from camsync.models import DEFAULT_THRESHOLD
-from camsync.options import WALK_SOLVER, WalkOptions
+from camsync.geometry.models import DEFAULT_THRESHOLD
+from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
+from camsync.pair.options import WALK_SOLVER, WalkOptions
 from camsync.synthetic import make_scene
-from camsync.tracks import trajectories
+from camsync.tracks.trajectory import trajectories
 
 
 def setting(text: str) -> tuple[int, float, float]:

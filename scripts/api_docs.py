@@ -9,24 +9,33 @@ import inspect
 from pathlib import Path
 
 import camsync
-from camsync import baselines, calibration, clock, drone, io, matching, relative_pose, report, synthetic, tracks, video
+from camsync import report, synthetic, tracks, video
+from camsync.experiments import baselines
+from camsync.formats import drone, export
+from camsync.formats import track_files as io
+from camsync.geometry import calibration, camera, relative_pose
+from camsync.pair import matching
+from camsync.tracks import clock
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),
     ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
                               "TrackerSettings", "TrackingRun"]),
-    ("camsync.io", io, ["read_tracks", "write_tracks", "write_frame_table"]),
-    ("camsync.calibration", calibration, ["read_opencv", "read_colmap"]),
-    ("camsync.relative_pose", relative_pose, ["RelativePose", "relative_pose", "write_opencv", "write_colmap"]),
-    ("camsync.clock", clock, ["Clock", "on_clock"]),
-    ("camsync.matching", matching, ["Matching", "TrackMatch", "match_tracks", "resolve_match"]),
+    ("camsync.formats.track_files", io, ["read_tracks", "write_tracks", "write_frame_table"]),
+    ("camsync.geometry.camera", camera, ["read_opencv", "read_colmap"]),
+    ("camsync.geometry.calibration", calibration, []),
+    ("camsync.geometry.relative_pose", relative_pose, ["RelativePose", "relative_pose"]),
+    ("camsync.formats.export", export, ["write_opencv", "write_colmap"]),
+    ("camsync.tracks.clock", clock, ["Clock", "on_clock"]),
+    ("camsync.pair.matching", matching, ["Matching", "TrackMatch", "match_tracks", "resolve_match"]),
     ("camsync.tracks", tracks, ["one_object"]),
     ("camsync.synthetic", synthetic, ["make_scene", "make_network", "make_multi_scene", "make_logged_scene",
                                       "make_logged_cameras", "render_pair",
                                       "render_scene", "VideoCamera", "MovingObject", "VideoScene"]),
-    ("camsync.drone", drone, ["load", "data_root", "DroneDataset"]),
+    ("camsync.formats.drone", drone, ["load", "data_root", "DroneDataset"]),
     ("camsync.report", report, ["write_sync_report", "write_network_report", "write_tracking_report"]),
-    ("camsync.baselines", baselines, ["classical", "nonlinear", "nonlinear_iterative", "exhaustive_search"]),
+    ("camsync.experiments.baselines", baselines, ["classical", "nonlinear", "nonlinear_iterative",
+                                                  "exhaustive_search"]),
 ]
 
 

@@ -1,5 +1,5 @@
 """Writes docs/network.schema.json, the JSON schema of network configuration files, from
-camsync.config.NetworkFile.
+camsync.network.config.NetworkFile.
 
     .venv/bin/python scripts/network_schema.py
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from camsync.config import schema
+from camsync.network.config import schema
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "network.schema.json"
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from camsync import synchronize
-from camsync.aliases import self_similar_lags
+from camsync.pair.aliases import self_similar_lags
 from camsync.synthetic import make_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 
 
 @pytest.mark.parametrize("seed, period, drift", [(0, 750, 0.0), (1, 800, 0.05), (2, 700, 0.0)])

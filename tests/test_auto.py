@@ -2,19 +2,19 @@
 
 import numpy as np
 import pytest
+from test_sync import line_scene
 
 import camsync
 from camsync.assess import mapping_std_reasons
-from camsync.estimation import Estimation
-from camsync.options import sync_options
-from camsync.prepare import prepare
-from camsync.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
-from camsync.search import scan_distance
+from camsync.geometry.timescale import common_ratios
+from camsync.pair.estimation import Estimation
+from camsync.pair.options import sync_options
+from camsync.pair.prepare import prepare
+from camsync.pair.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
+from camsync.pair.search import scan_distance
 from camsync.synthetic import make_scene
-from camsync.timescale import common_ratios
 from camsync.synthetic.area import make_area_network
-from test_sync import line_scene
-from camsync.tracks import correspondences, trajectories
+from camsync.tracks.trajectory import correspondences, trajectories
 
 
 def test_auto_is_the_default_and_reaches_any_offset():
@@ -191,7 +191,7 @@ def test_the_full_search_decides_where_the_priors_answer_fails_the_rules(monkeyp
     # A shift along a straight line at constant speed looks clear to the search (the prior's path)
     # and fails the rules at the estimate; then the full search runs, as it does for a video pair
     # of the drone recordings whose prior's peaks all missed the right shift.
-    from camsync.search import GlobalSearch
+    from camsync.pair.search import GlobalSearch
 
     searches = []
     search = GlobalSearch.search

@@ -5,8 +5,8 @@ from click.testing import CliRunner
 from videos import write_video
 
 from camsync.cli import EXIT_USAGE, main
-from camsync.config import read_config
-from camsync.io import read_tracks
+from camsync.formats.track_files import read_tracks
+from camsync.network.config import read_config
 
 
 def test_a_raw_h264_stream_renamed_mp4_is_named_for_what_it_is(tmp_path):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import camsync
-from camsync.calibration import read_colmap, read_opencv
+from camsync.geometry.camera import read_colmap, read_opencv
 
 K = np.array([[1200.0, 0.0, 959.5], [0.0, 1190.0, 539.5], [0.0, 0.0, 1.0]])
 DIST = np.array([-0.1, 0.05, 0.001, -0.002, 0.01])
@@ -120,7 +120,7 @@ def test_an_opencv_matrix_whose_data_does_not_fill_it_is_refused_in_one_line(tmp
 
 
 def test_a_stereo_export_reads_back_camera_by_camera(tmp_path):
-    from camsync.relative_pose import write_opencv
+    from camsync.formats.export import write_opencv
     from camsync.synthetic import make_scene
 
     scene = make_scene(600, beta=4.2, seed=12)

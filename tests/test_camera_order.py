@@ -5,7 +5,7 @@ import pytest
 
 from camsync import synchronize
 from camsync.synthetic import make_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 
 
 @pytest.mark.parametrize("seed, start", [(202, 1100), (205, 2000)])

@@ -9,7 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 from camsync.cli import main
-from camsync.io import read_tracks, write_tracks
+from camsync.formats.track_files import read_tracks, write_tracks
 from camsync.synthetic import make_scene
 
 

@@ -1,10 +1,10 @@
-"""The real drone recordings (skipped when the data is not on this machine; see camsync.drone)."""
+"""The real drone recordings (skipped when the data is not on this machine; see camsync.formats.drone)."""
 
 import numpy as np
 import pytest
 
 import camsync
-from camsync import drone
+from camsync.formats import drone
 
 pytestmark = pytest.mark.skipif(drone.data_root() is None, reason="drone data not found (set CAMSYNC_DATA)")
 
@@ -53,7 +53,7 @@ def test_dataset2_network_is_cycle_consistent_within_a_frame():
 def test_the_tutorial_configuration_reads(monkeypatch):
     from pathlib import Path
 
-    from camsync.config import read_config
+    from camsync.network.config import read_config
 
     monkeypatch.setenv("CAMSYNC_DATA", str(drone.data_root()))
     cfg = read_config(Path(__file__).parents[1] / "examples" / "drone_dataset4.yaml")

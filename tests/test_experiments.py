@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from camsync import drone
 from camsync.cli import main
 from camsync.experiments import paper, real
+from camsync.formats import drone
 
 
 def _near(rows, beta, **where):
@@ -84,7 +84,7 @@ def test_rtk_log_truth_confirms_the_pairs_within_a_third_of_a_frame(tmp_path):
 
 def test_log_truth_maps_frames_through_both_clocks():
     from camsync.experiments.rtk import log_truth
-    from camsync.result3d import Sync3DResult
+    from camsync.log3d.result3d import Sync3DResult
 
     def clock(rho, beta, variance):
         return Sync3DResult(rho=rho, beta=beta, pose=None, inliers=np.zeros(0, bool), rmse=0.0, reasons=[],

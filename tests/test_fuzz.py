@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import camsync
-from camsync import solvers
-from camsync.config import read_config
-from camsync.io import read_tracks
+from camsync.formats.track_files import read_tracks
+from camsync.geometry import solvers
+from camsync.network.config import read_config
 from camsync.synthetic import make_scene
 
 settings.register_profile("ci", max_examples=25, deadline=None, derandomize=True,
@@ -165,7 +165,7 @@ def test_a_reliable_result_is_within_a_frame_of_the_truth(model, seed, beta, noi
 # Confident-wrong cases the fuzz suite found, each reliable and more than a frame off before the
 # fix its comment names; each now comes out right or unreliable.
 FORMERLY_CONFIDENT_WRONG = [
-    # The first three, before the refit contrast (camsync.scoring.refit_inliers): with 30 % outliers
+    # The first three, before the refit contrast (camsync.geometry.scoring.refit_inliers): with 30 % outliers
     # in each camera the search's short RANSACs rarely draw a clean sample and miss the true shift,
     # and the wrong shift they keep is one that a model refitted a few frames away explains as well.
     # slow motion: a shift 172 frames off fitted most of its overlap

@@ -7,7 +7,7 @@ import pytest
 
 import camsync
 from camsync.synthetic import MovingObject, VideoCamera, make_multi_scene, make_scene, render_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 from camsync.video import track
 
 
@@ -74,7 +74,7 @@ def test_rendered_videos_of_two_objects(tmp_path):
 
 @pytest.mark.slow
 def test_report_colours_the_matches(tmp_path):
-    from camsync.report import write_sync_report
+    from camsync.report.pair import write_sync_report
 
     scene = make_multi_scene(seed=2)
     result = camsync.synchronize(scene.cam1, scene.cam2, fps1=30, fps2=30, seed=0, match="auto")

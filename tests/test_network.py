@@ -10,10 +10,12 @@ import yaml
 from click.testing import CliRunner
 
 from camsync.cli import main
-from camsync.config import schema
-from camsync.io import write_tracks
-from camsync.network import NetworkResult, PairLink, solve_timeline, synchronize_network
-from camsync.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
+from camsync.formats.track_files import write_tracks
+from camsync.network.config import schema
+from camsync.network.result import NetworkResult
+from camsync.network.run import synchronize_network
+from camsync.network.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
+from camsync.network.timeline import PairLink, solve_timeline
 from camsync.synthetic import make_logged_cameras, make_network
 from camsync.synthetic.area import make_area_network
 
@@ -174,7 +176,7 @@ def test_network_cli_rejects_bad_configs_in_one_line(tmp_path, config, message):
 
 
 def test_the_reference_defaults_to_the_best_connected_camera():
-    from camsync.network import choose_reference
+    from camsync.network.timeline import choose_reference
 
     links = [_link(0, 1, 1.0, 5.0), _link(0, 2, 1.0, 5.0), _link(1, 2, 1.0, 0.0), _link(1, 3, 1.0, 2.0),
              _link(2, 3, 1.0, 2.0), _link(0, 3, 1.0, 7.0)]

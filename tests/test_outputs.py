@@ -9,13 +9,13 @@ import pytest
 from click.testing import CliRunner
 
 from camsync.cli import EXIT_USAGE, main
-from camsync.config import read_config
-from camsync.cut import common_cuts
-from camsync.io import write_tracks
+from camsync.formats.track_files import write_tracks
+from camsync.network.config import read_config
 from camsync.outputs import atomic_open, unique_stems
 from camsync.synthetic import make_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 from camsync.video import cache
+from camsync.video.cut import common_cuts
 
 
 @pytest.fixture(scope="module")
@@ -121,8 +121,8 @@ def test_cut_names_stay_unique_when_two_cameras_share_a_file_name(tmp_path):
 
 def test_colmap_export_refuses_a_folder_with_another_model_and_rewrites_its_own(tmp_path, scene):
     from camsync import synchronize
-    from camsync.camera import Camera
-    from camsync.relative_pose import write_colmap
+    from camsync.formats.export import write_colmap
+    from camsync.geometry.camera import Camera
 
     K = scene.K
     result = synchronize(scene.cam1, scene.cam2, seed=1, rho=1.0, camera1=Camera(K), camera2=Camera(K))

@@ -1,14 +1,14 @@
-"""The shift prior (camsync.prior) and the search's use of it."""
+"""The shift prior (camsync.pair.prior) and the search's use of it."""
 
 import numpy as np
 import pytest
 
 import camsync
 from camsync import _core
-from camsync.options import sync_options
-from camsync.prepare import SPIKE_THRESHOLDS, prepare
-from camsync.prior import PAIRS, Grid, geometric_matrices, lag_sums, segments, shift_scores
-from camsync.search import PRIOR_PEAKS, GlobalSearch
+from camsync.pair.options import sync_options
+from camsync.pair.prepare import SPIKE_THRESHOLDS, prepare
+from camsync.pair.prior import PAIRS, Grid, geometric_matrices, lag_sums, segments, shift_scores
+from camsync.pair.search import PRIOR_PEAKS, GlobalSearch
 from camsync.synthetic import make_scene
 
 

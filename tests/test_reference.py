@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from camsync import synchronize
-from camsync.result import clock_reading
+from camsync.pair.result import clock_reading
 from camsync.synthetic import make_scene
-from camsync.tracks import Tracks
+from camsync.tracks.container import Tracks
 
 EPOCH = 1.7e9
 AHEAD = 100.5  # camera 2's clock against camera 1's, seconds

@@ -8,9 +8,9 @@ from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
 import camsync
-from camsync import drone
 from camsync.cli import main
-from camsync.io import write_tracks
+from camsync.formats import drone
+from camsync.formats.track_files import write_tracks
 from camsync.synthetic import make_scene
 
 

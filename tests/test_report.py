@@ -8,10 +8,11 @@ import pytest
 from click.testing import CliRunner
 
 import camsync
-from camsync import drone
 from camsync.cli import main
-from camsync.io import write_tracks
-from camsync.report import write_network_report, write_sync_report
+from camsync.formats import drone
+from camsync.formats.track_files import write_tracks
+from camsync.report.network import write_network_report
+from camsync.report.pair import write_sync_report
 from camsync.synthetic import make_network, make_scene
 
 

@@ -3,9 +3,10 @@
 import cv2
 import numpy as np
 import pytest
-
-from camsync import _benchmark, solvers
 from instances import best_error, fundamental_instance, homography_instance, model_distance
+
+from camsync import _benchmark
+from camsync.geometry import solvers
 
 SEEDS = range(40)
 TIME_SHIFT_SOLVERS = [

@@ -8,9 +8,9 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import camsync
-from camsync.models import errors
+from camsync.geometry.models import errors
 from camsync.synthetic import make_scene
-from camsync.tracks import correspondences, trajectories
+from camsync.tracks.trajectory import correspondences, trajectories
 
 
 def model_error(A, B):

@@ -9,9 +9,9 @@ import pytest
 from click.testing import CliRunner
 
 import camsync
-from camsync import drone
 from camsync.cli import main
-from camsync.io import write_tracks
+from camsync.formats import drone
+from camsync.formats.track_files import write_tracks
 from camsync.synthetic import make_logged_scene
 
 EXACT = dict(noise=0.0, outlier_ratio=0.0, log_noise=0.0, gaps=0)
@@ -223,8 +223,8 @@ def test_drone_mate10_fits_no_clock_and_says_so():
 @pytest.mark.parametrize("camera", [0, 1])
 def test_a_refit_from_the_result_on_its_own_inliers_moves_nothing(camera):
     from camsync.experiments.rtk import log_path
-    from camsync.pose import refine_pose
-    from camsync.sync3d import prepare_3d
+    from camsync.log3d.pose import refine_pose
+    from camsync.log3d.sync3d import prepare_3d
 
     ds = drone.load("dataset4")
     log = log_path("dataset4")

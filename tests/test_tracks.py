@@ -4,9 +4,16 @@ import numpy as np
 import pytest
 
 from camsync import Tracks
-from camsync.io import read_tracks
-from camsync.tracks import (Trajectory, correspondences, measured_points, run_index, sampled_correspondences, smoothed,
-                             smoothing_penalty, smoothing_spline_values, trajectories, without_spikes)
+from camsync.formats.track_files import read_tracks
+from camsync.tracks.spikes import without_spikes
+from camsync.tracks.spline import run_index, smoothed, smoothing_penalty, smoothing_spline_values
+from camsync.tracks.trajectory import (
+    Trajectory,
+    correspondences,
+    measured_points,
+    sampled_correspondences,
+    trajectories,
+)
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):

@@ -14,9 +14,9 @@ from click.testing import CliRunner
 
 import camsync
 from camsync.cli import main
-from camsync.io import read_tracks, write_tracks
+from camsync.formats.track_files import read_tracks, write_tracks
 from camsync.synthetic import VideoCamera, render_pair, render_scene
-from camsync.tracks import Tracks, one_object
+from camsync.tracks.container import Tracks, one_object
 from camsync.video import TrackerSettings, VideoError, frames, probe, track
 from camsync.video.tracker import Tracker
 

@@ -10,15 +10,17 @@ time2 - time1. See docs/CONVENTIONS.md.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import solvers, synthetic, video
-from .camera import Camera
-from .robust import Estimate, estimate
-from .network import NetworkResult, synchronize_network
-from .result3d import Sync3DResult
-from .sync import SyncResult, synchronize
-from .sync3d import synchronize_3d
-from .trajectory3d import Trajectory3D, read_trajectory
-from .tracks import Tracks
+from . import synthetic, video
+from .geometry import solvers
+from .geometry.camera import Camera
+from .geometry.robust import Estimate, estimate
+from .log3d.result3d import Sync3DResult
+from .log3d.sync3d import synchronize_3d
+from .log3d.trajectory3d import Trajectory3D, read_trajectory
+from .network.result import NetworkResult
+from .network.run import synchronize_network
+from .pair.sync import SyncResult, synchronize
+from .tracks.container import Tracks
 
 try:
     __version__ = version("camsync")

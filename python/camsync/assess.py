@@ -8,13 +8,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .estimation import runner_up_contrast
-from .scoring import TimeContrast, median_speed, refit_inliers, sample_masks, time_contrast
-from .tracks import trajectory_points
+from .geometry.scoring import TimeContrast, median_speed, refit_inliers, sample_masks, time_contrast
+from .tracks.trajectory import trajectory_points
 
 MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
 MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
-MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.scoring)
+MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.geometry.scoring)
 # The refit contrast shifts by this many deltas: a refitted model absorbs part of a shift, so that
 # at one delta a slowly moving drone (dataset1's pair 1-2) kept 83 % of its inliers; at two, 67 %.
 # (Each right pair of the drone recordings keeps at most 67 % there, the confident-wrong answers
@@ -37,7 +36,7 @@ MIN_SPREAD_THRESHOLDS = 5.0
 # overlaps, where rho's error counts most, with 0.51-0.86 frames; against the truth of the RTK
 # logs they are 0.18, 0.32 and 1.18 frames off there.)
 MAX_MAPPING_STD = 0.5
-# Another shift (camsync.aliases) explains the data nearly as well when a model refitted there
+# Another shift (camsync.pair.aliases) explains the data nearly as well when a model refitted there
 # explains this share of what the estimate does, each over its own overlap, with at least
 # MIN_CORRESPONDENCES inliers: a closed loop one lap off explains its overlap as well as the
 # estimate (the same share, up to the noise), a repeat that drifts a little per lap slightly less.
@@ -54,7 +53,7 @@ class Assessment:
     median_speed: float
     contrast: TimeContrast | None
     reasons: list[str] = field(default_factory=list)
-    aliases: list = field(default_factory=list)  # camsync.aliases.Alias: shifts that explain it nearly as well
+    aliases: list = field(default_factory=list)  # camsync.pair.aliases.Alias: shifts that explain it nearly as well
 
     @property
     def n_inliers(self) -> int:
@@ -67,6 +66,11 @@ class Assessment:
     @property
     def reliable(self) -> bool:
         return not self.reasons
+
+
+def runner_up_contrast(best: float, runner_up: float) -> float:
+    """best / runner_up: 0 without a best, infinite without a runner-up."""
+    return 0.0 if best <= 0 else float("inf") if runner_up <= 0 else best / runner_up
 
 
 def significant(larger: float, smaller: float) -> bool:
@@ -164,7 +168,7 @@ def matching_choice_reasons(matching) -> list[str]:
 def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
     """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
     reasons (estimation.reasons) and the matching's (match="auto"); aliases: other shifts and what
-    a model refitted there explains (camsync.aliases)."""
+    a model refitted there explains (camsync.pair.aliases)."""
     cam1, trajectory = pair.cam1, pair.trajectory
     beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
     speed = median_speed(cam1, trajectory, beta, rho)

@@ -24,12 +24,14 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import linprog
 
-from .. import drone
-from ..robust import ransac
-from ..network import inlier_frames, synchronize_network
+from ..formats import drone
+from ..geometry.robust import ransac
+from ..network.run import synchronize_network
+from ..network.timeline import inlier_frames
 from ..progress import progress_bar
 from ..synthetic.scenes import clutter_track
-from ..tracks import Tracks, correspondences, trajectories
+from ..tracks.container import Tracks
+from ..tracks.trajectory import correspondences, trajectories
 
 FIT_RATIO = 0.4
 THRESHOLD = 2.0

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import drone
-from ..sync import synchronize
+from ..formats import drone
+from ..pair.sync import synchronize
 from ..synthetic.video import VideoCamera, render_detections
-from ..tracks import Tracks, one_object
+from ..tracks.container import Tracks, one_object
 from ..video import track
 
 CAMERAS = (0, 4, 5)  # gopro3 (59.94 fps), sony5100 (29.97 fps), sonyG (50 fps): constant frame rates

@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..models import CLASSICAL_SOLVER, errors
-from ..robust import estimate
-from ..sync import synchronize
+from ..geometry.models import CLASSICAL_SOLVER, errors
+from ..geometry.robust import estimate
+from ..pair.sync import synchronize
 from ..synthetic import make_scene
 
 
@@ -173,7 +173,7 @@ def _pose_errors(F, scene, data) -> tuple[float, float]:
 
 
 def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None, echo=print) -> list[dict]:
-    from ..tracks import correspondences, trajectories
+    from ..tracks.trajectory import correspondences, trajectories
 
     shifts = np.arange(0, 21, 5 if quick else 1, dtype=float)
     scenes = scenes or (3 if quick else 100)

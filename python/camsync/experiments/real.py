@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import baselines, drone
-from ..sync import synchronize
+from ..formats import drone
+from ..pair.sync import synchronize
+from . import baselines
 from .paper import _plt, _progress, write_csv
 
 PAIRS = ((4, 5), (5, 6), (2, 4), (4, 6))

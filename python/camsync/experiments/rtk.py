@@ -17,10 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import drone
-from ..network import inlier_frames, synchronize_network
+from ..formats import drone
+from ..log3d.sync3d import synchronize_3d
+from ..network.run import synchronize_network
+from ..network.timeline import inlier_frames
 from ..progress import progress_bar
-from ..sync3d import synchronize_3d
 from .drone import _fmt, _places, at_places, write_rows
 
 FIT_SHARE = 0.7

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 from .scenes import NetworkScene, _corrupt, _look_at, _project
 
 PATH_SPEED = 0.06  # m per frame of the reference clock (30 fps): ~6.5 km/h

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..camera import Camera
-from ..trajectory3d import Trajectory3D
-from ..tracks import Tracks
+from ..geometry.camera import Camera
+from ..log3d.trajectory3d import Trajectory3D
+from ..tracks.container import Tracks
 from .scenes import _corrupt, _look_at
 
 SIZE = 1000  # px, square image

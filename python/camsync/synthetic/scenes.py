@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 
 
 @dataclass

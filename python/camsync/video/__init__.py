@@ -3,7 +3,7 @@ camera as timed tracks (track), which camsync.synchronize takes as they are."""
 
 from __future__ import annotations
 
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 from .decode import Frame, VideoError, VideoInfo, frames, presentation_times, probe
 from .detect import DetectorSettings
 from .run import TrackingRun

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..outputs import atomic_path
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 from .run import TrackingRun
 
 FORMAT = 1  # bump when the tracking changes what it computes for the same settings

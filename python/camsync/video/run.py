@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 from .decode import VideoError, VideoInfo
 
 

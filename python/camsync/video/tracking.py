@@ -8,7 +8,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..tracks import Tracks
+from ..tracks.container import Tracks
 from ..validate import check_finite
 from . import cache
 from .decode import VideoInfo, frames, inspect

@@ -1,0 +1,5 @@
+"""python -m camsync.cli"""
+
+from .main import main
+
+main()

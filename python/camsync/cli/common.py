@@ -1,0 +1,138 @@
+"""What the commands share: exit codes, options for track files, caches and logging, a camera's
+tracks from a file or a video, the JSON and summary of a result, the command as run."""
+
+from __future__ import annotations
+
+import json
+import os
+import shlex
+from pathlib import Path
+
+import click
+
+from ..formats.track_files import read_tracks
+from ..outputs import atomic_write_text, check_folder_outputs, check_outputs
+from ..progress import progress_bar
+
+EXIT_ERROR, EXIT_USAGE, EXIT_UNRELIABLE = 1, 2, 3
+
+
+def write_json(path, data: dict) -> None:
+    """To the file, or to standard output for "-"."""
+    if path == "-":
+        click.echo(json.dumps(data, indent=2))
+        return
+    atomic_write_text(path, json.dumps(data, indent=2) + "\n")
+
+
+def check_run_outputs(inputs: dict, files: dict, report_dir=None, colmap_dir=None) -> None:
+    """Before any work: no output file, nor a file a report or export folder gets, is an input."""
+    from ..formats.export import COLMAP_FILES
+    from ..report.pair import REPORT_FILES
+
+    check_outputs(inputs, files)
+    check_folder_outputs(inputs, report_dir, REPORT_FILES)
+    check_folder_outputs(inputs, colmap_dir, COLMAP_FILES)
+
+
+def _parse_columns(ctx, param, value):
+    """--columns frame=f,x=u,y=v as {"frame": "f", "x": "u", "y": "v"}."""
+    if not value:
+        return None
+    pairs = [item.split("=", 1) for item in value.split(",") if item.strip()]
+    if any(len(p) != 2 or not p[0].strip() or not p[1].strip() for p in pairs):
+        raise click.BadParameter(f"expected NAME=COLUMN[,NAME=COLUMN...], got {value!r}")
+    return {name.strip(): column.strip() for name, column in pairs}
+
+
+def track_file_options(command):
+    command = click.option("--box-point", type=click.Choice(["centre", "bottom"]), default="centre",
+                           show_default=True, help="The point of a bounding box (MOTChallenge columns).")(command)
+    return click.option("--columns", callback=_parse_columns, metavar="NAME=COLUMN,...",
+                        help="A CSV header's names for frame, time, x, y, track, bb_left, ... "
+                             "(e.g. frame=f,track=object_id).")(command)
+
+
+def _set_verbose(ctx, param, value):
+    if value:
+        ctx.find_root().obj["verbose"] = True
+
+
+def verbose_option(command):
+    """-v/--verbose after the subcommand too: debug logs and tracebacks."""
+    return click.option("--verbose", "-v", is_flag=True, expose_value=False, callback=_set_verbose,
+                        help="Debug logs and tracebacks on errors.")(command)
+
+
+def start_logging(quiet: bool) -> None:
+    """Every phase on standard error with its time (nothing with --quiet, more with -v)."""
+    from ..phases import configure
+
+    obj = click.get_current_context().find_root().obj or {}
+    configure(quiet, bool(obj.get("verbose")))
+
+
+def _writable_folder(ctx, param, value):
+    """A folder that exists (made) and can be written, checked before any work is spent."""
+    if value is None:
+        return value
+    try:
+        Path(value).mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise click.BadParameter(f"{value}: cannot be made ({error.strerror})") from None
+    if not os.access(value, os.W_OK | os.X_OK):
+        raise click.BadParameter(f"{value}: not writable")
+    return value
+
+
+def cache_options(command):
+    command = click.option("--no-cache", is_flag=True, help="Neither read nor write the track cache of videos.")(command)
+    return click.option("--cache", "cache_dir", type=click.Path(file_okay=False), callback=_writable_folder,
+                        help="Track cache folder (default: $CAMSYNC_CACHE, else ~/.cache/camsync).")(command)
+
+
+def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
+    """A video's TrackingRun, with a progress bar over its frames."""
+    from ..video import run_tracking
+
+    progress, close = progress_bar(not quiet, f"tracking {path}")
+    try:
+        return run_tracking(path, cache_folder=cache_dir, use_cache=not no_cache, progress=progress, **settings)
+    finally:
+        close()
+
+
+def camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
+                   box_point: str = "centre"):
+    """A camera's tracks from a track file, or from a video (tracked, through the cache)."""
+    from ..video import is_video
+
+    if not is_video(path):
+        return read_tracks(path, file_format, columns=columns, box_point=box_point)
+    return track_video(path, quiet, cache_dir, no_cache).require_tracks()
+
+
+def invocation(ctx) -> str:
+    """The command as run: its arguments and every option that differs from its default."""
+    parts = ["camsync", *ctx.command_path.split()[1:]]
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if isinstance(param, click.Argument):
+            parts.append(str(value))
+        elif value not in (None, False, param.default):
+            option = max(param.opts, key=len)
+            if param.is_flag:
+                parts.append(option)
+            elif isinstance(value, dict):
+                parts += [option, ",".join(f"{k}={v}" for k, v in value.items())]
+            else:
+                parts += [option, *map(str, value if isinstance(value, (tuple, list)) else [value])]
+    return shlex.join(parts)
+
+
+def print_and_write(result, quiet: bool, json_path, stdout_taken: bool = False) -> None:
+    """The result's summary (on stderr when the JSON or commands go to standard output) and its JSON."""
+    if not quiet:
+        click.echo(result.summary(), err=json_path == "-" or stdout_taken)
+    if json_path:
+        write_json(json_path, result.to_dict())

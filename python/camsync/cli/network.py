@@ -1,0 +1,93 @@
+"""camsync network: N cameras on one timeline from a configuration file."""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from ..network.config import read_config
+from ..network.run import synchronize_network
+from ..network.selection import MAX_ALL_PAIRS, SELECTIONS
+from ..progress import progress_bar
+from .common import (
+    EXIT_UNRELIABLE,
+    cache_options,
+    check_run_outputs,
+    start_logging,
+    track_video,
+    verbose_option,
+    write_json,
+)
+
+
+def _network_cuts(net, videos, folder):
+    """The cuts of every placed video of a network to their common interval."""
+    from ..video import probe
+    from ..video.cut import common_cuts
+
+    placed = [(path, net.clock_mapping(k)) for k, path in enumerate(videos or []) if path is not None]
+    placed = [(path, clock) for path, clock in placed if clock is not None]
+    if len(placed) < 2:
+        raise ValueError("--ffmpeg needs two or more videos placed on the timeline")
+    return common_cuts([(path, probe(path)) for path, _ in placed], [clock for _, clock in placed], folder)
+
+
+@click.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the timeline as JSON here ('-': standard output, the summary then goes to standard error).")
+@click.option("--workers", type=int, help="Local processes (default: every core).")
+@click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
+@click.option("--pairs", type=click.Choice(SELECTIONS), default="auto", show_default=True,
+              help=f"Pairs to synchronize: all, or a spanning set with redundancy chosen from co-visibility "
+                   f"evidence (auto: all up to {MAX_ALL_PAIRS} cameras).")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html with the timeline and the pair graph.")
+@click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
+              help="Print the ffmpeg commands that cut every placed video to the common interval, into "
+                   "DIR/<name>.synced.mp4, so the clips play in sync (to a frame).")
+@cache_options
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@verbose_option
+def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmpeg_dir, cache_dir, no_cache, quiet):
+    """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
+
+    \b
+    The configuration lists per camera its detection file (or video), fps and optional calibration:
+      cameras:
+        - {name: cam0, detections: cam0.txt, calibration: gopro3.json}
+        - {name: cam1, detections: cam1.txt, fps: 30}
+        - {name: phone, video: phone.mp4}
+    Example:
+      camsync sync3d cam5.txt rtk.txt --calib sonyG.json
+      camsync network cameras.yaml --json timeline.json
+    Exit code 3 when some camera could not be placed on the timeline reliably.
+    """
+    start_logging(quiet)
+    check_run_outputs({"configuration": config}, {"--json": json_path}, report_dir)
+    cfg = read_config(config, lambda path, **part: track_video(path, quiet, cache_dir, no_cache, **part).require_tracks(),
+                      check_inputs=lambda inputs: check_run_outputs(inputs, {"--json": json_path}, report_dir))
+    progress, close = progress_bar(not quiet, "pairs")
+    try:
+        net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
+                                  reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
+                                  names=cfg.names, progress=progress, pairs=pairs, trajectories=cfg.trajectories,
+                                  trajectory_names=cfg.trajectory_names)
+    finally:
+        close()
+    if not quiet:
+        click.echo(net.summary(), err=json_path == "-" or bool(ffmpeg_dir))
+    if json_path:
+        write_json(json_path, net.to_dict())
+    if ffmpeg_dir:
+        for cut in _network_cuts(net, cfg.videos, ffmpeg_dir):
+            click.echo(cut.shell())
+    if report_dir:
+        from ..report.network import write_network_report
+
+        path = write_network_report(report_dir, net, cfg.tracks, trajectories=cfg.trajectories)
+        if not quiet:
+            click.echo(f"report  {path}", err=True)
+    sys.exit(0 if net.reliable.all() else EXIT_UNRELIABLE)

@@ -1,0 +1,196 @@
+"""camsync sync and camsync sync3d: two cameras, or a camera against a 3D log."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import click
+
+from ..formats.track_files import READ_FORMATS, write_frame_table
+from ..geometry.camera import Camera
+from ..pair.sync import synchronize
+from ..progress import progress_bar
+from .common import (
+    EXIT_UNRELIABLE,
+    cache_options,
+    camera_tracks,
+    check_run_outputs,
+    invocation,
+    print_and_write,
+    start_logging,
+    track_file_options,
+    verbose_option,
+)
+
+
+@click.command()
+@click.argument("cam1", type=click.Path(dir_okay=False))
+@click.argument("cam2", type=click.Path(dir_okay=False))
+@click.option("--fps1", type=float, help="Frame rate of camera 1 (default: from --calib1).")
+@click.option("--fps2", type=float, help="Frame rate of camera 2 (default: from --calib2).")
+@click.option("--calib1", type=click.Path(dir_okay=False),
+              help="Calibration of camera 1: camsync JSON (K-matrix, distCoeff, fps), OpenCV YAML/XML (of a stereo "
+                   "file, K1/M1 and D1) or COLMAP cameras.txt; points are undistorted.")
+@click.option("--calib2", type=click.Path(dir_okay=False),
+              help="Calibration of camera 2 (as --calib1; of a stereo file, K2/M2 and D2).")
+@click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
+              help="F for a general scene, H for points on a plane (or a distant scene).")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the result as JSON here ('-': standard output, the summary then goes to standard error).")
+@click.option("--method", type=click.Choice(["auto", "iterative"]), default="auto", show_default=True,
+              help="auto: global search over every shift, rho refined; iterative: the paper's Algorithm 1 from --beta0.")
+@click.option("--beta0", type=float, default=0.0, show_default=True, help="Start shift in frames of camera 2.")
+@click.option("--rho", type=float,
+              help="Nominal time scale fps2/fps1 (default: from the frame rates; none known: estimated).")
+@click.option("--variant", type=click.Choice(["pmax0", "pmax6", "pmaxvar"]), help="The paper's variant of Algorithm 1.")
+@click.option("--threshold", type=float, help="Inlier threshold in pixels.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
+@click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
+              show_default=True, help="Track file format.")
+@click.option("--match", type=click.Choice(["auto", "given"]),
+              help="given: track k of both cameras sees the same point; auto: found from geometry and time "
+                   "(default: auto for videos and for different numbers of tracks, else given).")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html with figures (trajectories, search, residuals).")
+@click.option("--mapping", "mapping_path", type=click.Path(dir_okay=False),
+              help="Write a CSV frame1,time1,frame2,time2: each frame of camera 1 and camera 2's frame and "
+                   "time at the same instant.")
+@click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
+              help="Two videos: print the ffmpeg commands that cut both to their common interval, into "
+                   "DIR/<name>.synced.mp4, so the clips play in sync (to a frame).")
+@click.option("--export-opencv", "opencv_path", type=click.Path(dir_okay=False),
+              help="With both calibrations: write K1, D1, K2, D2, R, T, E, F as an OpenCV FileStorage (.yaml or .xml).")
+@click.option("--export-colmap", "colmap_dir", type=click.Path(file_okay=False),
+              help="With both calibrations: write the two views as a COLMAP text model (cameras.txt, images.txt, "
+                   "points3D.txt); a folder that holds another model is refused without --force.")
+@click.option("--force", is_flag=True, help="--export-colmap: replace the model files of a folder that holds one.")
+@track_file_options
+@cache_options
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@verbose_option
+def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
+         file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, force, columns, box_point,
+         cache_dir, no_cache, quiet):
+    """Synchronize two cameras from their track files or videos.
+
+    A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
+    of its tracks sees which of the other camera's is found with the mapping (--match auto).
+    When both cameras' tracks carry times (videos, or CSV files with a time column), the clocks
+    are related in seconds, t2 = rate * t1 + offset, exactly also for variable frame rates.
+
+    \b
+    Examples:
+      camsync sync cam0.txt cam1.txt --fps1 59.94 --fps2 30 --json sync.json
+      camsync sync cam0.txt cam1.txt --calib1 gopro3.json --calib2 p20pro.json \\
+          --export-colmap out/colmap --export-opencv out/stereo.yaml
+      camsync sync a.csv b.csv                       # frame rates unknown: rho estimated
+      camsync sync phone.mp4 gopro.mp4 --report out/sync
+      camsync sync phone.mp4 gopro.mp4 --ffmpeg out/clips | sh   # both cut to their common interval
+    """
+    start_logging(quiet)
+    check_run_outputs({"camera 1's file": cam1, "camera 2's file": cam2, "--calib1 file": calib1, "--calib2 file": calib2},
+                   {"--json": json_path, "--mapping": mapping_path, "--export-opencv": opencv_path}, report_dir,
+                   colmap_dir)
+    if colmap_dir and not force:
+        from ..formats.export import check_colmap_folder
+
+        check_colmap_folder(colmap_dir)
+    start = time.perf_counter()
+    camera1 = Camera.from_file(calib1, camera=1) if calib1 else None
+    camera2 = Camera.from_file(calib2, camera=2) if calib2 else None
+    tracks1, tracks2 = (camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
+                        for path in (cam1, cam2))
+    progress, close = progress_bar(not quiet)
+    try:
+        result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
+                             camera2=camera2, variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
+                             match=match, progress=progress)
+    finally:
+        close()
+    print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
+    if mapping_path:
+        write_frame_table(result.frame_table(), mapping_path)
+    if ffmpeg_dir:
+        for cut in _pair_cuts(cam1, cam2, result, ffmpeg_dir):
+            click.echo(cut.shell())
+    if opencv_path or colmap_dir:
+        from ..formats.export import write_colmap, write_opencv
+
+        if opencv_path:
+            write_opencv(result, opencv_path)
+        if colmap_dir:
+            write_colmap(result, colmap_dir, force=force)
+    if report_dir:
+        from ..report.page import provenance
+        from ..report.pair import write_sync_report
+
+        files = [("camera 1", cam1), ("camera 2", cam2), ("calibration 1", calib1), ("calibration 2", calib2)]
+        path = write_sync_report(report_dir, result, provenance=provenance(
+            files, invocation(click.get_current_context()), time.perf_counter() - start))
+        if not quiet:
+            click.echo(f"report  {path}", err=True)
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+@click.command()
+@click.argument("tracks", metavar="VIDEO_OR_TRACKS", type=click.Path(dir_okay=False))
+@click.argument("log", metavar="LOG", type=click.Path(dir_okay=False))
+@click.option("--calib", type=click.Path(dir_okay=False),
+              help="Calibration of the camera (camsync JSON, OpenCV YAML/XML or COLMAP cameras.txt); without it "
+                   "the focal length is estimated.")
+@click.option("--fps", type=float, help="The camera's frame rate (default: from --calib, or the video's clock).")
+@click.option("--rate", type=float, help="The log's time units per second (default: the common log rates are tried).")
+@click.option("--rho", type=float, help="The log's time units per camera frame, if known.")
+@click.option("--resolution", type=(int, int), metavar="W H",
+              help="Image size without --calib: the principal point is its centre.")
+@click.option("--threshold", type=float, help="Reprojection inlier threshold in pixels.")
+@click.option("--max-gap", type=float, help="Longest gap of the log interpolated across, in its time units.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
+@click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
+              show_default=True, help="Format of a track file.")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the result as JSON (- for standard output).")
+@track_file_options
+@cache_options
+@click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
+@verbose_option
+def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, seed, file_format, json_path,
+           columns, box_point, cache_dir, no_cache, quiet):
+    """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
+
+    LOG holds rows 'sample x y z' (or 'x y z', samples 0, 1, ...) on the log's own clock, in a
+    metric frame. The camera's frame i is the log's time k = rho * i + beta; the command prints
+    the mapping, the log's rate, and the camera's pose in the log's frame. A video is tracked
+    first; every track is taken as a piece of the object's track (other objects are outliers).
+
+    \b
+    Examples:
+      camsync sync3d cam5.txt rtk.txt --calib sonyG.json --json cam5.json
+      camsync sync3d drone.mp4 flight.csv --rate 10 --resolution 1920 1080
+    """
+    start_logging(quiet)
+    check_run_outputs({"track file": tracks, "log": log, "--calib file": calib}, {"--json": json_path})
+    from ..log3d.sync3d import synchronize_3d
+
+    camera = Camera.from_file(calib) if calib else None
+    samples = camera_tracks(tracks, file_format, quiet, cache_dir, no_cache, columns, box_point)
+    progress, close = progress_bar(not quiet)
+    try:
+        result = synchronize_3d(samples, log, camera=camera, rho=rho, rate=rate, fps=fps, resolution=resolution,
+                                threshold=threshold, seed=seed, max_gap=max_gap, progress=progress)
+    finally:
+        close()
+    print_and_write(result, quiet, json_path)
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _pair_cuts(path1, path2, result, folder):
+    """The cuts of two synchronized videos to their common interval."""
+    from ..video import is_video, probe
+    from ..video.cut import common_cuts
+
+    if not (is_video(path1) and is_video(path2)) or not result.timed or result.matrix is None:
+        raise ValueError("--ffmpeg needs two videos synchronized in time")
+    return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), result.clock_line],
+                       folder)

@@ -1,0 +1,118 @@
+"""One RANSAC at one linearisation: camsync.estimate, and the call every higher level makes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _core
+from ..tracks.container import Tracks
+from ..tracks.correspondences import Correspondences
+from ..tracks.trajectory import correspondences, trajectories
+from ..validate import SEED_LIMIT, check_count, check_finite, check_positive, check_seed
+from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
+
+MAX_ITERATIONS = 10**7  # a RANSAC's iterations (the core counts them in 32 bits)
+
+
+@dataclass
+class Estimate:
+    """The result of one RANSAC at the linearisation (beta0, rho, d).
+
+    beta = beta0 + dbeta is the estimated shift in frames of camera 2; matrix is F or H
+    (camera 1 -> camera 2), None when no model was found."""
+
+    matrix: np.ndarray | None
+    beta: float
+    dbeta: float
+    inliers: np.ndarray
+    n_inliers: int
+    inlier_ratio: float
+    n_correspondences: int
+    iterations: int
+    score: float
+    d: float
+
+    def __repr__(self) -> str:
+        found = "no model" if self.matrix is None else f"beta {self.beta:+.3f}"
+        return (f"Estimate({found}, {self.n_inliers}/{self.n_correspondences} inliers, d {self.d:g}, "
+                f"{self.iterations} iterations)")
+
+
+def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
+           seed: int, error: str, max_iterations: int = 500, confidence: float = 0.9999,
+           local_optimization: bool = True, optimize_each_best: bool = False,
+           rejection_sigmas: float = 3.0) -> Estimate:
+    """One RANSAC on prepared correspondences (the path every higher level takes; arguments
+    already checked). optimize_each_best: local optimisation of every new best model rather than
+    of the final one (docs/PERFORMANCE.md measures both)."""
+    if len(data) == 0:
+        return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
+    r = _core.ransac(data.x1, data.u, data.v, solver, error=error, threshold=threshold,
+                     max_iterations=max_iterations, confidence=confidence, seed=seed % SEED_LIMIT,
+                     local_optimization=local_optimization, optimize_each_best=optimize_each_best,
+                     rejection_sigmas=rejection_sigmas)
+    return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
+                    len(data), r["iterations"], r["score"], d)
+
+
+def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
+             solver: str | None = None, threshold: float | None = None, seed: int = 0, *,
+             error: str | None = None, interpolation: str = "linear", max_gap: float = 2.0,
+             max_iterations: int = 2000) -> Estimate:
+    """One RANSAC of F (or H) and the time shift at one interpolation distance d.
+
+    Camera-1 samples at frames i are matched with camera 2's trajectory at j0 = rho * i + beta0;
+    the solver estimates the correction dbeta (frames of camera 2) and the model, so that
+    beta = beta0 + dbeta.
+
+    Parameters
+    ----------
+    cam1, cam2 : camsync.Tracks, (n, 3) arrays of rows [frame, x, y], or lists of them
+        Track k of both cameras sees the same point.
+    model : "F" or "H"
+    d : float
+        The interpolation distance in frames of camera 2 (> 0 forward, < 0 backward, not 0).
+    beta0, rho : float
+        The linearisation point j0 = rho * i + beta0.
+    solver : str, optional
+        A time-shift or classical solver (camsync.geometry.solvers; default f_beta_8pt or h_beta_5pt).
+    threshold : float, optional
+        Inlier threshold in pixels (default 2 for F, 4 for H).
+    seed : int
+        Random seed in [0, 2**64).
+    error : str, optional
+        "sampson" (default) or "symmetric_epipolar" for F, "transfer" for H.
+    interpolation, max_gap
+        Camera 2's interpolation ("linear" or "cubic") inside runs with gaps of at most max_gap frames.
+    max_iterations : int
+        RANSAC's iteration cap.
+
+    Returns
+    -------
+    Estimate
+        The model, beta and dbeta, the inlier mask and counts, iterations and score.
+
+    Raises
+    ------
+    ValueError
+        On bad input: tracks, non-finite or out-of-range numbers, unknown names.
+    """
+    model = check_model(model)
+    solver = check_solver(model, solver)
+    error = check_error(model, error)
+    d, beta0 = check_finite(d, "d"), check_finite(beta0, "beta0")
+    if d == 0:
+        raise ValueError("interpolation distance d must be non-zero")
+    rho = check_positive(rho, "rho")
+    max_gap = check_positive(max_gap, "max_gap")
+    threshold = DEFAULT_THRESHOLD[model] if threshold is None else check_positive(threshold, "threshold")
+    seed = check_seed(seed)
+    max_iterations = check_count(max_iterations, "max_iterations", 1)
+    if max_iterations > MAX_ITERATIONS:
+        raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
+    cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
+    data = correspondences(cam1, trajectories(cam2, interpolation, max_gap), beta0, rho, d)
+    return ransac(data, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold, seed=seed, error=error,
+                  max_iterations=max_iterations)

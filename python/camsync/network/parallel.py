@@ -1,0 +1,51 @@
+"""Running independent jobs (camera pairs) in parallel: a local process pool or a Dask cluster."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+
+def map_pairs(function, jobs: list, *, scheduler=None, workers: int | None = None, progress=None) -> list:
+    """[function(job) for job in jobs], in order.
+
+    scheduler: None for a local process pool of `workers` processes (default: the CPU count;
+    1 runs in this process), a Dask scheduler address ("tcp://host:8786") or a
+    dask.distributed.Client. progress(done, total) is called as jobs finish."""
+    total = len(jobs)
+    if scheduler is not None:
+        return _map_dask(function, jobs, scheduler, progress)
+    workers = workers or os.cpu_count() or 1
+    if workers <= 1 or total <= 1:
+        results = []
+        for job in jobs:
+            results.append(function(job))
+            if progress is not None:
+                progress(len(results), total)
+        return results
+    results = [None] * total
+    with ProcessPoolExecutor(max_workers=min(workers, total)) as pool:
+        futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            results[futures[future]] = future.result()
+            if progress is not None:
+                progress(done, total)
+    return results
+
+
+def _map_dask(function, jobs, scheduler, progress):
+    try:
+        from dask.distributed import Client
+        from dask.distributed import as_completed as dask_completed
+    except ImportError:
+        raise ValueError("a Dask scheduler needs dask[distributed]: pip install 'dask[distributed]'") from None
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        futures = client.map(function, jobs, pure=False)
+        if progress is not None:
+            for done, _ in enumerate(dask_completed(futures), start=1):
+                progress(done, len(jobs))
+        return client.gather(futures)
+    finally:
+        if client is not scheduler:
+            client.close()

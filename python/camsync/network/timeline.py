@@ -1,0 +1,171 @@
+"""The common timeline from pairwise links (each a pair's clock mapping at the middle of its
+overlap): a weighted least-squares fit of every camera's clock to the reference camera's, the
+links that cycles confirm, and the cycle errors."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+from ..log3d.result3d import Sync3DResult
+from ..pair.sync import SyncResult, inlier_or_all
+
+MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
+BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
+
+
+@dataclass
+class PairLink:
+    a: int
+    b: int
+    result: SyncResult | Sync3DResult  # b a trajectory: its time k = rho * frame + beta
+    middle: float  # camera-a frame at the middle of the overlap
+    used: bool = False  # in the final global solve
+    residual: float = float("nan")  # frames of camera b, global timeline minus pair estimate, at middle
+    seconds: float = float("nan")  # wall time of the pair's synchronize, in the process that ran it
+
+
+def inlier_frames(result: SyncResult | Sync3DResult) -> np.ndarray:
+    """Camera 1's (the camera's) frames of the result's inliers (all its frames when there are none)."""
+    frames = result.rows[:, 0] if isinstance(result, Sync3DResult) else result.pair.cam1.frames
+    return inlier_or_all(frames, result.inliers)
+
+
+def _solve(n: int, links: list[PairLink], reference: int):
+    """Weighted least squares for (log rho_k) then beta_k over the given links."""
+    weights = np.array([1.0 / (BETA_STD_FLOOR**2 + np.nan_to_num(p.result.beta_std, nan=1.0) ** 2) for p in links])
+    unknowns = [k for k in range(n) if k != reference]
+    column = {k: c for c, k in enumerate(unknowns)}
+    A = np.zeros((len(links), len(unknowns)))
+    y = np.array([np.log(p.result.rho) for p in links])
+    for r, p in enumerate(links):  # log rho_ab = l_b - l_a
+        if p.b in column:
+            A[r, column[p.b]] += 1
+        if p.a in column:
+            A[r, column[p.a]] -= 1
+    w = np.sqrt(weights)[:, None]
+    logs = np.zeros(n)
+    logs[unknowns] = np.linalg.lstsq(A * w, y * w[:, 0], rcond=None)[0]
+    rho = np.exp(logs)
+    # At camera-a frame m: j = (rho_b / rho_a) (m - beta_a) + beta_b. Divided by rho_b it is
+    # u_b - u_a = (j - (rho_b / rho_a) m) / rho_b with u_k = beta_k / rho_k: every row in frames
+    # of the reference, so no pair outweighs the others by its cameras' frame rates.
+    B = np.zeros((len(links), len(unknowns)))
+    z = np.zeros(len(links))
+    for r, p in enumerate(links):
+        z[r] = (p.result.mapping(p.middle) - rho[p.b] / rho[p.a] * p.middle) / rho[p.b]
+        if p.b in column:
+            B[r, column[p.b]] += 1
+        if p.a in column:
+            B[r, column[p.a]] -= 1
+    u = np.zeros(n)
+    u[unknowns] = np.linalg.lstsq(B * w, z * w[:, 0], rcond=None)[0]
+    return rho, u * rho
+
+
+def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
+    reached = np.zeros(n, bool)
+    reached[reference] = True
+    changed = True
+    while changed:
+        changed = False
+        for p in links:
+            if reached[p.a] != reached[p.b]:
+                reached[p.a] = reached[p.b] = changed = True
+    return reached
+
+
+def choose_reference(n: int, links: list[PairLink], nodes: int | None = None) -> int:
+    """The camera (of the first n nodes) in the largest group joined by reliable pairs, with the
+    most reliable pairs."""
+    nodes = n if nodes is None else nodes
+    reliable = [p for p in links if p.result.reliable]
+    degree = np.bincount([k for p in reliable for k in (p.a, p.b)], minlength=nodes)
+    group = [int(_connected(nodes, reliable, k).sum()) for k in range(n)]
+    return max(range(n), key=lambda k: (group[k], degree[k], -k))
+
+
+def confirmed_links(links: list[PairLink]) -> list[PairLink]:
+    """The links of at least one triangle whose cycle error is at most MAX_PAIR_RESIDUAL frames:
+    two wrong pairs rarely agree with a third."""
+    by_pair = {(p.a, p.b): p for p in links}
+    neighbours: dict[int, set[int]] = {}
+    for a, b in by_pair:
+        neighbours.setdefault(a, set()).add(b)
+        neighbours.setdefault(b, set()).add(a)
+    confirmed = set()
+    for a, c in by_pair:
+        for b in neighbours[a] & neighbours[c]:
+            if _cycle_error(by_pair, a, b, c) <= MAX_PAIR_RESIDUAL:
+                confirmed |= {(a, c), tuple(sorted((a, b))), tuple(sorted((b, c)))}
+    return [p for p in links if (p.a, p.b) in confirmed]
+
+
+def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
+    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap (a < c; b any
+    other camera)."""
+    ac = by_pair[(a, c)]
+    ab, bc = by_pair[tuple(sorted((a, b)))], by_pair[tuple(sorted((b, c)))]
+    return float(abs(_map(bc, b, _map(ab, a, ac.middle)) - ac.result.mapping(ac.middle)))
+
+
+def _map(link: PairLink, source: int, frame: float) -> float:
+    """A frame of camera `source` mapped through the link to its other camera."""
+    if source == link.a:
+        return link.result.mapping(frame)
+    return (frame - link.result.beta) / link.result.rho
+
+
+def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links: int = 1):
+    """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
+    The reliable links that some consistent triangle confirms come first; a camera none of whose
+    links is confirmed is placed by its unconfirmed ones where they all agree with the timeline and
+    there are at least min_links of them (a single pair checks nothing: min_links 2 leaves such a
+    camera unplaced)."""
+    reliable = [p for p in links if p.result.reliable]
+    confirmed = confirmed_links(reliable)
+    touched = {k for p in confirmed for k in (p.a, p.b)}
+    active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
+    rho, beta, reached, component = _solve_links(n, links, active, reference)
+    placed = [p for p in reliable if reached[p.a] and reached[p.b]]
+    disagreeing = {k for p in placed if abs(p.residual) > MAX_PAIR_RESIDUAL for k in (p.a, p.b)}
+    links_of = np.bincount([k for p in placed for k in (p.a, p.b)], minlength=n)
+    doubtful = {k for k in range(n) if reached[k] and (k in disagreeing or links_of[k] < min_links)}
+    doubtful -= touched | {reference}
+    if doubtful:
+        active = [p for p in active if not {p.a, p.b} & doubtful]
+        rho, beta, reached, component = _solve_links(n, links, active, reference)
+    for p in links:
+        p.used = p in component
+        if not (reached[p.a] and reached[p.b]):
+            p.residual = float("nan")  # against a camera the timeline does not place
+    rho[~reached], beta[~reached] = np.nan, np.nan  # unplaced: no number to invent
+    return rho, beta, reached
+
+
+def _solve_links(n: int, links: list[PairLink], active: list[PairLink], reference: int):
+    """The timeline from the active links, the worst dropped while it disagrees by more than
+    MAX_PAIR_RESIDUAL: (rho, beta, reached, the links used); every link's residual set."""
+    active = list(active)
+    while True:
+        reached = _connected(n, active, reference)
+        component = [p for p in active if reached[p.a] and reached[p.b]]
+        rho, beta = _solve(n, component, reference) if component else (np.ones(n), np.zeros(n))
+        for p in links:
+            ratio = rho[p.b] / rho[p.a]
+            p.residual = float(ratio * (p.middle - beta[p.a]) + beta[p.b] - p.result.mapping(p.middle))
+        worst = max(component, key=lambda p: abs(p.residual) / rho[p.b], default=None)
+        # Cameras joined by a single link cannot be checked against anything: keep such links.
+        if worst is None or abs(worst.residual) <= MAX_PAIR_RESIDUAL or len(component) <= n - 1:
+            return rho, beta, reached, component
+        active.remove(worst)
+
+
+def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], float]]:
+    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
+    by_pair = {(p.a, p.b): p for p in links if p.used}
+    return [((a, b, c), _cycle_error(by_pair, a, b, c))
+            for a, b, c in combinations(sorted({k for pair in by_pair for k in pair}), 3)
+            if {(a, b), (b, c), (a, c)} <= by_pair.keys()]

@@ -1,0 +1,394 @@
+"""Global search for the time shift with no prior (method="auto").
+
+The shift prior (camsync.pair.prior) ranks every shift at once; the search first fits only the
+best few of its peaks (PRIOR_PEAKS of each score) and keeps their result when it passes the rules
+of camsync.assess that the search can judge (SearchResult.clear). Otherwise it falls back to the
+full search below, on every shift where the cameras' sample segments can overlap (never on the
+bare span of frame numbers).
+
+A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
+d away, as long as camera 2's trajectory is close to a line over d frames. The search picks the
+largest such d from the data (scan_distance), tries candidates about d apart over every shift that
+leaves enough overlap, each with a short RANSAC on its whole overlap and one on the overlap's
+central quarter (round 1), and confirms the best few of both rankings with longer RANSACs at a
+finer linearisation, the time scale refined (round 2). Candidates are ranked by support: the
+estimated number of inliers over the whole overlap that depend on time, never by an inlier ratio,
+which means nothing on a tiny overlap. Cost: O(range / d) short RANSACs, against O(range) for an
+exhaustive search; with a clear prior, a few dozen RANSACs whatever the range.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, clear_of, time_reasons
+from ..geometry.models import errors
+from ..geometry.robust import Estimate, ransac
+from ..geometry.scoring import TimeContrast, time_contrast, time_step
+from ..geometry.timescale import refine_timescale
+from ..phases import phase
+from ..tracks.container import Tracks
+from ..tracks.correspondences import Correspondences
+from ..tracks.spikes import running_median
+from ..tracks.trajectory import Trajectory, correspondences
+from .estimation import Estimation
+from .options import SyncOptions
+from .prepare import SPIKE_THRESHOLDS, PreparedPair
+from .prior import ShiftPrior, ShiftScores, segments
+from .refine import refine_mapping
+
+# Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
+# trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
+# d = 32 on the drone recordings (30 fps), 6-10 px at d = 8 on the paper's synthetic setting.
+SCAN_DISTANCES = (64.0, 32.0, 16.0, 8.0, 4.0, 2.0, 1.0)
+MAX_CHORD_DEVIATION = 10.0
+ROUND1_SAMPLES = 1200  # camera-1 samples kept for round 1
+# Round 1 fits each candidate on its whole overlap, and again on the overlap's central quarter: a
+# nominal time scale that is off drifts the shift along the overlap (0.2 % over 3000 frames: 6
+# frames), and one shift then fits only a narrow band of a long overlap, too few inliers to rank
+# the right candidate above the noise. The quarter holds one shift; its best few candidates join
+# round 2 (where the time scale is refined) beside the best of the whole-overlap ranking, which
+# stays as it is: the quarter's evidence is noisier.
+ROUND1_WINDOWS = (1.0, 0.25)
+ROUND2_CENTRAL_CANDIDATES = 4
+WINDOW_SEEDS = 1_000_003  # window k of a candidate draws its samples from seed + k * WINDOW_SEEDS
+# Round 1's evidence is a noisy ranking: on dataset2 pair 0-1 the right candidate ranks below 8th
+# in some seeds (18 of 18 seeds right with 12, 16 of 18 with 8).
+ROUND2_CANDIDATES = 12
+# The share of the shorter recording (in camera 1's samples) a candidate must overlap: either camera
+# may be the short clip.
+MIN_CANDIDATE_OVERLAP = 0.1
+REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linearisation
+# The prior's path: the best PRIOR_PEAKS shifts of each of its two scores at each rho, round 2 on
+# the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking). On dataset4
+# pair 0-1 with no rho known, the right shift is the geometric score's 4th peak at rho 0.5.
+PRIOR_PEAKS = 6
+PRIOR_SHORTLIST = 2
+PRIOR_CENTRAL = 0
+# No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
+# the SCREEN_RHOS best by the geometric score (the speed's says little of rho: on dataset4 pair 0-1,
+# a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by the geometric score, 6th by speed).
+SCREEN_STEP = 8
+SCREEN_RHOS = 3
+# The prior's answer stands only when it beats its runner-up this many times: that runner-up is the
+# best of a few peaks, not of every shift. (A short overlap in an area network had 145 against 85
+# among the peaks, and 144 against 143 over every shift; the drone pairs the prior settles beat
+# theirs at least 3.1 times.)
+PRIOR_RUNNER_UP_CONTRAST = 2.0
+
+
+# Both rounds' support counts the inliers that a shift of half the candidates' spacing d loses (or
+# of the time contrast's delta, if larger). Samples that move along their epipolar lines stay
+# inliers a few frames away: on a looping path that runs along them the right shift kept 73 % of
+# its inliers 2 frames away and an alias one loop off kept 20 %, so the contrast's own delta ranked
+# the alias first; half of d away, 20 % against 12 %.
+SUPPORT_SHIFT = 0.5
+
+
+@dataclass(frozen=True)
+class RoundBudget:
+    """The RANSAC of one round: iterations, correspondences kept, local optimisation."""
+
+    iterations: int
+    max_rows: int
+    local_optimization: bool
+
+
+ROUND1 = RoundBudget(iterations=40, max_rows=300, local_optimization=False)
+ROUND2 = RoundBudget(iterations=300, max_rows=1000, local_optimization=True)
+
+
+@dataclass
+class Candidate:
+    """One candidate of the search: the shift it was linearised at and what its RANSAC found."""
+
+    beta0: float
+    rho: float
+    beta: float
+    # Estimated inliers over the whole overlap that depend on time (round 1: along the
+    # linearisation; round 2: the time contrast's excess).
+    support: float
+    n_overlap: int
+    estimate: Estimate | None = None
+    contrast: TimeContrast | None = None  # round 2
+    n_ransac: int = 0  # RANSACs run for this candidate
+
+    def __repr__(self) -> str:
+        return (f"Candidate(beta0 {self.beta0:+.2f}, rho {self.rho:.6f}, beta {self.beta:+.3f}, "
+                f"support {self.support:.1f}, overlap {self.n_overlap})")
+
+
+@dataclass
+class SearchResult:
+    best: Candidate | None
+    runner_up: Candidate | None  # the best confirmed candidate far from the best
+    scan: list[Candidate]  # round 1, every candidate, fitted on its whole overlap
+    scan_central: list[Candidate]  # round 1 on the central quarter of each candidate's overlap
+    confirmed: list[Candidate]  # round 2
+    d: float
+    n_ransac: int
+    prior: list[ShiftScores]  # the prior's scores per rho searched (empty: no segments overlap)
+    from_prior: bool = False  # whether the result is the prior path's (else the full search's)
+
+    def __repr__(self) -> str:
+        return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates"
+                f"{' (prior)' if self.from_prior else ''}, {len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
+
+    @property
+    def supports(self) -> tuple[float, float]:
+        """The best candidate's support and the runner-up's (0 when there is none)."""
+        runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
+        return (0.0 if self.best is None else self.best.support), runner_up
+
+    @property
+    def clear(self) -> bool:
+        """Whether the best passes the reliability rules the search can judge (camsync.assess): it
+        beats the runner-up (PRIOR_RUNNER_UP_CONTRAST times), most of its overlap are inliers, and
+        time matters."""
+        contrast = None if self.best is None else self.best.contrast
+        return (contrast is not None and clear_of(*self.supports, PRIOR_RUNNER_UP_CONTRAST)
+                and not time_reasons(contrast) and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
+
+
+def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
+    """Median distance of s(j + d/2) from the chord's midpoint (s(j) + s(j + d)) / 2, in px, on
+    the running median of camera 2's samples (gross outliers say nothing about the motion)."""
+    deviations = []
+    for t in trajectory:
+        if len(t.frames) < 5:
+            continue
+        s = Trajectory(np.column_stack([t.frames, running_median(t.points)]), "linear", t.max_gap)
+        frames = t.frames[:: max(1, len(t.frames) * len(trajectory) // max_samples)]
+        p0, ok0 = s(frames)
+        p1, ok1 = s(frames + d / 2)
+        p2, ok2 = s(frames + d)
+        # Where the point stands still every d looks straight: judge the moving stretches.
+        ok = ok0 & ok1 & ok2 & (np.linalg.norm(p2 - p0, axis=1) >= MIN_SPEED * d)
+        deviations.append(np.linalg.norm(p1[ok] - (p0[ok] + p2[ok]) / 2, axis=1))
+    deviations = np.concatenate(deviations) if deviations else np.zeros(0)
+    return float(np.median(deviations)) if len(deviations) else np.inf
+
+
+def scan_distance(trajectory: list[Trajectory]) -> float:
+    """The largest interpolation distance over which camera 2's trajectory is nearly straight."""
+    for d in SCAN_DISTANCES:
+        if chord_deviation(trajectory, d) <= MAX_CHORD_DEVIATION:
+            return d
+    return SCAN_DISTANCES[-1]
+
+
+def shift_intervals(cam1: Tracks, cam2: Tracks, rho: float) -> list[tuple[float, float]]:
+    """The shifts beta for which j = rho * i + beta maps a segment of camera 1's samples onto one of
+    camera 2's (camsync.pair.prior.segments: stray samples and long gaps dropped), merged; a pair of
+    segments counts where camera 2's spans at least MIN_CORRESPONDENCES of camera 1's frames."""
+    pieces = [(segments(t1), segments(t2)) for t1, t2 in zip(cam1, cam2)]
+    spans = sorted((s2[0, 0] - rho * s1[-1, 0], s2[-1, 0] - rho * s1[0, 0])
+                   for p1, p2 in pieces for s1 in p1 for s2 in p2 if (s2[-1, 0] - s2[0, 0]) / rho >= MIN_CORRESPONDENCES)
+    merged: list[tuple[float, float]] = []
+    for low, high in spans:
+        if merged and low <= merged[-1][1]:
+            merged[-1] = (merged[-1][0], max(merged[-1][1], high))
+        else:
+            merged.append((low, high))
+    return merged
+
+
+def central_rows(data: Correspondences, share: float) -> Correspondences:
+    """The rows of the central share of the data's camera-1 frames."""
+    if share >= 1.0:
+        return data
+    order = np.argsort(data.frames, kind="stable")
+    keep = max(1, int(share * len(data)))
+    start = (len(data) - keep) // 2
+    return data.rows(np.sort(order[start:start + keep]))
+
+
+class GlobalSearch:
+    """method="auto": every shift with enough overlap, for each time scale of options.search."""
+
+    def __init__(self, pair: PreparedPair, options: SyncOptions):
+        self.pair, self.options = pair, options
+        self.cam1, self.trajectory = pair.cam1, pair.trajectory
+        shorter = min(pair.cam1.n_samples, pair.cam2.n_samples / max(options.search.rhos))
+        self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * shorter)
+
+    def estimate(self, progress=None) -> tuple[Estimation, SearchResult]:
+        search = self.search(progress)
+        best = search.best
+        if best is None:
+            return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, supports=(0.0, 0.0)), search
+        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac, supports=search.supports), search
+
+    def refine(self, estimation: Estimation) -> Estimation:
+        """Levenberg-Marquardt over (model, beta, rho) on camera 2's spline (camsync.pair.refine)."""
+        if estimation.matrix is None:
+            return estimation
+        r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
+                           threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
+        if r is None:  # a chance fit of a short overlap rarely survives its own refinement
+            return replace(estimation, reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"])
+        return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
+                          estimation.supports, r.reference_frame)
+
+    def search(self, progress=None) -> SearchResult:
+        o = self.options
+        d = scan_distance(self.trajectory)
+        with phase("shift prior", lambda: f"{len(prior)} time scale(s)"):
+            prior = self._prior(o.search.rhos) if o.search.prior else []
+        spent = 0
+        if prior:
+            with phase("RANSACs on the prior's best shifts", lambda: f"{result.n_ransac} RANSACs, "
+                       + ("clear" if result.clear else "not clear: the full search follows")):
+                result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
+            if result.clear:
+                result.prior, result.from_prior = prior, True
+                return result
+            spent = result.n_ransac
+        grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
+                 for rho in o.search.rhos if (intervals := shift_intervals(self.cam1, self.pair.cam2, rho))]
+        with phase("full search", lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
+            result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES,
+                                  progress)
+        result.n_ransac += spent
+        result.prior = prior
+        return result
+
+    def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
+        """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
+        first, and the full one at the SCREEN_RHOS best."""
+        prior = ShiftPrior(self.pair, self.options.model, self.min_overlap,
+                           SPIKE_THRESHOLDS * self.options.threshold)
+        if len(rhos) > SCREEN_RHOS:
+            screened = [p for rho in rhos if (p := prior.scores(rho, SCREEN_STEP)) is not None]
+            rhos = [p.rho for p in sorted(screened, key=lambda p: -p.best[0])[:SCREEN_RHOS]]
+        return [p for rho in sorted(rhos) if (p := prior.scores(rho)) is not None]
+
+    def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
+        """The best PRIOR_PEAKS shifts of each score at each rho, as (rho, shifts) grids."""
+        grids = []
+        for p in prior:
+            shifts: list[float] = []
+            for score in (p.geometric, p.speed):
+                for k in p.peaks(score, d, PRIOR_PEAKS):
+                    if all(abs(p.beta[k] - b) > d / 2 for b in shifts):
+                        shifts.append(float(p.beta[k]))
+            if shifts:
+                grids.append((p.rho, np.array(shifts)))
+        return grids
+
+    def _rounds(self, grids: list[tuple[float, np.ndarray]], d: float, shortlist_size: int, central_extra: int,
+                progress=None) -> SearchResult:
+        """Round 1 on every (rho, shifts) of grids, round 2 on the best shortlist_size of the
+        whole-overlap ranking and central_extra more of the central quarter's."""
+        cam1, seed = self.cam1, self.options.seed
+        # Round 1 needs few rows: thin camera 1 so that building correspondences stays cheap.
+        stride = max(1, cam1.n_samples // ROUND1_SAMPLES)
+        thinned = cam1.every(stride)
+        scan, scan_central, n_ransac = [], [], 0
+        drawn = 0  # seed offset: advances with every whole-overlap candidate that found a model
+        total = sum(len(g) for _, g in grids)
+        for rho, grid in grids:
+            for beta0 in grid:
+                whole, *central = self._candidates(thinned, float(beta0), rho, d, seed + drawn, ROUND1, stride=stride,
+                                                   windows=self.options.search.windows or ROUND1_WINDOWS)
+                scan.append(whole)
+                scan_central += central
+                n_ransac += whole.n_ransac + sum(c.n_ransac for c in central)
+                drawn += whole.estimate is not None
+                if progress is not None:
+                    progress(len(scan), total)
+        # Round 2: the best few distinct candidates, confirmed one by one.
+        middle = float(np.mean(cam1.frame_range))
+
+        def far_apart(a: Candidate, b: Candidate) -> bool:  # the two map camera 1's middle frame d apart
+            return abs((a.rho - b.rho) * middle + a.beta - b.beta) > d
+
+        shortlist = []
+        for ranking, size in ((scan, shortlist_size), (scan_central, shortlist_size + central_extra)):
+            for c in sorted(ranking, key=lambda c: -c.support):
+                if c.support <= 0 or len(shortlist) == size:
+                    break
+                if all(far_apart(c, s) for s in shortlist):
+                    shortlist.append(c)
+        confirmed = []
+        for c in shortlist:
+            confirmed.append(self._confirm(c, d, seed + drawn))
+            n_ransac += 3
+            drawn += 3
+        confirmed.sort(key=lambda c: -c.support)
+        best = confirmed[0] if confirmed and confirmed[0].support > 0 else None
+        runner_up = None
+        if best is not None:
+            runner_up = next((c for c in confirmed[1:] if far_apart(c, best)), None)
+        return SearchResult(best, runner_up, scan, scan_central, confirmed, d, n_ransac, [])
+
+    def _candidates(self, cam1: Tracks, beta0: float, rho: float, d: float, seed: int, budget: RoundBudget, *,
+                    stride: int = 1, windows=(1.0,)) -> list[Candidate]:
+        """One candidate per share in windows: a RANSAC on that central share of the overlap, its
+        support scaled to the whole overlap. cam1 may be thinned to every stride-th sample, which
+        counts stride times."""
+        o = self.options
+        data = correspondences(cam1, self.trajectory, beta0, rho, d, central=True)
+        # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
+        data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
+        n_overlap = len(data) * stride
+        candidates = [Candidate(beta0, rho, beta0, 0.0, n_overlap) for _ in windows]
+        if n_overlap < self.min_overlap:
+            return candidates
+        for k, (window, c) in enumerate(zip(windows, candidates)):
+            sample = central_rows(data, window).subset(budget.max_rows)
+            e = ransac(sample, model=o.model, solver=o.solver, beta0=beta0, d=d, threshold=o.threshold,
+                       seed=seed + k * WINDOW_SEEDS, error=o.error, max_iterations=budget.iterations,
+                       local_optimization=budget.local_optimization)
+            c.n_ransac = 1
+            # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
+            if e.matrix is not None and abs(e.dbeta) <= REACH * abs(d):
+                c.beta, c.estimate = e.beta, e
+                c.support = _time_dependent_share(sample, e, o.threshold, o.error, d) * n_overlap
+        return candidates
+
+    def _confirm(self, c: Candidate, d: float, seed: int) -> Candidate:
+        """Round 2 for one candidate: RANSACs at the scan's d and a finer one, the time scale
+        refined from the better of the two, RANSAC again at the refined mapping; the result with
+        the most support over the whole overlap (time steps up to d: one footing for all three,
+        where round 1's share along the linearisation depends on d)."""
+        o = self.options
+
+        def with_contrast(r: Candidate) -> Candidate:
+            r.contrast = time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+                                       threshold=o.threshold, error=o.error, max_delta=d)
+            wide = max(r.contrast.delta, SUPPORT_SHIFT * d)
+            r.support = float(time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+                                            threshold=o.threshold, error=o.error, delta=wide).excess)
+            return r
+
+        # Relinearised at round 1's estimate, first with the scan's reach (round 1's shift may still
+        # be d/2 off), then finer.
+        results = []
+        for k, step in enumerate((d, max(d / 4, 1.0))):
+            c = self._candidates(self.cam1, c.beta, c.rho, step, seed + 2 + k, ROUND2)[0]
+            if c.estimate is None:
+                break
+            results.append(with_contrast(c))
+        if not results:
+            return c
+        best = max(results, key=lambda r: r.support)
+        rho, beta, _ = refine_timescale(self.cam1, self.trajectory, best.estimate.matrix, best.beta, best.rho,
+                                        threshold=o.threshold, error=o.error, max_offset=d)
+        refined = self._candidates(self.cam1, beta, rho, 1.0, seed + 1, ROUND2)[0]
+        if refined.estimate is not None:
+            results.append(with_contrast(refined))
+        return max(results, key=lambda r: r.support)
+
+
+def _time_dependent_share(sample: Correspondences, e: Estimate, threshold: float, error: str, d: float) -> float:
+    """Share of the rows that are inliers at the estimate but not delta frames away, along the
+    linearisation (camsync.geometry.scoring's time contrast, cheaply): degenerate stretches fit any shift
+    and score 0."""
+    delta = max(time_step(float(np.median(np.linalg.norm(sample.v, axis=1))), threshold, max(abs(d) / 2, 1.0)),
+                SUPPORT_SHIFT * abs(d))
+    counts = [int((errors(e.matrix, sample.x1, sample.u + (e.dbeta + s) * sample.v, error) < threshold).sum())
+              for s in (0.0, -delta, delta)]
+    return max(counts[0] - max(counts[1], counts[2]), 0) / len(sample)

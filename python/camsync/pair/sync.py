@@ -1,0 +1,186 @@
+"""The high-level API: camsync.synchronize, as stages.
+
+(match="auto": the tracks matched across the cameras first, camsync.pair.matching) -> prepare
+(options validated once, tracks undistorted and cleaned, camera 2's trajectory built:
+camsync.pair.options, camsync.pair.prepare) -> estimate (the strategy of the method:
+camsync.pair.search's GlobalSearch or camsync.pair.iterative's Walk) -> refine (the same
+strategy) -> assess (every reliability rule: camsync.assess) -> SyncResult (camsync.pair.result).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..assess import assess
+from ..geometry.camera import Camera
+from ..phases import phase
+from ..tracks.clock import moved_clock_cov, on_clock, pair_clocks
+from ..tracks.container import Tracks
+from .aliases import find_aliases
+from .iterative import Walk
+from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
+from .options import given_fps, sync_options
+from .prepare import prepare
+from .result import SyncResult
+from .search import GlobalSearch
+
+STRATEGIES = {"auto": GlobalSearch, "iterative": Walk}
+
+
+def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, method: str = "auto",
+                beta0: float = 0.0, camera1: Camera | None = None, camera2: Camera | None = None,
+                p_min: int = 0, p_max: int = 6, k_max: int = 50, threshold: float | None = None,
+                seed: int | None = None, fps1: float | None = None, fps2: float | None = None,
+                variant: str | None = None, solver: str | None = None, interpolation: str = "linear",
+                max_gap: float = 2.0, error: str | None = None, refine: bool = True, match: str | None = None,
+                progress=None) -> SyncResult:
+    """Time shift, time scale and the model F or H between two cameras from their tracks.
+
+    Parameters
+    ----------
+    cam1, cam2 : camsync.Tracks, (n, 3) array of rows [frame, x, y], or a list of such arrays
+        With match="given", track k of both cameras sees the same point. Camera 1's frame i is camera 2's frame
+        j = rho * i + beta. When both Tracks carry times (camsync.video.track gives them), the
+        pair is synchronized in time, on clock frames (camsync.tracks.clock): the result's
+        offset_seconds and rate relate the clocks about the reference instant (result.reference),
+        t2 = time2 + rate * (t1 - time1) with offset_seconds = time2 - time1, exactly for a
+        variable frame rate too.
+    model : "F" or "H"
+        A fundamental matrix (general scene) or a homography (a plane, or a distant scene).
+    rho : float, optional
+        The nominal time scale fps2 / fps1 (default: from fps1 and fps2; none known: the common
+        frame-rate ratios are searched, method="auto").
+    method : "auto" or "iterative"
+        "auto": a global search over every shift with enough overlap (beta0 is ignored), the time
+        scale refined from local shifts, then with refine=True Levenberg-Marquardt over (model,
+        beta, rho) on a spline through camera 2's smoothed samples, a given rho weighing in as a
+        measurement good to 0.1 %, giving beta_std and rho_std (and mapping_std(i)).
+        "iterative": the paper's Algorithm 1 from beta0 at a fixed rho (default 1), then with
+        refine=True one more RANSAC with local optimisation linearised at the estimate.
+    beta0, p_min, p_max, k_max, variant : method="iterative" only
+        The start shift and the walk's interpolation distances 2^p; variant "pmax0", "pmax6" or
+        "pmaxvar" sets them as in the paper.
+    camera1, camera2 : camsync.Camera, optional
+        Points are undistorted with their K and distortion; their fps stand in for fps1, fps2.
+    threshold : float, optional
+        Inlier threshold in pixels (default 2 for F's Sampson error, 4 for H's transfer error).
+    seed : int, optional
+        Random seed in [0, 2**64); None draws one, kept in result.seed (same seed, same result).
+    solver : str, optional
+        The time-shift solver of every RANSAC; by default f_beta_8pt for F (h_beta_5pt for H),
+        except in the walk of method="iterative": camsync.pair.options.WALK_SOLVER (f_beta_9pt for F).
+    interpolation, max_gap, error
+        Camera 2's interpolation ("linear" or "cubic") within runs whose gaps are at most max_gap
+        frames; the error function ("sampson" or "symmetric_epipolar" for F, "transfer" for H).
+    match : "given", "auto" or None
+        "given": track k of camera 1 sees the same point as track k of camera 2. "auto": which
+        tracks see the same object is found from geometry and time (camsync.pair.matching), with the
+        mapping; result.matching lists the matches and the unmatched tracks. None: "auto" for
+        different numbers of tracks and for tracks with times (videos), else "given".
+    progress : callable, optional
+        Called as progress(done, total) while the search or the walk runs.
+
+    Returns
+    -------
+    SyncResult
+        beta, rho (with beta_std, rho_std), the matrix, reliable and reasons, the options, seed
+        and version, and the prepared pair it was computed from.
+
+    Raises
+    ------
+    ValueError
+        On bad tracks or arguments (wrong shapes, non-finite values, unknown names, numbers out of
+        range). Degenerate data gives a result with reliable=False instead.
+    """
+    cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
+    clocks = pair_clocks(cam1, cam2, given_fps(fps1, camera1), given_fps(fps2, camera2))
+    if clocks is not None:
+        cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])
+        fps1, fps2 = clocks[0].fps, clocks[1].fps
+    options = sync_options(model=model, rho=rho, method=method, beta0=beta0, camera1=camera1, camera2=camera2,
+                           p_min=p_min, p_max=p_max, k_max=k_max, threshold=threshold, seed=seed, fps1=fps1,
+                           fps2=fps2, variant=variant, solver=solver, interpolation=interpolation, max_gap=max_gap,
+                           error=error, refine=refine)
+    run = _Run(options, camera1, camera2, clocks, progress)
+    if resolve_match(match, cam1, cam2) == "given" or len(cam1) == len(cam2) == 1:
+        return run(*Tracks.coerce_pair(cam1, cam2))
+    return _matched(run, cam1, cam2)
+
+
+def _matched(run: "_Run", cam1: Tracks, cam2: Tracks) -> SyncResult:
+    """match="auto": the matching of the best hypothesis, the pipeline on its track pairs, and once
+    more where the refined estimate matches other pairs."""
+    seen1, seen2 = (c.undistort(t) if c is not None else t for c, t in ((run.camera1, cam1), (run.camera2, cam2)))
+    matching, pairs = match_tracks(seen1, seen2, run.options, run.progress)
+    # No matched pair: the longest pair's result, which the rematch may still support.
+    result = run(*matched_tracks(cam1, cam2, pairs or candidate_pairs(cam1, cam2, 1)), matching)
+    if result.matrix is None:
+        return result
+    rematched, new_pairs = rematch(seen1, seen2, matching, result, run.options)
+    if new_pairs and set(new_pairs) != set(pairs):
+        result = run(*matched_tracks(cam1, cam2, new_pairs), rematched)
+        rematched = rematch(seen1, seen2, matching, result, run.options)[0]
+    result.matching = rematched
+    return result
+
+
+def inlier_or_all(frames: np.ndarray, inliers: np.ndarray) -> np.ndarray:
+    """The frames of the inliers, or all of them when there is none."""
+    return frames[inliers] if np.any(inliers) else frames
+
+
+def reference_frame(frames, inliers) -> float:
+    """The reference instant of a result: the median of camera 1's inlier frames (of all its frames
+    without inliers), inside the data wherever frame 0 is."""
+    chosen = inlier_or_all(frames, inliers)
+    return float(np.median(chosen)) if len(chosen) else 0.0
+
+
+class _Run:
+    """The stages for matched tracks: prepare, estimate, refine, assess, SyncResult."""
+
+    def __init__(self, options, camera1, camera2, clocks, progress):
+        self.options, self.camera1, self.camera2 = options, camera1, camera2
+        self.clocks, self.progress = clocks, progress
+
+    def __call__(self, cam1: Tracks, cam2: Tracks, matching: Matching | None = None) -> SyncResult:
+        from .. import __version__
+
+        options = self.options
+        with phase("prepare", lambda: f"{pair.cam1.n_samples} and {pair.cam2.n_samples} samples"):
+            pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
+        estimation, details, assessment = self._stages(pair, options, matching)
+        if not assessment.reliable and getattr(details, "from_prior", False):
+            # The prior's few peaks can miss the right shift and still look clear to the search;
+            # the rules at the estimate see it first. Then the full search decides.
+            spent, prior = estimation.n_ransac, details.prior
+            full = replace(options, search=replace(options.search, prior=False))
+            estimation, details, assessment = self._stages(pair, full, matching)
+            estimation.n_ransac += spent
+            details.prior = prior  # for the report
+        reference = reference_frame(pair.cam1.frames, assessment.inliers)
+        return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
+                          matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
+                          options=options, pair=pair, version=__version__, clocks=self.clocks,
+                          clock_cov=moved_clock_cov(estimation.clock_cov, estimation.reference_frame, reference),
+                          reference_frame=reference,
+                          runner_up_contrast=estimation.runner_up_contrast,
+                          search=details if options.method == "auto" else None,
+                          trace=details.trace if options.method == "iterative" else [], matching=matching)
+
+    def _stages(self, pair, options, matching):
+        """estimate, refine and assess: (Estimation, the strategy's details, Assessment)."""
+        strategy = STRATEGIES[options.method](pair, options)
+        with phase("search" if options.method == "auto" else "walk",
+                   lambda: f"beta {estimation.beta:+.3f}, rho {estimation.rho:.6f}, {estimation.n_ransac} RANSACs"):
+            estimation, details = strategy.estimate(self.progress)
+        if options.refine:
+            with phase("refine", lambda: f"beta {estimation.beta:+.3f} +- {estimation.beta_std:.3g}"):
+                estimation = strategy.refine(estimation)
+        with phase("aliases", lambda: f"{len(aliases)} other shift(s) a period proposes"):
+            aliases = find_aliases(pair, estimation, options)
+        with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
+            assessment = assess(pair, estimation, options, matching, aliases)
+        return estimation, details, assessment

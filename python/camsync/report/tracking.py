@@ -1,0 +1,83 @@
+"""A tracking run's report: the tracks drawn on a frame of the video and the detector's activity
+over time."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..outputs import atomic_write_text
+from .page import html_page, save_figure
+
+
+def displayed_frame(run, time: float) -> np.ndarray:
+    """The frame at about `time` as displayed, RGB."""
+    from ..video import frames
+
+    for frame in frames(run.info.path, start=time):
+        return np.rot90(frame.luma, run.info.rotation // 90)
+    return np.zeros((run.info.height, run.info.width), np.uint8)
+
+
+def figure_tracks_on_frame(run, out) -> str:
+    tracks = run.tracks
+    middle = float(np.median(run.frame_times)) if len(run.frame_times) else 0.0
+    fig, ax = plt.subplots(figsize=(12, 12 * run.info.height / max(run.info.width, 1) + 0.6))
+    ax.imshow(displayed_frame(run, middle), cmap="gray", vmin=0, vmax=255)
+    colours = plt.cm.tab10(np.arange(len(tracks) if tracks is not None else 0) % 10)
+    for k, track in enumerate(tracks or []):
+        ax.plot(track[:, 1], track[:, 2], "-", color=colours[k], lw=1)
+        ax.text(track[0, 1], track[0, 2], str(k), color=colours[k], fontsize=8)
+    ax.set_title(f"{len(tracks) if tracks is not None else 0} track(s) over the frame at {middle:.2f} s")
+    ax.set_axis_off()
+    return save_figure(fig, out, "tracks.png")
+
+
+def figure_tracking_activity(run, out) -> str:
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4))
+    if len(run.frame_times):
+        first, last = run.frame_times.min(), run.frame_times.max()
+        bins = np.arange(np.floor(first), np.ceil(last) + 1.0)
+        counts, _ = np.histogram(run.frame_times, bins, weights=run.detections)
+        axes[0].step(bins[:-1], counts, where="post")
+    axes[0].set_xlabel("time (s)")
+    axes[0].set_ylabel("detections per second")
+    axes[0].set_title("detections over the recording")
+    lengths = [len(t) for t in run.tracks] if run.tracks is not None else []
+    axes[1].hist(lengths, bins=min(30, max(len(lengths), 1)), color="C1")
+    axes[1].set_xlabel("track length (samples)")
+    axes[1].set_ylabel("tracks")
+    axes[1].set_title("track lengths")
+    return save_figure(fig, out, "activity.png")
+
+
+def write_tracking_report(out, run, title="camsync: moving objects of one video") -> Path:
+    """DIR/report.html for a camsync.video.TrackingRun: the tracks drawn over a frame, detections
+    per second and track lengths.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder (made when missing) of report.html and its PNG figures.
+    run : TrackingRun
+    title : str
+
+    Returns
+    -------
+    Path
+        The report's path.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    info, tracks = run.info, run.tracks
+    summary = [("video", info.path),
+               ("stream", f"{info.codec}, {info.width}x{info.height} as displayed, rotation {info.rotation}, "
+                          f"{info.fps:.3f} fps nominal, {info.frame_count} frames, {info.duration:.2f} s"),
+               ("timestamps", "irregular (variable frame rate)" if info.variable_frame_rate else "regular"),
+               ("processed", f"{len(run.frame_times)} frames, {int(run.detections.sum())} detections"),
+               ("tracks", "none" if tracks is None else f"{len(tracks)}, {tracks.n_samples} samples")]
+    images = [figure_tracks_on_frame(run, out), figure_tracking_activity(run, out)]
+    atomic_write_text(out / "report.html", html_page(title, summary, images, "x, y as displayed; times in seconds."))
+    return out / "report.html"
