@@ -8,7 +8,7 @@ import camsync
 from camsync.assess import mapping_std_reasons
 from camsync.geometry.timescale import common_ratios
 from camsync.pair.estimation import Estimation
-from camsync.pair.options import sync_options
+from camsync.pair.options import SyncOptions, resolved
 from camsync.pair.prepare import prepare
 from camsync.pair.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
 from camsync.pair.search import scan_distance
@@ -137,7 +137,7 @@ def test_the_refinement_has_one_optimum_on_slow_noisy_motion_not_one_per_frame()
     # Through interpolated noisy samples the cost had a local minimum about every frame: starts a
     # frame apart ended a frame apart, each with a standard error of 0.02 frames.
     scene = make_scene(400, model="H", beta=31.0, seed=420, noise=0.5, outlier_ratio=0.0, speed=1.0)
-    options = sync_options(model="H", rho=1.0, seed=0)
+    options = resolved(SyncOptions(model="H", rho=1.0, seed=0))
     pair = prepare(scene.cam1, scene.cam2, options)
     betas = [refine_mapping(pair, scene.matrix, 31.0 + start, 1.0, model="H", threshold=options.threshold,
                             error=options.error).beta for start in (-1.5, -0.5, 0.5, 1.5)]

@@ -83,11 +83,17 @@ PARAMETERS = st.fixed_dictionaries({}, optional={
 })
 
 
+WALK_OPTIONS = ("beta0", "k_max", "p_max")
+OPTIONS = ("max_gap", "interpolation", "error")
+
+
 @pytest.mark.slow
 @given(parameters=PARAMETERS)
 def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
     scene = make_scene(150, beta=3.0, seed=1)
-    result = answer(lambda: camsync.synchronize(scene.cam1, scene.cam2, **parameters))
+    walk = camsync.WalkOptions(**{k: parameters.pop(k) for k in WALK_OPTIONS if k in parameters})
+    options = camsync.SyncOptions(walk=walk, **{k: parameters.pop(k) for k in OPTIONS if k in parameters})
+    result = answer(lambda: camsync.synchronize(scene.cam1, scene.cam2, options=options, **parameters))
     if result is not None:
         finite_result(result)
 

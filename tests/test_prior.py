@@ -5,7 +5,7 @@ import pytest
 
 import camsync
 from camsync import _core
-from camsync.pair.options import sync_options
+from camsync.pair.options import SyncOptions, resolved
 from camsync.pair.prepare import SPIKE_THRESHOLDS, prepare
 from camsync.pair.prior import PAIRS, Grid, geometric_matrices, lag_sums, segments, shift_scores
 from camsync.pair.search import PRIOR_PEAKS, GlobalSearch
@@ -68,7 +68,7 @@ def test_segments_cut_at_long_gaps_and_drop_stray_samples():
 
 
 def _scores(scene, rho, model="F"):
-    options = sync_options(model=model, rho=rho, seed=1)
+    options = resolved(SyncOptions(model=model, rho=rho, seed=1))
     pair = prepare(scene.cam1, scene.cam2, options)
     return shift_scores(pair, rho, model, 0.1 * pair.cam1.n_samples, SPIKE_THRESHOLDS * options.threshold)
 
@@ -94,7 +94,7 @@ def test_the_search_fits_the_true_shift_among_the_priors_peaks_on_noisy_data(see
     rng = np.random.default_rng(seed)
     beta = float(rng.uniform(-3000, 3000))
     scene = make_scene(5000, beta=beta, seed=seed)  # 0.5 px noise, 10 % outliers in both cameras
-    options = sync_options(rho=1.0, seed=1)
+    options = resolved(SyncOptions(rho=1.0, seed=1))
     search = GlobalSearch(prepare(scene.cam1, scene.cam2, options), options)
     (rho, peaks), = search._prior_peaks([_scores(scene, 1.0)], 8.0)
     assert np.abs(peaks - beta).min() <= 2.0

@@ -8,6 +8,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import camsync
+from camsync import SyncOptions, WalkOptions
 from camsync.geometry.models import errors
 from camsync.synthetic import make_scene
 from camsync.tracks.trajectory import correspondences, trajectories
@@ -127,8 +128,9 @@ def test_synchronize_is_deterministic_with_a_seed_and_reports_a_trace():
 
 def test_pmax0_stops_after_the_first_step_without_improvement():
     scene = make_scene(800, beta=1.0, seed=10)
-    pmax0 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax0", method="iterative", seed=1, refine=False)
-    pmax6 = camsync.synchronize(scene.cam1, scene.cam2, variant="pmax6", method="iterative", seed=1, refine=False)
+    pmax0, pmax6 = (camsync.synchronize(scene.cam1, scene.cam2, method="iterative", seed=1,
+                                        options=SyncOptions(refine=False, walk=WalkOptions(variant=variant)))
+                    for variant in ("pmax0", "pmax6"))
     assert pmax0.n_ransac < pmax6.n_ransac
     assert {abs(step.d) for step in pmax0.trace} == {1.0}
 
@@ -158,10 +160,14 @@ def test_static_point_is_unreliable_not_a_confident_answer():
         (dict(rho=0.0), "rho must be"),
         (dict(rho=-1.0), "rho must be"),
         (dict(method="magic"), "method must be"),
-        (dict(variant="pmax9"), "variant must be"),
+        (dict(options=SyncOptions(walk=WalkOptions(variant="pmax9"))), "walk.variant must be one of"),
         (dict(fps2=0), "fps2 must be"),
-        (dict(beta0=np.nan), "beta0 must be finite"),
-        (dict(solver="h_4pt"), "solver for model 'F'"),
+        (dict(options=SyncOptions(walk=WalkOptions(beta0=np.nan))), "walk.beta0 must be finite"),
+        (dict(options=SyncOptions(walk=WalkOptions(k_max=0))), "walk.k_max must be an integer >= 1"),
+        (dict(options=SyncOptions(walk=WalkOptions(p_min=3, p_max=2))), "p_min <= walk.p_max"),
+        (dict(options=SyncOptions(solver="h_4pt")), "solver for model 'F'"),
+        (dict(options=SyncOptions(refine="no")), "refine must be True or False"),
+        (dict(options={"model": "H"}), "options must be a camsync.SyncOptions"),
     ],
 )
 def test_synchronize_rejects_bad_arguments(kwargs, message):

@@ -14,11 +14,13 @@ from . import synthetic, video
 from .geometry import solvers
 from .geometry.camera import Camera
 from .geometry.robust import Estimate, estimate
+from .log3d.options import Sync3DOptions
 from .log3d.result3d import Sync3DResult
 from .log3d.sync3d import synchronize_3d
 from .log3d.trajectory3d import Trajectory3D, read_trajectory
 from .network.result import NetworkResult
 from .network.run import synchronize_network
+from .pair.options import SearchOptions, SyncOptions, WalkOptions
 from .pair.sync import SyncResult, synchronize
 from .tracks.container import Tracks
 
@@ -27,4 +29,6 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "Sync3DResult", "SyncResult", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory", "synchronize", "synchronize_3d", "synthetic", "video", "__version__"]
+__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
+           "WalkOptions", "SearchOptions", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory",
+           "synchronize", "synchronize_3d", "synthetic", "video", "__version__"]

@@ -3,6 +3,7 @@ tracks from a file or a video, the JSON and summary of a result, the command as 
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shlex
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import click
 
+from ..fields import choices_of, default_of, doc_of, from_paths, leaf_fields
 from ..formats.track_files import read_tracks
 from ..outputs import atomic_write_text, check_folder_outputs, check_outputs
 from ..progress import progress_bar
@@ -136,3 +138,39 @@ def print_and_write(result, quiet: bool, json_path, stdout_taken: bool = False) 
         click.echo(result.summary(), err=json_path == "-" or stdout_taken)
     if json_path:
         write_json(json_path, result.to_dict())
+
+
+def options_flags(cls, flags: dict[str, dict]):
+    """Click options for fields of an options class, their defaults, choices and help read from
+    the fields (flags: path -> click keywords that differ, such as a CLI's own default); the
+    command receives their values as one object of cls, `options`."""
+    def decorate(command):
+        @functools.wraps(command)
+        def run(*args, **kwargs):
+            values = {path: kwargs.pop(_param_name(path)) for path in flags}
+            return command(*args, options=from_paths(cls, values), **kwargs)
+
+        known = leaf_fields(cls)
+        for path, extra in reversed(flags.items()):
+            run = _flag(path, known[path], extra)(run)
+        return run
+    return decorate
+
+
+def _param_name(path: str) -> str:
+    return "option_" + path.replace(".", "_")
+
+
+def _flag(path: str, f, extra: dict):
+    """The click option of one field: its default, choices and help (a boolean as --name/--no-name;
+    an option left open as a number unless extra says otherwise)."""
+    flag = "--" + path.rsplit(".", 1)[-1].replace("_", "-")
+    default, choices = default_of(f), choices_of(f)
+    keywords = dict(default=default, help=doc_of(f), show_default=default is not None)
+    if isinstance(default, bool):
+        flag = f"{flag}/--no-{flag[2:]}"
+    elif choices is not None:
+        keywords["type"] = click.Choice(choices)
+    elif default is None:
+        keywords["type"] = float
+    return click.option(flag, _param_name(path), **{**keywords, **extra})

@@ -9,6 +9,8 @@ import click
 
 from ..formats.track_files import READ_FORMATS, write_frame_table
 from ..geometry.camera import Camera
+from ..log3d.options import Sync3DOptions
+from ..pair.options import SyncOptions
 from ..pair.sync import synchronize
 from ..progress import progress_bar
 from .common import (
@@ -17,35 +19,33 @@ from .common import (
     camera_tracks,
     check_run_outputs,
     invocation,
+    options_flags,
     print_and_write,
     start_logging,
     track_file_options,
     verbose_option,
 )
 
+# The options of camsync.SyncOptions that `camsync sync` takes, with the CLI's own defaults.
+SYNC_FLAGS = {
+    "model": {}, "method": {}, "fps1": {}, "fps2": {}, "rho": {}, "threshold": {},
+    "seed": dict(type=int, default=0, show_default=True, help="Random seed (same seed, same result)."),
+    "walk.beta0": {}, "walk.variant": {}, "walk.p_min": {}, "walk.p_max": {}, "walk.k_max": {},
+    "interpolation": {}, "max_gap": {}, "error": {}, "solver": {}, "refine": {},
+}
+
 
 @click.command()
 @click.argument("cam1", type=click.Path(dir_okay=False))
 @click.argument("cam2", type=click.Path(dir_okay=False))
-@click.option("--fps1", type=float, help="Frame rate of camera 1 (default: from --calib1).")
-@click.option("--fps2", type=float, help="Frame rate of camera 2 (default: from --calib2).")
+@options_flags(SyncOptions, SYNC_FLAGS)
 @click.option("--calib1", type=click.Path(dir_okay=False),
               help="Calibration of camera 1: camsync JSON (K-matrix, distCoeff, fps), OpenCV YAML/XML (of a stereo "
                    "file, K1/M1 and D1) or COLMAP cameras.txt; points are undistorted.")
 @click.option("--calib2", type=click.Path(dir_okay=False),
               help="Calibration of camera 2 (as --calib1; of a stereo file, K2/M2 and D2).")
-@click.option("--model", type=click.Choice(["F", "H"]), default="F", show_default=True,
-              help="F for a general scene, H for points on a plane (or a distant scene).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
               help="Write the result as JSON here ('-': standard output, the summary then goes to standard error).")
-@click.option("--method", type=click.Choice(["auto", "iterative"]), default="auto", show_default=True,
-              help="auto: global search over every shift, rho refined; iterative: the paper's Algorithm 1 from --beta0.")
-@click.option("--beta0", type=float, default=0.0, show_default=True, help="Start shift in frames of camera 2.")
-@click.option("--rho", type=float,
-              help="Nominal time scale fps2/fps1 (default: from the frame rates; none known: estimated).")
-@click.option("--variant", type=click.Choice(["pmax0", "pmax6", "pmaxvar"]), help="The paper's variant of Algorithm 1.")
-@click.option("--threshold", type=float, help="Inlier threshold in pixels.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
 @click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
               show_default=True, help="Track file format.")
 @click.option("--match", type=click.Choice(["auto", "given"]),
@@ -69,9 +69,8 @@ from .common import (
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0, rho, variant, threshold, seed,
-         file_format, match, report_dir, mapping_path, ffmpeg_dir, opencv_path, colmap_dir, force, columns, box_point,
-         cache_dir, no_cache, quiet):
+def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, report_dir, mapping_path, ffmpeg_dir,
+         opencv_path, colmap_dir, force, columns, box_point, cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -103,9 +102,8 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
                         for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
     try:
-        result = synchronize(tracks1, tracks2, model=model, rho=rho, method=method, beta0=beta0, camera1=camera1,
-                             camera2=camera2, variant=variant, threshold=threshold, seed=seed, fps1=fps1, fps2=fps2,
-                             match=match, progress=progress)
+        result = synchronize(tracks1, tracks2, camera1=camera1, camera2=camera2, match=match, options=options,
+                             progress=progress)
     finally:
         close()
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
@@ -132,6 +130,12 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
             click.echo(f"report  {path}", err=True)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
+# The options of camsync.Sync3DOptions that `camsync sync3d` takes, with the CLI's own defaults.
+SYNC3D_FLAGS = {
+    "fps": {}, "rate": {}, "rho": {}, "resolution": dict(type=(int, int), metavar="W H"), "threshold": {},
+    "max_gap": {}, "seed": SYNC_FLAGS["seed"],
+}
+
 
 @click.command()
 @click.argument("tracks", metavar="VIDEO_OR_TRACKS", type=click.Path(dir_okay=False))
@@ -139,14 +143,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 @click.option("--calib", type=click.Path(dir_okay=False),
               help="Calibration of the camera (camsync JSON, OpenCV YAML/XML or COLMAP cameras.txt); without it "
                    "the focal length is estimated.")
-@click.option("--fps", type=float, help="The camera's frame rate (default: from --calib, or the video's clock).")
-@click.option("--rate", type=float, help="The log's time units per second (default: the common log rates are tried).")
-@click.option("--rho", type=float, help="The log's time units per camera frame, if known.")
-@click.option("--resolution", type=(int, int), metavar="W H",
-              help="Image size without --calib: the principal point is its centre.")
-@click.option("--threshold", type=float, help="Reprojection inlier threshold in pixels.")
-@click.option("--max-gap", type=float, help="Longest gap of the log interpolated across, in its time units.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (same seed, same result).")
+@options_flags(Sync3DOptions, SYNC3D_FLAGS)
 @click.option("--format", "file_format", type=click.Choice(["auto", *READ_FORMATS]), default="auto",
               show_default=True, help="Format of a track file.")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
@@ -155,8 +152,7 @@ def sync(cam1, cam2, fps1, fps2, calib1, calib2, model, json_path, method, beta0
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, seed, file_format, json_path,
-           columns, box_point, cache_dir, no_cache, quiet):
+def sync3d(tracks, log, calib, options, file_format, json_path, columns, box_point, cache_dir, no_cache, quiet):
     """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
 
     LOG holds rows 'sample x y z' (or 'x y z', samples 0, 1, ...) on the log's own clock, in a
@@ -177,8 +173,7 @@ def sync3d(tracks, log, calib, fps, rate, rho, resolution, threshold, max_gap, s
     samples = camera_tracks(tracks, file_format, quiet, cache_dir, no_cache, columns, box_point)
     progress, close = progress_bar(not quiet)
     try:
-        result = synchronize_3d(samples, log, camera=camera, rho=rho, rate=rate, fps=fps, resolution=resolution,
-                                threshold=threshold, seed=seed, max_gap=max_gap, progress=progress)
+        result = synchronize_3d(samples, log, camera=camera, options=options, progress=progress)
     finally:
         close()
     print_and_write(result, quiet, json_path)

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..geometry.models import CLASSICAL_SOLVER, errors
 from ..geometry.robust import estimate
+from ..pair.options import SyncOptions, WalkOptions
 from ..pair.sync import synchronize
 from ..synthetic import make_scene
 
@@ -227,8 +228,8 @@ def table1(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: in
             beta = float(rng.uniform(low, high)) * rng.choice([-1, 1])
             scene = make_scene(1000, beta=beta, seed=seed + 5000 + 31 * k + low)
             for variant in ("pmax0", "pmax6", "pmaxvar"):
-                r = synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", variant=variant, seed=k,
-                                refine=False)
+                r = synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=k,
+                                options=SyncOptions(refine=False, walk=WalkOptions(variant=variant)))
                 rows.append(dict(bin=f"{low}-{high}", variant=variant, beta_gt=beta, n_ransac=r.n_ransac,
                                  success=abs(r.beta - beta) < 1.0))
     write_csv(rows, out / "table1.csv")

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..formats import drone
+from ..pair.options import SyncOptions, WalkOptions
 from ..pair.sync import synchronize
 from . import baselines
 from .paper import _plt, _progress, write_csv
@@ -24,8 +25,9 @@ def _algorithms(cam1, cam2, rho, beta0, seed):
     yield "T_beta-lin", baselines.nonlinear(cam1, cam2, rho=rho, beta0=beta0, seed=seed).beta
     yield "T_beta-spl", baselines.nonlinear(cam1, cam2, rho=rho, beta0=beta0, spline=True, seed=seed).beta
     yield "T_beta-new-lin-iter", baselines.nonlinear_iterative(cam1, cam2, rho=rho, beta0=beta0, seed=seed).beta
-    yield "Algorithm 1 pmax6", synchronize(cam1, cam2, rho=rho, method="iterative", variant="pmax6", beta0=beta0,
-                                           seed=seed).beta
+    walk = WalkOptions(variant="pmax6", beta0=beta0)
+    yield "Algorithm 1 pmax6", synchronize(cam1, cam2, rho=rho, method="iterative", seed=seed,
+                                           options=SyncOptions(walk=walk)).beta
 
 
 def run(out: Path, quick: bool = False, seed: int = 0, echo=print, scenes: int | None = None) -> list[dict]:

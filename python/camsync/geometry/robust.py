@@ -9,7 +9,7 @@ import numpy as np
 from .. import _core
 from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
-from ..tracks.trajectory import correspondences, trajectories
+from ..tracks.trajectory import MAX_GAP, correspondences, trajectories
 from ..validate import SEED_LIMIT, check_count, check_finite, check_positive, check_seed
 from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
 
@@ -59,7 +59,7 @@ def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: f
 
 def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
              solver: str | None = None, threshold: float | None = None, seed: int = 0, *,
-             error: str | None = None, interpolation: str = "linear", max_gap: float = 2.0,
+             error: str | None = None, interpolation: str = "linear", max_gap: float = MAX_GAP,
              max_iterations: int = 2000) -> Estimate:
     """One RANSAC of F (or H) and the time shift at one interpolation distance d.
 

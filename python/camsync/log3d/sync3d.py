@@ -22,17 +22,17 @@ from ..assess import (
     MIN_TIME_CONTRAST,
     significant,
 )
+from ..fields import with_keywords
 from ..geometry.camera import Camera
 from ..phases import phase
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
-from ..validate import check_positive, check_positive_or_none, check_seed
+from .options import Sync3DOptions, resolved_3d
 from .pose import CameraPose, PoseFit, pose_from_projection, refine_pose, solved_pose
 from .prior3d import TrajectoryPrior
 from .result3d import Candidate3D, Sync3DResult
 from .trajectory3d import Trajectory3D
 
-THRESHOLD = 5.0  # px: reprojection inlier threshold
 # Log rates (units of its time per second) tried when neither rho nor rate is given: sample
 # numbers of 1 Hz to 1 kHz receivers, seconds (1), milli-, micro- and nanoseconds.
 LOG_RATES = (1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 12.5, 15.0, 16.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 100.0, 120.0,
@@ -65,7 +65,7 @@ class Prepared:
 def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: float | None = None,
                    rate: float | None = None, fps: float | None = None, resolution=None,
                    threshold: float | None = None, seed: int | None = None, max_gap: float | None = None,
-                   progress=None) -> Sync3DResult:
+                   options: Sync3DOptions | None = None, progress=None) -> Sync3DResult:
     """The clock mapping and pose of a camera against a 3D trajectory of the object it films.
 
     Parameters
@@ -84,11 +84,14 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
         with the camera's fps (default: camera.fps, or the clock of timed tracks); else the common
         log rates (LOG_RATES) are tried, with CAMERA_RATES when fps is unknown too.
     threshold : float, optional
-        Reprojection inlier threshold in pixels (default THRESHOLD).
+        Reprojection inlier threshold in pixels (default camsync.log3d.options.THRESHOLD).
     seed : int, optional
         Random seed of the RANSACs (None draws one, kept in the result).
     max_gap : float, optional
         The longest gap of the trajectory's samples interpolated across (default: 3 median steps).
+    options : camsync.Sync3DOptions, optional
+        The same options as one object (camsync.log3d.options); a keyword given here wins over
+        its field.
 
     Returns
     -------
@@ -101,16 +104,14 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     ValueError
         On bad tracks, trajectories or arguments. Degenerate data gives reliable=False instead.
     """
-    threshold = THRESHOLD if threshold is None else check_positive(threshold, "threshold")
-    seed = int(np.random.default_rng().integers(2**63)) if seed is None else check_seed(seed)
-    check_positive_or_none(rate, "rate")
-    check_positive_or_none(rho, "rho")
-    prepared = prepare_3d(tracks, trajectory, camera, fps, max_gap)
-    if resolution is None and camera is not None:
-        resolution = camera.resolution
+    o = resolved_3d(with_keywords(Sync3DOptions, options, rho=rho, rate=rate, fps=fps, resolution=resolution,
+                                  threshold=threshold, seed=seed, max_gap=max_gap))
+    threshold, seed = o.threshold, o.seed
+    prepared = prepare_3d(tracks, trajectory, camera, o.fps, o.max_gap)
+    resolution = camera.resolution if o.resolution is None and camera is not None else o.resolution
     # The picture's centre, pixel centres at integers.
     principal_point = None if resolution is None else tuple(0.5 * (np.array(resolution, dtype=float)[:2] - 1))
-    rhos = candidate_rhos(rho, rate, prepared.fps)
+    rhos = candidate_rhos(o.rho, o.rate, prepared.fps)
     with phase("shift prior", lambda: f"{len(rhos)} time scale(s), {len(shifts)} candidate shifts"):
         # A short stretch of a smooth path fits almost any camera: a shift must meet a share of
         # the recording.
@@ -121,7 +122,7 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
         candidates = [fit_candidate(prepared, r, b, K, principal_point, threshold, seed + n)
                       for n, (r, b) in enumerate(shifts)]
         candidates.sort(key=lambda c: -c.support)
-    options = dict(threshold=threshold, seed=seed, rho=rho, rate=rate, fps=prepared.fps,
+    options = dict(threshold=threshold, seed=seed, rho=o.rho, rate=o.rate, fps=prepared.fps,
                    calibrated=camera is not None, max_gap=prepared.trajectory.max_gap)
     if not candidates or candidates[0].pose is None:
         return Sync3DResult.failed(prepared, candidates, options, _no_fit_reason(prepared.trajectory))
@@ -137,8 +138,7 @@ def prepare_3d(tracks, trajectory, camera: Camera | None, fps: float | None, max
     tracks = Tracks.coerce(tracks, "tracks")
     trajectory = Trajectory3D.coerce(trajectory)
     if max_gap is not None:
-        trajectory = Trajectory3D(trajectory.samples, trajectory.points, trajectory.name, check_positive(max_gap, "max_gap"))
-    fps = check_positive_or_none(fps, "fps")
+        trajectory = Trajectory3D(trajectory.samples, trajectory.points, trajectory.name, max_gap)
     if fps is None and camera is not None:
         fps = camera.fps
     clock = None

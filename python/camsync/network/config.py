@@ -32,11 +32,15 @@ from typing import Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator, model_validator
 
+from ..fields import default_of, doc_of, leaf_fields
 from ..formats.track_files import READ_FORMATS, read_tracks
 from ..geometry.camera import Camera
 from ..log3d.trajectory3d import Trajectory3D, read_trajectory
+from ..pair.options import SyncOptions
 from ..tracks.container import Tracks
 from ..validate import MissingFile
+
+MODEL = leaf_fields(SyncOptions)["model"]  # a network's model is its pairs' option
 
 
 class CameraEntry(BaseModel):
@@ -97,7 +101,7 @@ class NetworkFile(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     cameras: list[CameraEntry] = Field(min_length=2)
-    model: Literal["F", "H"] = "F"
+    model: Literal["F", "H"] = Field(default=default_of(MODEL), description=doc_of(MODEL))
     reference: StrictInt | None = Field(default=None, ge=0, description="camera index of the timeline")
 
     @field_validator("cameras")

@@ -19,7 +19,6 @@ from scipy.optimize import linear_sum_assignment
 
 from ..assess import clear_of, runner_up_contrast
 from ..geometry.models import errors
-from ..geometry.timescale import common_ratios
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory
 from .options import SearchOptions
@@ -243,12 +242,11 @@ class HypothesisSearch:
     """The light global search on one track pair of each camera, for a hypothesis."""
 
     def __init__(self, options):
-        rhos = (options.rho,) if options.rho is not None else tuple(common_ratios())
         # Every shift of the pair, not the prior's best: on fragments of one object that do not meet
         # in time, the prior's best shift is a wrong one that other objects' tracks support too
         # (benchmark/matching.py, F scene 2).
-        light = SearchOptions(rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS, prior=False)
-        self.options = replace(options, method="auto", walk=None, search=light)
+        light = SearchOptions(options.search.rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS, prior=False)
+        self.options = replace(options, method="auto", search=light)
 
     def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:
         options = replace(self.options, seed=self.options.seed + k)

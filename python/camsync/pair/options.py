@@ -1,18 +1,21 @@
-"""The options of a synchronization, validated once: camsync.synchronize's arguments as one
-object, with the seed drawn once and kept, and each strategy's own small options."""
+"""The options of a pair's synchronization in one tree of frozen dataclasses (SyncOptions with
+the walk's and the search's own): each option's name, default, check and one-line doc. `resolved`
+checks them once and decides what the defaults leave open, the seed drawn once and kept."""
 
 from __future__ import annotations
 
-import secrets
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
+from ..fields import checked, count_of_at_least, draw_seed, option, optional, seed_or_none
 from ..geometry.camera import Camera
-from ..geometry.models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
+from ..geometry.models import DEFAULT_THRESHOLD, ERRORS, MODELS, SOLVERS, check_error, check_solver
 from ..geometry.timescale import common_ratios
-from ..tracks.trajectory import INTERPOLATIONS
-from ..validate import check_count, check_finite, check_positive, check_positive_or_none, check_seed
+from ..tracks.trajectory import INTERPOLATIONS, MAX_GAP
+from ..validate import check_bool, check_count, check_finite, check_positive, check_positive_or_none
 
 METHODS = ("auto", "iterative")
+ERROR_NAMES = tuple(dict.fromkeys(name for model in MODELS for name in ERRORS[model]))
+SOLVER_NAMES = tuple(name for model in MODELS for name in SOLVERS[model])
 MAX_TIME_SCALE = 1000.0  # rho beyond this (or below its inverse) is no pair of frame rates
 
 # The paper's variants (Table 1). pmaxvar is our reading of the variable-p_max variant: widen as
@@ -35,46 +38,64 @@ WALK_SOLVER = {"F": "f_beta_9pt", "H": "h_beta_5pt"}
 class WalkOptions:
     """method="iterative": the paper's Algorithm 1 from beta0 at a fixed rho."""
 
-    beta0: float = 0.0
-    p_min: int = 0
-    p_max: int = 6
-    k_max: int = 50
-    reset_on_accept: bool = False
-    solver: str = WALK_SOLVER["F"]  # of the walk's RANSACs; the final RANSAC uses SyncOptions.solver
+    beta0: float = option(0.0, "Start shift in frames of camera 2.", check_finite)
+    variant: str | None = option(None, "The paper's variant of Algorithm 1 (sets p_min, p_max and "
+                                       "reset_on_accept).", choices=tuple(VARIANTS))
+    p_min: int = option(0, "The walk's shortest interpolation distance is 2^p_min frames.", check_count)
+    p_max: int = option(6, "The walk's longest interpolation distance is 2^p_max frames.", check_count)
+    k_max: int = option(50, "The walk's most steps.", count_of_at_least(1))
+    reset_on_accept: bool = option(False, "Return to 2^p_min after every accepted step.", check_bool)
+    solver: str | None = option(None, "The walk's RANSAC solver (default: f_beta_9pt for F, h_beta_5pt for "
+                                      "H; the final RANSAC uses the options' solver).", choices=SOLVER_NAMES)
 
 
 @dataclass(frozen=True)
 class SearchOptions:
-    """method="auto": the time scales searched (the nominal one, or every common ratio), how many
-    of round 1's best candidates round 2 confirms (None: camsync.pair.search.ROUND2_CANDIDATES), the
-    shares of the overlap round 1 fits each candidate on (None: camsync.pair.search.ROUND1_WINDOWS),
-    and whether the shift prior's best shifts are tried first (camsync.pair.prior)."""
+    """method="auto": the global search over every shift."""
 
-    rhos: tuple[float, ...]
-    shortlist: int | None = None
-    windows: tuple[float, ...] | None = None
-    prior: bool = True
+    rhos: tuple[float, ...] | None = option(None, "The time scales searched (default: the nominal one, else "
+                                                  "every common ratio of frame rates).")
+    shortlist: int | None = option(None, "Round 1's best candidates that round 2 confirms (default: "
+                                         "camsync.pair.search.ROUND2_CANDIDATES).", optional(count_of_at_least(1)))
+    windows: tuple[float, ...] | None = option(None, "Shares of the overlap that round 1 fits each candidate "
+                                                     "on (default: camsync.pair.search.ROUND1_WINDOWS).")
+    prior: bool = option(True, "Try the shift prior's best shifts first (camsync.pair.prior).", check_bool)
 
 
 @dataclass(frozen=True)
 class SyncOptions:
-    model: str
-    method: str
-    rho: float | None  # the nominal time scale fps2 / fps1; None: unknown
-    fps1: float | None
-    fps2: float | None
-    threshold: float  # px: Sampson (F) or symmetric transfer (H)
-    error: str
-    solver: str
-    seed: int
-    interpolation: str
-    max_gap: float
-    refine: bool
-    walk: WalkOptions | None = None
-    search: SearchOptions | None = None
+    """Every option of a pair's synchronization (camsync.synchronize(..., options=)). Given ones are
+    checked, and what their defaults leave open is decided once (`resolved`)."""
+
+    model: str = option("F", "F for a general scene, H for points on a plane (or a distant scene).",
+                        choices=MODELS)
+    method: str = option("auto", "auto: global search over every shift, rho refined; iterative: the paper's "
+                                 "Algorithm 1 from the start shift beta0.", choices=METHODS)
+    rho: float | None = option(None, "Nominal time scale fps2/fps1 (default: from the frame rates; none "
+                                     "known: estimated).", check_positive_or_none)
+    fps1: float | None = option(None, "Frame rate of camera 1 (default: its calibration's).", check_positive_or_none)
+    fps2: float | None = option(None, "Frame rate of camera 2 (default: its calibration's).", check_positive_or_none)
+    threshold: float | None = option(None, "Inlier threshold in pixels: Sampson (F) or symmetric transfer "
+                                           "(H) error (default: 2 for F, 4 for H).", check_positive_or_none)
+    error: str | None = option(None, "The error function: sampson or symmetric_epipolar for F, transfer "
+                                     "for H (default: sampson, transfer).", choices=ERROR_NAMES)
+    solver: str | None = option(None, "The time-shift solver of every RANSAC (default: f_beta_8pt for F, "
+                                      "h_beta_5pt for H).", choices=SOLVER_NAMES)
+    seed: int | None = option(None, "Random seed in [0, 2**64); None draws one, kept in the result (same "
+                                    "seed, same result).", seed_or_none)
+    interpolation: str = option("linear", "Camera 2's interpolation within runs of samples.",
+                                choices=INTERPOLATIONS)
+    max_gap: float = option(MAX_GAP, "Camera 2's longest gap interpolated across, frames of camera 2.",
+                            check_positive)
+    refine: bool = option(True, "Refine mapping and model by Levenberg-Marquardt, with standard errors.", check_bool)
+    walk: WalkOptions = option(doc="method=\"iterative\": the walk's options.", factory=WalkOptions)
+    search: SearchOptions = option(doc="method=\"auto\": the search's options.", factory=SearchOptions)
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """Every option, and only the options of the method's strategy."""
+        data = asdict(self)
+        data.pop("search" if self.method == "iterative" else "walk")
+        return data
 
 
 def given_fps(fps, camera):
@@ -82,54 +103,43 @@ def given_fps(fps, camera):
     return fps if fps is not None else getattr(camera, "fps", None)
 
 
-def _check_camera(camera, name):
+def check_camera(camera, name):
     if camera is not None and not isinstance(camera, Camera):
         raise ValueError(f"{name} must be a camsync.Camera, got {type(camera).__name__}")
     return camera
 
 
-def _walk_options(model, beta0, p_min, p_max, k_max, variant, solver) -> WalkOptions:
-    reset_on_accept = False
-    if variant is not None:
-        if variant not in VARIANTS:
-            raise ValueError(f"variant must be one of {tuple(VARIANTS)}, got {variant!r}")
-        p_min, p_max, reset_on_accept = (VARIANTS[variant][k] for k in ("p_min", "p_max", "reset_on_accept"))
-    p_min, p_max = check_count(p_min, "p_min"), check_count(p_max, "p_max")
-    if p_min > p_max:
-        raise ValueError(f"need 0 <= p_min <= p_max, got p_min={p_min}, p_max={p_max}")
-    return WalkOptions(beta0=check_finite(beta0, "beta0"), p_min=p_min, p_max=p_max,
-                       k_max=check_count(k_max, "k_max", 1), reset_on_accept=reset_on_accept,
-                       solver=check_solver(model, solver or WALK_SOLVER[model]))
-
-
-def sync_options(*, model="F", rho=None, method="auto", beta0=0.0, camera1=None, camera2=None, p_min=0, p_max=6,
-                 k_max=50, threshold=None, seed=None, fps1=None, fps2=None, variant=None, solver=None,
-                 interpolation="linear", max_gap=2.0, error=None, refine=True) -> SyncOptions:
-    """synchronize's arguments checked and resolved into SyncOptions (ValueError naming the
-    argument otherwise). The frame rates come from the cameras where not given; rho from the
-    frame rates; a missing seed is drawn here, once, and kept in the options."""
-    model = check_model(model)
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    camera1, camera2 = _check_camera(camera1, "camera1"), _check_camera(camera2, "camera2")
-    fps1 = check_positive_or_none(given_fps(fps1, camera1), "fps1")
-    fps2 = check_positive_or_none(given_fps(fps2, camera2), "fps2")
-    rho = check_positive_or_none(rho, "rho")
+def resolved(options: SyncOptions, camera1: Camera | None = None, camera2: Camera | None = None) -> SyncOptions:
+    """The options checked (ValueError naming the option otherwise), with what their defaults leave
+    open decided once: the frame rates from the cameras, rho from the frame rates, the model's
+    threshold, error and solvers, the variant's walk, the time scales searched, and a drawn seed,
+    kept in the options."""
+    options = checked(options)
+    model = options.model
+    fps1 = check_positive_or_none(given_fps(options.fps1, check_camera(camera1, "camera1")), "fps1")
+    fps2 = check_positive_or_none(given_fps(options.fps2, check_camera(camera2, "camera2")), "fps2")
+    rho = options.rho
     if rho is None and fps1 is not None and fps2 is not None:
         rho = fps2 / fps1
     if rho is not None and not 1 / MAX_TIME_SCALE <= rho <= MAX_TIME_SCALE:
         raise ValueError(f"rho = fps2 / fps1 must lie in [{1 / MAX_TIME_SCALE:g}, {MAX_TIME_SCALE:g}], got {rho:g}")
-    if interpolation not in INTERPOLATIONS:
-        raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
-    # The walk's options are checked whatever the method: a bad one is a mistake either way.
-    walk, search = _walk_options(model, beta0, p_min, p_max, k_max, variant, solver), None
-    if method == "iterative":
-        rho = 1.0 if rho is None else rho
-    else:
-        walk, search = None, SearchOptions(rhos=(rho,) if rho is not None else tuple(common_ratios()))
-    return SyncOptions(
-        model=model, method=method, rho=rho, fps1=fps1, fps2=fps2,
-        threshold=DEFAULT_THRESHOLD[model] if threshold is None else check_positive(threshold, "threshold"),
-        error=check_error(model, error), solver=check_solver(model, solver),
-        seed=secrets.randbits(32) if seed is None else check_seed(seed), interpolation=interpolation,
-        max_gap=check_positive(max_gap, "max_gap"), refine=bool(refine), walk=walk, search=search)
+    if options.method == "iterative" and rho is None:
+        rho = 1.0
+    search = options.search
+    if search.rhos is None:
+        search = replace(search, rhos=(rho,) if rho is not None else tuple(common_ratios()))
+    return replace(options, fps1=fps1, fps2=fps2, rho=rho,
+                   threshold=DEFAULT_THRESHOLD[model] if options.threshold is None else options.threshold,
+                   error=check_error(model, options.error), solver=check_solver(model, options.solver),
+                   seed=draw_seed() if options.seed is None else options.seed,
+                   walk=_resolved_walk(model, options.walk), search=search)
+
+
+def _resolved_walk(model: str, walk: WalkOptions) -> WalkOptions:
+    """The variant's p_min, p_max and reset_on_accept, and the model's walk solver (checked whatever
+    the method: a bad walk option is a mistake either way)."""
+    if walk.variant is not None:
+        walk = replace(walk, **VARIANTS[walk.variant])
+    if walk.p_min > walk.p_max:
+        raise ValueError(f"need 0 <= walk.p_min <= walk.p_max, got p_min={walk.p_min}, p_max={walk.p_max}")
+    return replace(walk, solver=check_solver(model, walk.solver or WALK_SOLVER[model]))

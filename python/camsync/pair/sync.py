@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..assess import assess
+from ..fields import with_keywords
 from ..geometry.camera import Camera
 from ..phases import phase
 from ..tracks.clock import moved_clock_cov, on_clock, pair_clocks
@@ -21,7 +22,7 @@ from ..tracks.container import Tracks
 from .aliases import find_aliases
 from .iterative import Walk
 from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
-from .options import given_fps, sync_options
+from .options import SyncOptions, given_fps, resolved
 from .prepare import prepare
 from .result import SyncResult
 from .search import GlobalSearch
@@ -29,13 +30,10 @@ from .search import GlobalSearch
 STRATEGIES = {"auto": GlobalSearch, "iterative": Walk}
 
 
-def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, method: str = "auto",
-                beta0: float = 0.0, camera1: Camera | None = None, camera2: Camera | None = None,
-                p_min: int = 0, p_max: int = 6, k_max: int = 50, threshold: float | None = None,
+def synchronize(cam1, cam2, *, model: str | None = None, rho: float | None = None, method: str | None = None,
+                camera1: Camera | None = None, camera2: Camera | None = None, threshold: float | None = None,
                 seed: int | None = None, fps1: float | None = None, fps2: float | None = None,
-                variant: str | None = None, solver: str | None = None, interpolation: str = "linear",
-                max_gap: float = 2.0, error: str | None = None, refine: bool = True, match: str | None = None,
-                progress=None) -> SyncResult:
+                match: str | None = None, options: SyncOptions | None = None, progress=None) -> SyncResult:
     """Time shift, time scale and the model F or H between two cameras from their tracks.
 
     Parameters
@@ -47,38 +45,36 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         offset_seconds and rate relate the clocks about the reference instant (result.reference),
         t2 = time2 + rate * (t1 - time1) with offset_seconds = time2 - time1, exactly for a
         variable frame rate too.
-    model : "F" or "H"
-        A fundamental matrix (general scene) or a homography (a plane, or a distant scene).
+    model : "F" or "H", optional
+        A fundamental matrix (general scene) or a homography (a plane, or a distant scene);
+        default options.model, "F".
     rho : float, optional
         The nominal time scale fps2 / fps1 (default: from fps1 and fps2; none known: the common
         frame-rate ratios are searched, method="auto").
-    method : "auto" or "iterative"
-        "auto": a global search over every shift with enough overlap (beta0 is ignored), the time
-        scale refined from local shifts, then with refine=True Levenberg-Marquardt over (model,
+    method : "auto" or "iterative", optional
+        "auto" (the default): a global search over every shift with enough overlap, the time
+        scale refined from local shifts, then (options.refine) Levenberg-Marquardt over (model,
         beta, rho) on a spline through camera 2's smoothed samples, a given rho weighing in as a
         measurement good to 0.1 %, giving beta_std and rho_std (and mapping_std(i)).
-        "iterative": the paper's Algorithm 1 from beta0 at a fixed rho (default 1), then with
-        refine=True one more RANSAC with local optimisation linearised at the estimate.
-    beta0, p_min, p_max, k_max, variant : method="iterative" only
-        The start shift and the walk's interpolation distances 2^p; variant "pmax0", "pmax6" or
-        "pmaxvar" sets them as in the paper.
+        "iterative": the paper's Algorithm 1 from options.walk.beta0 at a fixed rho (default 1),
+        then (options.refine) one more RANSAC with local optimisation linearised at the estimate.
     camera1, camera2 : camsync.Camera, optional
         Points are undistorted with their K and distortion; their fps stand in for fps1, fps2.
     threshold : float, optional
         Inlier threshold in pixels (default 2 for F's Sampson error, 4 for H's transfer error).
     seed : int, optional
         Random seed in [0, 2**64); None draws one, kept in result.seed (same seed, same result).
-    solver : str, optional
-        The time-shift solver of every RANSAC; by default f_beta_8pt for F (h_beta_5pt for H),
-        except in the walk of method="iterative": camsync.pair.options.WALK_SOLVER (f_beta_9pt for F).
-    interpolation, max_gap, error
-        Camera 2's interpolation ("linear" or "cubic") within runs whose gaps are at most max_gap
-        frames; the error function ("sampson" or "symmetric_epipolar" for F, "transfer" for H).
+    fps1, fps2 : float, optional
+        The cameras' frame rates (default: the cameras', or the clocks of timed tracks).
     match : "given", "auto" or None
         "given": track k of camera 1 sees the same point as track k of camera 2. "auto": which
         tracks see the same object is found from geometry and time (camsync.pair.matching), with the
         mapping; result.matching lists the matches and the unmatched tracks. None: "auto" for
         different numbers of tracks and for tracks with times (videos), else "given".
+    options : camsync.SyncOptions, optional
+        Every other option (the walk's, the search's, camera 2's interpolation, the error
+        function, the solver, refine): camsync.pair.options. A keyword given here wins over the
+        same field of options.
     progress : callable, optional
         Called as progress(done, total) while the search or the walk runs.
 
@@ -95,14 +91,13 @@ def synchronize(cam1, cam2, *, model: str = "F", rho: float | None = None, metho
         range). Degenerate data gives a result with reliable=False instead.
     """
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    clocks = pair_clocks(cam1, cam2, given_fps(fps1, camera1), given_fps(fps2, camera2))
+    options = with_keywords(SyncOptions, options, model=model, rho=rho, method=method, threshold=threshold, seed=seed,
+                            fps1=fps1, fps2=fps2)
+    clocks = pair_clocks(cam1, cam2, given_fps(options.fps1, camera1), given_fps(options.fps2, camera2))
     if clocks is not None:
         cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])
-        fps1, fps2 = clocks[0].fps, clocks[1].fps
-    options = sync_options(model=model, rho=rho, method=method, beta0=beta0, camera1=camera1, camera2=camera2,
-                           p_min=p_min, p_max=p_max, k_max=k_max, threshold=threshold, seed=seed, fps1=fps1,
-                           fps2=fps2, variant=variant, solver=solver, interpolation=interpolation, max_gap=max_gap,
-                           error=error, refine=refine)
+        options = replace(options, fps1=clocks[0].fps, fps2=clocks[1].fps)
+    options = resolved(options, camera1, camera2)
     run = _Run(options, camera1, camera2, clocks, progress)
     if resolve_match(match, cam1, cam2) == "given" or len(cam1) == len(cam2) == 1:
         return run(*Tracks.coerce_pair(cam1, cam2))

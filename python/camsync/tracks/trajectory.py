@@ -11,6 +11,7 @@ from .correspondences import Correspondences, row_picker
 from .spline import runs_spline
 
 INTERPOLATIONS = ("linear", "cubic")
+MAX_GAP = 2.0  # frames of camera 2: the longest gap of samples interpolated across, by default
 VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points this far on either side
 
 
@@ -18,7 +19,7 @@ class Trajectory:
     """Camera 2's image trajectory s'(j) of one track, interpolated inside runs of samples whose
     frame gaps are at most `max_gap`, never across a longer gap."""
 
-    def __init__(self, track: np.ndarray, interpolation: str = "linear", max_gap: float = 2.0):
+    def __init__(self, track: np.ndarray, interpolation: str = "linear", max_gap: float = MAX_GAP):
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f"interpolation must be one of {INTERPOLATIONS}, got {interpolation!r}")
         self.frames = np.ascontiguousarray(track[:, 0], dtype=np.float64)
@@ -119,7 +120,7 @@ def trajectory_velocities(trajectory: list[Trajectory], track_ids: np.ndarray, j
     return out
 
 
-def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = 2.0) -> list[Trajectory]:
+def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = MAX_GAP) -> list[Trajectory]:
     return [Trajectory(t, interpolation, max_gap) for t in cam2]
 
 
