@@ -7,8 +7,8 @@ import sys
 import time
 
 import click
-import numpy as np
 
+from ..fields import draw_seed
 from ..pair.sync import synchronize
 from ..synthetic import make_scene
 from .common import EXIT_UNRELIABLE
@@ -42,7 +42,7 @@ def demo(seed, frames, model, video, out_dir):
     """
     if out_dir and not video:
         raise click.UsageError("--out keeps rendered videos: it needs --video")
-    seed = int(np.random.SeedSequence().entropy % 2**31) if seed is None else seed
+    seed = draw_seed() if seed is None else seed
     result = _video_demo(seed, model, out_dir) if video else _trajectory_demo(seed, frames, model)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 

@@ -8,7 +8,14 @@ import click
 
 from ..formats.track_files import READ_FORMATS, read_tracks, write_tracks
 from ..outputs import check_outputs
-from .common import cache_options, check_run_outputs, start_logging, track_file_options, track_video, verbose_option
+from .common import (
+    cache_options,
+    check_run_outputs,
+    start_logging,
+    track_file_options,
+    track_video,
+    verbose_option,
+)
 
 
 @click.command()

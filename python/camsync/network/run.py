@@ -4,30 +4,46 @@ timeline solved from their links."""
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, replace
 from itertools import combinations
 
 import numpy as np
 
+from ..fields import with_keywords
 from ..geometry.camera import Camera
 from ..log3d.result3d import Sync3DResult
 from ..log3d.sync3d import synchronize_3d
 from ..log3d.trajectory3d import Trajectory3D
-from ..pair.options import given_fps
+from ..pair.options import SyncOptions, given_fps, resolved
 from ..pair.sync import SyncResult, synchronize
 from ..phases import log
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
+from ..validate import check_seed
 from .parallel import map_pairs
 from .result import NetworkResult
-from .selection import MAX_ROUNDS, MIN_LINKS, covisibility, needed_pairs, resolve_selection, spanning_pairs
-from .timeline import PairLink, choose_reference, cycle_errors, inlier_frames, solve_timeline
+from .selection import (
+    MAX_ROUNDS,
+    MIN_LINKS,
+    covisibility,
+    needed_pairs,
+    resolve_selection,
+    spanning_pairs,
+)
+from .timeline import (
+    PairLink,
+    choose_reference,
+    cycle_errors,
+    inlier_frames,
+    solve_timeline,
+)
 
 
 def _sync_pair(job) -> tuple[SyncResult, float]:
     """One pair's synchronize and its wall time (top level, so that process pools and Dask can ship it)."""
-    tracks_a, tracks_b, camera_a, camera_b, options = job
+    tracks_a, tracks_b, camera_a, camera_b, match, options = job
     start = time.perf_counter()
-    result = synchronize(tracks_a, tracks_b, camera1=camera_a, camera2=camera_b, **options)
+    result = synchronize(tracks_a, tracks_b, camera1=camera_a, camera2=camera_b, match=match, options=options)
     return result, time.perf_counter() - start
 
 
@@ -55,10 +71,11 @@ def _on_clocks(cams: list[Tracks], fps, cameras):
     return out, rates if fps is not None or any(r is not None for r in rates) else None, clocks
 
 
-def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str = "F",
+def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str | None = None,
                         reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
                         names: list[str] | None = None, progress=None, pairs="auto", trajectories=None,
-                        trajectory_names: list[str] | None = None, **options) -> NetworkResult:
+                        trajectory_names: list[str] | None = None, match: str | None = None,
+                        options: SyncOptions | None = None) -> NetworkResult:
     """Synchronize N cameras (and trajectory logs) on one timeline.
 
     Every pair (a < b) runs camsync.synchronize with seed + its index among all pairs (whichever
@@ -73,7 +90,8 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         N nominal frame rates (default: from cameras).
     cameras : list of camsync.Camera, optional
         N calibrations for undistortion.
-    model : "F" or "H"
+    model : "F" or "H", optional
+        Every pair's model (default: options.model, "F").
     reference : int, optional
         The camera whose frames are the timeline; None picks the camera with the most reliable
         pairs in the largest connected group, so one bad camera cannot sink the rest.
@@ -93,8 +111,11 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         3D logs of the filmed object (camsync.Trajectory3D, paths or arrays): nodes N, N + 1, ...
         of the timeline, each synchronized with every camera (camsync.synchronize_3d).
     trajectory_names : list of str, optional
-    **options
-        Passed to camsync.synchronize.
+    match : "given", "auto" or None
+        How every pair's tracks are matched across its cameras (camsync.synchronize's match).
+    options : camsync.SyncOptions, optional
+        Every pair's options (model and seed as given here, the frame rates the cameras'); checked
+        once, before any pair runs.
 
     Returns
     -------
@@ -111,60 +132,96 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     n = len(cams)
     if n < 2 and not (n == 1 and trajectories):
         raise ValueError(f"a network needs at least 2 cameras, or a camera and a trajectory, got {n} cameras")
-    cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
-    if cameras is not None and len(cameras) != n:
-        raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
-    if fps is not None and len(fps) != n:
-        raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
+    run = _Network.of(cams, fps, cameras, with_keywords(SyncOptions, options, model=model, seed=check_seed(seed)),
+                      match, scheduler, workers, progress)
     if reference is not None and not 0 <= reference < n:
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
-    cameras = cameras or [None] * n
-    cams, fps, clocks = _on_clocks(cams, fps, cameras)
     selection = resolve_selection(pairs, n)
-    index = {pair: k for k, pair in enumerate(combinations(range(n), 2))}
+    links, evidence = run.pair_links(selection, reference)
+    logs = [Trajectory3D.coerce(t, f"trajectory {k}") for k, t in enumerate(trajectories or [])]
+    links += run.log_links(logs)
+    nodes = n + len(logs)
+    reference = choose_reference(n, links, nodes) if reference is None else reference
+    rho, beta, reliable = solve_timeline(nodes, links, reference, MIN_LINKS if selection == "spanning" else 1)
+    names = names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(run.cameras)]
+    names = list(names) + (list(trajectory_names) if trajectory_names else [log.name for log in logs])
+    return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links), names,
+                         selection if isinstance(selection, str) else "given", evidence,
+                         n if logs else None, run.clocks + [None] * len(logs),
+                         float(np.median(run.cams[reference].frames)))
 
-    def synchronized(chosen: list[tuple[int, int]]) -> list[PairLink]:
-        jobs = []
+
+@dataclass
+class _Network:
+    """A network's cameras on their clocks, the pairs' options checked once, and how its jobs run."""
+
+    cams: list[Tracks]
+    fps: list[float] | None
+    cameras: list[Camera | None]
+    clocks: list[Clock | None]
+    options: SyncOptions
+    match: str | None
+    scheduler: object
+    workers: int | None
+    progress: object
+
+    @classmethod
+    def of(cls, cams, fps, cameras, options: SyncOptions, match, scheduler, workers, progress) -> "_Network":
+        n = len(cams)
+        cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
+        if cameras is not None and len(cameras) != n:
+            raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
+        if fps is not None and len(fps) != n:
+            raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
+        resolved(options)  # a bad option is an error before any pair runs
+        cameras = cameras or [None] * n
+        cams, fps, clocks = _on_clocks(cams, fps, cameras)
+        return cls(cams, fps, cameras, clocks, options, match, scheduler, workers, progress)
+
+    @property
+    def index(self) -> dict[tuple[int, int], int]:
+        """Every pair's index among all pairs: its seed offset, the same whatever the selection."""
+        return {pair: k for k, pair in enumerate(combinations(range(len(self.cams)), 2))}
+
+    def pair_links(self, selection, reference: int | None) -> tuple[list[PairLink], object]:
+        """The links of the selected pairs (a spanning set grown where the timeline needs more),
+        and the co-visibility evidence of a spanning selection."""
+        if selection != "spanning":
+            return self.synchronized(list(self.index) if selection == "all" else selection), None
+        n = len(self.cams)
+        evidence = covisibility(self.cams, self.fps)
+        links = self.synchronized(spanning_pairs(evidence))
+        for _ in range(MAX_ROUNDS):
+            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference, MIN_LINKS)
+            extra = needed_pairs(n, links, evidence)
+            if not extra:
+                break
+            links = sorted(links + self.synchronized(extra), key=lambda p: (p.a, p.b))
+        return links, evidence
+
+    def synchronized(self, chosen: list[tuple[int, int]]) -> list[PairLink]:
+        index, jobs = self.index, []
         for a, b in chosen:
-            pair_options = dict(options, model=model, seed=seed + index[(a, b)])  # the same seed whatever the selection
-            if fps is not None:
-                pair_options.update(fps1=fps[a], fps2=fps[b])
-            jobs.append((cams[a], cams[b], cameras[a], cameras[b], pair_options))
-        results = map_pairs(_sync_pair, jobs, scheduler=scheduler, workers=workers, progress=progress)
+            options = replace(self.options, seed=self.options.seed + index[(a, b)])
+            if self.fps is not None:
+                options = replace(options, fps1=self.fps[a], fps2=self.fps[b])
+            jobs.append((self.cams[a], self.cams[b], self.cameras[a], self.cameras[b], self.match, options))
+        results = map_pairs(_sync_pair, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (a, b), (r, seconds) in zip(chosen, results):
             log.info("pair %d-%d: beta %+.3f, rho %.6f, %s in %.2f s", a, b, r.beta, r.rho,
                      "reliable" if r.reliable else "unreliable", seconds)
         return [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
                 for (a, b), (r, seconds) in zip(chosen, results)]
 
-    evidence = None
-    if selection == "spanning":
-        evidence = covisibility(cams, fps)
-        links = synchronized(spanning_pairs(evidence))
-        for _ in range(MAX_ROUNDS):
-            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference, MIN_LINKS)
-            extra = needed_pairs(n, links, evidence)
-            if not extra:
-                break
-            links = sorted(links + synchronized(extra), key=lambda p: (p.a, p.b))
-    else:
-        links = synchronized(list(index) if selection == "all" else selection)
-    logs = [Trajectory3D.coerce(t, f"trajectory {k}") for k, t in enumerate(trajectories or [])]
-    if logs:
+    def log_links(self, logs: list[Trajectory3D]) -> list[PairLink]:
+        """Every camera against every trajectory: nodes N, N + 1, ... of the timeline."""
+        n, first_seed = len(self.cams), self.options.seed + len(self.index)
         logged = [(c, k) for c in range(n) for k in range(len(logs))]
-        jobs = [(cams[c], logs[k], cameras[c], None if fps is None else fps[c], seed + len(index) + m)
+        jobs = [(self.cams[c], logs[k], self.cameras[c], None if self.fps is None else self.fps[c], first_seed + m)
                 for m, (c, k) in enumerate(logged)]
-        results = map_pairs(_sync_log, jobs, scheduler=scheduler, workers=workers, progress=progress)
+        results = map_pairs(_sync_log, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (c, k), (r, seconds) in zip(logged, results):
             log.info("camera %d against trajectory %d: %s in %.2f s", c, k, "reliable" if r.reliable else "unreliable",
                      seconds)
-        links += [PairLink(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
-                  for (c, k), (r, seconds) in zip(logged, results)]
-    nodes = n + len(logs)
-    reference = choose_reference(n, links, nodes) if reference is None else reference
-    rho, beta, reliable = solve_timeline(nodes, links, reference, MIN_LINKS if selection == "spanning" else 1)
-    names = names or [getattr(c, "name", f"cam{k}") if c else f"cam{k}" for k, c in enumerate(cameras)]
-    names = list(names) + (list(trajectory_names) if trajectory_names else [log.name for log in logs])
-    return NetworkResult(rho, beta, reliable, reference, links, cycle_errors(links), names,
-                         selection if isinstance(selection, str) else "given", evidence,
-                         n if logs else None, clocks + [None] * len(logs), float(np.median(cams[reference].frames)))
+        return [PairLink(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
+                for (c, k), (r, seconds) in zip(logged, results)]

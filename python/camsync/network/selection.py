@@ -18,7 +18,16 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import minimum_spanning_tree
 
-from ..pair.prior import SPEED_PAIRS, cross_sums, grid, segments, smoothed, speed_signals, speed_z, summed
+from ..pair.prior import (
+    SPEED_PAIRS,
+    cross_sums,
+    grid,
+    segments,
+    smoothed,
+    speed_signals,
+    speed_z,
+    summed,
+)
 from ..tracks.container import Tracks
 
 SELECTIONS = ("auto", "all", "spanning")
