@@ -20,6 +20,11 @@ MIN_TIME_CONTRAST = 1.3  # inliers at beta over those at beta +- delta (camsync.
 # the fuzz suite found 109-112 %, or too few inliers to tell.)
 REFIT_DELTAS = 2.0
 MIN_RUNNER_UP_CONTRAST = 1.5  # method="auto": support of the best over the best elsewhere
+# The search stops at the prior's answer only when it beats its runner-up this many times: that runner-up is the
+# best of a few peaks, not of every shift. (A short overlap in an area network had 145 against 85
+# among the peaks, and 144 against 143 over every shift; the drone pairs the prior settles beat
+# theirs at least 3.1 times.)
+MIN_PRIOR_CONTRAST = 2.0
 MIN_OVERLAP_SHARE = 0.25  # of the shorter recording's samples
 MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about time
 # Counts compared by a ratio must also differ beyond their noise: by this many standard deviations
@@ -29,6 +34,10 @@ MIN_SIGNIFICANCE = 3.0
 # (standard deviation across their main axis): points on a line, or all in one place, determine
 # neither F nor H, and any shift along such a trajectory can be absorbed by the model.
 MIN_SPREAD_THRESHOLDS = 5.0
+# A camera against a 3D log: the inliers' 3D points must spread across their main axis, by this
+# share of their spread along it (second principal spread over the first): less is a line, along
+# which a shifted clock and another pose explain the image alike.
+MIN_TRAJECTORY_SPREAD = 0.02
 # The standard error of the mapping stays under half a frame of camera 2 at both ends of the
 # inliers, so that an error of a frame is a two-sigma event: where the motion is slow against the
 # noise, or the model absorbs part of a shift, the refinement's optimum is not a frame's worth of
@@ -41,6 +50,9 @@ MAX_MAPPING_STD = 0.5
 # MIN_CORRESPONDENCES inliers: a closed loop one lap off explains its overlap as well as the
 # estimate (the same share, up to the noise), a repeat that drifts a little per lap slightly less.
 MIN_ALIAS_SHARE = 0.8
+# A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
+# this many frames of the pair's camera b, at the middle of its overlap.
+MAX_LINK_RESIDUAL = 2.0
 
 
 @dataclass
@@ -101,40 +113,85 @@ def degenerate_spreads(cam1, trajectory, inliers, beta, rho, threshold) -> list[
     return [(camera, spread) for camera, spread in spreads if spread < MIN_SPREAD_THRESHOLDS * threshold]
 
 
-def runner_up_reasons(best: float, runner_up: float) -> list[str]:
-    """method="auto": the best candidate's support must beat the best elsewhere (the runner-up's)
-    MIN_RUNNER_UP_CONTRAST times, beyond the noise."""
-    contrast = runner_up_contrast(best, runner_up)
+def rival_reasons(best: float, rival: float, subject: str, rival_name: str) -> list[str]:
+    """The rule of every comparison with a rival (clear_of), as reasons: best must beat rival
+    MIN_RUNNER_UP_CONTRAST times, beyond the noise; "no clear {subject}" otherwise."""
+    contrast = runner_up_contrast(best, rival)
     if contrast < MIN_RUNNER_UP_CONTRAST:
-        return [f"no clear optimum: evidence only {contrast:.2f}x that of the runner-up"]
-    if not significant(best, runner_up):
-        return [f"no clear optimum: support {best:.0f} against {runner_up:.0f} of the runner-up is within the noise"]
+        return [f"no clear {subject}: support {best:.0f}, only {contrast:.2f}x the {rival:.0f} of {rival_name}"]
+    if not significant(best, rival):
+        return [f"no clear {subject}: support {best:.0f} against the {rival:.0f} of {rival_name} is within the noise"]
     return []
 
 
-def time_reasons(contrast: TimeContrast) -> list[str]:
-    """The inliers at beta must outnumber those delta frames away MIN_TIME_CONTRAST times, beyond
-    the noise."""
-    if contrast.ratio < MIN_TIME_CONTRAST or not significant(contrast.inliers, contrast.shifted_inliers):
-        return [f"time does not matter: {contrast.inliers} inliers at beta, {contrast.shifted_inliers} "
-                f"{contrast.delta:.1f} frames away"]
+def runner_up_reasons(best: float, runner_up: float) -> list[str]:
+    """The best candidate's support against the best elsewhere (the runner-up's)."""
+    return rival_reasons(best, runner_up, "optimum", "the runner-up")
+
+
+def time_reasons(inliers: float, shifted: float, away: str) -> list[str]:
+    """The inliers at the estimate must outnumber those at a shifted clock (away: how far)
+    MIN_TIME_CONTRAST times, beyond the noise: else time does not matter."""
+    if clear_of(inliers, shifted, MIN_TIME_CONTRAST):
+        return []
+    return [f"time does not matter: {inliers:.0f} inliers at beta, {shifted:.0f} {away}"]
+
+
+def contrast_reasons(contrast: TimeContrast) -> list[str]:
+    """time_reasons of the time contrast (camsync.geometry.scoring)."""
+    return time_reasons(contrast.inliers, contrast.shifted_inliers, f"{contrast.delta:.1f} frames away")
+
+
+def overlap_reasons(overlap: int, share: float) -> list[str]:
+    """At least MIN_CORRESPONDENCES samples meet at the estimate, and at least MIN_OVERLAP_SHARE of
+    the shorter recording."""
+    if overlap < MIN_CORRESPONDENCES:
+        return [f"only {overlap} correspondences at the estimate (need {MIN_CORRESPONDENCES})"]
+    if share < MIN_OVERLAP_SHARE:
+        return [f"the overlap holds only {100 * share:.0f} % of the shorter recording"]
     return []
+
+
+def inlier_ratio_reasons(inlier_ratio: float) -> list[str]:
+    """At least MIN_INLIER_RATIO of the overlap are inliers."""
+    if inlier_ratio < MIN_INLIER_RATIO:
+        return [f"inlier ratio {inlier_ratio:.2f} below {MIN_INLIER_RATIO}"]
+    return []
+
+
+def line_reasons_3d(spread: float) -> list[str]:
+    """A camera against a 3D log: the inliers' 3D points spread MIN_TRAJECTORY_SPREAD across their
+    main axis."""
+    if spread < MIN_TRAJECTORY_SPREAD:
+        return [f"the object moves along a line: its inliers spread {spread:.3f} across their main axis"]
+    return []
+
+
+def convergence_reasons(converged: bool, k_max: int) -> list[str]:
+    """method="iterative": the walk converges within its k_max steps."""
+    return [] if converged else [f"the walk did not converge within k_max={k_max} steps"]
+
+
+def refinement_reasons(kept_inliers: bool) -> list[str]:
+    """The refinement keeps the inliers of the estimate: a chance fit of a short overlap rarely
+    survives its own refinement."""
+    return [] if kept_inliers else ["the refinement lost the inliers of the estimate"]
+
+
+def link_agrees(residual: float) -> bool:
+    """A network's rule: a link's residual against the timeline (or a cycle's error) is at most
+    MAX_LINK_RESIDUAL frames."""
+    return abs(residual) <= MAX_LINK_RESIDUAL
 
 
 def matching_reasons(matching) -> list[str]:
     """match="auto": no matched track pair, or a matching that does not clearly beat the best
-    hypothesis of another mapping (the same contrast and significance as the search's runner-up)."""
+    hypothesis of another mapping (the rival rule)."""
     if matching is None:
         return []
     if not matching.matches:
         return ["no track of camera 1 matches a track of camera 2"]
-    contrast = runner_up_contrast(matching.support, matching.runner_up)
-    if contrast < MIN_RUNNER_UP_CONTRAST:
-        return [f"no clear matching: its inliers only {contrast:.2f}x those of another mapping's"]
-    if not significant(matching.support, matching.runner_up):
-        return [f"no clear matching: {matching.support:.0f} inliers against {matching.runner_up:.0f} of another "
-                f"mapping's are within the noise"]
-    return []
+    return rival_reasons(matching.support, matching.runner_up, "matching", "another mapping's best")
 
 
 def ambiguous_aliases(inlier_ratio: float, aliases) -> list:
@@ -186,21 +243,17 @@ def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
     shorter = min(cam1.n_samples, pair.cam2.n_samples / rho)
     share = overlap / shorter if shorter > 0 else 0.0
     result = Assessment(mask, overlap, share, speed, contrast, reasons)
-    if overlap < MIN_CORRESPONDENCES:
-        reasons.append(f"only {overlap} correspondences at the estimate (need {MIN_CORRESPONDENCES})")
-    elif share < MIN_OVERLAP_SHARE:
-        reasons.append(f"the overlap holds only {100 * share:.0f} % of the shorter recording")
+    reasons += overlap_reasons(overlap, share)
     if speed < MIN_SPEED:
         reasons.append(f"too little motion: median {speed:.2f} px/frame")
-    if result.inlier_ratio < MIN_INLIER_RATIO:
-        reasons.append(f"inlier ratio {result.inlier_ratio:.2f} below {MIN_INLIER_RATIO}")
+    reasons += inlier_ratio_reasons(result.inlier_ratio)
     result.aliases = ambiguous_aliases(result.inlier_ratio, aliases)
     reasons += alias_reasons(beta, result.inlier_ratio, result.aliases)
     for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None:
-        reasons += time_reasons(contrast) or refit_reasons(pair, contrast, beta, rho, options)
+        reasons += contrast_reasons(contrast) or refit_reasons(pair, contrast, beta, rho, options)
     reasons += mapping_std_reasons(estimation, cam1.frames[mask])
     return result
 
@@ -224,7 +277,7 @@ def refit_reasons(pair, contrast: TimeContrast, beta: float, rho: float, options
     shifted = max(refit_inliers(pair.cam1, pair.trajectory, options.model, beta + s * shift, rho,
                                 threshold=options.threshold, error=options.error, seed=options.seed)
                   for s in (-1.0, 1.0))
-    if contrast.inliers < MIN_TIME_CONTRAST * shifted or not significant(contrast.inliers, shifted):
+    if not clear_of(contrast.inliers, shifted, MIN_TIME_CONTRAST):
         return [f"time is not observable: a {options.model} refitted {shift:.1f} frames away explains "
                 f"{shifted} samples against {contrast.inliers} at beta"]
     return []

@@ -16,11 +16,13 @@ import numpy as np
 from .. import _core
 from ..assess import (
     MIN_CORRESPONDENCES,
-    MIN_INLIER_RATIO,
     MIN_OVERLAP_SHARE,
-    MIN_RUNNER_UP_CONTRAST,
-    MIN_TIME_CONTRAST,
-    significant,
+    MIN_TRAJECTORY_SPREAD,
+    inlier_ratio_reasons,
+    line_reasons_3d,
+    overlap_reasons,
+    runner_up_reasons,
+    time_reasons,
 )
 from ..fields import with_keywords
 from ..geometry.camera import Camera
@@ -47,7 +49,6 @@ RANSAC_POINTS = 4000  # a candidate's RANSAC runs on this many evenly spaced sam
 SEPARATION = 2.0  # seconds of log time between candidates (and the runner-up's distance)
 MAX_ITERATIONS = 1000  # per candidate: 98 % to draw one clean sample at 40 % inliers
 REFINED = 2  # candidates refined before the best is chosen
-MIN_SPREAD = 0.02  # the trajectory's inliers' second principal spread over the first: less is a line
 TIME_PIXELS = 4.0  # thresholds of image motion between beta and the time contrast's shifts
 
 
@@ -263,30 +264,21 @@ def _near(a: Candidate3D, b: Candidate3D, prepared: Prepared) -> bool:
 
 def assess_3d(prepared: Prepared, fit: PoseFit, candidates: list[Candidate3D], threshold: float) -> list[str]:
     """Every reliability rule of a camera against a trajectory, each with its reason."""
-    reasons = []
     index, x, X, V = correspondences(prepared, fit.rho, fit.beta)
-    n_inliers = int(fit.inliers.sum())
+    n_inliers, overlap = int(fit.inliers.sum()), len(index)
     if n_inliers < MIN_CORRESPONDENCES:
-        return [f"too few inliers: {n_inliers}"]
-    if len(index) < MIN_OVERLAP_SHARE * len(prepared.rows):
-        reasons.append(f"the trajectory meets only {len(index)} of the camera's {len(prepared.rows)} samples")
-    if n_inliers < MIN_INLIER_RATIO * max(len(index), 1):
-        reasons.append(f"only {n_inliers} of {len(index)} samples in the overlap are inliers")
-    best = Candidate3D(fit.rho, fit.beta, n_inliers, len(index), fit.pose)
+        return [f"too few inliers: {n_inliers} (need {MIN_CORRESPONDENCES})"]
+    best = Candidate3D(fit.rho, fit.beta, n_inliers, overlap, fit.pose)
     runner_up = max((c.support for c in candidates if not _near(c, best, prepared)), default=0)
-    if n_inliers < MIN_RUNNER_UP_CONTRAST * runner_up or not significant(n_inliers, runner_up):
-        reasons.append(f"no clear optimum: {n_inliers} inliers against {runner_up} of the runner-up")
     spread = _spread(prepared.trajectory.position(fit.rho * prepared.rows[fit.inliers, 0] + fit.beta)[0])
-    if spread < MIN_SPREAD:
-        reasons.append(f"the object moves along a line: its inliers spread {spread:.3f} across their main axis")
-    reasons += _time_reasons(prepared, fit, threshold)
-    return reasons
+    return (overlap_reasons(overlap, overlap / len(prepared.rows)) + inlier_ratio_reasons(n_inliers / max(overlap, 1))
+            + runner_up_reasons(n_inliers, runner_up) + line_reasons_3d(spread) + _time_reasons(prepared, fit, threshold))
 
 
 def _no_fit_reason(trajectory: Trajectory3D) -> str:
     """Why no candidate fits a camera: a trajectory with no depth, or no agreement anywhere."""
     spread = np.linalg.svd(trajectory.points - trajectory.points.mean(axis=0), compute_uv=False)
-    if spread[0] == 0 or spread[2] < MIN_SPREAD * spread[0]:
+    if spread[0] == 0 or spread[2] < MIN_TRAJECTORY_SPREAD * spread[0]:
         return "no candidate shift fits a camera: the trajectory lies in a plane or on a line (the 6-point camera needs depth)"
     return "no candidate shift fits a camera"
 
@@ -314,9 +306,7 @@ def _time_reasons(prepared: Prepared, fit: PoseFit, threshold: float) -> list[st
     delta = TIME_PIXELS * threshold / speed
     inliers = int(fit.inliers.sum())
     shifted = max(_inliers_at(prepared, fit.pose, fit.rho, fit.beta + s * delta, threshold) for s in (-1, 1))
-    if inliers < MIN_TIME_CONTRAST * shifted or not significant(inliers, shifted):
-        return [f"time does not matter: {inliers} inliers at beta, {shifted} at {delta:.2f} log units away"]
-    return []
+    return time_reasons(inliers, shifted, f"{delta:.2f} log units away")
 
 
 def _inliers_at(prepared: Prepared, pose: CameraPose, rho: float, beta: float, threshold: float) -> int:

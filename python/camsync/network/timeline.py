@@ -9,10 +9,10 @@ from itertools import combinations
 
 import numpy as np
 
+from ..assess import link_agrees
 from ..log3d.result3d import Sync3DResult
 from ..pair.sync import SyncResult, inlier_or_all
 
-MAX_PAIR_RESIDUAL = 2.0  # frames of the pair's camera b at the middle of its overlap
 BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
 
 
@@ -88,8 +88,8 @@ def choose_reference(n: int, links: list[PairLink], nodes: int | None = None) ->
 
 
 def confirmed_links(links: list[PairLink]) -> list[PairLink]:
-    """The links of at least one triangle whose cycle error is at most MAX_PAIR_RESIDUAL frames:
-    two wrong pairs rarely agree with a third."""
+    """The links of at least one triangle whose cycle agrees (camsync.assess.link_agrees): two
+    wrong pairs rarely agree with a third."""
     by_pair = {(p.a, p.b): p for p in links}
     neighbours: dict[int, set[int]] = {}
     for a, b in by_pair:
@@ -98,7 +98,7 @@ def confirmed_links(links: list[PairLink]) -> list[PairLink]:
     confirmed = set()
     for a, c in by_pair:
         for b in neighbours[a] & neighbours[c]:
-            if _cycle_error(by_pair, a, b, c) <= MAX_PAIR_RESIDUAL:
+            if link_agrees(_cycle_error(by_pair, a, b, c)):
                 confirmed |= {(a, c), tuple(sorted((a, b))), tuple(sorted((b, c)))}
     return [p for p in links if (p.a, p.b) in confirmed]
 
@@ -130,7 +130,7 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links:
     active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
     rho, beta, reached, component = _solve_links(n, links, active, reference)
     placed = [p for p in reliable if reached[p.a] and reached[p.b]]
-    disagreeing = {k for p in placed if abs(p.residual) > MAX_PAIR_RESIDUAL for k in (p.a, p.b)}
+    disagreeing = {k for p in placed if not link_agrees(p.residual) for k in (p.a, p.b)}
     links_of = np.bincount([k for p in placed for k in (p.a, p.b)], minlength=n)
     doubtful = {k for k in range(n) if reached[k] and (k in disagreeing or links_of[k] < min_links)}
     doubtful -= touched | {reference}
@@ -146,8 +146,8 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links:
 
 
 def _solve_links(n: int, links: list[PairLink], active: list[PairLink], reference: int):
-    """The timeline from the active links, the worst dropped while it disagrees by more than
-    MAX_PAIR_RESIDUAL: (rho, beta, reached, the links used); every link's residual set."""
+    """The timeline from the active links, the worst dropped while it disagrees
+    (camsync.assess.link_agrees): (rho, beta, reached, the links used); every link's residual set."""
     active = list(active)
     while True:
         reached = _connected(n, active, reference)
@@ -158,7 +158,7 @@ def _solve_links(n: int, links: list[PairLink], active: list[PairLink], referenc
             p.residual = float(ratio * (p.middle - beta[p.a]) + beta[p.b] - p.result.mapping(p.middle))
         worst = max(component, key=lambda p: abs(p.residual) / rho[p.b], default=None)
         # Cameras joined by a single link cannot be checked against anything: keep such links.
-        if worst is None or abs(worst.residual) <= MAX_PAIR_RESIDUAL or len(component) <= n - 1:
+        if worst is None or link_agrees(worst.residual) or len(component) <= n - 1:
             return rho, beta, reached, component
         active.remove(worst)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..assess import convergence_reasons
 from ..geometry.robust import Estimate, ransac
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory, correspondences
@@ -115,7 +116,7 @@ class Walk:
                               threshold=o.threshold, error=o.error, seed=o.seed,
                               progress=None if progress is None else lambda k, _: progress(k + 1, o.walk.k_max))
         self.result = walk
-        reasons = [] if walk.converged else [f"the walk did not converge within k_max={o.walk.k_max} steps"]
+        reasons = convergence_reasons(walk.converged, o.walk.k_max)
         matrix = None if walk.estimate is None else walk.estimate.matrix
         return Estimation(matrix, walk.beta, o.rho, walk.n_ransac, reasons=reasons), walk
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..assess import clear_of, runner_up_contrast
+from ..assess import MIN_INLIER_RATIO, clear_of, runner_up_contrast
 from ..geometry.models import errors
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory
@@ -34,7 +34,6 @@ CANDIDATES = (4, 7)
 HYPOTHESIS_SHORTLIST = 3
 HYPOTHESIS_WINDOWS = (1.0,)
 MIN_MATCH_INLIERS = 15  # inliers a track pair needs to match
-MIN_MATCH_RATIO = 0.3  # of the pair's overlap (the inlier ratio a synchronization needs, camsync.assess)
 AMBIGUITY = 0.8  # a rival track with this share of a match's inliers, overlapping in time, voids the match
 RIVAL_FRAMES = 2.0  # hypotheses whose mappings differ by more than this at the middle (camera-2 frames) are rivals
 MATCHES = ("given", "auto")
@@ -147,7 +146,7 @@ def assign(inliers: np.ndarray, overlap: np.ndarray, cam1: Tracks, cam2: Tracks)
     """Track pairs (a, b) that match: an optimal one-to-one assignment on inlier counts, then the
     further fragments, best first, where no partner of a (of b) overlaps b (a) in time; without the
     matches a rival fits about as well."""
-    good = (inliers >= MIN_MATCH_INLIERS) & (inliers >= MIN_MATCH_RATIO * overlap)
+    good = (inliers >= MIN_MATCH_INLIERS) & (inliers >= MIN_INLIER_RATIO * overlap)  # the ratio a synchronization needs
     score = np.where(good, inliers, 0)
     rows, cols = linear_sum_assignment(-score)
     chosen = [(int(a), int(b)) for a, b in zip(rows, cols) if good[a, b]]

@@ -23,7 +23,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..assess import MIN_CORRESPONDENCES, MIN_INLIER_RATIO, MIN_SPEED, clear_of, time_reasons
+from ..assess import (
+    MIN_CORRESPONDENCES,
+    MIN_PRIOR_CONTRAST,
+    MIN_SPEED,
+    clear_of,
+    contrast_reasons,
+    inlier_ratio_reasons,
+    refinement_reasons,
+)
 from ..geometry.models import errors
 from ..geometry.robust import Estimate, ransac
 from ..geometry.scoring import TimeContrast, time_contrast, time_step
@@ -72,11 +80,6 @@ PRIOR_CENTRAL = 0
 # a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by the geometric score, 6th by speed).
 SCREEN_STEP = 8
 SCREEN_RHOS = 3
-# The prior's answer stands only when it beats its runner-up this many times: that runner-up is the
-# best of a few peaks, not of every shift. (A short overlap in an area network had 145 against 85
-# among the peaks, and 144 against 143 over every shift; the drone pairs the prior settles beat
-# theirs at least 3.1 times.)
-PRIOR_RUNNER_UP_CONTRAST = 2.0
 
 
 # Both rounds' support counts the inliers that a shift of half the candidates' spacing d loses (or
@@ -145,11 +148,12 @@ class SearchResult:
     @property
     def clear(self) -> bool:
         """Whether the best passes the reliability rules the search can judge (camsync.assess): it
-        beats the runner-up (PRIOR_RUNNER_UP_CONTRAST times), most of its overlap are inliers, and
-        time matters."""
+        beats the runner-up (MIN_PRIOR_CONTRAST times), most of its overlap are inliers, and time
+        matters."""
         contrast = None if self.best is None else self.best.contrast
-        return (contrast is not None and clear_of(*self.supports, PRIOR_RUNNER_UP_CONTRAST)
-                and not time_reasons(contrast) and contrast.inliers >= MIN_INLIER_RATIO * contrast.n_overlap)
+        return (contrast is not None and clear_of(*self.supports, MIN_PRIOR_CONTRAST)
+                and not contrast_reasons(contrast)
+                and not inlier_ratio_reasons(contrast.inliers / max(contrast.n_overlap, 1)))
 
 
 def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
@@ -227,8 +231,8 @@ class GlobalSearch:
             return estimation
         r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
                            threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
-        if r is None:  # a chance fit of a short overlap rarely survives its own refinement
-            return replace(estimation, reasons=estimation.reasons + ["the refinement lost the inliers of the estimate"])
+        if r is None:
+            return replace(estimation, reasons=estimation.reasons + refinement_reasons(kept_inliers=False))
         return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
                           estimation.supports, r.reference_frame)
 
