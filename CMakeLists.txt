@@ -80,7 +80,9 @@ if(CAMSYNC_BUILD_PYTHON)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/solvers.cc bindings/ransac.cc bindings/trajectory.cc bindings/prior.cc)
+  nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/parse.cc bindings/solvers.cc
+                      bindings/ransac.cc bindings/errors.cc bindings/refinement.cc bindings/trajectory.cc
+                      bindings/prior.cc)
   target_link_libraries(_core PRIVATE camsync)
   # The problem generator and the solver benchmark: a module of their own, apart from the core's.
   nanobind_add_module(_benchmark NB_STATIC bindings/benchmark.cc bindings/convert.cc)

@@ -29,17 +29,38 @@ def without_installed_camsync() -> None:
     sys.meta_path[:] = [f for f in sys.meta_path if "camsync" not in type(f).__module__]
 
 
+def _camsync_modules() -> list[str]:
+    return [m for m in sys.modules if m == "camsync" or m.startswith("camsync.")]
+
+
 def load(directory: str):
-    """The camsync package in `directory`, imported afresh (its modules import each other relatively)."""
-    for name in [m for m in sys.modules if m == "camsync" or m.startswith("camsync.")]:
+    """The camsync package in `directory`, imported afresh (its modules import each other relatively),
+    with its modules kept for `use`."""
+    for name in _camsync_modules():
         del sys.modules[name]
     sys.path.insert(0, directory)
     try:
         package = importlib.import_module("camsync")
-        importlib.import_module("camsync.formats.drone")  # while this build is the one "camsync" names
+        # The drone loader, while this build is the one "camsync" names (a build's layout may differ).
+        for name in ("camsync.formats.drone", "camsync.drone"):
+            try:
+                package.drone_loader = importlib.import_module(name)
+                break
+            except ImportError:
+                continue
+        package.modules = {name: sys.modules[name] for name in _camsync_modules()}
         return package
     finally:
         sys.path.pop(0)
+
+
+def use(build):
+    """The build, with its own modules under the camsync names: an import made while it runs (inside
+    a function) finds this build's module, whatever the other's layout."""
+    for name in _camsync_modules():
+        del sys.modules[name]
+    sys.modules.update(build.modules)
+    return build
 
 
 def main() -> None:
@@ -65,7 +86,7 @@ def main() -> None:
         scene = make_scene(samples, beta=float(beta), seed=200 + k)
         for name in (("old", "new") if k % 2 == 0 else ("new", "old")):
             start = time.perf_counter()
-            r = builds[name].synchronize(scene.cam1, scene.cam2, rho=1.0, method=args.method, seed=k)
+            r = use(builds[name]).synchronize(scene.cam1, scene.cam2, rho=1.0, method=args.method, seed=k)
             seconds[name].append(time.perf_counter() - start)
             errors[name].append(abs(r.beta - beta))
     print(f"{args.scenes} pairs, {samples} samples, {args.method}, interleaved")
@@ -82,14 +103,14 @@ def drone_pairs(builds: dict) -> None:
     seconds = {name: [] for name in builds}
     same, differ = 0, []
     for dataset in ("dataset4", "dataset1", "dataset2"):
-        data = {name: b.drone.load(dataset) for name, b in builds.items()}
+        data = {name: b.drone_loader.load(dataset) for name, b in builds.items()}
         count = len(data["new"].tracks)
         for k, (a, b) in enumerate((a, b) for a in range(count) for b in range(a + 1, count)):
             results = {}
             for name in (("old", "new") if k % 2 == 0 else ("new", "old")):
                 ds = data[name]
                 start = time.perf_counter()
-                results[name] = builds[name].synchronize(ds.tracks[a], ds.tracks[b], camera1=ds.cameras[a],
+                results[name] = use(builds[name]).synchronize(ds.tracks[a], ds.tracks[b], camera1=ds.cameras[a],
                                                          camera2=ds.cameras[b], seed=0)
                 seconds[name].append(time.perf_counter() - start)
             old, new = results["old"], results["new"]

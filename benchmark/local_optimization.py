@@ -16,8 +16,9 @@ import time
 import numpy as np
 
 import camsync
+from camsync import native
 from camsync.geometry import robust
-from camsync.geometry.robust import ransac
+from camsync.geometry.robust import ransac, ransac_options
 from camsync.synthetic import make_scene
 from camsync.tracks.trajectory import correspondences, trajectories
 
@@ -31,14 +32,12 @@ def one_ransac_rows(repeats: int) -> None:
         data = correspondences(scene.cam1, trajectories(scene.cam2), 0.0, 1.0, 1.0)
         for solver in ("f_beta_8pt", "f_7pt"):
             for mode, each in MODES.items():
-                times = []
+                times, options = [], ransac_options(threshold=2.0, seed=1, optimize_each_best=each)
                 for _ in range(repeats):
                     start = time.perf_counter()
-                    e = ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0, seed=1,
-                               error="sampson", optimize_each_best=each)
+                    e = ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson", options=options)
                     times.append(time.perf_counter() - start)
-                runs = camsync._core.ransac(data.x1, data.u, data.v, solver, error="sampson", seed=1,
-                                            optimize_each_best=each)["local_optimizations"]
+                runs = native.ransac(data.x1, data.u, data.v, solver, "sampson", options).stats.local_optimizations
                 print(f"{f'{solver}, {len(data)} correspondences':<44}{mode:<16}{1e3 * np.median(times):>10.1f}"
                       f"{e.n_inliers:>9}{runs:>9}")
 
@@ -48,17 +47,17 @@ def iterative_rows(scenes: int) -> None:
     shifts = rng.uniform(-20, 20, scenes)
     errors = {m: [] for m in MODES}
     seconds = {m: [] for m in MODES}
-    original = robust.ransac.__kwdefaults__["optimize_each_best"]
+    original = robust.native_options  # every RANSAC of the package builds its options through it
     for k, beta in enumerate(shifts):
         scene = make_scene(3000, beta=float(beta), seed=300 + k, noise=1.0)
         order = list(MODES.items()) if k % 2 == 0 else list(MODES.items())[::-1]
         for mode, each in order:
-            robust.ransac.__kwdefaults__["optimize_each_best"] = each
+            robust.native_options = lambda each=each, **values: original(**values, optimize_each_best=each)
             start = time.perf_counter()
             r = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, method="iterative", seed=k)
             seconds[mode].append(time.perf_counter() - start)
             errors[mode].append(abs(r.beta - beta))
-    robust.ransac.__kwdefaults__["optimize_each_best"] = original
+    robust.native_options = original
     print(f"\n{'iterative, ' + str(scenes) + ' pairs of 3000 samples, 1 px':<44}{'mode':<16}{'median ms':>10}"
           f"{'within 1':>9}{'median error':>14}")
     for mode in MODES:

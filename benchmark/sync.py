@@ -29,7 +29,7 @@ import numpy as np
 
 import camsync
 from camsync.experiments.baselines import exhaustive_search
-from camsync.geometry.robust import ransac
+from camsync.geometry.robust import ransac, ransac_options
 from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
 from camsync.pair.options import WALK_SOLVER
 from camsync.synthetic import make_scene
@@ -148,8 +148,8 @@ def main() -> None:
         scene = make_scene(n, beta=0.0, seed=2)
         data = correspondences(scene.cam1, trajectories(scene.cam2), 0.0, 1.0, 1.0)
         for solver in ("f_beta_8pt", "f_7pt"):
-            seconds, e = timed(lambda: ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0,
-                                              seed=1, error="sampson"), args.repeats)
+            seconds, e = timed(lambda: ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson",
+                                              options=ransac_options(threshold=2.0, seed=1)), args.repeats)
             print(f"{f'camsync {solver}, {n} correspondences':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}{e.iterations:>9}")
         seconds, (F, mask) = timed(lambda: cv2.findFundamentalMat(data.x1, data.u, cv2.USAC_DEFAULT, 2.0, 0.9999),
                                    args.repeats)
@@ -160,9 +160,10 @@ def main() -> None:
     scene = make_scene(10_000, beta=17.3, seed=1)
     data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
     for solver in ("f_beta_8pt", WALK_SOLVER["F"]):  # the 8-point solver and the walk's
-        seconds, e = timed(lambda: ransac(data, model="F", solver=solver, beta0=0.0, d=1.0, threshold=2.0, seed=1,
-                                          error="sampson", max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE,
-                                          rejection_sigmas=WALK_REJECTION_SIGMAS, local_optimization=False),
+        seconds, e = timed(lambda: ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson",
+                                          options=ransac_options(threshold=2.0, seed=1, max_iterations=WALK_ITERATIONS,
+                                                                 confidence=WALK_CONFIDENCE, local_optimization=False,
+                                                                 rejection_sigmas=WALK_REJECTION_SIGMAS)),
                            args.repeats)
         print(f"{f'camsync {solver}, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
               f"{e.iterations:>9}")

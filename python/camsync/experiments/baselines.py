@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry.models import CLASSICAL_SOLVER, DEFAULT_ERROR, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model
-from ..geometry.robust import ransac
+from ..geometry.robust import ransac, ransac_options
 from ..pair.refine import refine
 from ..pair.search import shift_intervals
 from ..tracks.container import Tracks
@@ -42,8 +42,8 @@ def _classical_ransac(cam1, cam2, model: str, rho: float, beta0: float, threshol
     """The classical solver in RANSAC on the correspondences at beta0: (cam1, cam2, data, estimate)."""
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
-    e = ransac(data, model=model, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, threshold=threshold, error=DEFAULT_ERROR[model],
-               seed=seed, max_iterations=2000)
+    e = ransac(data, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, error=DEFAULT_ERROR[model],
+               options=ransac_options(threshold=threshold, seed=seed, max_iterations=2000))
     return cam1, cam2, data, e
 
 
@@ -115,9 +115,10 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
         data = correspondences(cam1, trajectory, float(shift), rho, 1.0)
         if len(data) < min_overlap:
             continue
-        e = ransac(data.subset(max_correspondences), model=model, solver=CLASSICAL_SOLVER[model], beta0=float(shift),
-                   d=1.0, threshold=threshold, seed=seed + k, error=DEFAULT_ERROR[model], max_iterations=iterations,
-                   local_optimization=False)
+        e = ransac(data.subset(max_correspondences), solver=CLASSICAL_SOLVER[model], beta0=float(shift), d=1.0,
+                   error=DEFAULT_ERROR[model],
+                   options=ransac_options(threshold=threshold, seed=seed + k, max_iterations=iterations,
+                                          local_optimization=False))
         n_ransac += 1
         # Inliers over the whole overlap, as the subset saw them.
         inliers = e.inlier_ratio * len(data)
@@ -127,8 +128,8 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
     if best is None:
         return ExhaustiveResult(0.0, None, 0, np.zeros((0, 2)), n_ransac)
     data = correspondences(cam1, trajectory, best[0], rho, 1.0)
-    refined = ransac(data, model=model, solver=DEFAULT_SOLVER[model], beta0=best[0], d=1.0, threshold=threshold,
-                     seed=seed, error=DEFAULT_ERROR[model], max_iterations=2000)
+    refined = ransac(data, solver=DEFAULT_SOLVER[model], beta0=best[0], d=1.0, error=DEFAULT_ERROR[model],
+                     options=ransac_options(threshold=threshold, seed=seed, max_iterations=2000))
     n_ransac += 1
     beta = refined.beta if refined.matrix is not None and abs(refined.dbeta) <= step else best[0]
     return ExhaustiveResult(beta, refined.matrix, refined.n_inliers, np.array(scores), n_ransac)

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from ..formats import drone
-from ..geometry.robust import ransac
+from ..geometry.robust import ransac, ransac_options
 from ..network.run import synchronize_network
 from ..network.timeline import inlier_frames
 from ..progress import progress_bar
@@ -54,8 +54,8 @@ def _fmt_places(row: dict, prefix: str = "err") -> str:
 def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> float:
     """Inlier ratio of F refitted (7-point RANSAC, no time shift) with camera 2 at rho * i + beta."""
     data = correspondences(tracks1, trajectories(tracks2), beta, rho, 1.0)
-    e = ransac(data, model="F", solver="f_7pt", beta0=beta, d=1.0, threshold=THRESHOLD, seed=seed, error="sampson",
-               max_iterations=2000)
+    e = ransac(data, solver="f_7pt", beta0=beta, d=1.0, error="sampson",
+               options=ransac_options(threshold=THRESHOLD, seed=seed, max_iterations=2000))
     return e.inlier_ratio
 
 

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _core
+from .. import native
 
 MODELS = ("F", "H")
-SOLVER_REGISTRY = {s["name"]: s for s in _core.solver_registry()}
+SOLVER_REGISTRY = {s.name: s for s in native.solver_registry()}
 # The solvers a RANSAC may run per model (the reference variants are for the benchmark).
-SOLVERS = {m: tuple(n for n, s in SOLVER_REGISTRY.items() if s["model"] == m and not s["reference"]) for m in MODELS}
+SOLVERS = {m: tuple(n for n, s in SOLVER_REGISTRY.items() if s.model == m and not s.reference) for m in MODELS}
 DEFAULT_SOLVER = {"F": "f_beta_8pt", "H": "h_beta_5pt"}
 CLASSICAL_SOLVER = {"F": "f_7pt", "H": "h_4pt"}  # no time shift
 # Inlier thresholds in pixels: Sampson distance for F, symmetric transfer error for H.
@@ -48,5 +48,5 @@ def check_error(model: str, error: str | None) -> str:
 def errors(matrix, x1, x2, error: str) -> np.ndarray:
     """Per-point errors in pixels of (x1, x2) under F or H ("sampson", "symmetric_epipolar", "transfer")."""
     matrix = np.ascontiguousarray(matrix, dtype=np.float64)
-    return _core.errors(matrix, np.ascontiguousarray(x1, dtype=np.float64),
+    return native.errors(matrix, np.ascontiguousarray(x1, dtype=np.float64),
                         np.ascontiguousarray(x2, dtype=np.float64), error)

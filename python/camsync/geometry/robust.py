@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from ..native import RansacOptions
+from ..native import ransac as native_ransac
+from ..native import ransac_options as native_options
 from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
 from ..tracks.trajectory import MAX_GAP, correspondences, trajectories
@@ -14,6 +16,7 @@ from ..validate import SEED_LIMIT, check_count, check_finite, check_positive, ch
 from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
 
 MAX_ITERATIONS = 10**7  # a RANSAC's iterations (the core counts them in 32 bits)
+RANSAC_ITERATIONS = 500  # a RANSAC's iteration cap unless its caller sets one
 
 
 @dataclass
@@ -40,21 +43,25 @@ class Estimate:
                 f"{self.iterations} iterations)")
 
 
-def ransac(data: Correspondences, *, model: str, solver: str, beta0: float, d: float, threshold: float,
-           seed: int, error: str, max_iterations: int = 500, confidence: float = 0.9999,
-           local_optimization: bool = True, optimize_each_best: bool = False,
-           rejection_sigmas: float = 3.0) -> Estimate:
-    """One RANSAC on prepared correspondences (the path every higher level takes; arguments
-    already checked). optimize_each_best: local optimisation of every new best model rather than
-    of the final one (docs/PERFORMANCE.md measures both)."""
+def ransac_options(*, threshold: float, seed: int, max_iterations: int = RANSAC_ITERATIONS,
+                   **rest) -> RansacOptions:
+    """The core's RansacOptions for one RANSAC of the package (any seed wraps into the core's 64
+    bits); rest: further fields of RansacOptions (confidence, local_optimization,
+    optimize_each_best: local optimisation of every new best model rather than of the final one,
+    docs/PERFORMANCE.md measures both; rejection_sigmas)."""
+    return native_options(threshold=threshold, seed=seed % SEED_LIMIT, max_iterations=max_iterations, **rest)
+
+
+def ransac(data: Correspondences, *, solver: str, error: str, beta0: float, d: float,
+           options: RansacOptions) -> Estimate:
+    """One RANSAC on prepared correspondences linearised at beta0 with interpolation distance d
+    (the path every higher level takes; arguments already checked)."""
     if len(data) == 0:
         return Estimate(None, beta0, 0.0, np.zeros(0, bool), 0, 0.0, 0, 0, np.inf, d)
-    r = _core.ransac(data.x1, data.u, data.v, solver, error=error, threshold=threshold,
-                     max_iterations=max_iterations, confidence=confidence, seed=seed % SEED_LIMIT,
-                     local_optimization=local_optimization, optimize_each_best=optimize_each_best,
-                     rejection_sigmas=rejection_sigmas)
-    return Estimate(r["matrix"], beta0 + r["beta"], r["beta"], r["inliers"], r["n_inliers"], r["inlier_ratio"],
-                    len(data), r["iterations"], r["score"], d)
+    fit = native_ransac(data.x1, data.u, data.v, solver, error, options)
+    stats = fit.stats
+    return Estimate(fit.matrix, beta0 + fit.beta, fit.beta, fit.inliers, stats.inliers, stats.inlier_ratio,
+                    len(data), stats.iterations, stats.score, d)
 
 
 def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
@@ -114,5 +121,5 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
         raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
     cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
     data = correspondences(cam1, trajectories(cam2, interpolation, max_gap), beta0, rho, d)
-    return ransac(data, model=model, solver=solver, beta0=beta0, d=d, threshold=threshold, seed=seed, error=error,
-                  max_iterations=max_iterations)
+    return ransac(data, solver=solver, beta0=beta0, d=d, error=error,
+                  options=ransac_options(threshold=threshold, seed=seed, max_iterations=max_iterations))

@@ -96,13 +96,13 @@ def refit_inliers(cam1: Tracks, trajectory: list[Trajectory], model: str, beta: 
                   threshold: float, error: str, seed: int = 0) -> int:
     """Inliers of the best classical model (7-point F or 4-point H, no time shift) refitted with
     camera 2 at j = rho * i + beta, counted over every camera-1 sample that overlaps."""
-    from .robust import ransac
+    from .robust import ransac, ransac_options
 
     data = correspondences(cam1, trajectory, beta, rho, 1.0)
     if len(data) < 8:
         return 0
-    fit = ransac(data, model=model, solver="f_7pt" if model == "F" else "h_4pt", beta0=beta, d=1.0,
-                 threshold=threshold, seed=seed, error=error, max_iterations=REFIT_ITERATIONS)
+    fit = ransac(data, solver="f_7pt" if model == "F" else "h_4pt", beta0=beta, d=1.0, error=error,
+                 options=ransac_options(threshold=threshold, seed=seed, max_iterations=REFIT_ITERATIONS))
     if fit.matrix is None:
         return 0
     return inliers_at(cam1, trajectory, fit.matrix, beta, rho, threshold, error)[0]

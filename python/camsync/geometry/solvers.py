@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _core
+from .. import native
 
 __all__ = ["f_beta_8pt", "f_beta_9pt", "h_beta_5pt", "f_7pt", "f_8pt", "h_4pt", "p_beta_6pt", "pose_beta_3p5pt"]
 
@@ -57,7 +57,7 @@ def f_beta_8pt(x1, x2, v, *, root_finder: str = "sturm") -> tuple[np.ndarray, np
     ValueError
         Wrong shapes or point counts, NaN or inf, unknown method names.
     """
-    return _core.f_beta_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), root_finder)
+    return native.f_beta_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), root_finder)
 
 
 def f_beta_9pt(x1, x2, v, *, enforce_rank2: bool = False, method: str = "polynomial") -> tuple[np.ndarray, np.ndarray]:
@@ -86,7 +86,7 @@ def f_beta_9pt(x1, x2, v, *, enforce_rank2: bool = False, method: str = "polynom
     ValueError
         Wrong shapes or point counts, NaN or inf, unknown method names.
     """
-    return _core.f_beta_9pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), enforce_rank2, method)
+    return native.f_beta_9pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), enforce_rank2, method)
 
 
 def h_beta_5pt(x1, x2, v, *, method: str = "elimination") -> tuple[np.ndarray, np.ndarray]:
@@ -112,7 +112,7 @@ def h_beta_5pt(x1, x2, v, *, method: str = "elimination") -> tuple[np.ndarray, n
     ValueError
         Wrong shapes or point counts, NaN or inf, unknown method names.
     """
-    return _core.h_beta_5pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), method)
+    return native.h_beta_5pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"), _as_float64(v, "v"), method)
 
 
 def f_7pt(x1, x2) -> np.ndarray:
@@ -131,7 +131,7 @@ def f_7pt(x1, x2) -> np.ndarray:
     ValueError
         Wrong shapes or point counts, NaN or inf.
     """
-    return _core.f_7pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+    return native.f_7pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
 
 
 def f_8pt(x1, x2) -> np.ndarray:
@@ -150,7 +150,7 @@ def f_8pt(x1, x2) -> np.ndarray:
     ValueError
         Wrong shapes or point counts, NaN or inf.
     """
-    return _core.f_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+    return native.f_8pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
 
 
 def h_4pt(x1, x2) -> np.ndarray:
@@ -169,7 +169,7 @@ def h_4pt(x1, x2) -> np.ndarray:
     ValueError
         Wrong shapes or point counts, NaN or inf.
     """
-    return _core.h_4pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
+    return native.h_4pt(_as_float64(x1, "x1"), _as_float64(x2, "x2"))
 
 
 def p_beta_6pt(x, X, V) -> tuple[np.ndarray, np.ndarray]:
@@ -196,7 +196,7 @@ def p_beta_6pt(x, X, V) -> tuple[np.ndarray, np.ndarray]:
     ValueError
         Wrong shapes or point counts, NaN or inf.
     """
-    return _core.p_beta_6pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"))
+    return native.p_beta_6pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"))
 
 
 def pose_beta_3p5pt(x, X, V, *, max_shift: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -225,4 +225,4 @@ def pose_beta_3p5pt(x, X, V, *, max_shift: float) -> tuple[np.ndarray, np.ndarra
     ValueError
         Wrong shapes or point counts, NaN or inf, or max_shift not a positive number.
     """
-    return _core.pose_beta_3p5pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"), float(max_shift))
+    return native.pose_beta_3p5pt(_as_float64(x, "x"), _as_float64(X, "X"), _as_float64(V, "V"), float(max_shift))

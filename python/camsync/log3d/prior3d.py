@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _core
+from .. import native
 from ..pair.prior import (
     MAX_GRID,
     MIN_SEGMENT,
@@ -119,7 +119,7 @@ def _geometric(sums: np.ndarray) -> np.ndarray:
     if sums.shape[1] == 0:
         return np.zeros(0)
     matrices = camera_matrices(sums) / sums[OVERLAP][:, None, None]
-    eigen = _core.smallest_eigenvalues(matrices)
+    eigen = native.smallest_eigenvalues(matrices)
     score = -eigen[:, 0] / np.maximum(eigen[:, 1], 1e-300)
     # A sum of positive semi-definite terms: a clearly negative eigenvalue is the FFT's rounding
     # at a small overlap, no evidence.

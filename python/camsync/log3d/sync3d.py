@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
 from ..assess import (
     MIN_CORRESPONDENCES,
     MIN_OVERLAP_SHARE,
@@ -26,9 +25,11 @@ from ..assess import (
 )
 from ..fields import with_keywords
 from ..geometry.camera import Camera
+from ..native import ransac_camera, ransac_options
 from ..phases import phase
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
+from ..validate import SEED_LIMIT
 from .options import Sync3DOptions, resolved_3d
 from .pose import CameraPose, PoseFit, pose_from_projection, refine_pose, solved_pose
 from .prior3d import TrajectoryPrior
@@ -209,12 +210,12 @@ def fit_candidate(prepared: Prepared, rho: float, beta: float, K, principal_poin
     if len(index) < MIN_CORRESPONDENCES:
         return Candidate3D(rho, beta, 0, len(index), None)
     subset = np.linspace(0, len(index) - 1, min(len(index), RANSAC_POINTS)).astype(int)
-    found = _core.ransac_camera(x[subset], X[subset], V[subset], threshold=threshold, max_iterations=MAX_ITERATIONS,
-                                seed=seed % 2**64)
-    if found["camera"] is None:
+    found = ransac_camera(x[subset], X[subset], V[subset],
+                          ransac_options(threshold=threshold, max_iterations=MAX_ITERATIONS, seed=seed % SEED_LIMIT))
+    if found.camera is None:
         return Candidate3D(rho, beta, 0, len(index), None)
-    shift = found["shift"]
-    pose = pose_from_projection(found["camera"], K, principal_point)
+    shift = found.shift
+    pose = pose_from_projection(found.camera, K, principal_point)
     if pose is None:
         return Candidate3D(rho, beta, 0, len(index), None)
     inliers = _reprojected(pose, X + shift * V, x, threshold)

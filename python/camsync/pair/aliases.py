@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..assess import MIN_CORRESPONDENCES
-from ..geometry.robust import ransac
+from ..geometry.robust import ransac, ransac_options
 from ..geometry.scoring import inliers_at
 from ..tracks.container import Tracks
 from ..tracks.spikes import running_median
@@ -152,9 +152,9 @@ def find_aliases(pair, estimation, options) -> list[Alias]:
         data = correspondences(cam1, trajectory, shift, estimation.rho, REACH)
         if len(data) < MIN_CORRESPONDENCES:
             continue
-        fit = ransac(data.subset(ALIAS_ROWS), model=o.model, solver=o.solver, beta0=shift, d=REACH,
-                     threshold=o.threshold,
-                     seed=o.seed + (k + 1) * ALIAS_SEED, error=o.error, max_iterations=ALIAS_ITERATIONS)
+        fit = ransac(data.subset(ALIAS_ROWS), solver=o.solver, beta0=shift, d=REACH, error=o.error,
+                     options=ransac_options(threshold=o.threshold, seed=o.seed + (k + 1) * ALIAS_SEED,
+                                            max_iterations=ALIAS_ITERATIONS))
         if fit.matrix is None:
             continue
         inliers, overlap = inliers_at(cam1, trajectory, fit.matrix, fit.beta, estimation.rho, o.threshold, o.error)

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..assess import convergence_reasons
-from ..geometry.robust import Estimate, ransac
+from ..geometry.robust import Estimate, ransac, ransac_options
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory, correspondences
 from .estimation import Estimation
@@ -74,10 +74,11 @@ def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], walk: WalkOptions
         runs = []
         for direction in (1, -1):
             data = correspondences(thinned, trajectory, j, rho, direction * d)
-            runs.append(ransac(data, model=model, solver=walk.solver, beta0=j, d=direction * d, threshold=threshold,
-                               seed=seed + result.n_ransac, error=error, max_iterations=max_iterations,
-                               confidence=confidence, rejection_sigmas=rejection_sigmas,
-                               local_optimization=local_optimization))
+            runs.append(ransac(data, solver=walk.solver, beta0=j, d=direction * d, error=error,
+                               options=ransac_options(threshold=threshold, seed=seed + result.n_ransac,
+                                                      max_iterations=max_iterations, confidence=confidence,
+                                                      local_optimization=local_optimization,
+                                                      rejection_sigmas=rejection_sigmas)))
             result.n_ransac += 1
         chosen = max(runs, key=lambda e: e.n_inliers)
         accepted = chosen.n_inliers > best_inliers and chosen.matrix is not None
@@ -125,8 +126,8 @@ class Walk:
         if final is None:
             return estimation
         data = correspondences(self.pair.cam1, self.pair.trajectory, estimation.beta, o.rho, 1.0)
-        refined = ransac(data, model=o.model, solver=o.solver, beta0=estimation.beta, d=1.0, threshold=o.threshold,
-                         seed=o.seed + estimation.n_ransac, error=o.error)
+        refined = ransac(data, solver=o.solver, beta0=estimation.beta, d=1.0, error=o.error,
+                         options=ransac_options(threshold=o.threshold, seed=o.seed + estimation.n_ransac))
         n_ransac = estimation.n_ransac + 1
         # The refinement linearises at the estimate; a correction beyond a frame, or a tenth fewer
         # inliers, means the walk had not converged, and the walk's own answer stands. (Ratios:

@@ -27,7 +27,7 @@ import numpy as np
 from scipy.fft import irfft, next_fast_len, rfft
 from scipy.ndimage import uniform_filter1d
 
-from .. import _core
+from .. import native
 from ..tracks.spikes import running_median, without_spikes
 from .prepare import PreparedPair
 
@@ -109,7 +109,7 @@ def grid(segment: np.ndarray, unit: float, max_gap: float, normalise) -> Grid | 
     if last - first < 2:
         return None
     at = np.arange(first, last + 1) * unit
-    xy, valid = _core.interpolate_linear(np.ascontiguousarray(segment[:, 0]), np.ascontiguousarray(segment[:, 1:3]),
+    xy, valid = native.interpolate_linear(np.ascontiguousarray(segment[:, 0]), np.ascontiguousarray(segment[:, 1:3]),
                                          at, max(max_gap, unit))
     valid = valid.astype(float)
     points = np.column_stack([normalise(xy), np.ones(len(at))]) * valid[:, None]
@@ -290,7 +290,7 @@ def _geometric(sums: np.ndarray, model: str) -> np.ndarray:
     if sums.shape[1] == 0:
         return np.zeros(0)
     matrices = geometric_matrices(sums, model) / sums[OVERLAP][:, None, None]
-    eigen = _core.smallest_eigenvalues(np.ascontiguousarray(matrices))
+    eigen = native.smallest_eigenvalues(np.ascontiguousarray(matrices))
     return -eigen[:, 0] / np.maximum(eigen[:, 1], 1e-300)
 
 

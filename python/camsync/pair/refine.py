@@ -4,7 +4,7 @@ Camera 2's trajectory is a cubic spline through its samples smoothed (camsync.tr
 so beta and rho move continuously (sub-frame) on a cost without a ripple at every frame. The
 mapping is fitted about camera 1's middle frame m, j = rho (i - m) + b_m, which decorrelates the
 two. Each round linearises the spline at the current mapping (its point u and derivative v at j)
-and hands the rows to the refiner (camsync._core.refine: F on its rank-2 manifold with Sampson
+and hands the rows to the refiner (camsync.native.refine: F on its rank-2 manifold with Sampson
 residuals, H with symmetric transfer residuals, soft-L1 loss, analytic Jacobians), which corrects
 b_m and rho along u + (db + drho (i - m)) v; the rounds end when the correction is negligible.
 Standard errors come from the Gauss-Newton covariance at the optimum, with the residual noise
@@ -19,9 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
 from ..geometry.scoring import inlier_mask
 from ..geometry.timescale import MAX_RELATIVE_CHANGE
+from ..native import refine as refine_core
+from ..native import refinement_options
 from ..tracks.clock import ClockErrors
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory, measured_points, trajectory_points, trajectory_velocities
@@ -96,10 +97,11 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
             return None
         rows = np.flatnonzero(valid)
         v = trajectory_velocities(trajectory, track[rows], j[rows]) if iterations else np.zeros((len(rows), 2))
-        report = _core.refine(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]), v,
-                              np.ascontiguousarray(t[rows]), model, max_iterations=iterations,
-                              loss_scale=loss_scale, refine_rate=not fix_rho)
-        return report, rows
+        refined = refine_core(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]), v,
+                              np.ascontiguousarray(t[rows]), model,
+                              refinement_options(max_iterations=iterations, loss_scale=loss_scale,
+                                                 refine_rate=not fix_rho))
+        return refined, rows
 
     def cost(matrix, at_middle, rho) -> float:
         """The robust cost at a mapping on the spline itself; a sample pushed outside the
@@ -107,20 +109,20 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
         at = linearised(matrix, at_middle, rho, 0)
         if at is None:
             return np.inf
-        report, rows = at
-        outside = (len(frames) - len(rows)) * len(report["residuals"]) / max(len(rows), 1)
-        return report["initial_cost"] + outside * threshold_cost
+        refined, rows = at
+        outside = (len(frames) - len(rows)) * len(refined.report.residuals) / max(len(rows), 1)
+        return refined.report.initial_cost + outside * threshold_cost
 
-    converged, report, rows = False, None, None
+    converged, refined, rows = False, None, None
     for _ in range(MAX_ROUNDS):
         at = linearised(matrix, at_middle, rho, ROUND_ITERATIONS)
         if at is None:
             return None
-        report, rows = at
-        step_beta, step_rate = report["beta"], report["rate"]
-        if not (np.isfinite(step_beta) and np.isfinite(step_rate) and np.all(np.isfinite(report["matrix"]))):
+        refined, rows = at
+        step_beta, step_rate = refined.beta, refined.report.rate
+        if not (np.isfinite(step_beta) and np.isfinite(step_rate) and np.all(np.isfinite(refined.matrix))):
             return None
-        matrix = report["matrix"]
+        matrix = refined.matrix
         # Through a spline of noisy samples the linearisation's steps fall short by a steady
         # factor (the second-order term it drops is large), so the step is stretched while the
         # cost on the spline keeps falling.
@@ -134,7 +136,7 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
         if scale * (abs(step_beta) + abs(step_rate) * span) < CONVERGED_FRAMES:
             converged = True
             break
-    r = report["residuals"].reshape(len(rows), -1)
+    r = refined.report.residuals.reshape(len(rows), -1)
     noise, noise_rows = r, rows
     if measured is not None:
         # The noise is judged on camera 2's measured samples: the smoothed trajectory keeps only
@@ -144,16 +146,17 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
         near = np.flatnonzero(near)
         if len(near) >= 2 * (n_model + 2):
             noise_rows = near
-            noise = _core.refine(matrix, 0.0, np.ascontiguousarray(x1[near]), y[near], np.zeros((len(near), 2)),
-                                 np.ascontiguousarray(t[near]), model, max_iterations=0,
-                                 loss_scale=loss_scale)["residuals"].reshape(len(near), -1)
+            noise = refine_core(matrix, 0.0, np.ascontiguousarray(x1[near]), y[near], np.zeros((len(near), 2)),
+                                np.ascontiguousarray(t[near]), model,
+                                refinement_options(max_iterations=0, loss_scale=loss_scale)
+                                ).report.residuals.reshape(len(near), -1)
     dof = max(noise.size - n_model - (1 if fix_rho else 2), 1)
     # Neighbouring samples share camera 2's spline (and any slow drift of the detections): their
     # residuals are correlated, which leaves fewer independent samples than rows. The variance of
     # a mean of AR(1) residuals grows by (1 + c) / (1 - c).
     c = residual_correlation(noise, track[noise_rows])
     sigma2 = float((noise**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
-    covariance = report["time_information_inverse"] * sigma2  # of (b_m, rho)
+    covariance = refined.report.time_information_inverse * sigma2  # of (b_m, rho)
     swap = np.array([[0.0, 1.0], [1.0, 0.0]])  # to (rho, b_m), b_m the mapping at the middle frame
     return Refinement(matrix=matrix, beta=float(at_middle - rho * middle), rho=float(rho),
                       clock_cov=swap @ covariance @ swap, rms=float(np.sqrt(np.mean(r**2))),

@@ -33,7 +33,7 @@ from ..assess import (
     refinement_reasons,
 )
 from ..geometry.models import errors
-from ..geometry.robust import Estimate, ransac
+from ..geometry.robust import Estimate, ransac, ransac_options
 from ..geometry.scoring import TimeContrast, time_contrast, time_step
 from ..geometry.timescale import refine_timescale
 from ..phases import phase
@@ -343,9 +343,10 @@ class GlobalSearch:
             return candidates
         for k, (window, c) in enumerate(zip(windows, candidates)):
             sample = central_rows(data, window).subset(budget.max_rows)
-            e = ransac(sample, model=o.model, solver=o.solver, beta0=beta0, d=d, threshold=o.threshold,
-                       seed=seed + k * WINDOW_SEEDS, error=o.error, max_iterations=budget.iterations,
-                       local_optimization=budget.local_optimization)
+            e = ransac(sample, solver=o.solver, beta0=beta0, d=d, error=o.error,
+                       options=ransac_options(threshold=o.threshold, seed=seed + k * WINDOW_SEEDS,
+                                              max_iterations=budget.iterations,
+                                              local_optimization=budget.local_optimization))
             c.n_ransac = 1
             # An estimate beyond the solver's reach is an artefact of the linearisation, not evidence.
             if e.matrix is not None and abs(e.dbeta) <= REACH * abs(d):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _core
+from .. import native
 from .container import Tracks
 from .correspondences import Correspondences, row_picker
 from .spline import runs_spline
@@ -33,7 +33,7 @@ class Trajectory:
         """Points at real frames j, shape (m, 2), and a mask of the frames inside a run."""
         j = np.ascontiguousarray(j, dtype=np.float64).reshape(-1)
         # The runs (and the linear interpolation, the hot path) in the C++ core.
-        points, valid = _core.interpolate_linear(self.frames, self.points, j, self.max_gap)
+        points, valid = native.interpolate_linear(self.frames, self.points, j, self.max_gap)
         if self.spline is not None and valid.any():
             points[valid] = self.spline(j[valid])
         return points, valid
@@ -60,7 +60,7 @@ class Trajectory:
     def correspondences(self, track: np.ndarray, beta0: float, rho: float, d: float, central: bool):
         """(x1, u, v, frames) of camera 1's track against this trajectory: see `correspondences`."""
         if self.spline is None:  # linear: one pass in the C++ core
-            return _core.linear_correspondences(self.frames, self.points, self.max_gap, track, beta0, rho, d, central)
+            return native.linear_correspondences(self.frames, self.points, self.max_gap, track, beta0, rho, d, central)
         return sampled_correspondences(self, track, beta0, rho, d, central)
 
 
