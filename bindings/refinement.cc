@@ -32,18 +32,18 @@ void bind_refinement(nb::module_ &m) {
         .def_rw("max_iterations", &RefinementOptions::max_iterations)
         .def_rw("loss_scale", &RefinementOptions::loss_scale, "c of the soft-L1 loss, pixels; 0: least squares")
         .def_rw("refine_beta", &RefinementOptions::refine_beta)
-        .def_rw("refine_rate", &RefinementOptions::refine_rate, "a time-scale correction; needs time_offsets");
+        .def_rw("refine_rho", &RefinementOptions::refine_rho, "a time-scale correction; needs time_offsets");
     nb::class_<RefinementReport>(m, "RefinementReport", "What the refiner did (robust/refinement.h).")
         .def_ro("iterations", &RefinementReport::iterations)
         .def_ro("initial_cost", &RefinementReport::initial_cost)
         .def_ro("cost", &RefinementReport::cost)
-        .def_ro("rate", &RefinementReport::rate, "the time-scale correction (refine_rate)")
+        .def_ro("rho_step", &RefinementReport::rho_step, "the time-scale correction (refine_rho)")
         .def_ro("converged", &RefinementReport::converged)
         .def_prop_ro("time_information_inverse",
                      [](const RefinementReport &r) {
                          const Eigen::Matrix2d &c = r.time_information_inverse;
                          return to_points_array({c.row(0).transpose(), c.row(1).transpose()});
-                     }, "(J^T W J)^-1 of (beta, rate), (2, 2): times the residual variance, their covariance")
+                     }, "(J^T W J)^-1 of (beta, rho_step), (2, 2): times the residual variance, their covariance")
         .def_prop_ro("residuals", [](const RefinementReport &r) { return to_betas(r.residuals); },
                      "per row: 1 (F) or 4 (H: forward x, y, backward x, y)");
     nb::class_<RefinedModel>(m, "RefinedModel", "refine's answer: matrix (3, 3), beta and the report.")
@@ -62,7 +62,7 @@ void bind_refinement(nb::module_ &m) {
             check_same_length(data.x1, data.u, &data.v);
             std::vector<double> t(time_offsets.data(), time_offsets.data() + time_offsets.size());
             if (!t.empty() && t.size() != data.x1.size()) throw nb::value_error("time_offsets must have one value per row");
-            if (options.refine_rate && t.empty()) throw nb::value_error("refine_rate needs time_offsets");
+            if (options.refine_rho && t.empty()) throw nb::value_error("refine_rho needs time_offsets");
             TimedModel timed{to_matrix3(matrix), beta};
             RefinedModel refined;
             {
@@ -75,8 +75,8 @@ void bind_refinement(nb::module_ &m) {
         },
         nb::arg("matrix"), nb::arg("beta"), nb::arg("x1"), nb::arg("u"), nb::arg("v"), nb::arg("time_offsets"),
         nb::arg("model"), nb::arg("options"),
-        "The refiner: F (rank 2, Sampson) or H (symmetric transfer) and beta, optionally a rate correction, on\n"
-        "y = u + (beta + rate * t) v; soft-L1 loss of scale options.loss_scale (0: least squares).");
+        "The refiner: F (rank 2, Sampson) or H (symmetric transfer) and beta, optionally a correction of rho, on\n"
+        "y = u + (beta + rho_step * t) v; soft-L1 loss of scale options.loss_scale (0: least squares).");
 }
 
 }  // namespace camsync::bindings

@@ -7,11 +7,11 @@ from test_sync import line_scene
 import camsync
 from camsync.assess import mapping_std_reasons
 from camsync.geometry.timescale import common_ratios
-from camsync.pair.estimation import Estimation
 from camsync.pair.options import SyncOptions, resolved
 from camsync.pair.prepare import prepare
 from camsync.pair.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
 from camsync.pair.search import scan_distance
+from camsync.pair.solution import Solution
 from camsync.synthetic import make_scene
 from camsync.synthetic.area import make_area_network
 from camsync.tracks.trajectory import correspondences, trajectories
@@ -159,10 +159,10 @@ def test_a_nominal_rho_weighs_in_by_its_standard_error():
 
 
 def test_a_mapping_uncertain_by_more_than_half_a_frame_is_unreliable():
-    estimation = Estimation(np.eye(3), 0.0, 1.0, 1, clock_cov=np.diag([1e-6, 0.04]))
+    estimation = Solution(np.eye(3), 0.0, 1.0, 1, clock_cov=np.diag([1e-6, 0.04]))
     assert not mapping_std_reasons(estimation, np.array([0.0, 400.0]))  # 0.2 and 0.45 frames
     assert mapping_std_reasons(estimation, np.array([0.0, 500.0]))  # 0.54 frames at frame 500
-    assert not mapping_std_reasons(Estimation(np.eye(3), 0.0, 1.0, 1), np.array([0.0, 1e6]))  # none known
+    assert not mapping_std_reasons(Solution(np.eye(3), 0.0, 1.0, 1), np.array([0.0, 1e6]))  # none known
 
 
 def test_a_chance_fit_of_cameras_that_never_saw_the_object_at_once_is_unreliable():

@@ -50,7 +50,7 @@ def test_fragments_match_one_long_track_and_clutter_stays_unmatched():
     assert result.matching.unmatched1 == [0]
     data = json.loads(json.dumps(result.to_dict()))
     assert [m["track1"] for m in data["matching"]["matches"]] == [m.track1 for m in result.matching.matches]
-    assert all(m["inliers"] <= m["overlap"] for m in data["matching"]["matches"])
+    assert all(m["n_inliers"] <= m["n_overlap"] for m in data["matching"]["matches"])
 
 
 def test_given_matching_is_unchanged():

@@ -15,7 +15,7 @@ from camsync.network.config import schema
 from camsync.network.result import NetworkResult
 from camsync.network.run import synchronize_network
 from camsync.network.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
-from camsync.network.timeline import PairLink, solve_timeline
+from camsync.network.timeline import Link, solve_timeline
 from camsync.synthetic import make_logged_cameras, make_network
 from camsync.synthetic.area import make_area_network
 
@@ -56,7 +56,7 @@ class PairOutcome:
 
 
 def _link(a, b, rho, beta, middle=500.0):
-    return PairLink(a, b, PairOutcome(beta, rho), middle)
+    return Link(a, b, PairOutcome(beta, rho), middle)
 
 
 def test_a_wrong_pair_is_rejected_by_the_others():
@@ -104,7 +104,7 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1"])
     assert result.exit_code == 0, result.output
     timeline = json.loads(out.read_text())
-    assert timeline["schema_version"] == 2 and len(timeline["pairs"]) == 3
+    assert timeline["schema_version"] == 3 and len(timeline["pairs"]) == 3
     assert all(pair["seconds"] > 0 for pair in timeline["pairs"])
     betas = [c["beta"] for c in timeline["cameras"]]
     assert np.allclose(betas, scene.beta[:3], atol=0.1)

@@ -40,6 +40,7 @@ def test_the_cli_flags_read_their_defaults_choices_and_help_from_the_options(com
     for path, own in own_flags.items():
         field, flag = leaf_fields(options)[path], flags["option_" + path.replace(".", "_")]
         assert flag.default == own.get("default", default_of(field)), path
+        assert flag.opts[0] == "--" + path.rsplit(".", 1)[-1].replace("_", "-"), path
         assert flag.help == own.get("help", doc_of(field)), path
         if isinstance(flag.type, click.Choice):
             assert tuple(flag.type.choices) == field.metadata["choices"], path
@@ -99,8 +100,8 @@ def test_options_given_on_the_command_line_reach_the_result(tmp_path, scene):
 
 def test_the_3d_sync_reads_its_options_and_keywords_win():
     scene = make_logged_scene(1200, seed=3)
-    options = camsync.Sync3DOptions(threshold=7.0, seed=11, rate=10.0)
+    options = camsync.Sync3DOptions(threshold=7.0, seed=11, log_rate=10.0)
     result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, seed=4, options=options)
-    assert (result.options["threshold"], result.options["seed"], result.options["rate"]) == (7.0, 4, 10.0)
+    assert (result.options["threshold"], result.options["seed"], result.options["log_rate"]) == (7.0, 4, 10.0)
     with pytest.raises(ValueError, match="resolution must be"):
         camsync.synchronize_3d(scene.tracks, scene.trajectory, options=camsync.Sync3DOptions(resolution=(0, 5)))

@@ -23,7 +23,7 @@ def rotation_error(R1, R2) -> float:
 
 def test_noise_free_flight_gives_the_clock_and_pose_exactly():
     scene = make_logged_scene(seed=1, **EXACT)
-    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
+    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, log_rate=10.0, seed=0)
     assert result.reliable, result.reasons
     assert result.rho == pytest.approx(scene.rho, rel=1e-7)
     # The spline interpolates the log's samples: the flight between them is not exactly cubic.
@@ -39,7 +39,7 @@ def test_unknown_log_rate_is_found_on_noisy_data_with_outliers_and_gaps(seed):
     scene = make_logged_scene(seed=seed, noise=0.5, outlier_ratio=0.15, log_noise=0.02, gaps=4)
     result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, seed=0)
     assert result.reliable, result.reasons
-    assert result.rate == pytest.approx(10.0, rel=1e-4)
+    assert result.log_rate == pytest.approx(10.0, rel=1e-4)
     error = result.beta - scene.beta
     assert abs(error) < 0.02  # log samples: under a tenth of a camera frame
     assert abs(error) < 5 * result.beta_std
@@ -48,7 +48,7 @@ def test_unknown_log_rate_is_found_on_noisy_data_with_outliers_and_gaps(seed):
 
 def test_uncalibrated_camera_gets_its_focal_length():
     scene = make_logged_scene(seed=4, noise=0.5, outlier_ratio=0.1)
-    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, rate=10.0, fps=30.0, resolution=(1000, 1000),
+    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, log_rate=10.0, fps=30.0, resolution=(1000, 1000),
                                     seed=0)
     assert result.reliable, result.reasons
     assert result.focal == pytest.approx(1000.0, rel=0.01)
@@ -59,7 +59,7 @@ def test_uncalibrated_camera_gets_its_focal_length():
 @pytest.mark.slow
 def test_pose_agrees_with_opencv_pnp_at_the_true_times():
     scene = make_logged_scene(seed=5, noise=0.5, outlier_ratio=0.0, log_noise=0.0, gaps=0)
-    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
+    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, log_rate=10.0, seed=0)
     rows = scene.tracks.frames
     X, ok = scene.trajectory.position(scene.rho * rows + scene.beta)
     _, rvec, tvec = cv2.solvePnP(X[ok], scene.tracks.points[ok], scene.camera.K, None, flags=cv2.SOLVEPNP_ITERATIVE)
@@ -71,7 +71,7 @@ def test_timed_tracks_map_seconds_to_the_log():
     scene = make_logged_scene(seed=6, noise=0.3, outlier_ratio=0.05)
     rows = scene.tracks.tracks[0]
     timed = camsync.Tracks([rows], "camera", times=[rows[:, 0] / 30.0])
-    result = camsync.synchronize_3d(timed, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
+    result = camsync.synchronize_3d(timed, scene.trajectory, camera=scene.camera, log_rate=10.0, seed=0)
     assert result.reliable, result.reasons
     seconds = np.array([10.0, 50.0])
     assert np.allclose(result.time_mapping(seconds), scene.rho * 30.0 * seconds + scene.beta, atol=0.03)
@@ -79,14 +79,14 @@ def test_timed_tracks_map_seconds_to_the_log():
 
 def test_straight_flight_is_unreliable():
     scene = make_logged_scene(seed=7, line=True)
-    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
+    result = camsync.synchronize_3d(scene.tracks, scene.trajectory, camera=scene.camera, log_rate=10.0, seed=0)
     assert not result.reliable
 
 
 def test_hovering_object_and_unrelated_log_are_unreliable_not_wrong():
     scene = make_logged_scene(seed=8)
     still = np.column_stack([np.arange(2000.0), np.full(2000, 400.0), np.full(2000, 300.0)])
-    result = camsync.synchronize_3d(still, scene.trajectory, camera=scene.camera, rate=10.0, seed=0)
+    result = camsync.synchronize_3d(still, scene.trajectory, camera=scene.camera, log_rate=10.0, seed=0)
     assert not result.reliable
     other = make_logged_scene(seed=9)
     result = camsync.synchronize_3d(scene.tracks, other.trajectory, camera=scene.camera, seed=0)
@@ -100,7 +100,7 @@ def test_planar_or_still_logs_are_unreliable_and_say_why():
     log = np.column_stack([scene.trajectory.samples, scene.trajectory.points])
     for points in (np.zeros_like(log[:, 1:]), np.column_stack([log[:, 1:3], np.zeros(len(log))])):
         result = camsync.synchronize_3d(scene.tracks, np.column_stack([log[:, 0], points]), camera=scene.camera,
-                                        rate=10.0, seed=0)
+                                        log_rate=10.0, seed=0)
         assert not result.reliable and "plane or on a line" in result.reasons[0]
         assert json.loads(json.dumps(result.to_dict()))["beta"] is None
 
@@ -111,7 +111,7 @@ def test_a_log_in_nanoseconds_is_found_among_the_log_rates():
     log = np.column_stack([scene.trajectory.samples * 1e8, scene.trajectory.points])  # 10 Hz in ns
     result = camsync.synchronize_3d(scene.tracks, log, camera=scene.camera, seed=0)
     assert result.reliable, result.reasons
-    assert result.rate == pytest.approx(1e9, rel=1e-4)
+    assert result.log_rate == pytest.approx(1e9, rel=1e-4)
     assert result.beta == pytest.approx(scene.beta * 1e8, abs=0.02 * 1e8)
 
 
@@ -167,13 +167,13 @@ def test_cli_sync3d_writes_the_mapping_and_pose(tmp_path):
     write_tracks(scene.tracks, tmp_path / "cam.txt", "text")
     log = write_log(tmp_path / "log.txt", scene.trajectory)
     out = tmp_path / "sync.json"
-    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), log, "--fps", "30", "--rate", "10",
+    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), log, "--fps", "30", "--log-rate", "10",
                                        "--resolution", "1000", "1000", "--json", str(out)])
     assert result.exit_code == 0, result.output
     assert "trajectory time k" in result.output
     data = json.loads(out.read_text())
     assert data["kind"] == "camera_trajectory" and data["reliable"] is True
-    assert data["beta"] == pytest.approx(scene.beta, abs=0.05) and data["rate"] == pytest.approx(10.0, rel=1e-4)
+    assert data["beta"] == pytest.approx(scene.beta, abs=0.05) and data["log_rate"] == pytest.approx(10.0, rel=1e-4)
     assert np.array(data["R"]).shape == (3, 3) and len(data["centre"]) == 3
 
 
@@ -187,7 +187,7 @@ def test_cli_sync3d_bad_log_is_one_line_and_unrelated_log_exits_3(tmp_path):
     lines = result.output.strip().splitlines()
     assert len(lines) == 1 and "bad.txt:2:" in lines[0]
     other = write_log(tmp_path / "other.txt", make_logged_scene(seed=14).trajectory)
-    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), other, "--fps", "30", "--rate", "10",
+    result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), other, "--fps", "30", "--log-rate", "10",
                                        "--quiet"])
     assert result.exit_code == 3
 
@@ -204,7 +204,7 @@ def test_drone_cameras_fit_their_rtk_log_at_five_hertz(device):
     log = drone.data_root() / "dataset4" / "trajectory" / "rtk.txt"
     result = camsync.synchronize_3d(data.tracks[cam], log, camera=data.cameras[cam], seed=0)
     assert result.reliable, result.reasons
-    assert result.rate == pytest.approx(5.0, rel=2e-3)
+    assert result.log_rate == pytest.approx(5.0, rel=2e-3)
     assert result.n_inliers > 0.9 * result.n_overlap
     assert result.rmse < 2.5
 

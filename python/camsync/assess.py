@@ -222,16 +222,16 @@ def matching_choice_reasons(matching) -> list[str]:
             f"the mapping holds, which track sees which object and the relative pose do not"]
 
 
-def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
+def assess(pair, solution, options, matching=None, aliases=()) -> Assessment:
     """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
-    reasons (estimation.reasons) and the matching's (match="auto"); aliases: other shifts and what
+    reasons (solution.reasons) and the matching's (match="auto"); aliases: other shifts and what
     a model refitted there explains (camsync.pair.aliases)."""
     cam1, trajectory = pair.cam1, pair.trajectory
-    beta, rho, matrix = estimation.beta, estimation.rho, estimation.matrix
+    beta, rho, matrix = solution.beta, solution.rho, solution.matrix
     speed = median_speed(cam1, trajectory, beta, rho)
-    reasons = matching_reasons(matching) + list(estimation.reasons)
-    if estimation.supports is not None:
-        reasons += runner_up_reasons(*estimation.supports)
+    reasons = matching_reasons(matching) + list(solution.reasons)
+    if solution.supports is not None:
+        reasons += runner_up_reasons(*solution.supports)
     if matrix is None:
         reasons.insert(0, "no model found")
         mask, contrast, overlap = np.zeros(cam1.n_samples, bool), None, 0
@@ -254,16 +254,16 @@ def assess(pair, estimation, options, matching=None, aliases=()) -> Assessment:
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None:
         reasons += contrast_reasons(contrast) or refit_reasons(pair, contrast, beta, rho, options)
-    reasons += mapping_std_reasons(estimation, cam1.frames[mask])
+    reasons += mapping_std_reasons(solution, cam1.frames[mask])
     return result
 
 
-def mapping_std_reasons(estimation, inlier_frames: np.ndarray) -> list[str]:
+def mapping_std_reasons(solution, inlier_frames: np.ndarray) -> list[str]:
     """The mapping's standard error at the first and last inlier frame must stay within
     MAX_MAPPING_STD (none known: no reason)."""
     if not len(inlier_frames):
         return []
-    std = float(np.max(estimation.mapping_std([inlier_frames.min(), inlier_frames.max()])))
+    std = float(np.max(solution.mapping_std([inlier_frames.min(), inlier_frames.max()])))
     if std > MAX_MAPPING_STD:
         return [f"the mapping is uncertain: its standard error reaches {std:.2f} frames over the inliers "
                 f"(at most {MAX_MAPPING_STD:.2f})"]

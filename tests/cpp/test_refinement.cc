@@ -1,4 +1,4 @@
-// The refiner: exact recovery from a perturbed start, F kept at rank 2, the rate correction, and
+// The refiner: exact recovery from a perturbed start, F kept at rank 2, the correction of rho, and
 // robustness to outliers with the soft-L1 loss.
 #include <Eigen/Dense>
 #include <cmath>
@@ -52,28 +52,28 @@ TEST(refining_h_and_beta_from_a_perturbed_start_recovers_them_exactly) {
 }
 
 TEST(the_rate_correction_is_recovered_from_time_offsets) {
-    // Camera 2's point of row k is u + (beta + rate t_k) v: move each u by -rate_true t_k v.
+    // Camera 2's point of row k is u + (beta + rho_step t_k) v: move each u by -rate_true t_k v.
     std::mt19937_64 rng(3);
     benchmark::Problem p = benchmark::random_fundamental_problem(300, benchmark::ProblemScale::kPixel, 1.0, rng);
     std::vector<double> t;
-    const double rate = 2e-3;
+    const double rho_step = 2e-3;
     for (size_t k = 0; k < p.x1.size(); ++k) {
         t.push_back(-150.0 + static_cast<double>(k));
-        p.x2[k] -= rate * t.back() * p.v[k];
+        p.x2[k] -= rho_step * t.back() * p.v[k];
     }
     TimedModel model{p.model, p.beta + 0.2};
     RefinementOptions options;
     options.max_iterations = 50;
-    options.refine_rate = true;
+    options.refine_rho = true;
     const RefinementReport report = refine_timed_model({p.x1, p.x2, p.v}, {}, t, Geometry::kFundamental, options, &model);
-    CHECK_NEAR(report.rate, rate, 1e-8);
+    CHECK_NEAR(report.rho_step, rho_step, 1e-8);
     CHECK_NEAR(model.beta, p.beta, 1e-6);
     CHECK(report.time_information_inverse(0, 0) > 0.0 && report.time_information_inverse(1, 1) > 0.0);
 }
 
 TEST(the_time_covariance_does_not_depend_on_the_units_of_the_time_offsets) {
     // Offsets in frames or in thousands of frames describe the same fit: beta's variance must be
-    // the same, the rate's scale by the square of the unit (a tolerance on the raw eigenvalues of
+    // the same, the rho_step's scale by the square of the unit (a tolerance on the raw eigenvalues of
     // the normal matrix drops beta's direction when the offsets are large).
     std::mt19937_64 rng(7);
     benchmark::Problem p = benchmark::random_fundamental_problem(400, benchmark::ProblemScale::kPixel, 1.0, rng);
@@ -85,7 +85,7 @@ TEST(the_time_covariance_does_not_depend_on_the_units_of_the_time_offsets) {
         thousands.push_back(frames.back() * 1000.0);
     }
     RefinementOptions options;
-    options.refine_rate = true;
+    options.refine_rho = true;
     options.loss_scale = 2.0;
     TimedModel a{p.model, p.beta}, b{p.model, p.beta};
     const Eigen::Matrix2d in_frames =

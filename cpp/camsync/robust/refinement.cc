@@ -136,7 +136,7 @@ struct Loss {
     }
 };
 
-// The time parameters (beta, rate) follow the model's in the parameter vector.
+// The time parameters (beta, rho_step) follow the model's in the parameter vector.
 template <class Model>
 class Problem {
    public:
@@ -144,15 +144,15 @@ class Problem {
             const RefinementOptions &options)
         : data_(data), rows_(rows), t_(t), loss_{options.loss_scale} {
         beta_index_ = options.refine_beta ? Model::kParams : -1;
-        rate_index_ = options.refine_rate ? Model::kParams + (options.refine_beta ? 1 : 0) : -1;
-        params_ = Model::kParams + (beta_index_ >= 0) + (rate_index_ >= 0);
+        rho_index_ = options.refine_rho ? Model::kParams + (options.refine_beta ? 1 : 0) : -1;
+        params_ = Model::kParams + (beta_index_ >= 0) + (rho_index_ >= 0);
     }
     int beta_index() const { return beta_index_; }
-    int rate_index() const { return rate_index_; }
+    int rate_index() const { return rho_index_; }
 
     // The robust cost; with normal != nullptr also J^T W J and J^T W r, W the IRLS weights (or,
     // for the covariance, the loss's curvature).
-    double evaluate(const Model &model, double beta, double rate, Matrix *normal, Vector *gradient,
+    double evaluate(const Model &model, double beta, double rho_step, Matrix *normal, Vector *gradient,
                     std::vector<double> *residuals = nullptr, bool curvature = false) const {
         if (!usable(model)) return std::numeric_limits<double>::infinity();
         Eigen::Matrix<double, 9, Model::kParams> dM;
@@ -168,7 +168,7 @@ class Problem {
         for (size_t k = 0; k < n; ++k) {
             const size_t i = rows_.empty() ? k : static_cast<size_t>(rows_[k]);
             const double t = t_.empty() ? 0.0 : t_[i];
-            const Eigen::Vector2d y = data_.u[i] + (beta + rate * t) * data_.v[i];
+            const Eigen::Vector2d y = data_.u[i] + (beta + rho_step * t) * data_.v[i];
             const ResidualJacobian<Model::kResiduals> e = model.residual(data_.x1[i], y);
             for (int c = 0; c < Model::kResiduals; ++c) cost += loss_.cost(e.r(c));
             if (residuals)
@@ -177,7 +177,7 @@ class Problem {
             J.leftCols(Model::kParams) = e.d_matrix * dM;
             const Eigen::Matrix<double, Model::kResiduals, 1> along = e.d_point * data_.v[i];
             if (beta_index_ >= 0) J.col(beta_index_) = along;
-            if (rate_index_ >= 0) J.col(rate_index_) = along * t;
+            if (rho_index_ >= 0) J.col(rho_index_) = along * t;
             Eigen::Matrix<double, Model::kResiduals, 1> w;
             for (int c = 0; c < Model::kResiduals; ++c) w(c) = loss_.weight(e.r(c));
             gradient->noalias() += J.transpose() * w.cwiseProduct(e.r);
@@ -193,11 +193,11 @@ class Problem {
     const std::vector<int> &rows_;
     const std::vector<double> &t_;
     Loss loss_;
-    int beta_index_ = -1, rate_index_ = -1, params_ = 0;
+    int beta_index_ = -1, rho_index_ = -1, params_ = 0;
 };
 
 // The time parameters' block of the normal matrix's pseudo-inverse. The matrix is equilibrated
-// first (unit diagonal): its parameters differ in scale by many orders (a rate multiplies frame
+// first (unit diagonal): its parameters differ in scale by many orders (a rho_step multiplies frame
 // offsets in the thousands), and a tolerance on the raw eigenvalues would drop well-determined
 // directions along with the truly undetermined ones.
 Eigen::Matrix2d time_block_of_inverse(const Matrix &normal, int beta_index, int rate_index) {
@@ -227,11 +227,11 @@ constexpr int kDampingAttempts = 20;
 template <class Model>
 RefinementReport refine(const Problem<Model> &problem, int max_iterations, TimedModel *timed) {
     Model model(timed->matrix);
-    double beta = timed->beta, rate = 0.0;
+    double beta = timed->beta, rho_step = 0.0;
     RefinementReport report;
     Matrix normal;
     Vector gradient;
-    double cost = problem.evaluate(model, beta, rate, &normal, &gradient);
+    double cost = problem.evaluate(model, beta, rho_step, &normal, &gradient);
     report.initial_cost = cost;
     double lambda = 1e-3;
     const int b = problem.beta_index(), r = problem.rate_index();
@@ -243,13 +243,13 @@ RefinementReport refine(const Problem<Model> &problem, int max_iterations, Timed
             const Vector step = damped.ldlt().solve(-gradient);
             if (!step.allFinite()) break;
             const Model next = model.retract(step.head(Model::kParams));
-            const double next_beta = beta + (b >= 0 ? step(b) : 0.0), next_rate = rate + (r >= 0 ? step(r) : 0.0);
-            const double next_cost = problem.evaluate(next, next_beta, next_rate, nullptr, nullptr);
+            const double next_beta = beta + (b >= 0 ? step(b) : 0.0), next_rho_step = rho_step + (r >= 0 ? step(r) : 0.0);
+            const double next_cost = problem.evaluate(next, next_beta, next_rho_step, nullptr, nullptr);
             if (next_cost < cost) {
                 report.converged = cost - next_cost <= 1e-10 * cost;
                 model = next;
                 beta = next_beta;
-                rate = next_rate;
+                rho_step = next_rho_step;
                 cost = next_cost;
                 improved = true;
                 lambda = std::max(lambda / 10.0, 1e-12);
@@ -259,13 +259,13 @@ RefinementReport refine(const Problem<Model> &problem, int max_iterations, Timed
         }
         if (!improved) report.converged = true;  // no step lowers the cost: a minimum to the damping's eye
         if (!improved || report.converged) break;
-        problem.evaluate(model, beta, rate, &normal, &gradient);
+        problem.evaluate(model, beta, rho_step, &normal, &gradient);
     }
-    report.cost = problem.evaluate(model, beta, rate, &normal, &gradient, &report.residuals, true);
+    report.cost = problem.evaluate(model, beta, rho_step, &normal, &gradient, &report.residuals, true);
     if (std::isfinite(report.cost) && report.cost <= report.initial_cost) {
         timed->matrix = model.matrix() / model.matrix().norm();
         timed->beta = beta;
-        report.rate = rate;
+        report.rho_step = rho_step;
     }
     report.time_information_inverse = time_block_of_inverse(normal, b, r);
     return report;

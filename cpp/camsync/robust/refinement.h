@@ -2,9 +2,9 @@
 // over F on its rank-2 manifold (Sampson residuals) or H (symmetric transfer residuals), the time
 // shift beta and, optionally, a time-scale correction.
 //
-// Camera 2's point of row k is the linearised trajectory y_k = u_k + (beta + rate * t_k) v_k:
+// Camera 2's point of row k is the linearised trajectory y_k = u_k + (beta + rho_step * t_k) v_k:
 // local optimisation inside RANSAC refines (model, beta) with t = 0; the final refinement of a
-// synchronization passes t_k = camera-1 frame minus a reference frame, so that rate corrects
+// synchronization passes t_k = camera-1 frame minus a reference frame, so that rho_step corrects
 // rho (j = rho * i + beta), and relinearises its spline between calls.
 //
 // F = U diag(1, s, 0) V^T is updated as U exp([w_U]x), V exp([w_V]x), s + ds (7 parameters: rank
@@ -25,16 +25,16 @@ struct RefinementOptions {
     int max_iterations = 10;
     double loss_scale = 0.0;  // c of the soft-L1 loss, pixels; 0: least squares
     bool refine_beta = true;
-    bool refine_rate = false;  // needs time_offsets
+    bool refine_rho = false;  // needs time_offsets
 };
 
 struct RefinementReport {
     int iterations = 0;
     double initial_cost = 0.0;  // robust cost at the start and at the end
     double cost = 0.0;
-    double rate = 0.0;  // the time-scale correction (refine_rate)
+    double rho_step = 0.0;  // the time-scale correction (refine_rho)
     bool converged = false;
-    // (J^T W J)^-1 of the time parameters (beta, rate) at the end, W the loss's curvature
+    // (J^T W J)^-1 of the time parameters (beta, rho_step) at the end, W the loss's curvature
     // (d^2 rho / dr^2 / 2: 1 for least squares, (1 + (r/c)^2)^-3/2 for soft-L1), the model's
     // parameters marginalised; multiply by the residual variance for their covariance. Zero where
     // fixed.

@@ -163,7 +163,7 @@ def _param_name(path: str) -> str:
 
 def _flag(path: str, f, extra: dict):
     """The click option of one field: its default, choices and help (a boolean as --name/--no-name;
-    an option left open as a number unless extra says otherwise)."""
+    an option left open as a number unless extra says otherwise; extra's aliases: more names)."""
     flag = "--" + path.rsplit(".", 1)[-1].replace("_", "-")
     default, choices = default_of(f), choices_of(f)
     keywords = dict(default=default, help=doc_of(f), show_default=default is not None)
@@ -173,4 +173,5 @@ def _flag(path: str, f, extra: dict):
         keywords["type"] = click.Choice(choices)
     elif default is None:
         keywords["type"] = float
-    return click.option(flag, _param_name(path), **{**keywords, **extra})
+    extra = dict(extra)
+    return click.option(flag, *extra.pop("aliases", ()), _param_name(path), **{**keywords, **extra})

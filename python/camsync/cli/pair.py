@@ -132,7 +132,7 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
 
 # The options of camsync.Sync3DOptions that `camsync sync3d` takes, with the CLI's own defaults.
 SYNC3D_FLAGS = {
-    "fps": {}, "rate": {}, "rho": {}, "resolution": dict(type=(int, int), metavar="W H"), "threshold": {},
+    "fps": {}, "log_rate": dict(aliases=("--rate",)), "rho": {}, "resolution": dict(type=(int, int), metavar="W H"), "threshold": {},
     "max_gap": {}, "seed": SYNC_FLAGS["seed"],
 }
 
@@ -163,7 +163,7 @@ def sync3d(tracks, log, calib, options, file_format, json_path, columns, box_poi
     \b
     Examples:
       camsync sync3d cam5.txt rtk.txt --calib sonyG.json --json cam5.json
-      camsync sync3d drone.mp4 flight.csv --rate 10 --resolution 1920 1080
+      camsync sync3d drone.mp4 flight.csv --log-rate 10 --resolution 1920 1080
     """
     start_logging(quiet)
     check_run_outputs({"track file": tracks, "log": log, "--calib file": calib}, {"--json": json_path})

@@ -43,7 +43,7 @@ def camera_rows(ds, log: Path, seed: int) -> tuple[list[dict], list]:
         start = time.perf_counter()
         result = synchronize_3d(tracks, log, camera=camera, seed=seed + k)
         share = result.n_inliers / max(result.n_overlap, 1)
-        rows.append(dict(camera=k, device=ds.devices[k], reliable=result.reliable, rate=result.rate, rho=result.rho,
+        rows.append(dict(camera=k, device=ds.devices[k], reliable=result.reliable, log_rate=result.log_rate, rho=result.rho,
                          beta=result.beta, beta_std=result.beta_std, inliers=result.n_inliers,
                          overlap=result.n_overlap, share=share, rmse=result.rmse,
                          fits=result.reliable and share >= FIT_SHARE, seconds=time.perf_counter() - start,
@@ -90,7 +90,7 @@ def run(out: Path | None = None, *, datasets=DATASETS, seed: int = 0, workers: i
              "  rmse px  time s")
         for row in cameras:
             echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} "
-                 f"{_fmt(row['rate'], '9.5f'):>9}  {_fmt(row['rho'], '.8f'):>11} {_fmt(row['beta'], '+10.3f'):>11} "
+                 f"{_fmt(row['log_rate'], '9.5f'):>9}  {_fmt(row['rho'], '.8f'):>11} {_fmt(row['beta'], '+10.3f'):>11} "
                  f"{_fmt(row['beta_std'], '9.4f'):>9} {row['inliers']:>7}/{row['overlap']:<7}  "
                  f"{_fmt(row['rmse'], '6.2f'):>7} {row['seconds']:7.1f}"
                  + ("" if row["reliable"] else f"  ({row['reasons']})"))

@@ -32,14 +32,14 @@ class Estimate:
     inliers: np.ndarray
     n_inliers: int
     inlier_ratio: float
-    n_correspondences: int
+    n_overlap: int
     iterations: int
     score: float
     d: float
 
     def __repr__(self) -> str:
         found = "no model" if self.matrix is None else f"beta {self.beta:+.3f}"
-        return (f"Estimate({found}, {self.n_inliers}/{self.n_correspondences} inliers, d {self.d:g}, "
+        return (f"Estimate({found}, {self.n_inliers}/{self.n_overlap} inliers, d {self.d:g}, "
                 f"{self.iterations} iterations)")
 
 

@@ -17,7 +17,7 @@ class Sync3DOptions:
     """Every option of camsync.synchronize_3d (options=)."""
 
     rho: float | None = option(None, "The log's time units per camera frame, if known.", check_positive_or_none)
-    rate: float | None = option(None, "The log's time units per second (default: the common log rates are tried).",
+    log_rate: float | None = option(None, "The log's time units per second (default: the common log rates are tried).",
                                 check_positive_or_none)
     fps: float | None = option(None, "The camera's frame rate (default: its calibration's, or the clock of timed "
                                      "tracks).", check_positive_or_none)

@@ -80,7 +80,7 @@ class Sync3DResult(ClockErrors):
         return int(self.inliers.sum())
 
     @property
-    def rate(self) -> float | None:
+    def log_rate(self) -> float | None:
         """The log's time units per second of the camera (rho * fps), None without fps."""
         return None if self.fps is None else self.rho * self.fps
 
@@ -119,7 +119,7 @@ class Sync3DResult(ClockErrors):
             "rho": finite_or_none(self.rho), "rho_std": finite_or_none(self.rho_std),
             "beta": finite_or_none(self.beta), "beta_std": finite_or_none(self.beta_std),
             "reference": self.reference,
-            "rate": finite_or_none(self.rate), "fps": finite_or_none(self.fps),
+            "log_rate": finite_or_none(self.log_rate), "fps": finite_or_none(self.fps),
             "clock": None if self.clock is None else {"fps": self.clock.fps, "origin": self.clock.origin},
             "K": None if pose is None else pose.K.tolist(),
             "R": None if pose is None else pose.R.tolist(),
@@ -138,12 +138,12 @@ class Sync3DResult(ClockErrors):
     def summary(self) -> str:
         if self.pose is None:
             return f"no camera found against the trajectory: {'; '.join(self.reasons)}"
-        rate = f", {self.rate:.6g} log units per second" if self.rate is not None else ""
+        per_second = f", {self.log_rate:.6g} log units per second" if self.log_rate is not None else ""
         sign = "-" if self.beta < 0 else "+"
         ref = self.reference
         lines = [f"at camera frame {ref['frame']:.2f} the trajectory's time is {ref['k']:.4f} (std {self.reference_std:.3g})",
                  f"trajectory time k = {self.rho:.8g} * frame {sign} {abs(self.beta):.4f}  (beta std {self.beta_std:.3g}, "
-                 f"rho std {self.rho_std:.2g}{rate})",
+                 f"rho std {self.rho_std:.2g}{per_second})",
                  f"camera at {np.array2string(self.pose.centre, precision=2)}, focal {self.focal:.1f} px; "
                  f"{self.n_inliers} of {self.n_overlap} samples within {self.options['threshold']:g} px "
                  f"(rmse {self.rmse:.2f} px)",

@@ -36,7 +36,7 @@ from .prior3d import TrajectoryPrior
 from .result3d import Candidate3D, Sync3DResult
 from .trajectory3d import Trajectory3D
 
-# Log rates (units of its time per second) tried when neither rho nor rate is given: sample
+# Log rates (units of its time per second) tried when neither rho nor log_rate is given: sample
 # numbers of 1 Hz to 1 kHz receivers, seconds (1), milli-, micro- and nanoseconds.
 LOG_RATES = (1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 12.5, 15.0, 16.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 100.0, 120.0,
              200.0, 250.0, 400.0, 500.0, 1000.0, 1e6, 1e9)
@@ -65,7 +65,7 @@ class Prepared:
 
 
 def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: float | None = None,
-                   rate: float | None = None, fps: float | None = None, resolution=None,
+                   log_rate: float | None = None, fps: float | None = None, resolution=None,
                    threshold: float | None = None, seed: int | None = None, max_gap: float | None = None,
                    options: Sync3DOptions | None = None, progress=None) -> Sync3DResult:
     """The clock mapping and pose of a camera against a 3D trajectory of the object it films.
@@ -81,8 +81,8 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
         Calibration: points are undistorted, K is kept and only the pose refined. None: the focal
         length is estimated too (square pixels, principal point at the centre of `resolution`, or
         where the DLT puts it).
-    rho, rate, fps
-        The time scale rho (log units per camera frame) if known; else rate (log units per second)
+    rho, log_rate, fps
+        The time scale rho (log units per camera frame) if known; else log_rate (log units per second)
         with the camera's fps (default: camera.fps, or the clock of timed tracks); else the common
         log rates (LOG_RATES) are tried, with CAMERA_RATES when fps is unknown too.
     threshold : float, optional
@@ -106,14 +106,14 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
     ValueError
         On bad tracks, trajectories or arguments. Degenerate data gives reliable=False instead.
     """
-    o = resolved_3d(with_keywords(Sync3DOptions, options, rho=rho, rate=rate, fps=fps, resolution=resolution,
+    o = resolved_3d(with_keywords(Sync3DOptions, options, rho=rho, log_rate=log_rate, fps=fps, resolution=resolution,
                                   threshold=threshold, seed=seed, max_gap=max_gap))
     threshold, seed = o.threshold, o.seed
     prepared = prepare_3d(tracks, trajectory, camera, o.fps, o.max_gap)
     resolution = camera.resolution if o.resolution is None and camera is not None else o.resolution
     # The picture's centre, pixel centres at integers.
     principal_point = None if resolution is None else tuple(0.5 * (np.array(resolution, dtype=float)[:2] - 1))
-    rhos = candidate_rhos(o.rho, o.rate, prepared.fps)
+    rhos = candidate_rhos(o.rho, o.log_rate, prepared.fps)
     with phase("shift prior", lambda: f"{len(rhos)} time scale(s), {len(shifts)} candidate shifts"):
         # A short stretch of a smooth path fits almost any camera: a shift must meet a share of
         # the recording.
@@ -124,7 +124,7 @@ def synchronize_3d(tracks, trajectory, *, camera: Camera | None = None, rho: flo
         candidates = [fit_candidate(prepared, r, b, K, principal_point, threshold, seed + n)
                       for n, (r, b) in enumerate(shifts)]
         candidates.sort(key=lambda c: -c.support)
-    options = dict(threshold=threshold, seed=seed, rho=o.rho, rate=o.rate, fps=prepared.fps,
+    options = dict(threshold=threshold, seed=seed, rho=o.rho, log_rate=o.log_rate, fps=prepared.fps,
                    calibrated=camera is not None, max_gap=prepared.trajectory.max_gap)
     if not candidates or candidates[0].pose is None:
         return Sync3DResult.failed(prepared, candidates, options, _no_fit_reason(prepared.trajectory))
@@ -154,11 +154,11 @@ def prepare_3d(tracks, trajectory, camera: Camera | None, fps: float | None, max
     return Prepared(rows, trajectory, fps, clock)
 
 
-def candidate_rhos(rho: float | None, rate: float | None, fps: float | None) -> list[float]:
-    """The time scales to try: rho; rate / fps; the log rates over fps; over the camera rates too."""
+def candidate_rhos(rho: float | None, log_rate: float | None, fps: float | None) -> list[float]:
+    """The time scales to try: rho; log_rate / fps; the log rates over fps; over the camera rates too."""
     if rho is not None:
         return [rho]
-    rates = [rate] if rate is not None else LOG_RATES
+    rates = [log_rate] if log_rate is not None else LOG_RATES
     fpses = [fps] if fps is not None else CAMERA_RATES
     values = sorted({round(r / f, 12) for r in rates for f in fpses})
     return values

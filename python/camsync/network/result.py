@@ -9,7 +9,7 @@ import numpy as np
 
 from ..pair.result import JSON_SCHEMA_VERSION, finite_or_none
 from ..tracks.clock import Clock
-from .timeline import PairLink
+from .timeline import Link
 
 
 @dataclass
@@ -21,7 +21,7 @@ class NetworkResult:
     beta: np.ndarray
     reliable: np.ndarray  # per camera: placed, connected to the reference through reliable, consistent pairs
     reference: int
-    pairs: list[PairLink]
+    pairs: list[Link]
     cycle_errors: list[tuple[tuple[int, int, int], float]] = field(default_factory=list)
     names: list[str] = field(default_factory=list)
     selection: str = "all"  # which pairs were synchronized: "all", "spanning" or "given"
@@ -90,7 +90,7 @@ class NetworkResult:
         rho = self.rho[b] / self.rho[a]
         return float(rho), float(self.beta[b] - rho * self.beta[a])
 
-    def pair(self, a: int, b: int) -> PairLink | None:
+    def pair(self, a: int, b: int) -> Link | None:
         return next((p for p in self.pairs if (p.a, p.b) == (a, b)), None)
 
     def name(self, k: int) -> str:

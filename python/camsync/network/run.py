@@ -31,7 +31,7 @@ from .selection import (
     spanning_pairs,
 )
 from .timeline import (
-    PairLink,
+    Link,
     choose_reference,
     cycle_errors,
     inlier_frames,
@@ -183,7 +183,7 @@ class _Network:
         """Every pair's index among all pairs: its seed offset, the same whatever the selection."""
         return {pair: k for k, pair in enumerate(combinations(range(len(self.cams)), 2))}
 
-    def pair_links(self, selection, reference: int | None) -> tuple[list[PairLink], object]:
+    def pair_links(self, selection, reference: int | None) -> tuple[list[Link], object]:
         """The links of the selected pairs (a spanning set grown where the timeline needs more),
         and the co-visibility evidence of a spanning selection."""
         if selection != "spanning":
@@ -199,7 +199,7 @@ class _Network:
             links = sorted(links + self.synchronized(extra), key=lambda p: (p.a, p.b))
         return links, evidence
 
-    def synchronized(self, chosen: list[tuple[int, int]]) -> list[PairLink]:
+    def synchronized(self, chosen: list[tuple[int, int]]) -> list[Link]:
         index, jobs = self.index, []
         for a, b in chosen:
             options = replace(self.options, seed=self.options.seed + index[(a, b)])
@@ -210,10 +210,10 @@ class _Network:
         for (a, b), (r, seconds) in zip(chosen, results):
             log.info("pair %d-%d: beta %+.3f, rho %.6f, %s in %.2f s", a, b, r.beta, r.rho,
                      "reliable" if r.reliable else "unreliable", seconds)
-        return [PairLink(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
+        return [Link(a, b, r, float(np.median(inlier_frames(r))), seconds=seconds)
                 for (a, b), (r, seconds) in zip(chosen, results)]
 
-    def log_links(self, logs: list[Trajectory3D]) -> list[PairLink]:
+    def log_links(self, logs: list[Trajectory3D]) -> list[Link]:
         """Every camera against every trajectory: nodes N, N + 1, ... of the timeline."""
         n, first_seed = len(self.cams), self.options.seed + len(self.index)
         logged = [(c, k) for c in range(n) for k in range(len(logs))]
@@ -223,5 +223,5 @@ class _Network:
         for (c, k), (r, seconds) in zip(logged, results):
             log.info("camera %d against trajectory %d: %s in %.2f s", c, k, "reliable" if r.reliable else "unreliable",
                      seconds)
-        return [PairLink(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
+        return [Link(c, n + k, r, float(np.median(inlier_frames(r))), seconds=seconds)
                 for (c, k), (r, seconds) in zip(logged, results)]

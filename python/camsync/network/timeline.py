@@ -17,7 +17,7 @@ BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unm
 
 
 @dataclass
-class PairLink:
+class Link:
     a: int
     b: int
     result: SyncResult | Sync3DResult  # b a trajectory: its time k = rho * frame + beta
@@ -33,7 +33,7 @@ def inlier_frames(result: SyncResult | Sync3DResult) -> np.ndarray:
     return inlier_or_all(frames, result.inliers)
 
 
-def _solve(n: int, links: list[PairLink], reference: int):
+def _solve(n: int, links: list[Link], reference: int):
     """Weighted least squares for (log rho_k) then beta_k over the given links."""
     weights = np.array([1.0 / (BETA_STD_FLOOR**2 + np.nan_to_num(p.result.beta_std, nan=1.0) ** 2) for p in links])
     unknowns = [k for k in range(n) if k != reference]
@@ -65,7 +65,7 @@ def _solve(n: int, links: list[PairLink], reference: int):
     return rho, u * rho
 
 
-def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
+def _connected(n: int, links: list[Link], reference: int) -> np.ndarray:
     reached = np.zeros(n, bool)
     reached[reference] = True
     changed = True
@@ -77,7 +77,7 @@ def _connected(n: int, links: list[PairLink], reference: int) -> np.ndarray:
     return reached
 
 
-def choose_reference(n: int, links: list[PairLink], nodes: int | None = None) -> int:
+def choose_reference(n: int, links: list[Link], nodes: int | None = None) -> int:
     """The camera (of the first n nodes) in the largest group joined by reliable pairs, with the
     most reliable pairs."""
     nodes = n if nodes is None else nodes
@@ -87,7 +87,7 @@ def choose_reference(n: int, links: list[PairLink], nodes: int | None = None) ->
     return max(range(n), key=lambda k: (group[k], degree[k], -k))
 
 
-def confirmed_links(links: list[PairLink]) -> list[PairLink]:
+def confirmed_links(links: list[Link]) -> list[Link]:
     """The links of at least one triangle whose cycle agrees (camsync.assess.link_agrees): two
     wrong pairs rarely agree with a third."""
     by_pair = {(p.a, p.b): p for p in links}
@@ -111,14 +111,14 @@ def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
     return float(abs(_map(bc, b, _map(ab, a, ac.middle)) - ac.result.mapping(ac.middle)))
 
 
-def _map(link: PairLink, source: int, frame: float) -> float:
+def _map(link: Link, source: int, frame: float) -> float:
     """A frame of camera `source` mapped through the link to its other camera."""
     if source == link.a:
         return link.result.mapping(frame)
     return (frame - link.result.beta) / link.result.rho
 
 
-def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links: int = 1):
+def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int = 1):
     """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
     The reliable links that some consistent triangle confirms come first; a camera none of whose
     links is confirmed is placed by its unconfirmed ones where they all agree with the timeline and
@@ -145,7 +145,7 @@ def solve_timeline(n: int, links: list[PairLink], reference: int = 0, min_links:
     return rho, beta, reached
 
 
-def _solve_links(n: int, links: list[PairLink], active: list[PairLink], reference: int):
+def _solve_links(n: int, links: list[Link], active: list[Link], reference: int):
     """The timeline from the active links, the worst dropped while it disagrees
     (camsync.assess.link_agrees): (rho, beta, reached, the links used); every link's residual set."""
     active = list(active)
@@ -163,7 +163,7 @@ def _solve_links(n: int, links: list[PairLink], active: list[PairLink], referenc
         active.remove(worst)
 
 
-def cycle_errors(links: list[PairLink]) -> list[tuple[tuple[int, int, int], float]]:
+def cycle_errors(links: list[Link]) -> list[tuple[tuple[int, int, int], float]]:
     """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
     by_pair = {(p.a, p.b): p for p in links if p.used}
     return [((a, b, c), _cycle_error(by_pair, a, b, c))

@@ -53,7 +53,7 @@ class Alias:
         return self.inliers / self.overlap if self.overlap else 0.0
 
     def to_dict(self) -> dict:
-        return {"shift": self.shift, "period": self.period, "support": self.inliers, "overlap": self.overlap}
+        return {"shift": self.shift, "period": self.period, "support": self.inliers, "n_overlap": self.overlap}
 
 
 def _median_distances(points: np.ndarray, present: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -141,15 +141,15 @@ def alias_shifts(pair, beta: float, rho: float) -> list[tuple[float, float]]:
     return [(beta + sign * period, period) for period in periods for sign in (-1.0, 1.0)]
 
 
-def find_aliases(pair, estimation, options) -> list[Alias]:
+def find_aliases(pair, solution, options) -> list[Alias]:
     """Every shift a period proposes, with the inliers of a model refitted there over its overlap
     (those without overlap left out)."""
-    if estimation.matrix is None:
+    if solution.matrix is None:
         return []
     cam1, trajectory, o = pair.cam1, pair.trajectory, options
     found: list[Alias] = []
-    for k, (shift, period) in enumerate(alias_shifts(pair, estimation.beta, estimation.rho)):
-        data = correspondences(cam1, trajectory, shift, estimation.rho, REACH)
+    for k, (shift, period) in enumerate(alias_shifts(pair, solution.beta, solution.rho)):
+        data = correspondences(cam1, trajectory, shift, solution.rho, REACH)
         if len(data) < MIN_CORRESPONDENCES:
             continue
         fit = ransac(data.subset(ALIAS_ROWS), solver=o.solver, beta0=shift, d=REACH, error=o.error,
@@ -157,10 +157,10 @@ def find_aliases(pair, estimation, options) -> list[Alias]:
                                             max_iterations=ALIAS_ITERATIONS))
         if fit.matrix is None:
             continue
-        inliers, overlap = inliers_at(cam1, trajectory, fit.matrix, fit.beta, estimation.rho, o.threshold, o.error)
+        inliers, overlap = inliers_at(cam1, trajectory, fit.matrix, fit.beta, solution.rho, o.threshold, o.error)
         if overlap >= MIN_CORRESPONDENCES:
             found.append(Alias(float(fit.beta), float(period), inliers, overlap))
-    return distinct(found, estimation.beta)
+    return distinct(found, solution.beta)
 
 
 def distinct(aliases: list[Alias], beta: float) -> list[Alias]:

@@ -15,9 +15,9 @@ from ..assess import convergence_reasons
 from ..geometry.robust import Estimate, ransac, ransac_options
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory, correspondences
-from .estimation import Estimation
 from .options import SyncOptions, WalkOptions
 from .prepare import PreparedPair
+from .solution import Solution
 
 # The walk's RANSACs give an inlier count and a step, not the final model. Far from the true shift
 # (5 % inliers) every one runs to its cap and scores models about as poor as the best, so the cap
@@ -111,7 +111,7 @@ class Walk:
         self.pair, self.options = pair, options
         self.result: IterativeResult | None = None
 
-    def estimate(self, progress=None) -> tuple[Estimation, IterativeResult]:
+    def estimate(self, progress=None) -> tuple[Solution, IterativeResult]:
         o = self.options
         walk = iterative_sync(self.pair.cam1, self.pair.trajectory, o.walk, model=o.model, rho=o.rho,
                               threshold=o.threshold, error=o.error, seed=o.seed,
@@ -119,20 +119,20 @@ class Walk:
         self.result = walk
         reasons = convergence_reasons(walk.converged, o.walk.k_max)
         matrix = None if walk.estimate is None else walk.estimate.matrix
-        return Estimation(matrix, walk.beta, o.rho, walk.n_ransac, reasons=reasons), walk
+        return Solution(matrix, walk.beta, o.rho, walk.n_ransac, reasons=reasons), walk
 
-    def refine(self, estimation: Estimation) -> Estimation:
+    def refine(self, solution: Solution) -> Solution:
         o, final = self.options, self.result.estimate
         if final is None:
-            return estimation
-        data = correspondences(self.pair.cam1, self.pair.trajectory, estimation.beta, o.rho, 1.0)
-        refined = ransac(data, solver=o.solver, beta0=estimation.beta, d=1.0, error=o.error,
-                         options=ransac_options(threshold=o.threshold, seed=o.seed + estimation.n_ransac))
-        n_ransac = estimation.n_ransac + 1
+            return solution
+        data = correspondences(self.pair.cam1, self.pair.trajectory, solution.beta, o.rho, 1.0)
+        refined = ransac(data, solver=o.solver, beta0=solution.beta, d=1.0, error=o.error,
+                         options=ransac_options(threshold=o.threshold, seed=o.seed + solution.n_ransac))
+        n_ransac = solution.n_ransac + 1
         # The refinement linearises at the estimate; a correction beyond a frame, or a tenth fewer
         # inliers, means the walk had not converged, and the walk's own answer stands. (Ratios:
         # the walk saw every k-th sample, the refinement sees them all.)
         if (refined.matrix is not None and abs(refined.dbeta) < 1.0
                 and refined.inlier_ratio >= final.inlier_ratio * 0.9):
-            return Estimation(refined.matrix, refined.beta, o.rho, n_ransac, reasons=estimation.reasons)
-        return Estimation(estimation.matrix, estimation.beta, o.rho, n_ransac, reasons=estimation.reasons)
+            return Solution(refined.matrix, refined.beta, o.rho, n_ransac, reasons=solution.reasons)
+        return Solution(solution.matrix, solution.beta, o.rho, n_ransac, reasons=solution.reasons)

@@ -85,12 +85,12 @@ class Matching:
 
     @property
     def contrast(self) -> float:
-        """How many times the rival mapping's inliers the matching's are (camsync.pair.estimation)."""
+        """How many times the rival mapping's inliers the matching's are (camsync.assess.runner_up_contrast)."""
         return runner_up_contrast(self.support, self.runner_up)
 
     def to_dict(self) -> dict:
-        return {"matches": [dict(track1=int(m.track1), track2=int(m.track2), overlap=int(m.overlap),
-                                 inliers=int(m.inliers)) for m in self.matches],
+        return {"matches": [dict(track1=int(m.track1), track2=int(m.track2), n_overlap=int(m.overlap),
+                                 n_inliers=int(m.inliers)) for m in self.matches],
                 "unmatched1": [int(k) for k in self.unmatched1], "unmatched2": [int(k) for k in self.unmatched2],
                 "support": float(self.support), "runner_up": float(self.runner_up),
                 "alternative": float(self.alternative), "hypotheses": self.hypotheses}
@@ -249,8 +249,8 @@ class HypothesisSearch:
 
     def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:
         options = replace(self.options, seed=self.options.seed + k)
-        estimation, _ = GlobalSearch(prepare(_single(cam1, a), _single(cam2, b), options), options).estimate()
-        return None if estimation.matrix is None else Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
+        solution, _ = GlobalSearch(prepare(_single(cam1, a), _single(cam2, b), options), options).estimate()
+        return None if solution.matrix is None else Hypothesis(solution.beta, solution.rho, solution.matrix)
 
 
 def candidate_batches(cam1: Tracks, cam2: Tracks) -> list[list[tuple[int, int]]]:
@@ -304,12 +304,12 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
                           hypotheses[best], alternative), pairs
 
 
-def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, estimation,
+def rematch(cam1: Tracks, cam2: Tracks, previous: Matching, solution,
             options) -> tuple[Matching, list[tuple[int, int]]]:
     """The matching at a refined estimate (its matches and their counts), with the evidence of the
     hypotheses kept: support and runner-up both from the hypotheses' light models, the footing
     the reliability rule compares them on."""
-    hypothesis = Hypothesis(estimation.beta, estimation.rho, estimation.matrix)
+    hypothesis = Hypothesis(solution.beta, solution.rho, solution.matrix)
     pairs, _, inliers, overlap = evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap)
     return build_matching(cam1, cam2, pairs, inliers, overlap, previous.support, previous.runner_up,
                           previous.hypotheses, hypothesis, previous.alternative), pairs

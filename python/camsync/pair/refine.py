@@ -100,7 +100,7 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
         refined = refine_core(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]), v,
                               np.ascontiguousarray(t[rows]), model,
                               refinement_options(max_iterations=iterations, loss_scale=loss_scale,
-                                                 refine_rate=not fix_rho))
+                                                 refine_rho=not fix_rho))
         return refined, rows
 
     def cost(matrix, at_middle, rho) -> float:
@@ -119,21 +119,21 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho:
         if at is None:
             return None
         refined, rows = at
-        step_beta, step_rate = refined.beta, refined.report.rate
-        if not (np.isfinite(step_beta) and np.isfinite(step_rate) and np.all(np.isfinite(refined.matrix))):
+        step_beta, step_rho = refined.beta, refined.report.rho_step
+        if not (np.isfinite(step_beta) and np.isfinite(step_rho) and np.all(np.isfinite(refined.matrix))):
             return None
         matrix = refined.matrix
         # Through a spline of noisy samples the linearisation's steps fall short by a steady
         # factor (the second-order term it drops is large), so the step is stretched while the
         # cost on the spline keeps falling.
-        scale, best = 1.0, cost(matrix, at_middle + step_beta, rho + step_rate)
+        scale, best = 1.0, cost(matrix, at_middle + step_beta, rho + step_rho)
         while scale < MAX_STRETCH:
-            trial = cost(matrix, at_middle + 2 * scale * step_beta, rho + 2 * scale * step_rate)
+            trial = cost(matrix, at_middle + 2 * scale * step_beta, rho + 2 * scale * step_rho)
             if not trial < best:
                 break
             scale, best = 2 * scale, trial
-        at_middle, rho = at_middle + scale * step_beta, rho + scale * step_rate
-        if scale * (abs(step_beta) + abs(step_rate) * span) < CONVERGED_FRAMES:
+        at_middle, rho = at_middle + scale * step_beta, rho + scale * step_rho
+        if scale * (abs(step_beta) + abs(step_rho) * span) < CONVERGED_FRAMES:
             converged = True
             break
     r = refined.report.residuals.reshape(len(rows), -1)

@@ -17,7 +17,7 @@ from .options import SyncOptions
 from .prepare import PreparedPair
 from .search import Candidate, SearchResult
 
-JSON_SCHEMA_VERSION = 2
+JSON_SCHEMA_VERSION = 3
 
 
 def finite_or_none(value):
@@ -121,7 +121,7 @@ class SyncResult(ClockErrors):
         return self.assessment.n_inliers
 
     @property
-    def n_correspondences(self) -> int:
+    def n_overlap(self) -> int:
         """The overlap: camera-1 samples with camera 2's trajectory at rho * i + beta."""
         return self.assessment.n_overlap
 
@@ -237,8 +237,8 @@ class SyncResult(ClockErrors):
         """The evidence behind `reliable`."""
         contrast = self.assessment.contrast
         return {
-            "inliers": self.n_inliers,
-            "overlap": self.n_correspondences,
+            "n_inliers": self.n_inliers,
+            "n_overlap": self.n_overlap,
             "overlap_share": self.overlap_share,
             "inlier_ratio": self.inlier_ratio,
             "median_speed": self.median_speed,
@@ -265,7 +265,7 @@ class SyncResult(ClockErrors):
             "matrix": None if self.matrix is None else np.asarray(self.matrix).tolist(),
             "inlier_ratio": self.inlier_ratio,
             "n_inliers": self.n_inliers,
-            "n_correspondences": self.n_correspondences,
+            "n_overlap": self.n_overlap,
             "reliable": self.reliable,
             "reasons": list(self.reasons),
             "aliases": [a.to_dict() for a in self.aliases],
@@ -298,7 +298,7 @@ class SyncResult(ClockErrors):
         rho_std = "" if not np.isfinite(self.rho_std) else f" +- {self.rho_std:.2g}"
         lines += [
             f"rho     {self.rho:.6f}{rho_std}",
-            f"model   {self.model}, inliers {self.n_inliers}/{self.n_correspondences} ({100 * self.inlier_ratio:.1f} %)",
+            f"model   {self.model}, inliers {self.n_inliers}/{self.n_overlap} ({100 * self.inlier_ratio:.1f} %)",
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
             *([] if self.matching is None else [self._matching_line()]),
             *[f"matching not unique: {reason}" for reason in self.matching_reasons],
@@ -331,4 +331,4 @@ class SyncResult(ClockErrors):
         std = "" if not np.isfinite(self.beta_std) else f" +- {self.beta_std:.3f}"
         state = "reliable" if self.reliable else "unreliable: " + "; ".join(self.reasons)
         return (f"SyncResult(beta {self.beta:+.3f}{std}, rho {self.rho:.6f}, {self.model}, "
-                f"{self.n_inliers}/{self.n_correspondences} inliers, {self.method}, seed {self.seed}, {state})")
+                f"{self.n_inliers}/{self.n_overlap} inliers, {self.method}, seed {self.seed}, {state})")

@@ -41,11 +41,11 @@ from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
 from ..tracks.spikes import running_median
 from ..tracks.trajectory import Trajectory, correspondences
-from .estimation import Estimation
 from .options import SyncOptions
 from .prepare import SPIKE_THRESHOLDS, PreparedPair
 from .prior import ShiftPrior, ShiftScores, segments
 from .refine import refine_mapping
+from .solution import Solution
 
 # Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
 # trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
@@ -218,23 +218,23 @@ class GlobalSearch:
         shorter = min(pair.cam1.n_samples, pair.cam2.n_samples / max(options.search.rhos))
         self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * shorter)
 
-    def estimate(self, progress=None) -> tuple[Estimation, SearchResult]:
+    def estimate(self, progress=None) -> tuple[Solution, SearchResult]:
         search = self.search(progress)
         best = search.best
         if best is None:
-            return Estimation(None, 0.0, self.options.rho or 1.0, search.n_ransac, supports=(0.0, 0.0)), search
-        return Estimation(best.estimate.matrix, best.beta, best.rho, search.n_ransac, supports=search.supports), search
+            return Solution(None, 0.0, self.options.rho or 1.0, search.n_ransac, supports=(0.0, 0.0)), search
+        return Solution(best.estimate.matrix, best.beta, best.rho, search.n_ransac, supports=search.supports), search
 
-    def refine(self, estimation: Estimation) -> Estimation:
+    def refine(self, solution: Solution) -> Solution:
         """Levenberg-Marquardt over (model, beta, rho) on camera 2's spline (camsync.pair.refine)."""
-        if estimation.matrix is None:
-            return estimation
-        r = refine_mapping(self.pair, estimation.matrix, estimation.beta, estimation.rho, model=self.options.model,
+        if solution.matrix is None:
+            return solution
+        r = refine_mapping(self.pair, solution.matrix, solution.beta, solution.rho, model=self.options.model,
                            threshold=self.options.threshold, error=self.options.error, nominal_rho=self.options.rho)
         if r is None:
-            return replace(estimation, reasons=estimation.reasons + refinement_reasons(kept_inliers=False))
-        return Estimation(r.matrix, r.beta, r.rho, estimation.n_ransac, r.clock_cov, estimation.reasons,
-                          estimation.supports, r.reference_frame)
+            return replace(solution, reasons=solution.reasons + refinement_reasons(kept_inliers=False))
+        return Solution(r.matrix, r.beta, r.rho, solution.n_ransac, r.clock_cov, solution.reasons,
+                          solution.supports, r.reference_frame)
 
     def search(self, progress=None) -> SearchResult:
         o = self.options

@@ -146,36 +146,36 @@ class _Run:
         options = self.options
         with phase("prepare", lambda: f"{pair.cam1.n_samples} and {pair.cam2.n_samples} samples"):
             pair = prepare(cam1, cam2, options, self.camera1, self.camera2)
-        estimation, details, assessment = self._stages(pair, options, matching)
+        solution, details, assessment = self._stages(pair, options, matching)
         if not assessment.reliable and getattr(details, "from_prior", False):
             # The prior's few peaks can miss the right shift and still look clear to the search;
             # the rules at the estimate see it first. Then the full search decides.
-            spent, prior = estimation.n_ransac, details.prior
+            spent, prior = solution.n_ransac, details.prior
             full = replace(options, search=replace(options.search, prior=False))
-            estimation, details, assessment = self._stages(pair, full, matching)
-            estimation.n_ransac += spent
+            solution, details, assessment = self._stages(pair, full, matching)
+            solution.n_ransac += spent
             details.prior = prior  # for the report
         reference = reference_frame(pair.cam1.frames, assessment.inliers)
-        return SyncResult(beta=float(estimation.beta), rho=float(estimation.rho), model=options.model,
-                          matrix=estimation.matrix, n_ransac=estimation.n_ransac, assessment=assessment,
+        return SyncResult(beta=float(solution.beta), rho=float(solution.rho), model=options.model,
+                          matrix=solution.matrix, n_ransac=solution.n_ransac, assessment=assessment,
                           options=options, pair=pair, version=__version__, clocks=self.clocks,
-                          clock_cov=moved_clock_cov(estimation.clock_cov, estimation.reference_frame, reference),
+                          clock_cov=moved_clock_cov(solution.clock_cov, solution.reference_frame, reference),
                           reference_frame=reference,
-                          runner_up_contrast=estimation.runner_up_contrast,
+                          runner_up_contrast=solution.runner_up_contrast,
                           search=details if options.method == "auto" else None,
                           trace=details.trace if options.method == "iterative" else [], matching=matching)
 
     def _stages(self, pair, options, matching):
-        """estimate, refine and assess: (Estimation, the strategy's details, Assessment)."""
+        """estimate, refine and assess: (Solution, the strategy's details, Assessment)."""
         strategy = STRATEGIES[options.method](pair, options)
         with phase("search" if options.method == "auto" else "walk",
-                   lambda: f"beta {estimation.beta:+.3f}, rho {estimation.rho:.6f}, {estimation.n_ransac} RANSACs"):
-            estimation, details = strategy.estimate(self.progress)
+                   lambda: f"beta {solution.beta:+.3f}, rho {solution.rho:.6f}, {solution.n_ransac} RANSACs"):
+            solution, details = strategy.estimate(self.progress)
         if options.refine:
-            with phase("refine", lambda: f"beta {estimation.beta:+.3f} +- {estimation.beta_std:.3g}"):
-                estimation = strategy.refine(estimation)
+            with phase("refine", lambda: f"beta {solution.beta:+.3f} +- {solution.beta_std:.3g}"):
+                solution = strategy.refine(solution)
         with phase("aliases", lambda: f"{len(aliases)} other shift(s) a period proposes"):
-            aliases = find_aliases(pair, estimation, options)
+            aliases = find_aliases(pair, solution, options)
         with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
-            assessment = assess(pair, estimation, options, matching, aliases)
-        return estimation, details, assessment
+            assessment = assess(pair, solution, options, matching, aliases)
+        return solution, details, assessment

@@ -11,7 +11,7 @@ from ..tracks.clock import ClockErrors, unknown_clock_cov
 
 
 @dataclass
-class Estimation(ClockErrors):
+class Solution(ClockErrors):
     """Camera 1's frame i is camera 2's frame j = rho * i + beta; matrix F or H (None: no model).
     clock_cov: the (2, 2) covariance of (rho, k(reference_frame)) of the final refinement (NaN
     without one), beta_std, rho_std and mapping_std(i) its standard errors. reasons: what
