@@ -30,7 +30,7 @@ import numpy as np
 import camsync
 from camsync.experiments.baselines import exhaustive_search
 from camsync.geometry.robust import ransac, ransac_options
-from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS
+from camsync.pair.iterative import WALK_RANSAC
 from camsync.pair.options import WALK_SOLVER
 from camsync.synthetic import make_scene
 from camsync.tracks.trajectory import correspondences, trajectories
@@ -161,9 +161,7 @@ def main() -> None:
     data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
     for solver in ("f_beta_8pt", WALK_SOLVER["F"]):  # the 8-point solver and the walk's
         seconds, e = timed(lambda: ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson",
-                                          options=ransac_options(threshold=2.0, seed=1, max_iterations=WALK_ITERATIONS,
-                                                                 confidence=WALK_CONFIDENCE, local_optimization=False,
-                                                                 rejection_sigmas=WALK_REJECTION_SIGMAS)),
+                                          options=ransac_options(threshold=2.0, seed=1, **WALK_RANSAC)),
                            args.repeats)
         print(f"{f'camsync {solver}, {len(data)} corr., 17.3 frames off':<52}{1e3 * seconds:>10.1f}{e.n_inliers:>10}"
               f"{e.iterations:>9}")

@@ -20,9 +20,8 @@ import time
 
 import numpy as np
 
-from camsync.geometry.models import DEFAULT_THRESHOLD
 from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
-from camsync.pair.options import WALK_SOLVER, WalkOptions
+from camsync.pair.options import WALK_SOLVER, SyncOptions, WalkOptions, resolved
 from camsync.synthetic import make_scene
 from camsync.tracks.trajectory import trajectories
 
@@ -55,9 +54,10 @@ def main() -> None:
         ok, seconds, ransacs = [], [], []
         for k, scene in enumerate(scenes):
             start = time.perf_counter()
-            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), WalkOptions(solver=solver), model="F",
-                                  rho=1.0, threshold=DEFAULT_THRESHOLD["F"], error="sampson", seed=k,
-                                  max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas)
+            options = resolved(SyncOptions(model="F", rho=1.0, seed=k, walk=WalkOptions(solver=solver)))
+            settings = dict(max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas,
+                            local_optimization=False)
+            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), options, ransac_settings=settings)
             seconds.append(time.perf_counter() - start)
             ok.append(abs(walk.beta - scene.beta) < 1.0)
             ransacs.append(walk.n_ransac)

@@ -69,7 +69,7 @@ def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
     cam1, cam2, data, e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold, seed)
     if e.matrix is None:
         return BaselineResult(beta0, None, 0.0)
-    r = refine(cam1, trajectories(cam2, "cubic" if spline else "linear"), e.matrix, beta0, rho,
+    r = refine(cam1, trajectories(cam2, "cubic" if spline else "linear"), (e.matrix, beta0, rho),
                _inlier_samples(cam1, data, e.inliers), model=model, threshold=threshold, fix_rho=True, robust=False)
     if r is None:
         return BaselineResult(beta0, e.matrix, e.inlier_ratio)

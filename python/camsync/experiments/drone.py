@@ -180,42 +180,9 @@ def run(out: Path | None = None, *, datasets=("dataset4", "dataset1", "dataset2"
         echo(f"\n{name}: {len(ds.tracks)} cameras, {len(pairs)} pairs, network wall time {wall:.1f} s "
              f"(workers={workers or 'all cores'}), seed {seed}"
              + (f", {clutter} clutter tracks per camera, matching found" if clutter else ""))
-        has_truth = ds.alpha is not None
-        header = "pair  reliable   beta        rho        beta_std  time s"
-        if has_truth:
-            header += "  err start/middle/end (frames)  in rounding  GT spread  GT fit  our fit  fits"
-        echo(header)
-        for row in pairs:
-            line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
-                    f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9} {row['seconds']:7.1f}")
-            if has_truth:
-                spread = max(_places(row, "gt_spread"))
-                line += (f"  {_fmt_places(row)}     {row['err_rounded']:8.2f}     "
-                         f"{spread:6.2f}     {row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
-            echo(line)
-        if has_truth:
-            fitting = [r for r in pairs if r["fits"]]
-            worst_error = {r["pair"]: max(abs(e) for e in _places(r, "err")) for r in fitting}
-            within = [r for r in fitting if r["reliable"] and worst_error[r["pair"]] <= 2.0]
-            wrong_but_reliable = [r for r in pairs if not r["fits"] and r["reliable"]]
-            worst = max((worst_error[r["pair"]] for r in fitting if r["reliable"]), default=float("nan"))
-            within_spread = [r for r in fitting if r["reliable"] and all(
-                abs(e) <= 2.0 + s for e, s in zip(_places(r, "err"), _places(r, "gt_spread")))]
-            echo(f"fitting pairs: {len(fitting)}; reliable and within 2 frames: {len(within)}; "
-                 f"worst error {worst:.2f} frames; non-fitting pairs marked reliable: {len(wrong_but_reliable)}")
-            echo(f"reliable and within 2 frames plus the GT spread at each frame: {len(within_spread)} of {len(fitting)}; "
-                 f"largest GT spread over fitting pairs "
-                 f"{max(max(_places(r, 'gt_spread')) for r in fitting):.2f} frames")
-            within_rounding = [r for r in fitting if r["reliable"] and r["err_rounded"] <= 2.0]
-            echo(f"reliable and within 2 frames of a mapping the rounded ground truth allows (alpha +-{ds.alpha_rounding:g}, "
-                 f"beta +-{ds.beta_rounding:g}): {len(within_rounding)} of {len(fitting)}; worst "
-                 f"{max((r['err_rounded'] for r in fitting if r['reliable']), default=float('nan')):.2f} frames")
-            echo("camera  device              reliable  network err start/middle/end vs ground truth  in rounding")
-            for row in cameras:
-                errs = ("reference" if row["camera"] == net.reference
-                        else f"unplaced: {net.unplaced_reason(row['camera'])}" if not row["reliable"]
-                        else f"{_fmt_places(row)}     {_fmt(row.get('err_rounded'), '8.2f')}")
-                echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")
+        print_pairs(pairs, ds.alpha is not None, echo)
+        if ds.alpha is not None:
+            print_truth(ds, net, pairs, cameras, echo)
         echo(f"cycle consistency: {len(net.cycle_errors)} triangles of used pairs, worst {worst_cycle:.2f} frames")
         times = [row["seconds"] for row in pairs]
         echo(f"pair times: median {np.median(times):.1f} s, longest {max(times):.1f} s, "
@@ -234,3 +201,46 @@ def write_rows(path: Path, rows: list[dict]) -> None:
         writer = csv.DictWriter(f, fieldnames=sorted({k for r in rows for k in r}))
         writer.writeheader()
         writer.writerows(rows)
+
+
+def print_pairs(pairs: list[dict], has_truth: bool, echo) -> None:
+    """The table of every pair (with the errors against the ground truth where there is one)."""
+    header = "pair  reliable   beta        rho        beta_std  time s"
+    if has_truth:
+        header += "  err start/middle/end (frames)  in rounding  GT spread  GT fit  our fit  fits"
+    echo(header)
+    for row in pairs:
+        line = (f"{row['pair']:<5} {'yes' if row['reliable'] else 'no ':<9} {row['beta']:+11.2f} "
+                f"{row['rho']:.6f} {_fmt(row['beta_std'], '8.3f'):>9} {row['seconds']:7.1f}")
+        if has_truth:
+            spread = max(_places(row, "gt_spread"))
+            line += (f"  {_fmt_places(row)}     {row['err_rounded']:8.2f}     "
+                     f"{spread:6.2f}     {row['gt_fit']:.2f}    {row['our_fit']:.2f}    {'yes' if row['fits'] else 'no'}")
+        echo(line)
+
+
+def print_truth(ds, net, pairs: list[dict], cameras: list[dict], echo) -> None:
+    """The pairs and cameras against the ground truth: within 2 frames, within its spread, within
+    what its rounding allows, and the network's cameras."""
+    fitting = [r for r in pairs if r["fits"]]
+    worst_error = {r["pair"]: max(abs(e) for e in _places(r, "err")) for r in fitting}
+    within = [r for r in fitting if r["reliable"] and worst_error[r["pair"]] <= 2.0]
+    wrong_but_reliable = [r for r in pairs if not r["fits"] and r["reliable"]]
+    worst = max((worst_error[r["pair"]] for r in fitting if r["reliable"]), default=float("nan"))
+    within_spread = [r for r in fitting if r["reliable"] and all(
+        abs(e) <= 2.0 + s for e, s in zip(_places(r, "err"), _places(r, "gt_spread")))]
+    echo(f"fitting pairs: {len(fitting)}; reliable and within 2 frames: {len(within)}; "
+         f"worst error {worst:.2f} frames; non-fitting pairs marked reliable: {len(wrong_but_reliable)}")
+    echo(f"reliable and within 2 frames plus the GT spread at each frame: {len(within_spread)} of {len(fitting)}; "
+         f"largest GT spread over fitting pairs "
+         f"{max(max(_places(r, 'gt_spread')) for r in fitting):.2f} frames")
+    within_rounding = [r for r in fitting if r["reliable"] and r["err_rounded"] <= 2.0]
+    echo(f"reliable and within 2 frames of a mapping the rounded ground truth allows (alpha +-{ds.alpha_rounding:g}, "
+         f"beta +-{ds.beta_rounding:g}): {len(within_rounding)} of {len(fitting)}; worst "
+         f"{max((r['err_rounded'] for r in fitting if r['reliable']), default=float('nan')):.2f} frames")
+    echo("camera  device              reliable  network err start/middle/end vs ground truth  in rounding")
+    for row in cameras:
+        errs = ("reference" if row["camera"] == net.reference
+                else f"unplaced: {net.unplaced_reason(row['camera'])}" if not row["reliable"]
+                else f"{_fmt_places(row)}     {_fmt(row.get('err_rounded'), '8.2f')}")
+        echo(f"{row['camera']:<7} {row['device']:<19} {'yes' if row['reliable'] else 'no ':<9} {errs}")

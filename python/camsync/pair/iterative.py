@@ -15,7 +15,7 @@ from ..assess import convergence_reasons
 from ..geometry.robust import Estimate, ransac, ransac_options
 from ..tracks.container import Tracks
 from ..tracks.trajectory import Trajectory, correspondences
-from .options import SyncOptions, WalkOptions
+from .options import SyncOptions
 from .prepare import PreparedPair
 from .solution import Solution
 
@@ -29,6 +29,8 @@ from .solution import Solution
 WALK_ITERATIONS = 200
 WALK_CONFIDENCE = 0.99
 WALK_REJECTION_SIGMAS = 2.0
+WALK_RANSAC = dict(max_iterations=WALK_ITERATIONS, confidence=WALK_CONFIDENCE, rejection_sigmas=WALK_REJECTION_SIGMAS,
+                   local_optimization=False)
 
 
 @dataclass
@@ -53,17 +55,18 @@ class IterativeResult:
     converged: bool = False  # stopped by skipped > p_max rather than k_max
 
 
-def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], walk: WalkOptions, *, model: str, rho: float,
-                   threshold: float, error: str, seed: int, max_correspondences: int = 2000,
-                   max_iterations: int = WALK_ITERATIONS, confidence: float = WALK_CONFIDENCE,
-                   rejection_sigmas: float = WALK_REJECTION_SIGMAS, local_optimization: bool = False,
+def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], options: SyncOptions, *,
+                   max_correspondences: int = 2000, ransac_settings: dict | None = None,
                    progress=None) -> IterativeResult:
-    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectory.
+    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectory, with resolved
+    options (the walk's own, and the model, rho, threshold, error and seed).
 
     Each RANSAC sees every k-th sample of camera 1, k fixed for the walk so that camera 1 gives at
     most max_correspondences: inlier counts stay proportional to the overlap, as in the paper. The
-    walk's RANSACs are plain (local_optimization=False), as published; the Walk strategy refines
-    the end."""
+    walk's RANSACs are plain (WALK_RANSAC: no local optimisation), as published; the Walk strategy
+    refines the end. ransac_settings: other RansacOptions fields for them."""
+    walk, rho, threshold, error, seed = options.walk, options.rho, options.threshold, options.error, options.seed
+    settings = WALK_RANSAC if ransac_settings is None else ransac_settings
     p_min, p_max, k_max, beta0 = walk.p_min, walk.p_max, walk.k_max, walk.beta0
     thinned = cam1.every(max(1, -(-cam1.n_samples // max_correspondences)))
     j = int(round(beta0))
@@ -75,10 +78,7 @@ def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], walk: WalkOptions
         for direction in (1, -1):
             data = correspondences(thinned, trajectory, j, rho, direction * d)
             runs.append(ransac(data, solver=walk.solver, beta0=j, d=direction * d, error=error,
-                               options=ransac_options(threshold=threshold, seed=seed + result.n_ransac,
-                                                      max_iterations=max_iterations, confidence=confidence,
-                                                      local_optimization=local_optimization,
-                                                      rejection_sigmas=rejection_sigmas)))
+                               options=ransac_options(threshold=threshold, seed=seed + result.n_ransac, **settings)))
             result.n_ransac += 1
         chosen = max(runs, key=lambda e: e.n_inliers)
         accepted = chosen.n_inliers > best_inliers and chosen.matrix is not None
@@ -113,8 +113,7 @@ class Walk:
 
     def estimate(self, progress=None) -> tuple[Solution, IterativeResult]:
         o = self.options
-        walk = iterative_sync(self.pair.cam1, self.pair.trajectory, o.walk, model=o.model, rho=o.rho,
-                              threshold=o.threshold, error=o.error, seed=o.seed,
+        walk = iterative_sync(self.pair.cam1, self.pair.trajectory, o,
                               progress=None if progress is None else lambda k, _: progress(k + 1, o.walk.k_max))
         self.result = walk
         reasons = convergence_reasons(walk.converged, o.walk.k_max)

@@ -41,6 +41,7 @@ MIN_NOMINAL_GAIN = 1e-3  # a nominal rho that would move the refined one less (i
 # transfer residuals of a row both measure the same two (camera 1's and camera 2's noise), so its
 # four residuals carry the information of two; F's one Sampson residual is one.
 RESIDUAL_REDUNDANCY = {"F": 1.0, "H": 2.0}
+MODEL_PARAMETERS = {"F": 7, "H": 8}  # F on its rank-2 manifold, H up to scale
 
 
 @dataclass
@@ -65,102 +66,141 @@ def residual_correlation(residuals: np.ndarray, track: np.ndarray) -> float:
     return float(np.clip(products / squares, 0.0, 0.95)) if squares > 0 else 0.0
 
 
-def refine(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, inliers, *, model: str,
-           threshold: float, fix_rho: bool = False, robust: bool = True,
-           measured: Tracks | None = None) -> Refinement | None:
-    """Refine on the camera-1 samples where `inliers` (one mask over the concatenated samples);
-    None when too few samples stay inside camera 2's trajectory. A cubic spline through a gross
-    outlier rings over its neighbours and biases beta toward whole frames: build it from camera 2
-    without spikes (camsync.tracks.spikes.without_spikes). A linear trajectory with fix_rho=True and
-    robust=False gives the Noguchi-Kato baseline (camsync.experiments.baselines). measured: camera 2's samples
-    when the trajectory smooths them (`measured_points`)."""
-    keep = np.asarray(inliers, bool)
-    x1, frames, track = cam1.points[keep], cam1.frames[keep], cam1.track_ids[keep]
-    n_model = 7 if model == "F" else 8
-    if len(frames) < 2 * (n_model + 2):
+def refine(cam1: Tracks, trajectory: list[Trajectory], start: tuple, inliers, *, model: str, threshold: float,
+           fix_rho: bool = False, robust: bool = True, measured: Tracks | None = None) -> Refinement | None:
+    """Refine from start = (matrix, beta, rho) on the camera-1 samples where `inliers` (one mask
+    over the concatenated samples); None when too few samples stay inside camera 2's trajectory. A
+    cubic spline through a gross outlier rings over its neighbours and biases beta toward whole
+    frames: build it from camera 2 without spikes (camsync.tracks.spikes.without_spikes). A linear
+    trajectory with fix_rho=True and robust=False gives the Noguchi-Kato baseline
+    (camsync.experiments.baselines). measured: camera 2's samples when the trajectory smooths them
+    (`measured_points`)."""
+    problem = _Problem.of(cam1, trajectory, np.asarray(inliers, bool), model, threshold, fix_rho, robust)
+    if problem is None:
         return None
-    middle = float(np.median(frames))
-    t = frames - middle
-    span = float(np.abs(t).max())
-    matrix = np.asarray(matrix, float) / np.linalg.norm(matrix)
-    at_middle = rho * middle + beta
-    loss_scale = threshold if robust else 0.0
-    # The loss of one residual of one threshold: soft-L1 of scale c at r = c, or least squares.
-    threshold_cost = 2 * threshold**2 * (np.sqrt(2) - 1) if robust else threshold**2
+    matrix, beta, rho = start
+    fit = problem.solve(np.asarray(matrix, float) / np.linalg.norm(matrix), rho * problem.middle + beta, rho)
+    if fit is None:
+        return None
+    refined, rows, at_middle, rho, converged = fit
+    residuals = refined.report.residuals.reshape(len(rows), -1)
+    covariance = problem.time_covariance(refined, rows, at_middle, rho, measured)  # of (b_m, rho)
+    swap = np.array([[0.0, 1.0], [1.0, 0.0]])  # to (rho, b_m), b_m the mapping at the middle frame
+    return Refinement(matrix=refined.matrix, beta=float(at_middle - rho * problem.middle), rho=float(rho),
+                      clock_cov=swap @ covariance @ swap, rms=float(np.sqrt(np.mean(residuals**2))),
+                      n_points=len(rows), converged=converged, reference_frame=problem.middle)
 
-    def linearised(matrix, at_middle, rho, iterations):
-        """The refiner on the spline linearised at the mapping: (its report, the rows inside the
-        trajectory), or None when too few are."""
-        j = rho * t + at_middle
-        u, valid = trajectory_points(trajectory, track, j)
-        if valid.sum() < 2 * (n_model + 2):
+
+@dataclass
+class _Problem:
+    """The refinement's samples about camera 1's middle inlier frame (t = frame - middle), camera
+    2's trajectory, and the loss."""
+
+    x1: np.ndarray
+    t: np.ndarray
+    track: np.ndarray
+    middle: float
+    trajectory: list[Trajectory]
+    model: str
+    fix_rho: bool
+    loss_scale: float
+    threshold_cost: float  # the loss of one residual of one threshold
+
+    @classmethod
+    def of(cls, cam1: Tracks, trajectory, keep: np.ndarray, model: str, threshold: float, fix_rho: bool,
+           robust: bool) -> "_Problem | None":
+        frames = cam1.frames[keep]
+        if len(frames) < cls.min_rows(model):
+            return None
+        middle = float(np.median(frames))
+        # Soft-L1 of scale c at r = c, or least squares.
+        threshold_cost = 2 * threshold**2 * (np.sqrt(2) - 1) if robust else threshold**2
+        return cls(cam1.points[keep], frames - middle, cam1.track_ids[keep], middle, trajectory, model, fix_rho,
+                   threshold if robust else 0.0, threshold_cost)
+
+    @staticmethod
+    def min_rows(model: str) -> int:
+        return 2 * (MODEL_PARAMETERS[model] + 2)  # twice the model's parameters and the clock's two
+
+    def linearised(self, matrix, at_middle: float, rho: float, iterations: int):
+        """The refiner on the spline linearised at the mapping: (its RefinedModel, the rows inside
+        the trajectory), or None when too few are."""
+        j = rho * self.t + at_middle
+        u, valid = trajectory_points(self.trajectory, self.track, j)
+        if valid.sum() < self.min_rows(self.model):
             return None
         rows = np.flatnonzero(valid)
-        v = trajectory_velocities(trajectory, track[rows], j[rows]) if iterations else np.zeros((len(rows), 2))
-        refined = refine_core(matrix, 0.0, np.ascontiguousarray(x1[rows]), np.ascontiguousarray(u[rows]), v,
-                              np.ascontiguousarray(t[rows]), model,
-                              refinement_options(max_iterations=iterations, loss_scale=loss_scale,
-                                                 refine_rho=not fix_rho))
+        v = (trajectory_velocities(self.trajectory, self.track[rows], j[rows]) if iterations
+             else np.zeros((len(rows), 2)))
+        refined = refine_core(matrix, 0.0, np.ascontiguousarray(self.x1[rows]), np.ascontiguousarray(u[rows]), v,
+                              np.ascontiguousarray(self.t[rows]), self.model,
+                              refinement_options(max_iterations=iterations, loss_scale=self.loss_scale,
+                                                 refine_rho=not self.fix_rho))
         return refined, rows
 
-    def cost(matrix, at_middle, rho) -> float:
+    def cost(self, matrix, at_middle: float, rho: float) -> float:
         """The robust cost at a mapping on the spline itself; a sample pushed outside the
         trajectory costs what a residual of one threshold does (it neither pulls nor helps)."""
-        at = linearised(matrix, at_middle, rho, 0)
+        at = self.linearised(matrix, at_middle, rho, 0)
         if at is None:
             return np.inf
         refined, rows = at
-        outside = (len(frames) - len(rows)) * len(refined.report.residuals) / max(len(rows), 1)
-        return refined.report.initial_cost + outside * threshold_cost
+        outside = (len(self.t) - len(rows)) * len(refined.report.residuals) / max(len(rows), 1)
+        return refined.report.initial_cost + outside * self.threshold_cost
 
-    converged, refined, rows = False, None, None
-    for _ in range(MAX_ROUNDS):
-        at = linearised(matrix, at_middle, rho, ROUND_ITERATIONS)
-        if at is None:
-            return None
-        refined, rows = at
-        step_beta, step_rho = refined.beta, refined.report.rho_step
-        if not (np.isfinite(step_beta) and np.isfinite(step_rho) and np.all(np.isfinite(refined.matrix))):
-            return None
-        matrix = refined.matrix
-        # Through a spline of noisy samples the linearisation's steps fall short by a steady
-        # factor (the second-order term it drops is large), so the step is stretched while the
-        # cost on the spline keeps falling.
-        scale, best = 1.0, cost(matrix, at_middle + step_beta, rho + step_rho)
-        while scale < MAX_STRETCH:
-            trial = cost(matrix, at_middle + 2 * scale * step_beta, rho + 2 * scale * step_rho)
-            if not trial < best:
+    def solve(self, matrix, at_middle: float, rho: float):
+        """Rounds of the refiner, each linearised at the mapping so far: (the last RefinedModel, its
+        rows, the mapping at the middle frame, rho, converged), or None when the samples leave the
+        trajectory or a step is not finite."""
+        span = float(np.abs(self.t).max())
+        converged, refined, rows = False, None, None
+        for _ in range(MAX_ROUNDS):
+            at = self.linearised(matrix, at_middle, rho, ROUND_ITERATIONS)
+            if at is None:
+                return None
+            refined, rows = at
+            step_beta, step_rho = refined.beta, refined.report.rho_step
+            if not (np.isfinite(step_beta) and np.isfinite(step_rho) and np.all(np.isfinite(refined.matrix))):
+                return None
+            matrix = refined.matrix
+            # Through a spline of noisy samples the linearisation's steps fall short by a steady
+            # factor (the second-order term it drops is large), so the step is stretched while the
+            # cost on the spline keeps falling.
+            scale, best = 1.0, self.cost(matrix, at_middle + step_beta, rho + step_rho)
+            while scale < MAX_STRETCH:
+                trial = self.cost(matrix, at_middle + 2 * scale * step_beta, rho + 2 * scale * step_rho)
+                if not trial < best:
+                    break
+                scale, best = 2 * scale, trial
+            at_middle, rho = at_middle + scale * step_beta, rho + scale * step_rho
+            if scale * (abs(step_beta) + abs(step_rho) * span) < CONVERGED_FRAMES:
+                converged = True
                 break
-            scale, best = 2 * scale, trial
-        at_middle, rho = at_middle + scale * step_beta, rho + scale * step_rho
-        if scale * (abs(step_beta) + abs(step_rho) * span) < CONVERGED_FRAMES:
-            converged = True
-            break
-    r = refined.report.residuals.reshape(len(rows), -1)
-    noise, noise_rows = r, rows
-    if measured is not None:
-        # The noise is judged on camera 2's measured samples: the smoothed trajectory keeps only
-        # the noise's slow part, which is the part that moves beta, so its residuals understate
-        # what beta's error is made of (1.5 times over repeated noise on slow motion).
-        y, near = measured_points(measured, trajectory, track, rho * t + at_middle)
-        near = np.flatnonzero(near)
-        if len(near) >= 2 * (n_model + 2):
-            noise_rows = near
-            noise = refine_core(matrix, 0.0, np.ascontiguousarray(x1[near]), y[near], np.zeros((len(near), 2)),
-                                np.ascontiguousarray(t[near]), model,
-                                refinement_options(max_iterations=0, loss_scale=loss_scale)
-                                ).report.residuals.reshape(len(near), -1)
-    dof = max(noise.size - n_model - (1 if fix_rho else 2), 1)
-    # Neighbouring samples share camera 2's spline (and any slow drift of the detections): their
-    # residuals are correlated, which leaves fewer independent samples than rows. The variance of
-    # a mean of AR(1) residuals grows by (1 + c) / (1 - c).
-    c = residual_correlation(noise, track[noise_rows])
-    sigma2 = float((noise**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[model]
-    covariance = refined.report.time_information_inverse * sigma2  # of (b_m, rho)
-    swap = np.array([[0.0, 1.0], [1.0, 0.0]])  # to (rho, b_m), b_m the mapping at the middle frame
-    return Refinement(matrix=matrix, beta=float(at_middle - rho * middle), rho=float(rho),
-                      clock_cov=swap @ covariance @ swap, rms=float(np.sqrt(np.mean(r**2))),
-                      n_points=len(rows), converged=converged, reference_frame=middle)
+        return refined, rows, at_middle, rho, converged
+
+    def time_covariance(self, refined, rows, at_middle: float, rho: float, measured: Tracks | None) -> np.ndarray:
+        """The covariance of (the mapping at the middle frame, rho) at the optimum: the refiner's
+        (J^T W J)^-1 times the residual variance, judged on camera 2's measured samples when given
+        (the smoothed trajectory keeps only the noise's slow part, which is the part that moves
+        beta, so its residuals understate what beta's error is made of: 1.5 times over repeated
+        noise on slow motion)."""
+        noise, noise_rows = refined.report.residuals.reshape(len(rows), -1), rows
+        if measured is not None:
+            y, near = measured_points(measured, self.trajectory, self.track, rho * self.t + at_middle)
+            near = np.flatnonzero(near)
+            if len(near) >= self.min_rows(self.model):
+                noise_rows = near
+                noise = refine_core(refined.matrix, 0.0, np.ascontiguousarray(self.x1[near]), y[near],
+                                    np.zeros((len(near), 2)), np.ascontiguousarray(self.t[near]), self.model,
+                                    refinement_options(max_iterations=0, loss_scale=self.loss_scale)
+                                    ).report.residuals.reshape(len(near), -1)
+        dof = max(noise.size - MODEL_PARAMETERS[self.model] - (1 if self.fix_rho else 2), 1)
+        # Neighbouring samples share camera 2's spline (and any slow drift of the detections): their
+        # residuals are correlated, which leaves fewer independent samples than rows. The variance
+        # of a mean of AR(1) residuals grows by (1 + c) / (1 - c).
+        c = residual_correlation(noise, self.track[noise_rows])
+        sigma2 = float((noise**2).sum()) / dof * (1 + c) / (1 - c) * RESIDUAL_REDUNDANCY[self.model]
+        return refined.report.time_information_inverse * sigma2
 
 
 def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, threshold: float, error: str,
@@ -179,7 +219,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     count = inliers(matrix, beta, rho).sum()
     mask, best = inliers(matrix, beta, rho, GATHER_THRESHOLDS), None
     for _ in range(rounds):
-        r = refine(cam1, trajectory, matrix, beta, rho, mask, model=model, threshold=threshold, measured=pair.cam2)
+        r = refine(cam1, trajectory, (matrix, beta, rho), mask, model=model, threshold=threshold, measured=pair.cam2)
         if r is None or abs(r.rho / rho - 1) > MAX_RELATIVE_CHANGE:  # clocks do not drift that much
             break
         grown = inliers(r.matrix, r.beta, r.rho).sum()
@@ -194,7 +234,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     # The refit's own covariance is not kept (with_nominal_rho keeps the updated one), so it needs
     # no measured samples.
     return with_nominal_rho(best, nominal_rho, lambda r: refine(
-        cam1, trajectory, best.matrix, r.beta, r.rho, inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
+        cam1, trajectory, (best.matrix, r.beta, r.rho), inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
         model=model, threshold=threshold, fix_rho=True))
 
 
