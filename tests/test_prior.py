@@ -94,7 +94,7 @@ def test_the_search_fits_the_true_shift_among_the_priors_peaks_on_noisy_data(see
     rng = np.random.default_rng(seed)
     beta = float(rng.uniform(-3000, 3000))
     scene = make_scene(5000, beta=beta, seed=seed)  # 0.5 px noise, 10 % outliers in both cameras
-    options = resolved(SyncOptions(rho=1.0, seed=1))
+    options = resolved(SyncOptions(model="F", rho=1.0, seed=1))
     search = GlobalSearch(prepare(scene.cam1, scene.cam2, options), options)
     (rho, peaks), = search._prior_peaks([_scores(scene, 1.0)], 8.0)
     assert np.abs(peaks - beta).min() <= 2.0

@@ -50,6 +50,10 @@ MAX_MAPPING_STD = 0.5
 # MIN_CORRESPONDENCES inliers: a closed loop one lap off explains its overlap as well as the
 # estimate (the same share, up to the noise), a repeat that drifts a little per lap slightly less.
 MIN_ALIAS_SHARE = 0.8
+# model="auto": a homography refitted at F's mapping that explains this share of F's inliers makes
+# the pair a plane, a distant scene or one centre, and H its model (as COLMAP classifies two views).
+# (The drone recordings' reliable pairs: 1-36 %; synthetic general scenes 3-10 %, planar ones 99-100 %.)
+MIN_HOMOGRAPHY_SHARE = 0.8
 # A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
 # this many frames of the pair's camera b, at the middle of its overlap.
 MAX_LINK_RESIDUAL = 2.0
@@ -176,6 +180,11 @@ def refinement_reasons(kept_inliers: bool) -> list[str]:
     """The refinement keeps the inliers of the estimate: a chance fit of a short overlap rarely
     survives its own refinement."""
     return [] if kept_inliers else ["the refinement lost the inliers of the estimate"]
+
+
+def homography_explains(h_inliers: float, f_inliers: float) -> bool:
+    """model="auto": H explains at least MIN_HOMOGRAPHY_SHARE of F's inliers."""
+    return f_inliers > 0 and h_inliers >= MIN_HOMOGRAPHY_SHARE * f_inliers
 
 
 def link_agrees(residual: float) -> bool:

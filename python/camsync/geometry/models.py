@@ -11,9 +11,8 @@ import numpy as np
 from .. import native
 
 MODELS = ("F", "H")
-SOLVER_REGISTRY = {s.name: s for s in native.solver_registry()}
 # The solvers a RANSAC may run per model (the reference variants are for the benchmark).
-SOLVERS = {m: tuple(n for n, s in SOLVER_REGISTRY.items() if s.model == m and not s.reference) for m in MODELS}
+SOLVERS = {m: tuple(s.name for s in native.solver_registry() if s.model == m and not s.reference) for m in MODELS}
 DEFAULT_SOLVER = {"F": "f_beta_8pt", "H": "h_beta_5pt"}
 CLASSICAL_SOLVER = {"F": "f_7pt", "H": "h_4pt"}  # no time shift
 # Inlier thresholds in pixels: Sampson distance for F, symmetric transfer error for H.

@@ -12,7 +12,7 @@
       - name: rtk
         trajectory: flight/rtk.txt      # a 3D log of the filmed object: rows 'sample x y z'
         max_gap: 3                      # optional: its longest gap interpolated across
-    model: F                            # optional
+    model: auto                         # optional: F, H or auto (the default)
     reference: 0                        # optional (default: the best-connected camera)
 
 Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file. Trajectory
@@ -109,7 +109,7 @@ class NetworkFile(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     cameras: list[CameraEntry] = Field(min_length=2)
-    model: Literal["F", "H"] = Field(default=default_of(MODEL), description=doc_of(MODEL))
+    model: Literal["F", "H", "auto"] = Field(default=default_of(MODEL), description=doc_of(MODEL))
     reference: StrictInt | None = Field(default=None, ge=0, description="camera index of the timeline")
 
     @field_validator("cameras")
@@ -135,7 +135,7 @@ class NetworkConfig:
     tracks: list[Tracks]
     cameras: list[Camera | None]
     fps: list[float | None]
-    model: str = "F"
+    model: str = "auto"
     reference: int | None = None
     trajectories: list[Trajectory3D] | None = None
     trajectory_names: list[str] | None = None

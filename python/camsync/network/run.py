@@ -14,7 +14,7 @@ from ..geometry.camera import Camera
 from ..log3d.result3d import Sync3DResult
 from ..log3d.sync3d import synchronize_3d
 from ..log3d.trajectory3d import Trajectory3D
-from ..pair.options import SyncOptions, given_fps, resolved
+from ..pair.options import SyncOptions, checked_models, given_fps
 from ..pair.sync import SyncResult, synchronize
 from ..phases import log
 from ..tracks.clock import Clock, on_clock
@@ -173,7 +173,7 @@ class _Network:
             raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
         if fps is not None and len(fps) != n:
             raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
-        resolved(options)  # a bad option is an error before any pair runs
+        checked_models(options)  # a bad option is an error before any pair runs
         cameras = cameras or [None] * n
         cams, fps, clocks = _on_clocks(cams, fps, cameras)
         return cls(cams, fps, cameras, clocks, options, match, scheduler, workers, progress)

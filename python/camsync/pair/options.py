@@ -67,8 +67,8 @@ class SyncOptions:
     """Every option of a pair's synchronization (camsync.synchronize(..., options=)). Given ones are
     checked, and what their defaults leave open is decided once (`resolved`)."""
 
-    model: str = option("F", "F for a general scene, H for points on a plane (or a distant scene).",
-                        choices=MODELS)
+    model: str = option("auto", "F for a general scene, H for points on a plane (or a distant scene or one "
+                                "centre), auto: chosen from the data.", choices=(*MODELS, "auto"))
     method: str = option("auto", "auto: global search over every shift, rho refined; iterative: the paper's "
                                  "Algorithm 1 from the start shift beta0.", choices=METHODS)
     rho: float | None = option(None, "Nominal time scale fps2/fps1 (default: from the frame rates; none "
@@ -109,6 +109,16 @@ def check_camera(camera, name):
     return camera
 
 
+def checked_models(options: SyncOptions) -> None:
+    """Every option checked for each model the options may run with (F and H for model="auto"),
+    before any work is spent (ValueError naming the option otherwise)."""
+    if options.model == "auto" and (options.error is not None or options.solver is not None
+                                    or options.walk.solver is not None):
+        raise ValueError("error and solver belong to one model: give model='F' or model='H' with them")
+    for model in MODELS if options.model == "auto" else (options.model,):
+        resolved(replace(options, model=model))
+
+
 def resolved(options: SyncOptions, camera1: Camera | None = None, camera2: Camera | None = None) -> SyncOptions:
     """The options checked (ValueError naming the option otherwise), with what their defaults leave
     open decided once: the frame rates from the cameras, rho from the frame rates, the model's
@@ -116,6 +126,8 @@ def resolved(options: SyncOptions, camera1: Camera | None = None, camera2: Camer
     kept in the options."""
     options = checked(options)
     model = options.model
+    if model == "auto":
+        raise ValueError("model='auto' is chosen by camsync.synchronize: resolve options of model F or H")
     fps1 = check_positive_or_none(given_fps(options.fps1, check_camera(camera1, "camera1")), "fps1")
     fps2 = check_positive_or_none(given_fps(options.fps2, check_camera(camera2, "camera2")), "fps2")
     rho = options.rho

@@ -75,6 +75,7 @@ class SyncResult(ClockErrors):
     search: SearchResult | None = None  # method="auto"
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk
     matching: Matching | None = None  # match="auto": which tracks of both cameras see the same object
+    model_reason: str | None = None  # model="auto": why this model (camsync.pair.model_choice)
 
     @property
     def method(self) -> str:
@@ -262,6 +263,7 @@ class SyncResult(ClockErrors):
             "fps1": self.fps1,
             "fps2": self.fps2,
             "model": self.model,
+            "model_reason": self.model_reason,
             "matrix": None if self.matrix is None else np.asarray(self.matrix).tolist(),
             "inlier_ratio": self.inlier_ratio,
             "n_inliers": self.n_inliers,
@@ -298,7 +300,8 @@ class SyncResult(ClockErrors):
         rho_std = "" if not np.isfinite(self.rho_std) else f" +- {self.rho_std:.2g}"
         lines += [
             f"rho     {self.rho:.6f}{rho_std}",
-            f"model   {self.model}, inliers {self.n_inliers}/{self.n_overlap} ({100 * self.inlier_ratio:.1f} %)",
+            f"model   {self.model}, inliers {self.n_inliers}/{self.n_overlap} ({100 * self.inlier_ratio:.1f} %)"
+            + ("" if self.model_reason is None else f"; chosen: {self.model_reason}"),
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
             *([] if self.matching is None else [self._matching_line()]),
             *[f"matching not unique: {reason}" for reason in self.matching_reasons],

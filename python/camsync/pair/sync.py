@@ -22,6 +22,7 @@ from ..tracks.container import Tracks
 from .aliases import find_aliases
 from .iterative import Walk
 from .matching import Matching, candidate_pairs, match_tracks, matched_tracks, rematch, resolve_match
+from .model_choice import choose_model
 from .options import SyncOptions, given_fps, resolved
 from .prepare import prepare
 from .result import SyncResult
@@ -45,9 +46,11 @@ def synchronize(cam1, cam2, *, model: str | None = None, rho: float | None = Non
         offset_seconds and rate relate the clocks about the reference instant (result.reference),
         t2 = time2 + rate * (t1 - time1) with offset_seconds = time2 - time1, exactly for a
         variable frame rate too.
-    model : "F" or "H", optional
-        A fundamental matrix (general scene) or a homography (a plane, or a distant scene);
-        default options.model, "F".
+    model : "F", "H" or "auto", optional
+        A fundamental matrix (general scene) or a homography (a plane, a distant scene, or one
+        centre: a camera turned or zoomed about it); "auto" (default options.model, "auto") fits
+        F and chooses H where a homography explains nearly all of F's inliers, or where only H
+        gives a reliable answer: result.model is the choice, result.model_reason says why.
     rho : float, optional
         The nominal time scale fps2 / fps1 (default: from fps1 and fps2; none known: the common
         frame-rate ratios are searched, method="auto").
@@ -93,6 +96,9 @@ def synchronize(cam1, cam2, *, model: str | None = None, rho: float | None = Non
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
     options = with_keywords(SyncOptions, options, model=model, rho=rho, method=method, threshold=threshold, seed=seed,
                             fps1=fps1, fps2=fps2)
+    if options.model == "auto":
+        return choose_model(lambda chosen: synchronize(cam1, cam2, camera1=camera1, camera2=camera2, match=match,
+                                                       options=chosen, progress=progress), options)
     clocks = pair_clocks(cam1, cam2, given_fps(options.fps1, camera1), given_fps(options.fps2, camera2))
     if clocks is not None:
         cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])

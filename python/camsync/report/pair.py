@@ -314,7 +314,8 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
                 else f"{result.offset_seconds:+.4f} s there (t2 - t1)"),
                ("beta", f"{result.beta:+.3f}{std} frames of camera 2 at camera 1's frame 0{extrapolated}"),
                ("rho", f"{result.rho:.6f}" + ("" if not np.isfinite(result.rho_std) else f" +- {result.rho_std:.2g}")),
-               ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_overlap} ({100 * result.inlier_ratio:.1f} %)"),
+               ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_overlap} ({100 * result.inlier_ratio:.1f} %)"
+                + ("" if result.model_reason is None else f"; chosen: {result.model_reason}")),
                ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
     if result.aliases:
