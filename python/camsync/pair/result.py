@@ -5,17 +5,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..assess import Assessment, matching_choice_reasons
 from ..tracks.clock import Clock, ClockErrors, unknown_clock_cov
-from .iterative import TraceStep
-from .matching import Matching
-from .options import SyncOptions
-from .prepare import PreparedPair
-from .search import Candidate, SearchResult
+
+if TYPE_CHECKING:  # a value type: the stages' types name its fields, no stage runs from here
+    from .iterative import TraceStep
+    from .matching import Matching
+    from .options import SyncOptions
+    from .prepare import PreparedPair
+    from .search import Candidate, SearchResult
 
 JSON_SCHEMA_VERSION = 3
 
