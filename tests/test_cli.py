@@ -107,12 +107,16 @@ def test_sync_writes_the_frame_mapping_csv(tmp_path, scene):
                                        str(out), "--quiet"])
     assert result.exit_code == 0, result.output
     table = np.genfromtxt(out, delimiter=",", names=True)
-    assert table.dtype.names == ("frame1", "time1", "frame2", "time2")
+    assert table.dtype.names == ("frame1", "time1", "frame2", "time2", "index2", "inside2")
     frames = scene.cam1.frames
     assert table["frame1"][0] == frames.min() and table["frame1"][-1] == frames.max()
     assert np.allclose(np.diff(table["frame1"]), 1.0)
     assert np.allclose(table["frame2"], scene.rho * table["frame1"] + scene.beta, atol=0.25)
     assert np.allclose(table["time1"], table["frame1"] / 30) and np.allclose(table["time2"], table["frame2"] / 25)
+    assert np.array_equal(table["index2"], np.round(table["frame2"]))
+    first, last = scene.cam2.frame_range  # camera 1's frames whose instant camera 2 did not record
+    assert np.array_equal(table["inside2"], (table["frame2"] >= first - 0.5) & (table["frame2"] <= last + 0.5))
+    assert 0 < table["inside2"].sum() < len(table)
 
 
 @pytest.mark.parametrize(

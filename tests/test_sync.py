@@ -305,3 +305,19 @@ def test_the_frame_table_of_timed_tracks_maps_each_sample_time_to_the_other_cloc
     assert np.allclose(table[:, 0], np.unique(result.pair.cam1.frames))
     assert np.allclose(table[:, 3], result.time_mapping(table[:, 1]))
     assert np.allclose(table[:, 3] - table[:, 1], 12.0 / 30.0, atol=0.01)
+    assert np.isnan(table[:, 4]).all()  # no frame list of camera 2: its file's index is unknown
+
+
+def test_the_frame_table_finds_camera_2s_own_frame_of_a_variable_frame_rate():
+    scene = make_scene(600, beta=12.0, seed=31)
+    cam1, cam2 = (camsync.Tracks([t.tracks[0]], name, times=[t.tracks[0][:, 0] / 30.0])
+                  for t, name in ((scene.cam1, "a"), (scene.cam2, "b")))
+    result = camsync.synchronize(cam1, cam2, seed=0)
+    # Camera 2's file: frames 0.024-0.087 s apart (a phone), fewer than its clock frames.
+    steps = np.random.default_rng(1).uniform(0.024, 0.087, 300)
+    times = np.concatenate([[0.0], np.cumsum(steps)])
+    table = result.frame_table(times)
+    nearest = np.argmin(np.abs(times[None, :] - table[:, 3][:, None]), axis=1)
+    inside = (table[:, 3] >= -0.5 * np.median(steps)) & (table[:, 3] <= times[-1] + 0.5 * np.median(steps))
+    assert np.array_equal(table[:, 4], nearest) and np.array_equal(table[:, 5], inside)
+    assert 0 < inside.sum() < len(table)  # camera 1 records beyond camera 2's file

@@ -222,12 +222,20 @@ def test_track_and_sync_commands(tmp_path, pair):
     assert result.exit_code == 0, result.output
     assert read_tracks(out).timed and (tmp_path / "report" / "report.html").is_file()
     assert (tmp_path / "report" / "tracks.png").is_file()
+    mapping = tmp_path / "mapping.csv"
     result = CliRunner().invoke(main, ["sync", *(str(v.path) for v in pair.videos), "--json", "-", "-q",
-                                       "--cache", cache])
+                                       "--cache", cache, "--mapping", str(mapping)])
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
     assert data["time_source"] == "timestamps"
     assert abs(data["offset_seconds"] - pair.offset()) * 25 < 0.1 and abs(data["rate"] - 1) < 2e-4
+    # The phone's own frame at each of camera 1's instants: the nearest of its variable intervals.
+    table = np.genfromtxt(mapping, delimiter=",", names=True)
+    times2 = camsync.video.presentation_times(pair.videos[1].path)
+    inside = table["inside2"] == 1
+    gaps = np.abs(times2[table["index2"][inside].astype(int)] - table["time2"][inside])
+    assert gaps.max() <= 0.5 * np.diff(times2).max() + 1e-6
+    assert inside.sum() < len(table) or table["time2"].min() >= times2[0]
 
 
 @pytest.mark.slow
@@ -306,6 +314,11 @@ def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     starts = [_first_instant(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", v.path) for v in pair.videos]
     # Camera 2's clock reads t1 + offset at camera 1's t1.
     assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3
+    # The clips keep their frames' own timestamps (the phone's variable intervals are not re-timed):
+    # synchronized again, they start at the same instant.
+    clips = [track(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", use_cache=False) for v in pair.videos]
+    again = camsync.synchronize(*clips, seed=0)
+    assert again.reliable and abs(again.offset_seconds) < 0.1 / 25, again  # a tenth of a frame
 
 
 @pytest.mark.slow

@@ -104,6 +104,13 @@ def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
         close()
 
 
+def frame_times(path):
+    """Every frame's time of a video (its presentation times), None for a track file."""
+    from ..video import is_video, presentation_times
+
+    return presentation_times(path) if is_video(path) else None
+
+
 def camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
                    box_point: str = "centre"):
     """A camera's tracks from a track file, or from a video (tracked, through the cache)."""

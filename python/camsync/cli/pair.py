@@ -18,6 +18,7 @@ from .common import (
     cache_options,
     camera_tracks,
     check_run_outputs,
+    frame_times,
     invocation,
     options_flags,
     print_and_write,
@@ -54,8 +55,9 @@ SYNC_FLAGS = {
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with figures (trajectories, search, residuals).")
 @click.option("--mapping", "mapping_path", type=click.Path(dir_okay=False),
-              help="Write a CSV frame1,time1,frame2,time2: each frame of camera 1 and camera 2's frame and "
-                   "time at the same instant.")
+              help="Write a CSV frame1,time1,frame2,time2,index2,inside2: each frame of camera 1, camera 2's "
+                   "clock frame and time at the same instant, camera 2's own frame index nearest it (a video's "
+                   "file frame, also at a variable frame rate) and 1 where camera 2 records then, else 0.")
 @click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
               help="Two videos: print the ffmpeg commands that cut both to their common interval, into "
                    "DIR/<name>.synced.mp4, so the clips play in sync (to a frame).")
@@ -108,7 +110,7 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
         close()
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     if mapping_path:
-        write_frame_table(result.frame_table(), mapping_path)
+        write_frame_table(result.frame_table(frame_times(cam2)), mapping_path)
     if ffmpeg_dir:
         for cut in _pair_cuts(cam1, cam2, result, ffmpeg_dir):
             click.echo(cut.shell())

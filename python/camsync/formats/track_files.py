@@ -315,20 +315,30 @@ def _twoview_lines(tracks: Tracks):
             for frame in range(last + 1)]
 
 
-def write_frame_table(table: np.ndarray, path, names=("frame1", "time1", "frame2", "time2")) -> None:
+FRAME_TABLE_COLUMNS = ("frame1", "time1", "frame2", "time2", "index2", "inside2")
+WHOLE_COLUMNS = ("index2", "inside2")  # written as whole numbers
+
+
+def write_frame_table(table: np.ndarray, path, names=FRAME_TABLE_COLUMNS) -> None:
     """A frame-mapping CSV.
 
     Parameters
     ----------
-    table : (n, 4) array
-        Rows [frame1, time1, frame2, time2] (SyncResult.frame_table); NaN for an unknown time.
+    table : (n, k) array
+        Rows [frame1, time1, frame2, time2, index2, inside2] (SyncResult.frame_table); NaN for an
+        unknown value.
     path : str or Path
-    names : the header's four column names
+    names : the header's column names, one per column of table
 
-    The file holds the header, then one row per frame; an unknown time is an empty field.
+    The file holds the header, then one row per frame; an unknown value is an empty field;
+    index2 (camera 2's own frame index at the instant) and inside2 (1: camera 2 records there, 0:
+    the instant lies outside its recording) are whole numbers.
     """
+    if np.ndim(table) != 2 or np.shape(table)[1] != len(names):
+        raise ValueError(f"a frame table has one column per name {names}, got shape {np.shape(table)}")
+    whole = [name in WHOLE_COLUMNS for name in names]
     with atomic_open(path, newline="") as f:
         writer = csv.writer(f)
         writer.writerow(names)
         for row in table:
-            writer.writerow(["" if not np.isfinite(v) else f"{v:.6f}" for v in row])
+            writer.writerow(["" if not np.isfinite(v) else f"{v:.0f}" if w else f"{v:.6f}" for v, w in zip(row, whole)])

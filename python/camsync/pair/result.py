@@ -223,10 +223,17 @@ class SyncResult(ClockErrors):
 
         return None if self.matching_reasons else relative_pose(self)
 
-    def frame_table(self) -> np.ndarray:
+    def frame_table(self, frame_times2=None) -> np.ndarray:
         """Each frame of camera 1 (every frame over its samples' span; for timed tracks, each of its
         samples' clock frames) beside camera 2's frame at the same instant, and both times in
-        seconds on their own clocks (NaN without a frame rate): rows [frame1, time1, frame2, time2]."""
+        seconds on their own clocks (NaN without a frame rate), then camera 2's own frame index
+        nearest that instant and whether camera 2 records there: rows [frame1, time1, frame2,
+        time2, index2, inside2].
+
+        frame_times2: every frame's time on camera 2's clock (a video's presentation times), for
+        index2 and inside2 of a variable frame rate, where clock frames are not the file's frames.
+        Without it index2 is the nearest whole frame for untimed tracks (NaN for timed ones), and
+        inside2 tells whether the instant lies within camera 2's samples."""
         frames = self.pair.cam1.frames
         if self.timed:
             frame1 = np.unique(frames)
@@ -235,7 +242,23 @@ class SyncResult(ClockErrors):
             frame1 = np.arange(np.ceil(frames.min()), np.floor(frames.max()) + 1)
             time1 = frame1 / self.fps1 if self.fps1 else np.full(len(frame1), np.nan)
             time2 = self.mapping(frame1) / self.fps2 if self.fps2 else np.full(len(frame1), np.nan)
-        return np.column_stack([frame1, time1, self.mapping(frame1), time2])
+        frame2 = self.mapping(frame1)
+        index2, inside2 = self._camera2_frames(frame2, time2, frame_times2)
+        return np.column_stack([frame1, time1, frame2, time2, index2, inside2])
+
+    def _camera2_frames(self, frame2: np.ndarray, time2: np.ndarray, frame_times2):
+        """(index2, inside2) of frame_table."""
+        if frame_times2 is not None:
+            times = np.sort(np.asarray(frame_times2, dtype=float))
+            if len(times) < 2:
+                raise ValueError("frame_times2 needs the times of at least two frames")
+            after = np.clip(np.searchsorted(times, time2), 1, len(times) - 1)
+            index = np.where(time2 - times[after - 1] <= times[after] - time2, after - 1, after).astype(float)
+            half = 0.5 * float(np.median(np.diff(times)))
+            return index, ((time2 >= times[0] - half) & (time2 <= times[-1] + half)).astype(float)
+        first, last = self.pair.cam2.frame_range
+        inside = ((frame2 >= first - 0.5) & (frame2 <= last + 0.5)).astype(float)
+        return (np.full(len(frame2), np.nan) if self.timed else np.round(frame2)), inside
 
     def score(self) -> dict:
         """The evidence behind `reliable`."""

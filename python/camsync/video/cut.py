@@ -5,7 +5,10 @@ video's own timestamps, camsync.tracks.clock). The common interval is where ever
 is cut from the instant that starts it on its own clock, for the interval's length on that clock.
 The cut seeks by timestamp (-seek_timestamp 1: the times are the container's own, as camsync
 reads them) and re-encodes, so that each clip starts at its first frame at or after the instant:
-the clips' first frames are at most one frame period apart.
+the clips' first frames are at most one frame period apart. Every frame keeps its own timestamp
+(-fps_mode passthrough: a variable frame rate is not re-timed to a constant one; -enc_time_base -1:
+in the source's time base, not rounded to the nominal frame period), so the clips' clocks are the
+originals' from the instant on.
 """
 
 from __future__ import annotations
@@ -29,9 +32,9 @@ class Cut:
 
     def command(self) -> list[str]:
         # -nostdin: in a script of several commands ffmpeg would read the next one as its input.
-        return ["ffmpeg", "-nostdin", "-y", "-v", "error", "-seek_timestamp", "1", "-ss", f"{self.start:.6f}", "-i", str(self.path),
-                "-t", f"{self.duration:.6f}", "-c:v", "libx264", "-crf", "18", "-pix_fmt", "yuv420p", "-c:a", "aac",
-                str(self.output)]
+        return ["ffmpeg", "-nostdin", "-y", "-v", "error", "-seek_timestamp", "1", "-ss", f"{self.start:.6f}",
+                "-i", str(self.path), "-t", f"{self.duration:.6f}", "-fps_mode", "passthrough", "-enc_time_base", "-1",
+                "-c:v", "libx264", "-crf", "18", "-pix_fmt", "yuv420p", "-c:a", "aac", str(self.output)]
 
     def shell(self) -> str:
         return shlex.join(self.command())
