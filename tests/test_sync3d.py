@@ -168,9 +168,14 @@ def test_cli_sync3d_writes_the_mapping_and_pose(tmp_path):
     log = write_log(tmp_path / "log.txt", scene.trajectory)
     out = tmp_path / "sync.json"
     result = CliRunner().invoke(main, ["sync3d", str(tmp_path / "cam.txt"), log, "--fps", "30", "--log-rate", "10",
-                                       "--resolution", "1000", "1000", "--json", str(out)])
+                                       "--resolution", "1000", "1000", "--json", str(out), "--report",
+                                       str(tmp_path / "report")])
     assert result.exit_code == 0, result.output
     assert "trajectory time k" in result.output
+    page = (tmp_path / "report" / "report.html").read_text()
+    assert all((tmp_path / "report" / name).is_file() and name in page
+               for name in ("projected.png", "reprojection.png", "clock.png"))
+    assert "the projected log" not in page and "orange path runs through the blue samples" in page
     data = json.loads(out.read_text())
     assert data["kind"] == "camera_trajectory" and data["reliable"] is True
     assert data["beta"] == pytest.approx(scene.beta, abs=0.05) and data["log_rate"] == pytest.approx(10.0, rel=1e-4)

@@ -150,11 +150,15 @@ SYNC3D_FLAGS = {
               show_default=True, help="Format of a track file.")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
               help="Write the result as JSON (- for standard output).")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write DIR/report.html: the samples beside the projected log, the reprojection error along the "
+                   "recording, the clock's evidence.")
 @track_file_options
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def sync3d(tracks, log, calib, options, file_format, json_path, columns, box_point, cache_dir, no_cache, quiet):
+def sync3d(tracks, log, calib, options, file_format, json_path, report_dir, columns, box_point, cache_dir, no_cache,
+           quiet):
     """Synchronize a camera with a 3D trajectory log (GPS, RTK, flight log) of the object it films.
 
     LOG holds rows 'sample x y z' (or 'x y z', samples 0, 1, ...) on the log's own clock, in a
@@ -168,9 +172,10 @@ def sync3d(tracks, log, calib, options, file_format, json_path, columns, box_poi
       camsync sync3d drone.mp4 flight.csv --log-rate 10 --resolution 1920 1080
     """
     start_logging(quiet)
-    check_run_outputs({"track file": tracks, "log": log, "--calib file": calib}, {"--json": json_path})
+    check_run_outputs({"track file": tracks, "log": log, "--calib file": calib}, {"--json": json_path}, report_dir)
     from ..log3d.sync3d import synchronize_3d
 
+    start = time.perf_counter()
     camera = Camera.from_file(calib) if calib else None
     samples = camera_tracks(tracks, file_format, quiet, cache_dir, no_cache, columns, box_point)
     progress, close = progress_bar(not quiet)
@@ -179,7 +184,24 @@ def sync3d(tracks, log, calib, options, file_format, json_path, columns, box_poi
     finally:
         close()
     print_and_write(result, quiet, json_path)
+    if report_dir:
+        _sync3d_report(report_dir, result, log, calib, tracks, time.perf_counter() - start, quiet)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _sync3d_report(report_dir, result, log, calib, tracks, seconds: float, quiet: bool) -> None:
+    """The 3D sync's report, against the log as the synchronization read it (its max_gap)."""
+    from ..log3d.trajectory3d import Trajectory3D
+    from ..report.log3d import write_sync3d_report
+    from ..report.page import provenance
+
+    read = Trajectory3D.coerce(log)
+    trajectory = Trajectory3D(read.samples, read.points, read.name, result.options["max_gap"])
+    files = [("track file", tracks), ("log", log), ("calibration", calib)]
+    path = write_sync3d_report(report_dir, result, trajectory,
+                               provenance(files, invocation(click.get_current_context()), seconds))
+    if not quiet:
+        click.echo(f"report  {path}", err=True)
 
 
 def _pair_cuts(path1, path2, result, folder):

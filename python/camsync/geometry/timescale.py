@@ -38,33 +38,75 @@ def common_ratios(tolerance: float = 3e-3) -> list[float]:
 
 def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
                  error: str, max_offset: float, n_windows: int = N_WINDOWS):
-    """Best offset of beta in each window of camera 1's overlap, with the model fixed.
+    """Best offset of beta in each window of camera 1's overlap, with the model fixed, on a grid of
+    OFFSET_STEP frames.
 
     Returns (window centres i, offsets, inlier counts at the best offset)."""
-    cam1 = cam1.every(max(1, cam1.n_samples // MAX_SAMPLES))
-    base = correspondences(cam1, trajectory, beta, rho, 1.0)
-    if len(base) < n_windows * MIN_WINDOW_INLIERS:
-        return np.zeros(0), np.zeros(0), np.zeros(0, int)
-    edges = np.quantile(base.frames, np.linspace(0, 1, n_windows + 1))
-    window = np.clip(np.searchsorted(edges, base.frames, side="right") - 1, 0, n_windows - 1)
     offsets = np.arange(-max_offset, max_offset + OFFSET_STEP / 2, OFFSET_STEP)
-    # Every (sample, offset) pair at once: camera 2's point at rho * i + beta + offset.
-    inlier = np.zeros((len(base), len(offsets)), bool)
-    for k in np.unique(base.track):
-        rows = np.flatnonzero(base.track == k)
-        j = (rho * base.frames[rows] + beta)[:, None] + offsets[None, :]
-        points, valid = trajectory[k](j.ravel())
-        x1 = np.repeat(base.x1[rows], len(offsets), axis=0)
-        e = errors(matrix, x1, points, error).reshape(j.shape)
-        inlier[rows] = valid.reshape(j.shape) & (e < threshold)
+    windows = _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows)
+    if windows is None:
+        return np.zeros(0), np.zeros(0), np.zeros(0, int)
+    centres, window, e = windows
+    inlier = e < threshold
     counts = np.stack([inlier[window == w].sum(axis=0) for w in range(n_windows)])
     # Smooth over neighbouring offsets: the peak of a noisy count is better centred.
     kernel = np.ones(5) / 5
     smooth = np.array([np.convolve(c, kernel, mode="same") for c in counts])
     best = smooth.argmax(axis=1)
-    centres = (edges[:-1] + edges[1:]) / 2
     keep = counts[np.arange(n_windows), best] >= MIN_WINDOW_INLIERS
     return centres[keep], offsets[best][keep], counts[np.arange(n_windows), best][keep]
+
+
+def local_optima(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
+                 error: str, max_offset: float, step: float = 0.05, n_windows: int = N_WINDOWS):
+    """The shift of each window of camera 1's overlap that minimises its robust cost (the sum of
+    min(e^2, threshold^2), the model fixed), to a fraction of a frame, and its standard error from
+    the cost's curvature there (the residual variance over the cost's second derivative, as a
+    least-squares fit of the one offset; residuals of neighbouring samples are correlated, so the
+    spread of the windows' shifts can exceed it).
+
+    Returns (window centres i, offsets, standard errors, inlier counts at the offset)."""
+    offsets = np.arange(-max_offset, max_offset + step / 2, step)
+    windows = _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows)
+    if windows is None:
+        return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, int)
+    centres, window, e = windows
+    rows = []
+    for w in range(n_windows):
+        cost = np.minimum(e[window == w], threshold) ** 2
+        total, counts = cost.sum(axis=0), (e[window == w] < threshold).sum(axis=0)
+        k = int(np.clip(total.argmin(), 1, len(offsets) - 2))
+        curvature = (total[k - 1] - 2 * total[k] + total[k + 1]) / step**2
+        if counts[k] < MIN_WINDOW_INLIERS or not curvature > 0:
+            continue
+        shift = offsets[k] + step * (total[k - 1] - total[k + 1]) / (2 * (total[k - 1] - 2 * total[k] + total[k + 1]))
+        variance = total[k] / max(counts[k] - 1, 1)  # px^2 per inlier residual
+        rows.append((centres[w], shift, np.sqrt(2 * variance / curvature), counts[k]))
+    if not rows:
+        return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, int)
+    centre, shift, std, count = (np.array(c) for c in zip(*rows))
+    return centre, shift, std, count.astype(int)
+
+
+def _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows):
+    """Camera 1's overlap in n_windows windows of equal sample counts, and every sample's error at
+    every offset of beta: (window centres, each sample's window, errors (samples, offsets)), or
+    None when the overlap is too small for the windows."""
+    cam1 = cam1.every(max(1, cam1.n_samples // MAX_SAMPLES))
+    base = correspondences(cam1, trajectory, beta, rho, 1.0)
+    if len(base) < n_windows * MIN_WINDOW_INLIERS:
+        return None
+    edges = np.quantile(base.frames, np.linspace(0, 1, n_windows + 1))
+    window = np.clip(np.searchsorted(edges, base.frames, side="right") - 1, 0, n_windows - 1)
+    # Every (sample, offset) pair at once: camera 2's point at rho * i + beta + offset.
+    e = np.full((len(base), len(offsets)), np.inf)
+    for k in np.unique(base.track):
+        rows = np.flatnonzero(base.track == k)
+        j = (rho * base.frames[rows] + beta)[:, None] + offsets[None, :]
+        points, valid = trajectory[k](j.ravel())
+        x1 = np.repeat(base.x1[rows], len(offsets), axis=0)
+        e[rows] = np.where(valid, errors(matrix, x1, points, error), np.inf).reshape(j.shape)
+    return (edges[:-1] + edges[1:]) / 2, window, e
 
 
 def fit_line(x: np.ndarray, y: np.ndarray, weights: np.ndarray, scale: float, iterations: int = 10):

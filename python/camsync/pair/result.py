@@ -329,7 +329,7 @@ class SyncResult(ClockErrors):
             f"model   {self.model}, inliers {self.n_inliers}/{self.n_overlap} ({100 * self.inlier_ratio:.1f} %)"
             + ("" if self.model_reason is None else f"; chosen: {self.model_reason}"),
             f"RANSACs {self.n_ransac} ({self.method}, seed {self.seed})",
-            *([] if self.matching is None else [self._matching_line()]),
+            *([] if self.matching is None else [self.matching_line()]),
             *[f"matching not unique: {reason}" for reason in self.matching_reasons],
             *([] if self.relative_pose is None else [self._pose_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
@@ -350,7 +350,7 @@ class SyncResult(ClockErrors):
         return (f"pose    camera 2 rotated {angle:.2f} deg, baseline direction {np.array2string(pose.t, precision=3)}; "
                 f"{100 * pose.front_share:.1f} % of the inliers in front of both cameras")
 
-    def _matching_line(self) -> str:
+    def matching_line(self) -> str:
         m = self.matching
         evidence = "no rival mapping" if not np.isfinite(m.contrast) else f"contrast {m.contrast:.1f}x"
         return (f"matched {len(m.matches)} track pair(s); unmatched tracks: {len(m.unmatched1)} of camera 1, "

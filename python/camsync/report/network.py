@@ -12,6 +12,15 @@ from ..outputs import atomic_write_text
 from ..tracks.container import Tracks
 from .page import html_page, save_figure
 
+CAPTIONS = {
+    "timeline.png": "Every placed camera's recording (and every trajectory log) on the reference camera's clock: "
+                    "where the bars overlap the cameras saw the same time. Unplaced cameras are listed in the "
+                    "table, not drawn.",
+    "graph.png": "The pairs synchronized: green edges are the links the timeline uses, red dotted ones reliable "
+                 "links it rejected (they disagree with the rest), grey dashed ones unreliable pairs; each label is "
+                 "the link's residual against the timeline, in frames of the pair's second camera.",
+}
+
 
 def figure_timeline(net, cams, out, trajectories=None) -> str:
     """The placed cameras' recordings (and trajectory logs, orange) on the reference camera's
@@ -107,5 +116,5 @@ def write_network_report(out, net, cams, title="camsync: camera network", trajec
             f"({net.name(net.reference)}); a trajectory's time likewise. Placed cameras first, then the unplaced.")
     unplaced = [net.name(k) for k in range(len(net.rho)) if not net.reliable[k]]
     warning = [f"unplaced: {', '.join(unplaced)}"] if unplaced else None
-    atomic_write_text(out / "report.html", html_page(title, summary, images, note, warning))
+    atomic_write_text(out / "report.html", html_page(title, summary, images, note, warning, captions=CAPTIONS))
     return out / "report.html"

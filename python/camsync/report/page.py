@@ -27,14 +27,21 @@ def html_table(rows: list[tuple[str, str]]) -> str:
 
 
 def html_page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "",
-          warning: list[str] | None = None, provenance: list[tuple[str, str]] | None = None) -> str:
-    figures = "\n".join(f'<p><img src="{html.escape(name)}" alt="{html.escape(name)}"></p>' for name in images)
+              warning: list[str] | None = None, provenance: list[tuple[str, str]] | None = None,
+              captions: dict[str, str] | None = None, warning_title: str = "Not reliable.") -> str:
+    """The report's page: a banner when unreliable, the summary table, each figure with its caption
+    (how to read it), and where the result came from."""
+    captions = captions or {}
+    figures = "\n".join(f'<figure><img src="{html.escape(name)}" alt="{html.escape(name)}">'
+                        f'<figcaption>{html.escape(captions.get(name, ""))}</figcaption></figure>' for name in images)
     banner = "" if not warning else (
-        '<div class="banner"><strong>Not reliable.</strong> ' + html.escape("; ".join(warning)) + "</div>\n")
+        f'<div class="banner"><strong>{html.escape(warning_title)}</strong> ' + html.escape("; ".join(warning))
+        + "</div>\n")
     origin = "" if not provenance else "<h2>Where it came from</h2>\n" + html_table(provenance)
     return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
             "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
             "th{text-align:left;padding-right:1em;vertical-align:top}img{max-width:100%}"
+            "figure{margin:1.5em 0}figcaption{color:#333;max-width:1100px;margin-top:0.3em}"
             ".banner{background:#fde2e1;border:2px solid #c0392b;padding:0.8em;margin:1em 0}</style></head>\n"
             f"<body><h1>{html.escape(title)}</h1>\n{banner}{html_table(summary)}"
             f"<p>{html.escape(note)}</p>\n{figures}\n{origin}</body></html>\n")

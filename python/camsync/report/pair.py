@@ -16,15 +16,44 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..assess import (
+    MIN_INLIER_RATIO,
+    MIN_OVERLAP_SHARE,
+    MIN_RUNNER_UP_CONTRAST,
+    MIN_SPEED,
+    MIN_TIME_CONTRAST,
+)
 from ..geometry.models import errors
-from ..geometry.timescale import local_shifts
+from ..geometry.timescale import local_optima
 from ..outputs import atomic_write_text
 from ..tracks.trajectory import trajectory_points
 from .page import html_page, save_figure
 
 # Every file a report writes into its folder (the CLI refuses a folder where one is an input).
 REPORT_FILES = ("report.html", "trajectories.png", "search.png", "optimum.png", "local_shift.png", "before_after.png",
-                "trace.png", "residuals.png", "matches.png", "timeline.png", "graph.png", "tracks.png", "activity.png")
+                "trace.png", "residuals.png", "matches.png", "timeline.png", "graph.png", "tracks.png", "activity.png",
+                "projected.png", "reprojection.png", "clock.png")
+# How to read each figure, under it on the page.
+CAPTIONS = {
+    "trajectories.png": "Both cameras' samples before and after the sync, coloured by time on camera 1's clock. "
+                        "With H camera 1's samples mapped into camera 2 should lie on camera 2's; with F each of "
+                        "camera 2's synced points should lie on the epipolar line of camera 1's point.",
+    "matches.png": "Which track of camera 1 sees which of camera 2 (match auto): matched tracks share a colour, "
+                   "unmatched ones are grey.",
+    "optimum.png": "The evidence near the answer, the model fixed: inliers (higher is better) and the robust cost "
+                   "(lower is better) against the shift, in frames of camera 2. One sharp optimum at 0 is what "
+                   "the answer rests on; a flat top or a second peak means time is poorly determined.",
+    "search.png": "The global search: every candidate shift's score and the shift prior. The answer should stand "
+                  "far above the runner-up (their ratio is the runner-up contrast in the table).",
+    "local_shift.png": "The best shift in windows along the recording against the fitted mapping (0). Points "
+                       "scattered about 0 mean one straight mapping fits throughout; a slope or a bend means "
+                       "drift, a wrong rate or a variable frame rate.",
+    "trace.png": "The walk of method iterative (the paper's Algorithm 1): each step's shift and its inliers.",
+    "residuals.png": "The inliers' residuals in pixels (histogram) against the inlier threshold, and the inlier "
+                     "ratio over time: it should stay high wherever both cameras see the object.",
+    "before_after.png": "The median residual over time without the shift (camera 2 at its own frame numbers) and "
+                        "with it: lower is better, and the sync should bring it down everywhere.",
+}
 NEAR = 5.0  # frames of camera 2 on each side of beta in the evidence near the optimum
 NEAR_STEP = 0.05
 
@@ -157,7 +186,7 @@ def figure_optimum(result, out) -> str | None:
         cost.append(float((np.minimum(e[valid], threshold) ** 2).sum() / max(valid.sum(), 1)))
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.6))
     for ax, values, label in ((axes[0], inliers, f"inliers (error < {threshold:g} px)"),
-                              (axes[1], cost, "robust cost: mean min(error, threshold)^2, px^2")):
+                              (axes[1], cost, "mean min(error, threshold)^2, px^2")):
         ax.plot(result.beta + shifts, values, lw=1.2)
         ax.axvline(result.beta, color="C3", lw=1, label=f"beta {result.beta:+.3f}")
         if np.isfinite(result.beta_std) and result.beta_std > 0:
@@ -168,30 +197,35 @@ def figure_optimum(result, out) -> str | None:
         ax.set_ylabel(label)
         ax.legend(fontsize=8)
     axes[0].set_title(f"evidence near the optimum, {result.model} fixed (undistorted pixels)")
-    axes[1].set_title("lower is better")
+    axes[1].set_title("robust cost (lower is better)")
     return save_figure(fig, out, "optimum.png")
 
 
 def figure_local_shift(result, out) -> str | None:
-    """The best shift in windows along the overlap against the fitted mapping: drift, a wrong rate
-    or a variable frame rate shows as a slope or a bend."""
+    """The shift that fits best in windows along the overlap, to a fraction of a frame with its
+    standard error, against the fitted mapping: drift, a wrong rate or a variable frame rate
+    shows as a slope or a bend."""
     if result.matrix is None:
         return None
-    centres, offsets, counts = local_shifts(result.pair.cam1, result.pair.trajectory, result.matrix, result.beta,
-                                            result.rho, threshold=result.options.threshold,
-                                            error=result.options.error, max_offset=NEAR)
+    centres, offsets, stds, counts = local_optima(result.pair.cam1, result.pair.trajectory, result.matrix,
+                                                  result.beta, result.rho, threshold=result.options.threshold,
+                                                  error=result.options.error, max_offset=NEAR)
     if len(centres) < 2:
         return None
-    fig, ax = plt.subplots(figsize=(11, 3.4))
+    fig, ax = plt.subplots(figsize=(11, 3.6))
     sign = "-" if result.beta < 0 else "+"
     ax.axhline(0.0, color="C3", lw=1, label=f"the fitted mapping j = {result.rho:.6f} i {sign} {abs(result.beta):.3f}")
-    ax.scatter(centres, offsets, s=12 + 60 * counts / counts.max(), color="C0", label="best shift in a window (size: inliers)")
-    span = max(0.5, 1.5 * float(np.abs(offsets).max()))
+    ax.errorbar(centres, offsets, yerr=stds, fmt="none", ecolor="C0", elinewidth=1, capsize=3)
+    sizes = 15 + 80 * counts / counts.max()
+    ax.scatter(centres, offsets, s=sizes, color="C0", zorder=3,
+               label=f"best shift in a window, +- its standard error for independent residuals (dot area: inliers, "
+                     f"at most {counts.max()})")
+    span = max(0.5, 1.3 * float(np.max(np.abs(offsets) + stds)))
     ax.set_ylim(-span, span)
     ax.set_xlabel("camera-1 frame (window centre)")
-    ax.set_ylabel("local shift - fitted (frames of camera 2)")
+    ax.set_ylabel("local shift - fitted\n(frames of camera 2)")
     ax.set_title("the shift along the recording")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     return save_figure(fig, out, "local_shift.png")
 
 
@@ -249,6 +283,8 @@ def figure_residuals(result, out) -> str | None:
     axes[0].hist(np.minimum(e, 5 * threshold), bins=60, color="C0")
     axes[0].axvline(threshold, color="C3", label=f"threshold {threshold:g} px")
     axes[0].set_xlabel(f"{error} error, px (clipped at {5 * threshold:g})")
+    axes[0].set_ylabel("samples")
+    axes[0].set_title("residuals at the estimate")
     axes[0].legend()
     order = np.argsort(frames[valid])
     inlier = (e < threshold)[order]
@@ -286,6 +322,26 @@ def figure_matches(result, out) -> str | None:
     return save_figure(fig, out, "matches.png")
 
 
+def score_rows(result) -> list[tuple[str, str]]:
+    """The evidence behind `reliable`, each score with its unit and the rule it must meet."""
+    score = result.score()
+    contrast = score["runner_up_contrast"]
+    time_contrast = score["time_contrast"]
+    return [
+        ("inliers", f"{score['n_inliers']} of {score['n_overlap']} samples of camera 1 that meet camera 2's "
+                    f"trajectory at the estimate ({100 * score['inlier_ratio']:.1f} %; at least "
+                    f"{100 * MIN_INLIER_RATIO:.0f} %)"),
+        ("overlap", f"{100 * score['overlap_share']:.0f} % of the shorter recording (at least "
+                    f"{100 * MIN_OVERLAP_SHARE:.0f} %)"),
+        ("motion", f"median {score['median_speed']:.2f} px per frame of camera 2 (at least {MIN_SPEED:g})"),
+        ("time contrast", "not computed (no model)" if time_contrast is None else
+         f"{time_contrast:.2f}: inliers at beta over those a few frames away (at least {MIN_TIME_CONTRAST:g})"),
+        ("runner-up contrast", "not computed (the iterative walk has no runner-up)" if result.method == "iterative"
+         else "no runner-up: no other shift found support" if contrast is None else
+         f"{contrast:.2f}: the best shift's support over the best elsewhere (at least {MIN_RUNNER_UP_CONTRAST:g})"),
+    ]
+
+
 def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
     from (result.pair: undistorted, cleaned).
@@ -318,16 +374,22 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
                 + ("" if result.model_reason is None else f"; chosen: {result.model_reason}")),
                ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
                ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
+    if result.rate is not None:
+        summary.insert(2, ("rate", f"{result.rate:.6f}: t2 = time2 + rate * (t1 - time1), from "
+                                   + ("the timestamps" if result.timed else "the frame rates")))
     if result.aliases:
         summary.append(("aliases", ", ".join(f"{a.shift:+.1f} ({a.inliers} of {a.overlap})" for a in result.aliases)))
+    if result.matching is not None:
+        summary.append(("matching", result.matching_line()))
     if result.matching_reasons:
-        summary.append(("matching", "; ".join(result.matching_reasons)))
-    summary += [(k, "" if v is None else f"{v:.3g}" if isinstance(v, float) else str(v)) for k, v in result.score().items()]
+        summary.append(("matching not unique", "; ".join(result.matching_reasons)))
+    summary += score_rows(result)
     images = [figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
               figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),
               figure_residuals(result, out), figure_before_after(result, out)]
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
     origin = list(provenance or []) + [("seed", str(result.seed)), ("camsync", result.version)]
-    page = html_page(title, summary, [i for i in images if i], note, None if result.reliable else result.reasons, origin)
+    page = html_page(title, summary, [i for i in images if i], note, None if result.reliable else result.reasons, origin,
+                     CAPTIONS)
     atomic_write_text(out / "report.html", page)
     return out / "report.html"

@@ -21,16 +21,28 @@ def displayed_frame(run, time: float) -> np.ndarray:
     return np.zeros((run.info.height, run.info.width), np.uint8)
 
 
+LABELLED_TRACKS = 20  # tracks numbered on the frame, the longest first (more would hide the picture)
+CAPTIONS = {
+    "tracks.png": "The tracks drawn over a frame of the video: each moving object's path, as the tracker "
+                  "followed it.",
+    "activity.png": "What the detector saw over time: detections per second, and how long the tracks last.",
+}
+
+
 def figure_tracks_on_frame(run, out) -> str:
     tracks = run.tracks
     middle = float(np.median(run.frame_times)) if len(run.frame_times) else 0.0
     fig, ax = plt.subplots(figsize=(12, 12 * run.info.height / max(run.info.width, 1) + 0.6))
     ax.imshow(displayed_frame(run, middle), cmap="gray", vmin=0, vmax=255)
-    colours = plt.cm.tab10(np.arange(len(tracks) if tracks is not None else 0) % 10)
-    for k, track in enumerate(tracks or []):
+    tracks = list(tracks or [])
+    colours = plt.cm.tab10(np.arange(len(tracks)) % 10)
+    labelled = set(sorted(range(len(tracks)), key=lambda k: -len(tracks[k]))[:LABELLED_TRACKS])
+    for k, track in enumerate(tracks):
         ax.plot(track[:, 1], track[:, 2], "-", color=colours[k], lw=1)
-        ax.text(track[0, 1], track[0, 2], str(k), color=colours[k], fontsize=8)
-    ax.set_title(f"{len(tracks) if tracks is not None else 0} track(s) over the frame at {middle:.2f} s")
+        if k in labelled:
+            ax.text(track[0, 1], track[0, 2], str(k), color=colours[k], fontsize=8)
+    shown = "" if len(tracks) <= LABELLED_TRACKS else f" (the {LABELLED_TRACKS} longest numbered)"
+    ax.set_title(f"{len(tracks)} track(s) over the frame at {middle:.2f} s{shown}")
     ax.set_axis_off()
     return save_figure(fig, out, "tracks.png")
 
@@ -42,13 +54,19 @@ def figure_tracking_activity(run, out) -> str:
         bins = np.arange(np.floor(first), np.ceil(last) + 1.0)
         counts, _ = np.histogram(run.frame_times, bins, weights=run.detections)
         axes[0].step(bins[:-1], counts, where="post")
+    axes[0].set_ylim(bottom=0)
     axes[0].set_xlabel("time (s)")
     axes[0].set_ylabel("detections per second")
     axes[0].set_title("detections over the recording")
     lengths = [len(t) for t in run.tracks] if run.tracks is not None else []
-    axes[1].hist(lengths, bins=min(30, max(len(lengths), 1)), color="C1")
-    axes[1].set_xlabel("track length (samples)")
-    axes[1].set_ylabel("tracks")
+    if len(lengths) > 1:
+        axes[1].hist(lengths, bins=min(30, len(lengths)), color="C1")
+        axes[1].set_xlabel("track length (samples)")
+        axes[1].set_ylabel("tracks")
+    else:
+        axes[1].text(0.5, 0.5, f"{len(lengths)} track" + (f" of {lengths[0]} samples" if lengths else "s"),
+                     ha="center", va="center", fontsize=12, transform=axes[1].transAxes)
+        axes[1].set_axis_off()
     axes[1].set_title("track lengths")
     return save_figure(fig, out, "activity.png")
 
@@ -79,5 +97,7 @@ def write_tracking_report(out, run, title="camsync: moving objects of one video"
                ("processed", f"{len(run.frame_times)} frames, {int(run.detections.sum())} detections"),
                ("tracks", "none" if tracks is None else f"{len(tracks)}, {tracks.n_samples} samples")]
     images = [figure_tracks_on_frame(run, out), figure_tracking_activity(run, out)]
-    atomic_write_text(out / "report.html", html_page(title, summary, images, "x, y as displayed; times in seconds."))
+    nothing = None if tracks else [f"no moving object was tracked in {len(run.frame_times)} frames"]
+    atomic_write_text(out / "report.html", html_page(title, summary, images, "x, y as displayed; times in seconds.",
+                                                     nothing, captions=CAPTIONS, warning_title="Nothing tracked."))
     return out / "report.html"
