@@ -103,6 +103,13 @@ def test_network_cli_writes_the_timeline(tmp_path, scene):
     out = tmp_path / "timeline.json"
     result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1"])
     assert result.exit_code == 0, result.output
+    # One line per pair on standard error; the stages of each pair's synchronization only with -v.
+    lines = result.stderr.splitlines()
+    assert sum(line.startswith("camsync: pair ") for line in lines) == 3
+    assert not any(line.startswith(("camsync: prepare", "camsync: search")) for line in lines)
+    verbose = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers", "1",
+                                        "-v"])
+    assert any(line.startswith("camsync: prepare") for line in verbose.stderr.splitlines())
     timeline = json.loads(out.read_text())
     assert timeline["schema_version"] == 3 and len(timeline["pairs"]) == 3
     assert all(pair["seconds"] > 0 for pair in timeline["pairs"])

@@ -66,12 +66,13 @@ def verbose_option(command):
                         help="Debug logs and tracebacks on errors.")(command)
 
 
-def start_logging(quiet: bool) -> None:
-    """Every phase on standard error with its time (nothing with --quiet, more with -v)."""
+def start_logging(quiet: bool, stages: bool = True) -> None:
+    """Every phase on standard error with its time (nothing with --quiet, more with -v; the stages
+    of each synchronization only with -v where stages is False)."""
     from ..phases import configure
 
     obj = click.get_current_context().find_root().obj or {}
-    configure(quiet, bool(obj.get("verbose")))
+    configure(quiet, bool(obj.get("verbose")), stages)
 
 
 def _writable_folder(ctx, param, value):

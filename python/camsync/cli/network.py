@@ -55,17 +55,21 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
-    The configuration lists per camera its detection file (or video), fps and optional calibration:
+    The configuration lists per camera its detection file (or video), fps and optional
+    calibration, and 3D logs of the filmed object as trajectory entries:
       cameras:
         - {name: cam0, detections: cam0.txt, calibration: gopro3.json}
         - {name: cam1, detections: cam1.txt, fps: 30}
         - {name: phone, video: phone.mp4}
-    Example:
-      camsync sync3d cam5.txt rtk.txt --calib sonyG.json
+        - {name: rtk, trajectory: rtk.txt}
+      model: auto
+    Examples:
       camsync network cameras.yaml --json timeline.json
-    Exit code 3 when some camera could not be placed on the timeline reliably.
+      camsync network cameras.yaml --report out/network --ffmpeg out/clips | sh
+    One line per pair (each pair's stages with -v). Exit code 3 when some camera could not be
+    placed on the timeline reliably.
     """
-    start_logging(quiet)
+    start_logging(quiet, stages=False)
     check_run_outputs({"configuration": config}, {"--json": json_path}, report_dir)
     cfg = read_config(config, lambda path, **part: track_video(path, quiet, cache_dir, no_cache, **part).require_tracks(),
                       check_inputs=lambda inputs: check_run_outputs(inputs, {"--json": json_path}, report_dir))
