@@ -58,3 +58,23 @@ def test_the_tutorial_configuration_reads(monkeypatch):
     monkeypatch.setenv("CAMSYNC_DATA", str(drone.data_root()))
     cfg = read_config(Path(__file__).parents[1] / "examples" / "drone_dataset4.yaml")
     assert cfg.names[0] == "gopro3" and len(cfg.tracks) == 7 and cfg.fps[0] == pytest.approx(59.94, abs=0.01)
+
+
+def test_the_tutorials_pair_gives_the_numbers_it_quotes(dataset4):
+    """docs/TUTORIAL.md, section 2: pair 4-6 with both calibrations."""
+    r = camsync.synchronize(dataset4.tracks[4], dataset4.tracks[6], camera1=dataset4.cameras[4],
+                            camera2=dataset4.cameras[6], seed=0)
+    assert r.reliable and r.model == "F" and (r.n_inliers, r.n_overlap, r.n_ransac) == (2857, 2857, 28)
+    assert round(r.beta, 3) == -2303.142 and round(r.rho, 6) == 0.834168 and round(r.offset_seconds, 4) == -92.1249
+
+
+@pytest.mark.slow
+def test_the_tutorials_network_gives_the_numbers_it_quotes(dataset4):
+    """docs/TUTORIAL.md, section 3: 21 pairs, 13 reliable, 13 triangles within 0.21 frames, camera 3
+    unplaced."""
+    net = camsync.synchronize_network(dataset4.tracks, cameras=dataset4.cameras, seed=0, workers=2)
+    reliable = {(p.a, p.b) for p in net.pairs if p.result.reliable}
+    assert len(net.pairs) == 21 and len(reliable) == 13
+    assert reliable == {(a, b) for a in range(7) for b in range(a + 1, 7) if 3 not in (a, b)} - {(1, 2), (2, 5)}
+    assert len(net.cycle_errors) == 13 and round(max(e for _, e in net.cycle_errors), 2) == 0.21
+    assert [bool(placed) for placed in net.reliable] == [True, True, True, False, True, True, True]
