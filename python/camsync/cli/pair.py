@@ -122,15 +122,24 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
         if colmap_dir:
             write_colmap(result, colmap_dir, force=force)
     if report_dir:
-        from ..report.page import provenance
-        from ..report.pair import write_sync_report
-
-        files = [("camera 1", cam1), ("camera 2", cam2), ("calibration 1", calib1), ("calibration 2", calib2)]
-        path = write_sync_report(report_dir, result, provenance=provenance(
-            files, invocation(click.get_current_context()), time.perf_counter() - start))
-        if not quiet:
-            click.echo(f"report  {path}", err=True)
+        _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), time.perf_counter() - start, quiet)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _sync_report(report_dir, result, inputs, calibrations, seconds: float, quiet: bool) -> None:
+    """The pair's report; of two videos synchronized in time, with both frames at synced instants
+    and both videos playing in sync."""
+    from ..report.page import provenance
+    from ..report.pair import write_sync_report
+    from ..video import is_video, probe
+
+    videos = tuple(probe(path) for path in inputs) if all(map(is_video, inputs)) and result.timed else None
+    files = [("camera 1", inputs[0]), ("camera 2", inputs[1]), ("calibration 1", calibrations[0]),
+             ("calibration 2", calibrations[1])]
+    path = write_sync_report(report_dir, result, provenance=provenance(
+        files, invocation(click.get_current_context()), seconds), videos=videos)
+    if not quiet:
+        click.echo(f"report  {path}", err=True)
 
 # The options of camsync.Sync3DOptions that `camsync sync3d` takes, with the CLI's own defaults.
 SYNC3D_FLAGS = {

@@ -28,9 +28,10 @@ def html_table(rows: list[tuple[str, str]]) -> str:
 
 def html_page(title: str, summary: list[tuple[str, str]], images: list[str], note: str = "",
               warning: list[str] | None = None, provenance: list[tuple[str, str]] | None = None,
-              captions: dict[str, str] | None = None, warning_title: str = "Not reliable.") -> str:
+              captions: dict[str, str] | None = None, warning_title: str = "Not reliable.", extra: str = "") -> str:
     """The report's page: a banner when unreliable, the summary table, each figure with its caption
-    (how to read it), and where the result came from."""
+    (how to read it), extra (the page's own HTML, such as a player), and where the result came
+    from."""
     captions = captions or {}
     figures = "\n".join(f'<figure><img src="{html.escape(name)}" alt="{html.escape(name)}">'
                         f'<figcaption>{html.escape(captions.get(name, ""))}</figcaption></figure>' for name in images)
@@ -44,7 +45,7 @@ def html_page(title: str, summary: list[tuple[str, str]], images: list[str], not
             "figure{margin:1.5em 0}figcaption{color:#333;max-width:1100px;margin-top:0.3em}"
             ".banner{background:#fde2e1;border:2px solid #c0392b;padding:0.8em;margin:1em 0}</style></head>\n"
             f"<body><h1>{html.escape(title)}</h1>\n{banner}{html_table(summary)}"
-            f"<p>{html.escape(note)}</p>\n{figures}\n{origin}</body></html>\n")
+            f"<p>{html.escape(note)}</p>\n{extra}{figures}\n{origin}</body></html>\n")
 
 
 def provenance(files, command: str, seconds: float) -> list[tuple[str, str]]:

@@ -28,11 +28,13 @@ from ..geometry.timescale import local_optima
 from ..outputs import atomic_write_text
 from ..tracks.trajectory import trajectory_points
 from .page import html_page, save_figure
+from .video import CAPTIONS as VIDEO_CAPTIONS
+from .video import figure_stills, player_html
 
 # Every file a report writes into its folder (the CLI refuses a folder where one is an input).
 REPORT_FILES = ("report.html", "trajectories.png", "search.png", "optimum.png", "local_shift.png", "before_after.png",
                 "trace.png", "residuals.png", "matches.png", "timeline.png", "graph.png", "tracks.png", "activity.png",
-                "projected.png", "reprojection.png", "clock.png")
+                "projected.png", "reprojection.png", "clock.png", "stills.png")
 # How to read each figure, under it on the page.
 CAPTIONS = {
     "trajectories.png": "Both cameras' samples before and after the sync, coloured by time on camera 1's clock. "
@@ -342,7 +344,8 @@ def score_rows(result) -> list[tuple[str, str]]:
     ]
 
 
-def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None) -> Path:
+def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None,
+                      videos=None) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
     from (result.pair: undistorted, cleaned).
 
@@ -355,6 +358,9 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     provenance : list of (str, str), optional
         Rows of where the result came from (camsync.report.page.provenance); the seed and the
         version are added.
+    videos : (VideoInfo, VideoInfo), optional
+        Both cameras' videos (camsync.video.probe) of a pair synchronized in time: the report
+        then shows both frames at synced instants and plays both videos in sync.
 
     Returns
     -------
@@ -384,12 +390,13 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     if result.matching_reasons:
         summary.append(("matching not unique", "; ".join(result.matching_reasons)))
     summary += score_rows(result)
-    images = [figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
+    images = [figure_stills(result, videos, out) if videos else None,
+              figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
               figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),
               figure_residuals(result, out), figure_before_after(result, out)]
     note = "Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta."
     origin = list(provenance or []) + [("seed", str(result.seed)), ("camsync", result.version)]
     page = html_page(title, summary, [i for i in images if i], note, None if result.reliable else result.reasons, origin,
-                     CAPTIONS)
+                     {**CAPTIONS, **VIDEO_CAPTIONS}, extra=player_html(result, videos, out) if videos else "")
     atomic_write_text(out / "report.html", page)
     return out / "report.html"

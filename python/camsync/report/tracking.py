@@ -10,16 +10,7 @@ import numpy as np
 
 from ..outputs import atomic_write_text
 from .page import html_page, save_figure
-
-
-def displayed_frame(run, time: float) -> np.ndarray:
-    """The frame at about `time` as displayed, RGB."""
-    from ..video import frames
-
-    for frame in frames(run.info.path, start=time):
-        return np.rot90(frame.luma, run.info.rotation // 90)
-    return np.zeros((run.info.height, run.info.width), np.uint8)
-
+from .video import displayed_frame
 
 LABELLED_TRACKS = 20  # tracks numbered on the frame, the longest first (more would hide the picture)
 CAPTIONS = {
@@ -33,7 +24,7 @@ def figure_tracks_on_frame(run, out) -> str:
     tracks = run.tracks
     middle = float(np.median(run.frame_times)) if len(run.frame_times) else 0.0
     fig, ax = plt.subplots(figsize=(12, 12 * run.info.height / max(run.info.width, 1) + 0.6))
-    ax.imshow(displayed_frame(run, middle), cmap="gray", vmin=0, vmax=255)
+    ax.imshow(displayed_frame(run.info, middle), cmap="gray", vmin=0, vmax=255)
     tracks = list(tracks or [])
     colours = plt.cm.tab10(np.arange(len(tracks)) % 10)
     labelled = set(sorted(range(len(tracks)), key=lambda k: -len(tracks[k]))[:LABELLED_TRACKS])
