@@ -142,3 +142,14 @@ def test_a_stereo_export_reads_back_camera_by_camera(tmp_path):
     assert np.allclose(read_opencv(cv_stereo, camera=2).K, K2)
     with pytest.raises(ValueError, match="camera must be 1 or 2"):
         read_opencv(cv_stereo, camera=3)
+
+
+def test_a_calibration_fits_another_size_of_the_same_aspect_ratio_and_refuses_another_ratio():
+    camera = camsync.Camera(np.array([[1000.0, 0, 959.5], [0, 1000.0, 539.5], [0, 0, 1]]), resolution=(1920, 1080),
+                            name="gopro.json")
+    assert camera.at_resolution(1920, 1080) is camera and camsync.Camera(camera.K).at_resolution(640, 360).K is not None
+    half = camera.at_resolution(960, 540)
+    # The same ray through the same point of the picture: pixel centres at integers, K scaled by 1/2.
+    assert np.allclose(half.K, [[500.0, 0, 479.5], [0, 500.0, 269.5], [0, 0, 1]]) and half.resolution == (960, 540)
+    with pytest.raises(ValueError, match=r"gopro.json: calibrated for 1920x1080, but the video is 1440x1080"):
+        camera.at_resolution(1440, 1080)

@@ -335,3 +335,19 @@ def test_network_ffmpeg_cuts_every_video_to_the_common_interval(tmp_path, pair):
         subprocess.run(shlex.split(command), check=True, timeout=120)
     starts = [_first_instant(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", v.path) for v in pair.videos]
     assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3
+
+
+@pytest.mark.slow
+def test_a_calibration_of_another_size_is_scaled_or_refused_naming_both(tmp_path, pair):
+    paths = [str(v.path) for v in pair.videos]
+    K = [[1200.0, 0, 639.5], [0, 1200.0, 359.5], [0, 0, 1]]  # for 1280x720: the 640x360 videos at twice the size
+    scaled, other = tmp_path / "hd.json", tmp_path / "four_thirds.json"
+    scaled.write_text(json.dumps({"K-matrix": K, "resolution": [1280, 720]}))
+    other.write_text(json.dumps({"K-matrix": K, "resolution": [1280, 960]}))
+    run = CliRunner().invoke(main, ["sync", *paths, "--calib1", str(scaled), "--calib2", str(scaled), "--json", "-",
+                                    "--no-cache", "-q"])
+    assert run.exit_code == 0, run.output
+    assert abs(json.loads(run.output)["offset_seconds"] - pair.offset()) * 25 < 0.1
+    refused = CliRunner().invoke(main, ["sync", *paths, "--calib1", str(other), "--no-cache", "-q"])
+    assert refused.exit_code == 1 and "calibrated for 1280x960, but the video" in refused.output
+    assert "is 640x360" in refused.output and len(refused.output.strip().splitlines()) == 1

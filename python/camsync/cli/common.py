@@ -105,6 +105,17 @@ def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
         close()
 
 
+def fitted_camera(camera, path):
+    """The calibration for a video's picture size (camsync.Camera.at_resolution), as given for a
+    track file or without a calibration."""
+    from ..video import is_video, probe
+
+    if camera is None or not is_video(path):
+        return camera
+    info = probe(path)
+    return camera.at_resolution(info.width, info.height, f"the video {path}")
+
+
 def frame_times(path):
     """Every frame's time of a video (its presentation times), None for a track file."""
     from ..video import is_video, presentation_times

@@ -18,6 +18,7 @@ from .common import (
     cache_options,
     camera_tracks,
     check_run_outputs,
+    fitted_camera,
     frame_times,
     invocation,
     options_flags,
@@ -98,8 +99,8 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
 
         check_colmap_folder(colmap_dir)
     start = time.perf_counter()
-    camera1 = Camera.from_file(calib1, camera=1) if calib1 else None
-    camera2 = Camera.from_file(calib2, camera=2) if calib2 else None
+    camera1 = fitted_camera(Camera.from_file(calib1, camera=1) if calib1 else None, cam1)
+    camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
     tracks1, tracks2 = (camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
                         for path in (cam1, cam2))
     progress, close = progress_bar(not quiet)
@@ -185,7 +186,7 @@ def sync3d(tracks, log, calib, options, file_format, json_path, report_dir, colu
     from ..log3d.sync3d import synchronize_3d
 
     start = time.perf_counter()
-    camera = Camera.from_file(calib) if calib else None
+    camera = fitted_camera(Camera.from_file(calib) if calib else None, tracks)
     samples = camera_tracks(tracks, file_format, quiet, cache_dir, no_cache, columns, box_point)
     progress, close = progress_bar(not quiet)
     try:

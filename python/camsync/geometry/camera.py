@@ -9,6 +9,7 @@ cameras.txt (camsync.geometry.calibration).
 from __future__ import annotations
 
 import json
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +20,8 @@ from ..validate import MissingFile
 from .calibration import colmap_parameters, opencv_parameters
 
 MODELS = ("opencv", "fisheye")
+ASPECT_TOLERANCE = 0.01  # relative: a calibration fits another picture size of the same aspect ratio
+log = logging.getLogger("camsync")
 
 
 def checked_resolution(value, name: str) -> tuple[int, int]:
@@ -86,6 +89,23 @@ class Camera:
             raise ValueError(f"{self.name}: fps must be a positive number, got {self.fps}")
         if self.resolution is not None:
             self.resolution = checked_resolution(self.resolution, self.name)
+
+    def at_resolution(self, width: int, height: int, what: str = "the video") -> "Camera":
+        """This calibration for pictures of width x height: itself when it states no resolution or
+        that one; K scaled when the aspect ratio is the same (a video recorded at another size of
+        the same sensor), logged; ValueError naming both sizes otherwise."""
+        if self.resolution is None or tuple(self.resolution) == (width, height):
+            return self
+        w, h = self.resolution
+        if abs(width / height - w / h) > ASPECT_TOLERANCE * (w / h):
+            raise ValueError(f"{self.name}: calibrated for {w}x{h}, but {what} is {width}x{height}: the aspect "
+                             f"ratios differ, so the calibration does not fit")
+        s = width / w
+        K = self.K.copy()
+        K[:2, :2] *= s
+        K[:2, 2] = s * (K[:2, 2] + 0.5) - 0.5  # pixel centres at integers
+        log.info("%s: calibrated for %dx%d, %s is %dx%d: K scaled by %.4g", self.name, w, h, what, width, height, s)
+        return Camera(K, self.dist, self.fps, (width, height), self.name, self.model)
 
     @classmethod
     def from_file(cls, path, camera_id: int | None = None, camera: int = 1) -> "Camera":

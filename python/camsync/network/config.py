@@ -273,6 +273,11 @@ def _read_entries(path: Path, config: NetworkFile, track_video) -> NetworkConfig
             log_names.append(entry.name if entry.name is not None else f"trajectory{len(logs) - 1}")
             continue
         camera = Camera.from_file(_resolve(path.parent, entry.calibration)) if entry.calibration else None
+        if camera is not None and entry.video is not None:
+            from ..video import probe
+
+            info = probe(_resolve(path.parent, entry.video))
+            camera = camera.at_resolution(info.width, info.height, f"the video {entry.video}")
         rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
         names.append(entry.name if entry.name is not None else f"cam{len(names)}")
         if track_video is None and entry.video is not None:
