@@ -315,7 +315,7 @@ def figure_matches(result, out) -> str | None:
             matched = k in colour_of[camera]
             ax.plot(track[:, 1], track[:, 2], "-", lw=1.2 if matched else 0.6,
                     color=colours[colour_of[camera][k]] if matched else "0.75", zorder=2 if matched else 1)
-        ax.set_title(f"camera {camera}: {len(colour_of[camera])} of {len(tracks)} tracks matched "
+        ax.set_title(f"camera {camera}: {len(colour_of[camera])} of {len(tracks)} tracks matched\n"
                      f"(colour: matched group, grey: unmatched)")
         ax.set_xlabel("x (px)")
         ax.set_ylabel("y (px)")
