@@ -9,7 +9,7 @@ import inspect
 from pathlib import Path
 
 import camsync
-from camsync import report, synthetic, tracks, video
+from camsync import audio, report, synthetic, tracks, video
 from camsync.experiments import baselines
 from camsync.formats import drone, export
 from camsync.formats import track_files as io
@@ -21,6 +21,7 @@ SECTIONS = [
     ("camsync", camsync, camsync.__all__),
     ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
                               "TrackerSettings", "TrackingRun"]),
+    ("camsync.audio", audio, ["read_audio", "audio_offset", "Audio", "AudioOffset"]),
     ("camsync.formats.track_files", io, ["read_tracks", "write_tracks", "write_frame_table"]),
     ("camsync.geometry.camera", camera, ["read_opencv", "read_colmap"]),
     ("camsync.geometry.calibration", calibration, []),

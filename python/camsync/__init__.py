@@ -11,6 +11,7 @@ time2 - time1. See docs/CONVENTIONS.md.
 from importlib.metadata import PackageNotFoundError, version
 
 from . import synthetic, video
+from .audio import audio_offset
 from .geometry import solvers
 from .geometry.camera import Camera
 from .geometry.robust import Estimate, estimate
@@ -31,4 +32,4 @@ except PackageNotFoundError:  # running from a source tree without installation
 
 __all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
            "WalkOptions", "SearchOptions", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory",
-           "synchronize", "synchronize_3d", "synthetic", "video", "__version__"]
+           "synchronize", "synchronize_3d", "audio_offset", "synthetic", "video", "__version__"]

@@ -54,6 +54,9 @@ MIN_ALIAS_SHARE = 0.8
 # the pair a plane, a distant scene or one centre, and H its model (as COLMAP classifies two views).
 # (The drone recordings' reliable pairs: 1-36 %; synthetic general scenes 3-10 %, planar ones 99-100 %.)
 MIN_HOMOGRAPHY_SHARE = 0.8
+# Sound: the cross-correlation's peak over the best peak elsewhere (at least 50 ms away); a clap or
+# an engine heard by both cameras stands many times above the rest.
+MIN_AUDIO_CONTRAST = 1.5
 # A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
 # this many frames of the pair's camera b, at the middle of its overlap.
 MAX_LINK_RESIDUAL = 2.0
@@ -185,6 +188,14 @@ def refinement_reasons(kept_inliers: bool) -> list[str]:
 def homography_explains(h_inliers: float, f_inliers: float) -> bool:
     """model="auto": H explains at least MIN_HOMOGRAPHY_SHARE of F's inliers."""
     return f_inliers > 0 and h_inliers >= MIN_HOMOGRAPHY_SHARE * f_inliers
+
+
+def audio_reasons(contrast: float) -> list[str]:
+    """Sound: the cross-correlation's peak stands MIN_AUDIO_CONTRAST times above the best elsewhere."""
+    if contrast < MIN_AUDIO_CONTRAST:
+        return [f"no clear audio peak: it stands only {contrast:.2f}x above the best elsewhere "
+                f"(at least {MIN_AUDIO_CONTRAST:g})"]
+    return []
 
 
 def link_agrees(residual: float) -> bool:

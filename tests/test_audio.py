@@ -1,0 +1,94 @@
+"""Sound as a second clock: audio decoded on the file's own clock (AAC in MP4, PCM in MOV, at
+different rates), the offset by GCC-PHAT within a millisecond, the clock rate from its drift, and
+clear reasons for silence and for a file without sound."""
+
+import av
+import numpy as np
+import pytest
+
+import camsync
+from camsync.audio import AudioError, audio_offset, read_audio
+
+WORLD_RATE = 96000
+
+
+def world_sound(seconds: float, seed: int) -> np.ndarray:
+    """An engine whose pitch wanders, claps now and then, and a little noise, at WORLD_RATE."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(seconds * WORLD_RATE)) / WORLD_RATE
+    sound = 0.2 * np.sin(2 * np.pi * (180 * t + 20 * np.sin(0.3 * t))) + rng.normal(0, 0.02, len(t))
+    length = int(0.02 * WORLD_RATE)
+    for clap in rng.uniform(0, seconds - 0.1, int(seconds / 2)):
+        k = int(clap * WORLD_RATE)
+        sound[k:k + length] += rng.normal(0, 0.8, length) * np.exp(-np.arange(length) / (0.004 * WORLD_RATE))
+    return sound
+
+
+def recording(path, sound, first: float, seconds: float, rate: int, codec: str, clock_rate: float = 1.0):
+    """The world's sound from world time `first` for `seconds`, sampled by a camera whose clock runs
+    clock_rate times the world's, written with its timestamps from 0."""
+    times = first + np.arange(int(seconds * rate)) / (rate * clock_rate)
+    signal = np.interp(times, np.arange(len(sound)) / WORLD_RATE, sound)
+    fmt = "fltp" if codec == "aac" else "s16"
+    with av.open(str(path), "w") as container:
+        stream = container.add_stream(codec, rate=rate)
+        stream.layout = "mono"
+        for k in range(0, len(signal), 1024):
+            piece = signal[k:k + 1024].astype(np.float32)
+            data = piece.reshape(1, -1) if fmt == "fltp" else (np.clip(piece, -1, 1) * 32000).astype(np.int16)[None]
+            frame = av.AudioFrame.from_ndarray(data, format=fmt, layout="mono")
+            frame.sample_rate, frame.pts = rate, k
+            for packet in stream.encode(frame):
+                container.mux(packet)
+        for packet in stream.encode(None):
+            container.mux(packet)
+    return path
+
+
+@pytest.fixture(scope="module")
+def sound():
+    return world_sound(45.0, seed=1)
+
+
+def test_the_offset_of_two_recordings_within_a_millisecond(tmp_path, sound):
+    # Camera 1 (AAC, 48 kHz) records world time 2-32 s, camera 2 (PCM, 44.1 kHz) 5-40 s; each clock
+    # starts at 0 with its recording, so at one instant camera 2's clock reads 3 s less.
+    a = recording(tmp_path / "a.mp4", sound, 2.0, 30.0, 48000, "aac")
+    b = recording(tmp_path / "b.mov", sound, 5.0, 35.0, 44100, "pcm_s16le")
+    result = camsync.audio_offset(a, b)
+    assert result.reliable and abs(result.offset_seconds - (-3.0)) < 1e-3, result
+    assert abs(result.rate - 1.0) < 1e-5 and result.windows >= 3 and result.contrast > 5
+    assert result.to_dict()["reliable"] is True
+
+
+def test_the_rate_of_a_drifting_clock(tmp_path, sound):
+    a = recording(tmp_path / "a.mov", sound, 1.0, 40.0, 16000, "pcm_s16le")
+    b = recording(tmp_path / "b.mov", sound, 1.5, 40.0, 16000, "pcm_s16le", clock_rate=1.0005)
+    result = audio_offset(a, b)
+    # Camera 2's clock reads 1.0005 s per world second from world 1.5 s: at camera 1's time t1 it
+    # reads 1.0005 (t1 + 1 - 1.5).
+    assert result.reliable and abs(result.rate - 1.0005) < 2e-5, result
+    expected = 1.0005 * (result.time1 - 0.5)
+    assert abs(result.offset_seconds - (expected - result.time1)) < 1e-3
+
+
+def test_silence_and_a_file_without_sound_say_why(tmp_path, sound):
+    quiet = recording(tmp_path / "quiet.mov", np.zeros_like(sound), 0.0, 10.0, 16000, "pcm_s16le")
+    loud = recording(tmp_path / "loud.mov", sound, 0.0, 10.0, 16000, "pcm_s16le")
+    result = audio_offset(loud, quiet)
+    assert not result.reliable and "its sound is silent" in result.reasons[0]
+    assert read_audio(loud).rate == 8000 and abs(read_audio(loud).duration - 10.0) < 0.01
+    video = tmp_path / "video.mp4"
+    with av.open(str(video), "w") as container:
+        stream = container.add_stream("libx264", rate=25)
+        stream.width, stream.height, stream.pix_fmt = 64, 64, "yuv420p"
+        for k in range(5):
+            frame = av.VideoFrame.from_ndarray(np.full((64, 64, 3), 20 * k, np.uint8), format="rgb24")
+            for packet in stream.encode(frame):
+                container.mux(packet)
+        for packet in stream.encode(None):
+            container.mux(packet)
+    with pytest.raises(AudioError, match="video.mp4: no audio stream"):
+        audio_offset(loud, video)
+    with pytest.raises(ValueError, match="no such video"):
+        audio_offset(loud, tmp_path / "missing.mp4")
