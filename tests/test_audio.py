@@ -92,3 +92,52 @@ def test_silence_and_a_file_without_sound_say_why(tmp_path, sound):
         audio_offset(loud, video)
     with pytest.raises(ValueError, match="no such video"):
         audio_offset(loud, tmp_path / "missing.mp4")
+
+
+def with_sound(video, out, sound, start: float, delay: float):
+    """The video with a sound track added: at its clock time t the world's sound of time
+    t + start - delay (heard delay seconds late), AAC at 48 kHz."""
+    rate = 48000
+    with av.open(str(video)) as source, av.open(str(out), "w") as target:
+        picture = target.add_stream_from_template(source.streams.video[0])
+        audio = target.add_stream("aac", rate=rate)
+        audio.layout = "mono"
+        for packet in source.demux(source.streams.video[0]):
+            if packet.dts is not None:
+                packet.stream = picture
+                target.mux(packet)
+        seconds = float(source.duration) / 1e6 if source.duration else 10.0
+        times = np.arange(int(seconds * rate)) / rate + start - delay
+        signal = np.interp(times, np.arange(len(sound)) / WORLD_RATE, sound).astype(np.float32)
+        for k in range(0, len(signal), 1024):
+            frame = av.AudioFrame.from_ndarray(signal[k:k + 1024].reshape(1, -1), format="fltp", layout="mono")
+            frame.sample_rate, frame.pts = rate, k
+            for packet in audio.encode(frame):
+                target.mux(packet)
+        for packet in audio.encode(None):
+            target.mux(packet)
+    return out
+
+
+@pytest.mark.slow
+def test_sync_of_two_videos_reports_their_sound_and_its_travel_delay(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from camsync.cli import main
+    from camsync.synthetic import render_pair
+
+    scene = render_pair(tmp_path / "videos", seed=1, variable=True)
+    sound = world_sound(30.0, seed=4)
+    # Camera 2 hears the scene 25 ms later than camera 1 (8.6 m farther from the sound).
+    paths = [with_sound(v.path, tmp_path / f"sound{k}.mp4", sound, 5.0 + v.camera.start, 0.025 * k)
+             for k, v in enumerate(scene.videos)]
+    run = CliRunner().invoke(main, ["sync", *map(str, paths), "--json", "-", "--no-cache", "-q"])
+    assert run.exit_code == 0, run.output
+    data = json.loads(run.output)
+    audio = data["audio"]
+    assert audio["reliable"] and abs(audio["delay_seconds"] - 0.025) < 2e-3, audio
+    assert abs(audio["offset_seconds"] - (scene.offset() + 0.025)) < 2e-3 and abs(audio["distance_m"] - 8.6) < 0.7
+    # The visual answer stands alone: the sound never moves it.
+    assert abs(data["offset_seconds"] - scene.offset()) * 25 < 0.1

@@ -57,6 +57,9 @@ MIN_HOMOGRAPHY_SHARE = 0.8
 # Sound: the cross-correlation's peak over the best peak elsewhere (at least 50 ms away); a clap or
 # an engine heard by both cameras stands many times above the rest.
 MIN_AUDIO_CONTRAST = 1.5
+# Sound beside the video: its offset may lag the video's by its travel time (3 ms per metre of path
+# difference), never by more than a scene's size: 0.5 s is 170 m.
+MAX_SOUND_DELAY = 0.5
 # A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
 # this many frames of the pair's camera b, at the middle of its overlap.
 MAX_LINK_RESIDUAL = 2.0
@@ -195,6 +198,14 @@ def audio_reasons(contrast: float) -> list[str]:
     if contrast < MIN_AUDIO_CONTRAST:
         return [f"no clear audio peak: it stands only {contrast:.2f}x above the best elsewhere "
                 f"(at least {MIN_AUDIO_CONTRAST:g})"]
+    return []
+
+
+def sound_reasons(delay: float) -> list[str]:
+    """The sound's offset differs from the video's by at most MAX_SOUND_DELAY (a travel time)."""
+    if abs(delay) > MAX_SOUND_DELAY:
+        return [f"the sound disagrees with the video by {delay:+.3f} s, more than any travel time "
+                f"({MAX_SOUND_DELAY:g} s, {343 * MAX_SOUND_DELAY:.0f} m): one of them is wrong"]
     return []
 
 

@@ -109,6 +109,7 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
                              progress=progress)
     finally:
         close()
+    result.audio = _sound(cam1, cam2, result)
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     if mapping_path:
         write_frame_table(result.frame_table(frame_times(cam2)), mapping_path)
@@ -125,6 +126,14 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     if report_dir:
         _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), time.perf_counter() - start, quiet)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
+
+
+def _sound(path1, path2, result) -> dict | None:
+    """Two videos synchronized in time: their sound beside the answer (None otherwise)."""
+    from ..audio import audio_check
+    from ..video import is_video
+
+    return audio_check(path1, path2, result) if result.timed and is_video(path1) and is_video(path2) else None
 
 
 def _sync_report(report_dir, result, inputs, calibrations, seconds: float, quiet: bool) -> None:

@@ -79,6 +79,7 @@ class SyncResult(ClockErrors):
     trace: list[TraceStep] = field(default_factory=list)  # method="iterative": the walk
     matching: Matching | None = None  # match="auto": which tracks of both cameras see the same object
     model_reason: str | None = None  # model="auto": why this model (camsync.pair.model_choice)
+    audio: dict | None = None  # two videos: their sound beside the answer (camsync.audio.audio_check)
 
     @property
     def method(self) -> str:
@@ -290,6 +291,7 @@ class SyncResult(ClockErrors):
             "fps2": self.fps2,
             "model": self.model,
             "model_reason": self.model_reason,
+            "audio": self.audio,
             "matrix": None if self.matrix is None else np.asarray(self.matrix).tolist(),
             "inlier_ratio": self.inlier_ratio,
             "n_inliers": self.n_inliers,
@@ -332,6 +334,7 @@ class SyncResult(ClockErrors):
             *([] if self.matching is None else [self.matching_line()]),
             *[f"matching not unique: {reason}" for reason in self.matching_reasons],
             *([] if self.relative_pose is None else [self._pose_line()]),
+            *([] if self.audio is None else [self.sound_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]
         return "\n".join(lines)
@@ -349,6 +352,14 @@ class SyncResult(ClockErrors):
         angle = np.degrees(np.linalg.norm(Rotation.from_matrix(pose.R).as_rotvec()))
         return (f"pose    camera 2 rotated {angle:.2f} deg, baseline direction {np.array2string(pose.t, precision=3)}; "
                 f"{100 * pose.front_share:.1f} % of the inliers in front of both cameras")
+
+    def sound_line(self) -> str:
+        a = self.audio
+        if a["delay_seconds"] is None:
+            return f"sound   not used: {'; '.join(a['reasons'])}"
+        return (f"sound   offset {a['offset_seconds']:+.4f} s there, {1000 * a['delay_seconds']:+.1f} ms after the "
+                f"video's (camera 2 {a['distance_m']:+.1f} m farther from the sound)"
+                + ("" if a["reliable"] else f"; {'; '.join(a['reasons'])}"))
 
     def matching_line(self) -> str:
         m = self.matching
