@@ -16,18 +16,12 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..assess import (
-    MIN_INLIER_RATIO,
-    MIN_OVERLAP_SHARE,
-    MIN_RUNNER_UP_CONTRAST,
-    MIN_SPEED,
-    MIN_TIME_CONTRAST,
-)
 from ..geometry.models import errors
 from ..geometry.timescale import local_optima
 from ..outputs import atomic_write_text
 from ..tracks.trajectory import trajectory_points
 from .page import html_page, save_figure
+from .pair_table import summary_rows
 from .video import CAPTIONS as VIDEO_CAPTIONS
 from .video import figure_stills, player_html
 
@@ -324,26 +318,6 @@ def figure_matches(result, out) -> str | None:
     return save_figure(fig, out, "matches.png")
 
 
-def score_rows(result) -> list[tuple[str, str]]:
-    """The evidence behind `reliable`, each score with its unit and the rule it must meet."""
-    score = result.score()
-    contrast = score["runner_up_contrast"]
-    time_contrast = score["time_contrast"]
-    return [
-        ("inliers", f"{score['n_inliers']} of {score['n_overlap']} samples of camera 1 that meet camera 2's "
-                    f"trajectory at the estimate ({100 * score['inlier_ratio']:.1f} %; at least "
-                    f"{100 * MIN_INLIER_RATIO:.0f} %)"),
-        ("overlap", f"{100 * score['overlap_share']:.0f} % of the shorter recording (at least "
-                    f"{100 * MIN_OVERLAP_SHARE:.0f} %)"),
-        ("motion", f"median {score['median_speed']:.2f} px per frame of camera 2 (at least {MIN_SPEED:g})"),
-        ("time contrast", "not computed (no model)" if time_contrast is None else
-         f"{time_contrast:.2f}: inliers at beta over those a few frames away (at least {MIN_TIME_CONTRAST:g})"),
-        ("runner-up contrast", "not computed (the iterative walk has no runner-up)" if result.method == "iterative"
-         else "no runner-up: no other shift found support" if contrast is None else
-         f"{contrast:.2f}: the best shift's support over the best elsewhere (at least {MIN_RUNNER_UP_CONTRAST:g})"),
-    ]
-
-
 def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None,
                       videos=None) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
@@ -369,27 +343,7 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    std = "" if not np.isfinite(result.beta_std) else f" +- {result.beta_std:.3f}"
-    extrapolated = " (an extrapolation)" if result.beta_is_extrapolation else ""
-    summary = [("at", result.reference_line()),
-               ("offset", "unknown (no frame rates)" if result.offset_seconds is None
-                else f"{result.offset_seconds:+.4f} s there (t2 - t1)"),
-               ("beta", f"{result.beta:+.3f}{std} frames of camera 2 at camera 1's frame 0{extrapolated}"),
-               ("rho", f"{result.rho:.6f}" + ("" if not np.isfinite(result.rho_std) else f" +- {result.rho_std:.2g}")),
-               ("model", f"{result.model}, {result.n_inliers} inliers of {result.n_overlap} ({100 * result.inlier_ratio:.1f} %)"
-                + ("" if result.model_reason is None else f"; chosen: {result.model_reason}")),
-               ("method", f"{result.method}, {result.n_ransac} RANSACs, seed {result.seed}, camsync {result.version}"),
-               ("reliable", "yes" if result.reliable else "no: " + "; ".join(result.reasons))]
-    if result.rate is not None:
-        summary.insert(2, ("rate", f"{result.rate:.6f}: t2 = time2 + rate * (t1 - time1), from "
-                                   + ("the timestamps" if result.timed else "the frame rates")))
-    if result.aliases:
-        summary.append(("aliases", ", ".join(f"{a.shift:+.1f} ({a.inliers} of {a.overlap})" for a in result.aliases)))
-    if result.matching is not None:
-        summary.append(("matching", result.matching_line()))
-    if result.matching_reasons:
-        summary.append(("matching not unique", "; ".join(result.matching_reasons)))
-    summary += score_rows(result)
+    summary = summary_rows(result)
     images = [figure_stills(result, videos, out) if videos else None,
               figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
               figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),
