@@ -19,6 +19,7 @@ from camsync.formats.track_files import write_tracks
 from camsync.network.config import NetworkFile
 from camsync.pair.options import resolved
 from camsync.synthetic import make_logged_scene, make_scene
+from camsync.video import DetectorSettings, TrackerSettings
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +27,7 @@ def scene():
     return make_scene(600, beta=6.3, seed=5)
 
 
-@pytest.mark.parametrize("options", [SyncOptions, Sync3DOptions])
+@pytest.mark.parametrize("options", [SyncOptions, Sync3DOptions, DetectorSettings, TrackerSettings])
 def test_every_option_has_a_one_line_doc(options):
     for path, f in leaf_fields(options).items():
         assert doc_of(f) and "\n" not in doc_of(f), path
@@ -105,3 +106,12 @@ def test_the_3d_sync_reads_its_options_and_keywords_win():
     assert (result.options["threshold"], result.options["seed"], result.options["log_rate"]) == (7.0, 4, 10.0)
     with pytest.raises(ValueError, match="resolution must be"):
         camsync.synchronize_3d(scene.tracks, scene.trajectory, options=camsync.Sync3DOptions(resolution=(0, 5)))
+
+
+def test_the_trackers_settings_name_a_bad_option():
+    with pytest.raises(ValueError, match=r"tracker\.min_length must be an integer >= 2, got 1"):
+        TrackerSettings(min_length=1)
+    with pytest.raises(ValueError, match=r"detector\.subtractor must be one of"):
+        DetectorSettings(subtractor="median")
+    with pytest.raises(ValueError, match=r"detector\.min_area must not exceed detector\.max_area"):
+        DetectorSettings(min_area=10.0, max_area=5.0)

@@ -73,6 +73,14 @@ def checked(options, prefix: str = ""):
     return replace(options, **changes)
 
 
+def check_fields(options, prefix: str = "") -> None:
+    """Every field of options checked in place, without a copy (for __post_init__ of settings that
+    hold no nested options)."""
+    for f in fields(options):
+        if f.metadata.get("check") is not None:
+            f.metadata["check"](getattr(options, f.name), prefix + f.name)
+
+
 def leaf_fields(cls, prefix: str = "") -> dict[str, Field]:
     """Every option of an options class by its path ("walk.beta0"), nested classes opened."""
     out = {}

@@ -31,6 +31,13 @@ def check_positive(value, name: str) -> float:
     return value
 
 
+def check_non_negative(value, name: str) -> float:
+    value = _number(value, name)
+    if not (np.isfinite(value) and value >= 0):
+        raise ValueError(f"{name} must be a non-negative number, got {value}")
+    return value
+
+
 def check_positive_or_none(value, name: str) -> float | None:
     return None if value is None else check_positive(value, name)
 

@@ -9,36 +9,35 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from ..fields import check_fields, count_of_at_least, option
+from ..validate import check_non_negative, check_positive
+
 SUBTRACTORS = ("mog2", "knn")
 NOISE_SIGMAS = 3.0  # full-resolution pixels count toward a centre where they differ from the background this much
 
 
 @dataclass(frozen=True)
 class DetectorSettings:
-    """subtractor: "mog2" or "knn"; width: the downscaled copy's width in px (never upscaled);
-    history, var_threshold: the subtractor's (var_threshold is KNN's dist2Threshold for "knn");
-    min_area, max_area: blob area limits in full-resolution px^2; opening: the morphological
-    opening's kernel size on the downscaled mask (0: none); join: downscaled px of dilation after
-    it, which joins the fragments of one object (a slow object's inside fades into the
-    background); margin: full-resolution px around a blob's box where its centre is refined."""
+    """The detector's options (each field: its default, check and doc)."""
 
-    subtractor: str = "mog2"
-    width: int = 400
-    history: int = 500
-    var_threshold: float = 25.0
-    min_area: float = 4.0
-    max_area: float = 20000.0
-    opening: int = 0
-    join: int = 2
-    margin: int = 4
+    subtractor: str = option("mog2", "The background subtractor of OpenCV.", choices=SUBTRACTORS)
+    width: int = option(400, "Width in px of the downscaled copy it runs on (never upscaled).", count_of_at_least(16))
+    history: int = option(500, "Frames of the subtractor's history.", count_of_at_least(1))
+    var_threshold: float = option(25.0, "The subtractor's threshold (KNN's dist2Threshold for knn).", check_positive)
+    min_area: float = option(4.0, "Smallest blob, full-resolution px^2.", check_non_negative)
+    max_area: float = option(20000.0, "Largest blob, full-resolution px^2.", check_positive)
+    opening: int = option(0, "Kernel size of the morphological opening on the downscaled mask (0: none).",
+                          count_of_at_least(0))
+    join: int = option(2, "Downscaled px of dilation after it, joining the fragments of one object (a slow "
+                          "object's inside fades into the background).", count_of_at_least(0))
+    margin: int = option(4, "Full-resolution px around a blob's box where its centre is refined.",
+                         count_of_at_least(1))
 
     def __post_init__(self):
-        if self.subtractor not in SUBTRACTORS:
-            raise ValueError(f"subtractor must be one of {SUBTRACTORS}, got {self.subtractor!r}")
-        if not (self.width >= 16 and self.history >= 1 and self.var_threshold > 0 and 0 <= self.min_area
-                <= self.max_area and self.opening >= 0 and self.join >= 0
-                and self.margin >= 1):
-            raise ValueError(f"detector settings out of range: {self}")
+        check_fields(self, "detector.")
+        if self.min_area > self.max_area:
+            raise ValueError(f"detector.min_area must not exceed detector.max_area, got {self.min_area} and "
+                             f"{self.max_area}")
 
 
 @dataclass

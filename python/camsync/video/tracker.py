@@ -10,28 +10,35 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..fields import check_fields, count_of_at_least, option
+from ..validate import check_non_negative, check_positive
+
 UNASSIGNED = 1e12  # the assignment's cost outside every gate
+
+
+def check_at_least_one(value, name: str) -> float:
+    value = check_positive(value, name)
+    if value < 1:
+        raise ValueError(f"{name} must be at least 1, got {value}")
+    return value
 
 
 @dataclass(frozen=True)
 class TrackerSettings:
-    """gate: px between a track's prediction and a detection it may take (twice that for a track
-    of one sample, whose velocity is unknown); ambiguity: a rival (another detection for the track,
-    or another track for the detection) closer than this many times the chosen distance (plus one
-    px) ends the track; max_missed: frames a track coasts without a detection; min_length: samples
-    of a track that is kept; min_travel: px its points must span (the background model's ghosts,
-    where an object stood or passed, stay put)."""
+    """The tracker's options (each field: its default, check and doc)."""
 
-    gate: float = 40.0
-    ambiguity: float = 2.0
-    max_missed: int = 3
-    min_length: int = 10
-    min_travel: float = 10.0
+    gate: float = option(40.0, "Px between a track's prediction and a detection it may take (twice that for a "
+                               "track of one sample, whose velocity is unknown).", check_positive)
+    ambiguity: float = option(2.0, "A rival (another detection for the track, or another track for the detection) "
+                                   "closer than this many times the chosen distance (plus 1 px) ends the track.",
+                              check_at_least_one)
+    max_missed: int = option(3, "Frames a track coasts without a detection.", count_of_at_least(0))
+    min_length: int = option(10, "Samples of a track that is kept.", count_of_at_least(2))
+    min_travel: float = option(10.0, "Px its points must span (the background model's ghosts, where an object stood "
+                                     "or passed, stay put).", check_non_negative)
 
     def __post_init__(self):
-        if not (self.gate > 0 and self.ambiguity >= 1 and self.max_missed >= 0 and self.min_length >= 2
-                and self.min_travel >= 0):
-            raise ValueError(f"tracker settings out of range: {self}")
+        check_fields(self, "tracker.")
 
 
 @dataclass
