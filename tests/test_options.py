@@ -115,3 +115,15 @@ def test_the_trackers_settings_name_a_bad_option():
         DetectorSettings(subtractor="median")
     with pytest.raises(ValueError, match=r"detector\.min_area must not exceed detector\.max_area"):
         DetectorSettings(min_area=10.0, max_area=5.0)
+
+
+def test_the_track_command_reads_its_tracker_flags_from_the_settings(tmp_path):
+    from camsync.cli.tracks import track
+
+    flags = {p.name: p for p in track.params}
+    for prefix, settings in (("detector_", DetectorSettings), ("tracker_", TrackerSettings)):
+        for name, param in flags.items():
+            if name.startswith(prefix):
+                field = leaf_fields(settings)[name.removeprefix(prefix)]
+                assert param.default == default_of(field) and param.help == doc_of(field), name
+    assert {"tracker_min_length", "tracker_gate", "detector_subtractor"} <= flags.keys()

@@ -222,6 +222,10 @@ def test_track_and_sync_commands(tmp_path, pair):
     assert result.exit_code == 0, result.output
     assert read_tracks(out).timed and (tmp_path / "report" / "report.html").is_file()
     assert (tmp_path / "report" / "tracks.png").is_file()
+    # The tracker's flags reach the tracker: no track lasts 100 000 samples.
+    strict = CliRunner().invoke(main, ["track", str(pair.videos[1].path), "-o", str(tmp_path / "none.csv"),
+                                       "--min-length", "100000", "--cache", cache])
+    assert strict.exit_code == 1 and "no moving object tracked" in strict.output
     mapping = tmp_path / "mapping.csv"
     result = CliRunner().invoke(main, ["sync", *(str(v.path) for v in pair.videos), "--json", "-", "-q",
                                        "--cache", cache, "--mapping", str(mapping)])

@@ -159,28 +159,28 @@ def print_and_write(result, quiet: bool, json_path, stdout_taken: bool = False) 
         write_json(json_path, result.to_dict())
 
 
-def options_flags(cls, flags: dict[str, dict]):
+def options_flags(cls, flags: dict[str, dict], name: str = "options"):
     """Click options for fields of an options class, their defaults, choices and help read from
     the fields (flags: path -> click keywords that differ, such as a CLI's own default); the
-    command receives their values as one object of cls, `options`."""
+    command receives their values as one object of cls, its keyword `name`."""
     def decorate(command):
         @functools.wraps(command)
         def run(*args, **kwargs):
-            values = {path: kwargs.pop(_param_name(path)) for path in flags}
-            return command(*args, options=from_paths(cls, values), **kwargs)
+            values = {path: kwargs.pop(_param_name(path, name)) for path in flags}
+            return command(*args, **{name: from_paths(cls, values)}, **kwargs)
 
         known = leaf_fields(cls)
         for path, extra in reversed(flags.items()):
-            run = _flag(path, known[path], extra)(run)
+            run = _flag(path, known[path], extra, name)(run)
         return run
     return decorate
 
 
-def _param_name(path: str) -> str:
-    return "option_" + path.replace(".", "_")
+def _param_name(path: str, name: str = "options") -> str:
+    return ("option_" if name == "options" else f"{name}_") + path.replace(".", "_")
 
 
-def _flag(path: str, f, extra: dict):
+def _flag(path: str, f, extra: dict, name: str = "options"):
     """The click option of one field: its default, choices and help (a boolean as --name/--no-name;
     an option left open as a number unless extra says otherwise; extra's aliases: more names)."""
     flag = "--" + path.rsplit(".", 1)[-1].replace("_", "-")
@@ -193,4 +193,4 @@ def _flag(path: str, f, extra: dict):
     elif default is None:
         keywords["type"] = float
     extra = dict(extra)
-    return click.option(flag, *extra.pop("aliases", ()), _param_name(path), **{**keywords, **extra})
+    return click.option(flag, *extra.pop("aliases", ()), _param_name(path, name), **{**keywords, **extra})

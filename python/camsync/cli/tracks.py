@@ -8,9 +8,12 @@ import click
 
 from ..formats.track_files import READ_FORMATS, read_tracks, write_tracks
 from ..outputs import check_outputs
+from ..video.detect import DetectorSettings
+from ..video.tracker import TrackerSettings
 from .common import (
     cache_options,
     check_run_outputs,
+    options_flags,
     start_logging,
     track_file_options,
     track_video,
@@ -51,10 +54,13 @@ def convert(source, target, source_format, target_format, columns, box_point):
 @click.option("--end", type=float, help="Time to stop at, seconds on the video's clock.")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html: the tracks over a frame, detections per second, track lengths.")
+@options_flags(DetectorSettings, {path: {} for path in ("subtractor", "min_area", "max_area")}, name="detector")
+@options_flags(TrackerSettings, {path: {} for path in ("gate", "max_missed", "min_length", "min_travel")},
+               name="tracker")
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quiet):
+def track(video, output, mask, start, end, report_dir, detector, tracker, cache_dir, no_cache, quiet):
     """Track the moving objects of one video from a static camera.
 
     Every sample carries its frame index, its time in seconds (the container's timestamps, exact
@@ -68,7 +74,8 @@ def track(video, output, mask, start, end, report_dir, cache_dir, no_cache, quie
     start_logging(quiet)
     output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
     check_run_outputs({"video": video, "mask": mask}, {"--output": output}, report_dir)
-    run = track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask)
+    run = track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask, detector=detector,
+                      tracker=tracker)
     if report_dir:
         from ..report.tracking import write_tracking_report
 
