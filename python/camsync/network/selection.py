@@ -115,7 +115,7 @@ def _partners(evidence: np.ndarray, k: int, synced: set, count: int) -> list[int
 
 
 def needed_pairs(n: int, links, evidence: np.ndarray) -> list[tuple[int, int]]:
-    """The next pairs to synchronize after a timeline solve (links: PairLinks with `used` set):
+    """The next pairs to synchronize after a timeline solve (links: Links with `used` set):
     partners for cameras with fewer than MIN_LINKS used pairs, for both cameras of a reliable pair
     the timeline rejected, and the best pair across every bridge of the used graph."""
     synced = {(p.a, p.b) for p in links}
