@@ -36,10 +36,10 @@ def test_every_option_has_a_one_line_doc(options):
 @pytest.mark.parametrize("command,options,own_flags", [(sync, SyncOptions, SYNC_FLAGS),
                                                        (sync3d, Sync3DOptions, SYNC3D_FLAGS)])
 def test_the_cli_flags_read_their_defaults_choices_and_help_from_the_options(command, options, own_flags):
-    flags = {p.name: p for p in command.params if p.name.startswith("option_")}
+    flags = {p.name: p for p in command.params if p.name.startswith("options_")}
     assert len(flags) == len(own_flags)
     for path, own in own_flags.items():
-        field, flag = leaf_fields(options)[path], flags["option_" + path.replace(".", "_")]
+        field, flag = leaf_fields(options)[path], flags["options_" + path.replace(".", "_")]
         assert flag.default == own.get("default", default_of(field)), path
         assert flag.opts[0] == "--" + path.rsplit(".", 1)[-1].replace("_", "-"), path
         assert flag.help == own.get("help", doc_of(field)), path

@@ -18,11 +18,9 @@ def audio_check(path1, path2, result) -> dict:
     try:
         sound = audio_offset(path1, path2)
     except AudioError as error:
-        return {"offset_seconds": None, "rate": None, "delay_seconds": None, "distance_m": None,
-                "reliable": False, "reasons": [str(error)]}
+        return _unused([str(error)])
     if not sound.reliable or result.offset_seconds is None:
-        return {"offset_seconds": None, "rate": None, "delay_seconds": None, "distance_m": None,
-                "reliable": False, "reasons": list(sound.reasons) or ["the video's clocks are unknown"]}
+        return _unused(list(sound.reasons) or ["the video's clocks are unknown"])
     time1 = result.reference["time1"]
     offset = sound.offset_seconds + (sound.rate - 1.0) * (time1 - sound.time1)  # t2 - t1 at time1
     delay = offset - result.offset_seconds
@@ -30,3 +28,9 @@ def audio_check(path1, path2, result) -> dict:
     return {"offset_seconds": offset, "rate": sound.rate, "delay_seconds": delay,
             "distance_m": delay * SPEED_OF_SOUND, "reliable": not reasons, "reasons": reasons,
             "max_delay_seconds": MAX_SOUND_DELAY}
+
+
+def _unused(reasons: list[str]) -> dict:
+    """The sound that says nothing of the answer, and why."""
+    return {"offset_seconds": None, "rate": None, "delay_seconds": None, "distance_m": None, "reliable": False,
+            "reasons": reasons}

@@ -52,21 +52,26 @@ def audio_offset(a, b) -> AudioOffset:
     if a.rate != b.rate:
         raise ValueError(f"{a.path} and {b.path}: sounds at different rates ({a.rate} and {b.rate} Hz)")
     for x in (a, b):
-        if len(x.samples) == 0 or float(np.sqrt(np.mean(x.samples.astype(float) ** 2))) < SILENCE:
+        if _silent(x.samples):
             return AudioOffset(np.nan, np.nan, np.nan, 0.0, 0, [f"{x.path}: its sound is silent"])
+    middle = 0.5 * len(a.samples)  # camera 1's middle sample, where the offset is quoted
     stretch, offset, contrast, windows = 1.0, np.nan, 0.0, 0
     for _ in range(2):  # the second pass on camera 2's sound stretched to camera 1's clock rate
         warped = _stretched(b.samples, stretch)
         lag, contrast = _coarse_lag(a.samples, warped, a.rate)
         times, lags = _window_lags(a.samples, warped, a.rate, lag)
-        slope, at_middle = _line(times, lags, 0.5 * len(a.samples) / a.rate, lag)
+        slope, at_middle = _line(times, lags, middle / a.rate, lag)
         # Camera 2's sample at the middle, in its own samples, and its clock's rate against camera 1's.
-        middle = 0.5 * len(a.samples)
         offset = b.start - a.start + ((middle + at_middle) * stretch - middle) / a.rate
         stretch *= 1.0 + slope / a.rate
         windows = len(times)
-    time1 = a.start + 0.5 * len(a.samples) / a.rate
+    time1 = a.start + middle / a.rate
     return AudioOffset(float(offset), float(stretch), float(time1), float(contrast), windows, audio_reasons(contrast))
+
+
+def _silent(x: np.ndarray) -> bool:
+    """Nothing to correlate: no samples, or an rms under SILENCE."""
+    return len(x) == 0 or float(np.sqrt(np.mean(x.astype(np.float64) ** 2))) < SILENCE
 
 
 def _stretched(x: np.ndarray, stretch: float) -> np.ndarray:
@@ -129,7 +134,7 @@ def _window_lags(a: np.ndarray, b: np.ndarray, rate: int, lag: float) -> tuple[n
         if at - reach < 0 or at + size + reach > len(b):
             continue
         piece_a = a[start:start + size].astype(np.float64)
-        if np.sqrt(np.mean(piece_a**2)) < SILENCE:
+        if _silent(piece_a):
             continue
         r, n = gcc_phat(piece_a, b[at - reach:at + size + reach].astype(np.float64))
         local = r[:2 * reach + 1]  # b's piece starts reach samples early: index reach is lag 0

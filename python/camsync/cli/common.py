@@ -116,21 +116,22 @@ def fitted_camera(camera, path):
     return camera.at_resolution(info.width, info.height, f"the video {path}")
 
 
-def frame_times(path):
-    """Every frame's time of a video (its presentation times), None for a track file."""
-    from ..video import is_video, presentation_times
-
-    return presentation_times(path) if is_video(path) else None
-
-
-def camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
-                   box_point: str = "centre"):
-    """A camera's tracks from a track file, or from a video (tracked, through the cache)."""
+def camera_input(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
+                 box_point: str = "centre"):
+    """A camera's tracks from a track file, or from a video (tracked, through the cache), with the
+    video's TrackingRun (its probe and every frame's time; None for a track file)."""
     from ..video import is_video
 
     if not is_video(path):
-        return read_tracks(path, file_format, columns=columns, box_point=box_point)
-    return track_video(path, quiet, cache_dir, no_cache).require_tracks()
+        return read_tracks(path, file_format, columns=columns, box_point=box_point), None
+    run = track_video(path, quiet, cache_dir, no_cache)
+    return run.require_tracks(), run
+
+
+def camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
+                  box_point: str = "centre"):
+    """A camera's tracks from a track file, or from a video (tracked, through the cache)."""
+    return camera_input(path, file_format, quiet, cache_dir, no_cache, columns, box_point)[0]
 
 
 def invocation(ctx) -> str:
@@ -176,11 +177,11 @@ def options_flags(cls, flags: dict[str, dict], name: str = "options"):
     return decorate
 
 
-def _param_name(path: str, name: str = "options") -> str:
-    return ("option_" if name == "options" else f"{name}_") + path.replace(".", "_")
+def _param_name(path: str, name: str) -> str:
+    return f"{name}_" + path.replace(".", "_")
 
 
-def _flag(path: str, f, extra: dict, name: str = "options"):
+def _flag(path: str, f, extra: dict, name: str):
     """The click option of one field: its default, choices and help (a boolean as --name/--no-name;
     an option left open as a number unless extra says otherwise; extra's aliases: more names)."""
     flag = "--" + path.rsplit(".", 1)[-1].replace("_", "-")

@@ -16,10 +16,10 @@ from ..progress import progress_bar
 from .common import (
     EXIT_UNRELIABLE,
     cache_options,
+    camera_input,
     camera_tracks,
     check_run_outputs,
     fitted_camera,
-    frame_times,
     invocation,
     options_flags,
     print_and_write,
@@ -101,20 +101,21 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     start = time.perf_counter()
     camera1 = fitted_camera(Camera.from_file(calib1, camera=1) if calib1 else None, cam1)
     camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
-    tracks1, tracks2 = (camera_tracks(path, file_format, quiet, cache_dir, no_cache, columns, box_point)
-                        for path in (cam1, cam2))
+    (tracks1, run1), (tracks2, run2) = (camera_input(path, file_format, quiet, cache_dir, no_cache, columns,
+                                                      box_point) for path in (cam1, cam2))
+    videos = (run1.info, run2.info) if run1 and run2 else None  # their probes, read once by the tracking
     progress, close = progress_bar(not quiet)
     try:
         result = synchronize(tracks1, tracks2, camera1=camera1, camera2=camera2, match=match, options=options,
                              progress=progress)
     finally:
         close()
-    result.audio = _sound(cam1, cam2, result)
+    result.audio = _sound(cam1, cam2, result, videos)
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     if mapping_path:
-        write_frame_table(result.frame_table(frame_times(cam2)), mapping_path)
+        write_frame_table(result.frame_table(None if run2 is None else run2.frame_times), mapping_path)
     if ffmpeg_dir:
-        for cut in _pair_cuts(cam1, cam2, result, ffmpeg_dir):
+        for cut in _pair_cuts(videos, result, ffmpeg_dir):
             click.echo(cut.shell())
     if opencv_path or colmap_dir:
         from ..formats.export import write_colmap, write_opencv
@@ -124,26 +125,24 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
         if colmap_dir:
             write_colmap(result, colmap_dir, force=force)
     if report_dir:
-        _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), time.perf_counter() - start, quiet)
+        _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), videos, time.perf_counter() - start, quiet)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
-def _sound(path1, path2, result) -> dict | None:
+def _sound(path1, path2, result, videos) -> dict | None:
     """Two videos synchronized in time: their sound beside the answer (None otherwise)."""
     from ..audio import audio_check
-    from ..video import is_video
 
-    return audio_check(path1, path2, result) if result.timed and is_video(path1) and is_video(path2) else None
+    return audio_check(path1, path2, result) if result.timed and videos else None
 
 
-def _sync_report(report_dir, result, inputs, calibrations, seconds: float, quiet: bool) -> None:
-    """The pair's report; of two videos synchronized in time, with both frames at synced instants
-    and both videos playing in sync."""
+def _sync_report(report_dir, result, inputs, calibrations, videos, seconds: float, quiet: bool) -> None:
+    """The pair's report; of two videos synchronized in time (videos: their probes), with both
+    frames at synced instants and both videos playing in sync."""
     from ..report.page import provenance
     from ..report.pair import write_sync_report
-    from ..video import is_video, probe
 
-    videos = tuple(probe(path) for path in inputs) if all(map(is_video, inputs)) and result.timed else None
+    videos = videos if result.timed else None
     files = [("camera 1", inputs[0]), ("camera 2", inputs[1]), ("calibration 1", calibrations[0]),
              ("calibration 2", calibrations[1])]
     path = write_sync_report(report_dir, result, provenance=provenance(
@@ -223,12 +222,10 @@ def _sync3d_report(report_dir, result, log, calib, tracks, seconds: float, quiet
         click.echo(f"report  {path}", err=True)
 
 
-def _pair_cuts(path1, path2, result, folder):
-    """The cuts of two synchronized videos to their common interval."""
-    from ..video import is_video, probe
+def _pair_cuts(videos, result, folder):
+    """The cuts of two synchronized videos (their probes) to their common interval."""
     from ..video.cut import common_cuts
 
-    if not (is_video(path1) and is_video(path2)) or not result.timed or result.matrix is None:
+    if videos is None or not result.timed or result.matrix is None:
         raise ValueError("--ffmpeg needs two videos synchronized in time")
-    return common_cuts([(path1, probe(path1)), (path2, probe(path2))], [(1.0, 0.0), result.clock_line],
-                       folder)
+    return common_cuts([(info.path, info) for info in videos], [(1.0, 0.0), result.clock_line], folder)
