@@ -60,6 +60,13 @@ MIN_AUDIO_CONTRAST = 1.5
 # Sound beside the video: its offset may lag the video's by its travel time (3 ms per metre of path
 # difference), never by more than a scene's size: 0.5 s is 170 m.
 MAX_SOUND_DELAY = 0.5
+# A moving camera's background after the best homography between a frame and an early keyframe
+# (the median over the measured frames of the median distance of its followed corners), as a share
+# of the picture's width: a camera that turns and zooms leaves LK's noise, 0.0004 of the width on
+# the rendered pans and zooms; one that sways by a metre before a scene 10-40 m away leaves 0.0023.
+MAX_PARALLAX_SHARE = 0.001
+# A moving camera: the share of its frames whose motion could not be followed.
+MAX_LOST_SHARE = 0.05
 # A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
 # this many frames of the pair's camera b, at the middle of its overlap.
 MAX_LINK_RESIDUAL = 2.0
@@ -209,6 +216,26 @@ def sound_reasons(delay: float) -> list[str]:
     return []
 
 
+def camera_motion_reasons(parallax: float, width: int, lost_share: float, lost_spans) -> list[str]:
+    """A moving camera's tracks hold where a homography explains its background between a frame and
+    an earlier view (the parallax, px, at most MAX_PARALLAX_SHARE of the width) and its motion was followed (at most
+    MAX_LOST_SHARE of the frames lost; lost_spans: (first, last) seconds)."""
+    reasons = []
+    if parallax > MAX_PARALLAX_SHARE * width:
+        reasons.append(f"the camera translates: parallax {parallax:.1f} px (the background's residual after the "
+                       f"best homography to an earlier view; at most {MAX_PARALLAX_SHARE * width:.1f} px for a camera "
+                       f"that turns and zooms about its centre, which one reference view holds)")
+    if lost_share > MAX_LOST_SHARE:
+        spans = ", ".join(f"{a:.1f}-{b:.1f} s" for a, b in lost_spans[:3]) + (", ..." if len(lost_spans) > 3 else "")
+        reasons.append(f"camera motion lost at {spans} ({100 * lost_share:.0f} % of the frames)")
+    return reasons
+
+
+def caveat_reasons(cam1, cam2) -> list[str]:
+    """Why either camera's tracks may not hold (camsync.Tracks.caveats), each naming its camera."""
+    return [f"camera {k}: {c}" for k, cam in ((1, cam1), (2, cam2)) for c in cam.caveats]
+
+
 def link_agrees(residual: float) -> bool:
     """A network's rule: a link's residual against the timeline (or a cycle's error) is at most
     MAX_LINK_RESIDUAL frames."""
@@ -253,14 +280,15 @@ def matching_choice_reasons(matching) -> list[str]:
             f"the mapping holds, which track sees which object and the relative pose do not"]
 
 
-def assess(pair, solution, options, matching=None, aliases=()) -> Assessment:
-    """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the strategy's own
-    reasons (solution.reasons) and the matching's (match="auto"); aliases: other shifts and what
-    a model refitted there explains (camsync.pair.aliases)."""
+def assess(pair, solution, options, matching=None, aliases=(), caveats=()) -> Assessment:
+    """The rules at the estimate (beta, rho, matrix) of a PreparedPair, after the tracks' caveats
+    (caveat_reasons), the strategy's own reasons (solution.reasons) and the matching's
+    (match="auto"); aliases: other shifts and what a model refitted there explains
+    (camsync.pair.aliases)."""
     cam1, trajectory = pair.cam1, pair.trajectory
     beta, rho, matrix = solution.beta, solution.rho, solution.matrix
     speed = median_speed(cam1, trajectory, beta, rho)
-    reasons = matching_reasons(matching) + list(solution.reasons)
+    reasons = list(caveats) + matching_reasons(matching) + list(solution.reasons)
     if solution.supports is not None:
         reasons += runner_up_reasons(*solution.supports)
     if matrix is None:

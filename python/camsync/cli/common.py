@@ -55,6 +55,16 @@ def track_file_options(command):
                              "(e.g. frame=f,track=object_id).")(command)
 
 
+def motion_option(command):
+    """--motion: whether a video's camera moves (pans, zooms, is held in the hand)."""
+    from ..video.tracking import MOTIONS
+
+    return click.option("--motion", type=click.Choice(MOTIONS), default="auto", show_default=True,
+                        help="moving: the camera pans, tilts, zooms or is hand-held, and objects are tracked in its "
+                             "reference view (the first frame's picture extended as a plane); auto: decided from the "
+                             "background's motion over the first seconds.")(command)
+
+
 def _set_verbose(ctx, param, value):
     if value:
         ctx.find_root().obj["verbose"] = True
@@ -117,14 +127,15 @@ def fitted_camera(camera, path):
 
 
 def camera_input(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
-                 box_point: str = "centre"):
+                 box_point: str = "centre", motion: str = "auto"):
     """A camera's tracks from a track file, or from a video (tracked, through the cache), with the
-    video's TrackingRun (its probe and every frame's time; None for a track file)."""
+    video's TrackingRun (its probe, every frame's time and its camera's motion; None for a track
+    file)."""
     from ..video import is_video
 
     if not is_video(path):
         return read_tracks(path, file_format, columns=columns, box_point=box_point), None
-    run = track_video(path, quiet, cache_dir, no_cache)
+    run = track_video(path, quiet, cache_dir, no_cache, motion=motion)
     return run.require_tracks(), run
 
 

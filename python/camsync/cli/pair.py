@@ -21,6 +21,7 @@ from .common import (
     check_run_outputs,
     fitted_camera,
     invocation,
+    motion_option,
     options_flags,
     print_and_write,
     start_logging,
@@ -69,11 +70,12 @@ SYNC_FLAGS = {
                    "points3D.txt); a folder that holds another model is refused without --force.")
 @click.option("--force", is_flag=True, help="--export-colmap: replace the model files of a folder that holds one.")
 @track_file_options
+@motion_option
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
 def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, report_dir, mapping_path, ffmpeg_dir,
-         opencv_path, colmap_dir, force, columns, box_point, cache_dir, no_cache, quiet):
+         opencv_path, colmap_dir, force, columns, box_point, motion, cache_dir, no_cache, quiet):
     """Synchronize two cameras from their track files or videos.
 
     A video (.mp4, .mov, ...) is tracked first (camsync track; the tracks are cached), and which
@@ -102,7 +104,7 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     camera1 = fitted_camera(Camera.from_file(calib1, camera=1) if calib1 else None, cam1)
     camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
     (tracks1, run1), (tracks2, run2) = (camera_input(path, file_format, quiet, cache_dir, no_cache, columns,
-                                                      box_point) for path in (cam1, cam2))
+                                                      box_point, motion) for path in (cam1, cam2))
     videos = (run1.info, run2.info) if run1 and run2 else None  # their probes, read once by the tracking
     progress, close = progress_bar(not quiet)
     try:
@@ -111,6 +113,8 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     finally:
         close()
     result.audio = _sound(cam1, cam2, result, videos)
+    if run1 or run2:
+        result.camera_motion = [None if run is None else run.motion.to_dict() for run in (run1, run2)]
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     if mapping_path:
         write_frame_table(result.frame_table(None if run2 is None else run2.frame_times), mapping_path)

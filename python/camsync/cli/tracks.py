@@ -8,11 +8,13 @@ import click
 
 from ..formats.track_files import READ_FORMATS, read_tracks, write_tracks
 from ..outputs import check_outputs
+from ..pair.result import motion_words
 from ..video.detect import DetectorSettings
 from ..video.tracker import TrackerSettings
 from .common import (
     cache_options,
     check_run_outputs,
+    motion_option,
     options_flags,
     start_logging,
     track_file_options,
@@ -57,25 +59,29 @@ def convert(source, target, source_format, target_format, columns, box_point):
 @options_flags(DetectorSettings, {path: {} for path in ("subtractor", "min_area", "max_area")}, name="detector")
 @options_flags(TrackerSettings, {path: {} for path in ("gate", "max_missed", "min_length", "min_travel")},
                name="tracker")
+@motion_option
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def track(video, output, mask, start, end, report_dir, detector, tracker, cache_dir, no_cache, quiet):
-    """Track the moving objects of one video from a static camera.
+def track(video, output, mask, start, end, report_dir, detector, tracker, motion, cache_dir, no_cache, quiet):
+    """Track the moving objects of one video, from a still or a moving camera.
 
     Every sample carries its frame index, its time in seconds (the container's timestamps, exact
-    for variable frame rates) and x, y in the picture as displayed.
+    for variable frame rates) and x, y in the picture as displayed. For a moving camera x, y are
+    in its reference view (the first frame's picture, extended as a plane), and the columns
+    h11..h33 hold the sample's homography from its frame's picture to the reference view.
 
     \b
     Examples:
       camsync track phone.mp4 -o phone.csv --report out/phone
       camsync track cam.mov --mask overlay.png --start 10 --end 70
+      camsync track handheld.mp4 --motion moving
     """
     start_logging(quiet)
     output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
     check_run_outputs({"video": video, "mask": mask}, {"--output": output}, report_dir)
     run = track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask, detector=detector,
-                      tracker=tracker)
+                      tracker=tracker, motion=motion)
     if report_dir:
         from ..report.tracking import write_tracking_report
 
@@ -83,9 +89,12 @@ def track(video, output, mask, start, end, report_dir, detector, tracker, cache_
         if not quiet:
             click.echo(f"report  {path}", err=True)
     tracks = run.require_tracks()
-    write_tracks(tracks, output, "csv")
+    write_tracks(tracks, output, "csv", run.motion.sample_homographies(tracks) if run.motion.moving else None)
     if not quiet:
         info = run.info
         click.echo(f"{video}: {info.width}x{info.height}, {info.fps:.3f} fps nominal"
                    f"{' (variable frame rate)' if info.variable_frame_rate else ''}, {len(run.frame_times)} frames")
+        click.echo(f"camera  {motion_words(run.motion.to_dict())}")
+        for caveat in tracks.caveats:
+            click.echo(f"warning {caveat}")
         click.echo(f"tracks  {len(tracks)}, {tracks.n_samples} samples -> {output}")

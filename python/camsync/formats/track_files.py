@@ -4,7 +4,9 @@ Formats (one file per camera):
 - "text": whitespace-separated rows ``frame x y``, an optional header line; rows with x = y = 0
   mean "not visible" and are dropped (the drone data set's convention).
 - "csv": rows ``frame,x,y[,track]``, or ``frame,time,x,y,track`` with each sample's time in seconds
-  (what ``camsync track`` writes); a header line names the columns in any order (frame, x and y
+  (what ``camsync track`` writes; for a moving camera x, y in its reference view, then
+  ``h11,...,h33``: each sample's homography from its frame's picture to the reference view, row by
+  row, so that picture = H^-1 (x, y, 1)); a header line names the columns in any order (frame, x and y
   required; time and track (or id) optional); no track column: one track. MOTChallenge files
   (``frame,id,bb_left,bb_top,bb_width,bb_height,conf,...``, with or without that header) give each
   box's centre, or its bottom centre (box_point="bottom"), as the point; their conf, class,
@@ -100,7 +102,8 @@ def _tracks_from_rows(rows_by_track, path, timed: bool = False) -> Tracks:
 
 CSV_COLUMNS = ("frame", "time", "x", "y", "track")
 BOX = ("bb_left", "bb_top", "bb_width", "bb_height")
-IGNORED = ("conf", "class", "visibility", "z")  # MOTChallenge columns that say nothing of the point
+HOMOGRAPHY_COLUMNS = tuple(f"h{row}{col}" for row in (1, 2, 3) for col in (1, 2, 3))  # a moving camera's
+IGNORED = ("conf", "class", "visibility", "z") + HOMOGRAPHY_COLUMNS  # columns that say nothing of the point
 ALIASES = {"id": "track"}
 MOT = ("frame", "track") + BOX + ("conf",)
 CSV_DEFAULT_COLUMNS = {3: ("frame", "x", "y"), 4: ("frame", "x", "y", "track"), 5: CSV_COLUMNS,
@@ -248,7 +251,7 @@ def read_tracks(path, format: str = "auto", *, columns: dict[str, str] | None = 
     return _tracks_from_rows(rows, path, timed)
 
 
-def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
+def write_tracks(tracks: Tracks, path, format: str = "text", homographies=None) -> None:
     """Write tracks to a file.
 
     Parameters
@@ -258,6 +261,9 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
     format : "text", "csv" or "twoview"
         "text" holds a single track; "csv" writes frame,time,x,y,track when the tracks carry
         times, else frame,x,y,track.
+    homographies : list of (n_k, 3, 3) arrays, optional
+        "csv": each sample's homography from its frame's picture to the view its x, y are in (a
+        moving camera's), written as columns h11..h33 after the others.
 
     Raises
     ------
@@ -267,7 +273,10 @@ def write_tracks(tracks: Tracks, path, format: str = "text") -> None:
     path = Path(path)
     if format not in FORMATS:
         raise ValueError(f"unknown format {format!r} (expected one of {FORMATS})")
-    lines = {"text": _text_lines, "csv": _csv_lines, "twoview": _twoview_lines}[format](tracks)
+    if homographies is not None and format != "csv":
+        raise ValueError(f"homographies are written to csv files only, not {format!r}")
+    writer = {"text": _text_lines, "csv": lambda t: _csv_lines(t, homographies), "twoview": _twoview_lines}[format]
+    lines = writer(tracks)
     with atomic_open(path) as f:
         f.writelines(lines)
 
@@ -280,17 +289,17 @@ def _text_lines(tracks: Tracks):
         yield f"{frame:.10g} {x:.6f} {y:.6f}\n"
 
 
-def _csv_lines(tracks: Tracks):
-    if tracks.timed:
-        yield "frame,time,x,y,track\n"
-        for k, (t, seconds) in enumerate(zip(tracks, tracks.times)):
-            for (frame, x, y), time in zip(t, seconds):
-                yield f"{frame:.10g},{time:.9f},{x:.6f},{y:.6f},{k}\n"
-    else:
-        yield "frame,x,y,track\n"
-        for k, t in enumerate(tracks):
-            for frame, x, y in t:
-                yield f"{frame:.10g},{x:.6f},{y:.6f},{k}\n"
+def _csv_lines(tracks: Tracks, homographies=None):
+    timed = tracks.timed
+    extra = "" if homographies is None else "," + ",".join(HOMOGRAPHY_COLUMNS)
+    yield ("frame,time,x,y,track" if timed else "frame,x,y,track") + extra + "\n"
+    for k, t in enumerate(tracks):
+        seconds = tracks.times[k] if timed else [None] * len(t)
+        matrices = [None] * len(t) if homographies is None else homographies[k]
+        for (frame, x, y), time, H in zip(t, seconds, matrices):
+            clock = "" if time is None else f"{time:.9f},"
+            tail = "" if H is None else "," + ",".join(f"{v:.10g}" for v in np.ravel(H))
+            yield f"{frame:.10g},{clock}{x:.6f},{y:.6f},{k}{tail}\n"
 
 
 # The twoview format spends a line on every frame from 0: frame numbers far beyond the samples

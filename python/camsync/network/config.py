@@ -9,6 +9,7 @@
       - name: phone
         video: videos/phone.mp4         # instead of detections: tracked, matched to the others' tracks
         mask: videos/phone_mask.png     # optional, with start and end (seconds)
+        motion: moving                  # optional: auto (the default), static or moving (pans, zooms, hand-held)
       - name: rtk
         trajectory: flight/rtk.txt      # a 3D log of the filmed object: rows 'sample x y z'
         max_gap: 3                      # optional: its longest gap interpolated across
@@ -63,6 +64,9 @@ class CameraEntry(BaseModel):
                                                        "nothing is to be detected")
     start: float | None = Field(default=None, description="video: the first time to process, seconds")
     end: float | None = Field(default=None, description="video: the time to stop at, seconds")
+    motion: Literal["auto", "static", "moving"] | None = Field(
+        default=None, description="video: whether its camera moves (pans, tilts, zooms, is hand-held): auto (the "
+                                  "default) decides from the background's motion over the first seconds")
     format: Literal[("auto",) + READ_FORMATS] = "auto"  # type: ignore[valid-type]
     columns: dict[str, str] | None = Field(default=None, description="a CSV header's names for camsync's columns, "
                                                                      "e.g. {frame: f, track: object_id}")
@@ -88,7 +92,8 @@ class CameraEntry(BaseModel):
     @model_validator(mode="after")
     def _one_source(self):
         if self.trajectory is not None:
-            others = [key for key in ("detections", "video", "mask", "start", "end", "fps", "calibration", "columns")
+            others = [key for key in ("detections", "video", "mask", "start", "end", "motion", "fps", "calibration",
+                                      "columns")
                       if getattr(self, key) is not None]
             others += [key for key, default in (("format", "auto"), ("box_point", "centre"))
                        if getattr(self, key) != default]
@@ -99,8 +104,8 @@ class CameraEntry(BaseModel):
             raise ValueError("max_gap is for a 'trajectory'")
         if (self.detections is None) == (self.video is None):
             raise ValueError("give exactly one of 'detections' (a track file), 'video' and 'trajectory'")
-        if self.video is None and (self.mask, self.start, self.end) != (None, None, None):
-            raise ValueError("mask, start and end are for a 'video'")
+        if self.video is None and (self.mask, self.start, self.end, self.motion) != (None, None, None, None):
+            raise ValueError("mask, start, end and motion are for a 'video'")
         return self
 
 
@@ -220,13 +225,14 @@ def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
         return read_tracks(_resolve(base, entry.detections), entry.format, columns=entry.columns,
                            box_point=entry.box_point)
     mask = None if entry.mask is None else _resolve(base, entry.mask)
-    return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask)
+    return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask,
+                       motion=entry.motion or "auto")
 
 
 def read_config(path, track_video=None, check_inputs=None) -> NetworkConfig:
     """A network configuration, validated against its schema (ValueError naming the file, the
     camera and the key), with every track file and calibration read and every video tracked by
-    track_video(path, start=, end=, mask=) -> Tracks (default: camsync.video.track, cached).
+    track_video(path, start=, end=, mask=, motion=) -> Tracks (default: camsync.video.track, cached).
     check_inputs({label: path}), when given, sees every file the configuration names before any
     is read (the CLI refuses outputs that would replace one)."""
     path = Path(path)

@@ -46,6 +46,17 @@ def clock_reading(seconds: float) -> str:
     return f"{sign}{int(hours):d}:{int(minutes):02d}:{secs:05.2f}"
 
 
+def motion_words(motion: dict) -> str:
+    """A CameraMotion.to_dict() in words: still, or its motion per second and its residual."""
+    if motion["chosen"] != "moving":
+        return f"still ({motion['reason']})"
+    rates = motion["per_second"]
+    lost = f", motion lost in {motion['lost_frames']} frame(s)" if motion["lost_frames"] else ""
+    return (f"moving (pan {rates['pan']['median']:.0f}, tilt {rates['tilt']['median']:.0f} px/s, zoom "
+            f"{100 * rates['zoom']['median']:.1f} %/s, roll {rates['roll']['median']:.1f} deg/s as medians; "
+            f"background residual {motion['residual_px']['median']:.2f} px{lost})")
+
+
 @dataclass(repr=False)
 class SyncResult(ClockErrors):
     """Camera 1's frame i corresponds to camera 2's frame j = rho * i + beta.
@@ -80,6 +91,7 @@ class SyncResult(ClockErrors):
     matching: Matching | None = None  # match="auto": which tracks of both cameras see the same object
     model_reason: str | None = None  # model="auto": why this model (camsync.pair.model_choice)
     audio: dict | None = None  # two videos: their sound beside the answer (camsync.audio.audio_check)
+    camera_motion: list | None = None  # videos: per camera how it moved (CameraMotion.to_dict; None: a track file)
 
     @property
     def method(self) -> str:
@@ -292,6 +304,7 @@ class SyncResult(ClockErrors):
             "model": self.model,
             "model_reason": self.model_reason,
             "audio": self.audio,
+            "camera_motion": self.camera_motion,
             "matrix": None if self.matrix is None else np.asarray(self.matrix).tolist(),
             "inlier_ratio": self.inlier_ratio,
             "n_inliers": self.n_inliers,
@@ -335,6 +348,7 @@ class SyncResult(ClockErrors):
             *[f"matching not unique: {reason}" for reason in self.matching_reasons],
             *([] if self.relative_pose is None else [self._pose_line()]),
             *([] if self.audio is None else [self.sound_line()]),
+            *([] if self.camera_motion is None else [self.motion_line()]),
             f"reliable {'yes' if self.reliable else 'no: ' + '; '.join(self.reasons)}",
         ]
         return "\n".join(lines)
@@ -360,6 +374,11 @@ class SyncResult(ClockErrors):
         return (f"sound   offset {a['offset_seconds']:+.4f} s there, {1000 * a['delay_seconds']:+.1f} ms after the "
                 f"video's (camera 2 {a['distance_m']:+.1f} m farther from the sound)"
                 + ("" if a["reliable"] else f"; {'; '.join(a['reasons'])}"))
+
+    def motion_line(self) -> str:
+        """How the videos' cameras moved, as a person reads it."""
+        return "motion  " + "; ".join(f"camera {k} {motion_words(m)}" for k, m in enumerate(self.camera_motion, 1)
+                                      if m is not None)
 
     def matching_line(self) -> str:
         m = self.matching

@@ -13,7 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..assess import assess
+from ..assess import assess, caveat_reasons
 from ..fields import with_keywords
 from ..geometry.camera import Camera
 from ..phases import phase
@@ -104,7 +104,7 @@ def synchronize(cam1, cam2, *, model: str | None = None, rho: float | None = Non
         cam1, cam2 = on_clock(cam1, clocks[0]), on_clock(cam2, clocks[1])
         options = replace(options, fps1=clocks[0].fps, fps2=clocks[1].fps)
     options = resolved(options, camera1, camera2)
-    run = _Run(options, camera1, camera2, clocks, progress)
+    run = _Run(options, camera1, camera2, clocks, progress, caveat_reasons(cam1, cam2))
     if resolve_match(match, cam1, cam2) == "given" or len(cam1) == len(cam2) == 1:
         return run(*Tracks.coerce_pair(cam1, cam2))
     return _matched(run, cam1, cam2)
@@ -142,9 +142,9 @@ def reference_frame(frames, inliers) -> float:
 class _Run:
     """The stages for matched tracks: prepare, estimate, refine, assess, SyncResult."""
 
-    def __init__(self, options, camera1, camera2, clocks, progress):
+    def __init__(self, options, camera1, camera2, clocks, progress, caveats=()):
         self.options, self.camera1, self.camera2 = options, camera1, camera2
-        self.clocks, self.progress = clocks, progress
+        self.clocks, self.progress, self.caveats = clocks, progress, caveats
 
     def __call__(self, cam1: Tracks, cam2: Tracks, matching: Matching | None = None) -> SyncResult:
         from .. import __version__
@@ -183,5 +183,5 @@ class _Run:
         with phase("aliases", lambda: f"{len(aliases)} other shift(s) a period proposes"):
             aliases = find_aliases(pair, solution, options)
         with phase("assess", lambda: "reliable" if assessment.reliable else "; ".join(assessment.reasons)):
-            assessment = assess(pair, solution, options, matching, aliases)
+            assessment = assess(pair, solution, options, matching, aliases, self.caveats)
         return solution, details, assessment

@@ -1,8 +1,10 @@
-"""Rendered videos: static cameras watching moving objects (a small dark drone-like blob, a ball)
-on smooth 3D paths over a sky with slowly drifting clouds, with sensor noise and motion blur,
-encoded as H.264 (PyAV). Each camera has its own resolution, frame rate and start time; a
-phone-like camera records at a variable frame rate (jittered intervals, dropped frames) written as
-the container's timestamps. The renderer keeps every object's true image position in every frame.
+"""Rendered videos: cameras watching moving objects (a small dark drone-like blob, a ball) on
+smooth 3D paths, with sensor noise and motion blur, encoded as H.264 (PyAV). Still cameras see a
+sky with slowly drifting clouds; where a camera moves (pans, zooms, shakes in the hand: a
+CameraPath), every camera sees a textured 3D world (ground, buildings, sky; synthetic.world).
+Each camera has its own resolution, frame rate and start time; a phone-like camera records at a
+variable frame rate (jittered intervals, dropped frames) written as the container's timestamps.
+The renderer keeps every object's true image position in every frame.
 
 Clocks: camera k's timestamp t reads world time start_k + t, so t_b = t_a + (start_a - start_b)
 (positive: camera b started earlier, docs/CONVENTIONS.md).
@@ -20,7 +22,8 @@ import cv2
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .scenes import _look_at, _project, _smooth_curve
+from .scenes import _look_at, _smooth_curve
+from .world import CameraPath, Poses, World, project
 
 TIME_BASE = Fraction(1, 90000)  # the container's clock tick, as MPEG streams use
 BLUR_SAMPLES = 5  # positions averaged over the exposure
@@ -34,7 +37,7 @@ class VideoCamera:
     variable: a phone-like variable frame rate (jittered intervals, some dropped frames);
     rotation: display rotation metadata in degrees counterclockwise (the file stores the coded,
     unrotated picture; truth is as displayed); crf: x264's constant rate factor (lower: more
-    bits, more of the sensor noise kept)."""
+    bits, more of the sensor noise kept); motion: how the camera moves (None: it stands still)."""
 
     name: str
     width: int = 640
@@ -44,6 +47,7 @@ class VideoCamera:
     variable: bool = False
     rotation: int = 0
     crf: int = 23
+    motion: CameraPath | None = None
 
 
 @dataclass(frozen=True)
@@ -57,7 +61,9 @@ class MovingObject:
 @dataclass
 class RenderedVideo:
     """A rendered file: its timestamps (s, camera clock), and per object the true displayed image
-    position in every frame, (n_frames, 2), NaN where the object is out of the picture."""
+    position in every frame, (n_frames, 2), NaN where the object is out of the picture; for a
+    moving camera also where the object is in the reference view (the first frame's picture
+    extended as a plane), whose pose K, R, t are."""
 
     path: Path
     camera: VideoCamera
@@ -66,6 +72,7 @@ class RenderedVideo:
     K: np.ndarray | None = None  # the camera's pose, for scenes of 3D paths: X_cam = R X + t
     R: np.ndarray | None = None
     t: np.ndarray | None = None
+    reference: list[np.ndarray] | None = None
 
 
 @dataclass
@@ -100,6 +107,10 @@ def _texture(rng, shape, scale: float) -> np.ndarray:
     return smooth / (smooth.std() + 1e-9)
 
 
+def _noise_bank(rng, width: int, height: int) -> list[np.ndarray]:
+    return [rng.normal(0, 2.0, (height, width)).astype(np.float32) for _ in range(NOISE_BANK)]
+
+
 class _Sky:
     """A camera's background: a vertical gradient with fixed texture, and clouds drifting slowly."""
 
@@ -109,7 +120,7 @@ class _Sky:
         self.small = (max(8, width // 4), max(8, height // 4))
         self.clouds = _texture(rng, (self.small[1], 2 * self.small[0]), self.small[0] / 12)
         self.drift = rng.uniform(0.01, 0.03) * self.small[0]  # small px per second
-        self.noise = [rng.normal(0, 2.0, (height, width)).astype(np.float32) for _ in range(NOISE_BANK)]
+        self.noise = _noise_bank(rng, width, height)
         self.size = (width, height)
 
     def image(self, time: float, rng) -> np.ndarray:
@@ -118,6 +129,18 @@ class _Sky:
                                flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
         clouds = cv2.resize(np.clip(moved - 0.5, 0, None) * 10, self.size, interpolation=cv2.INTER_LINEAR)
         return self.static + clouds + self.noise[rng.integers(NOISE_BANK)]
+
+
+class _WorldView:
+    """A camera's background: the world seen at the camera's pose of each instant."""
+
+    def __init__(self, rng, world: World, poses: Poses, width: int, height: int):
+        self.world, self.poses, self.size = world, poses, (width, height)
+        self.noise = _noise_bank(rng, width, height)
+
+    def image(self, time: float, rng) -> np.ndarray:
+        K, R, t = (p[0] for p in self.poses([time]))
+        return self.world.image(K, R, t, self.size) + self.noise[rng.integers(NOISE_BANK)]
 
 
 def _draw(image: np.ndarray, positions: np.ndarray, radius: float, level: float) -> None:
@@ -171,13 +194,14 @@ class Sprite:
     level: float
 
 
-def projected_sprite(path, obj: MovingObject, camera: VideoCamera, K, R, t) -> Sprite:
-    """A 3D path in world time seen by a posed camera; its radius from the median depth."""
+def projected_sprite(path, obj: MovingObject, camera: VideoCamera, poses: Poses) -> Sprite:
+    """A 3D path in world time seen by a camera at its poses; its radius from the median depth."""
     def positions(times):
-        return _project(K, R, t, path(camera.start + np.asarray(times)))
+        times = np.asarray(times, dtype=float)
+        return project(poses(times), path(camera.start + times))
 
-    depth = np.median((path(np.linspace(0, 60, 200)) @ R.T + t)[:, 2])
-    radius = max(1.5, 0.5 * obj.size * K[0, 0] / float(depth))
+    depth = np.median((path(np.linspace(0, 60, 200)) @ poses.R.T - poses.R @ poses.centre)[:, 2])
+    radius = max(1.5, 0.5 * obj.size * poses.K[0, 0] / float(depth))
     return Sprite(positions, radius, 40.0 if obj.kind == "drone" else 120.0)
 
 
@@ -201,14 +225,15 @@ def detections_sprite(track: np.ndarray, first_frame: float, fps: float, radius:
 
 
 def render_video(path, camera: VideoCamera, sprites: list[Sprite], times: np.ndarray,
-                 rng: np.random.Generator) -> list[np.ndarray]:
+                 rng: np.random.Generator, backdrop=None) -> list[np.ndarray]:
     """Encode the camera's frames at `times` (s) with every sprite drawn, motion-blurred over half
-    a frame period; returns per sprite its true displayed centre per frame (NaN: not seen)."""
+    a frame period, over backdrop (default: the sky); returns per sprite its true displayed
+    centre per frame (NaN: not seen)."""
     exposure = 0.5 / camera.fps
     offsets = np.linspace(-exposure / 2, exposure / 2, BLUR_SAMPLES)
     k_turns = camera.rotation // 90
     coded = (camera.height, camera.width) if k_turns % 2 else (camera.width, camera.height)
-    sky = _Sky(rng, camera.width, camera.height)
+    sky = backdrop or _Sky(rng, camera.width, camera.height)
     truth = [np.full((len(times), 2), np.nan) for _ in sprites]
     container, stream = _encoder(Path(path), camera, coded)
     with container:
@@ -262,32 +287,45 @@ def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, 
                  seed: int | None = None) -> VideoScene:
     """Render every camera (files folder/<name>.mp4) watching the objects (default: one drone)
     for `duration` seconds of each camera's clock. Cameras stand 10-12 m from the scene, spread
-    over about 60 degrees around it; speed: the objects' speed in m/s."""
+    over about 60 degrees around it; speed: the objects' speed in m/s. Where a camera moves,
+    every camera sees the textured world (else the sky)."""
     rng = np.random.default_rng(seed)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     objects = [MovingObject()] if objects is None else list(objects)
     paths = [_object_path(rng, speed, 0.5 * k) for k in range(len(objects))]
+    world = World(np.random.default_rng(rng.integers(2**31))) if any(c.motion for c in cameras) else None
     videos = []
     for k, camera in enumerate(cameras):
         angle = (k - (len(cameras) - 1) / 2) * 1.0 / max(1, len(cameras) - 1) + rng.uniform(-0.1, 0.1)
         centre = Rotation.from_rotvec([0.0, angle, 0.0]).apply([0.0, 0.0, -11.0]) + rng.uniform(-1, 1, 3)
         R, t = _look_at(centre, np.array([0.0, -0.25 * len(objects), 0.0]))
-        K, path = _intrinsics(camera), folder / f"{camera.name}.mp4"
-        sprites = [projected_sprite(moving, obj, camera, K, R, t) for moving, obj in zip(paths, objects)]
+        shake_seed = 0 if camera.motion is None else int(rng.integers(2**31))  # still cameras draw as before
+        poses = Poses(_intrinsics(camera), R, t, camera.motion, shake_seed)
+        path = folder / f"{camera.name}.mp4"
+        sprites = [projected_sprite(moving, obj, camera, poses) for moving, obj in zip(paths, objects)]
         times = frame_times(camera, duration, rng)
-        videos.append(RenderedVideo(path, camera, times, render_video(path, camera, sprites, times, rng), K, R, t))
+        backdrop = None if world is None else _WorldView(rng, world, poses, camera.width, camera.height)
+        truth = render_video(path, camera, sprites, times, rng, backdrop)
+        K0, R0, t0 = (p[0] for p in poses(times[:1]))
+        video = RenderedVideo(path, camera, times, truth, K0, R0, t0)
+        if camera.motion is not None:
+            still = tuple(np.repeat(p, len(times), 0) for p in poses(times[:1]))
+            video.reference = [project(still, moving(camera.start + times)) for moving in paths]
+        videos.append(video)
     return VideoScene(videos, objects)
 
 
 def render_pair(folder, *, seed: int | None = None, duration: float = 10.0, size=(640, 360), fps=(30.0, 25.0),
-                offset: float | None = None, variable: bool = False, speed: float = 2.5) -> VideoScene:
+                offset: float | None = None, variable: bool = False, speed: float = 2.5,
+                motion=(None, None)) -> VideoScene:
     """Two cameras of `size` at frame rates `fps` watching one drone flying at `speed` m/s;
     camera 2 starts `offset` seconds before camera 1 (default: a draw in [-1.5, 1.5] s);
-    variable: camera 2 is phone-like."""
+    variable: camera 2 is phone-like; motion: each camera's CameraPath (None: still)."""
     rng = np.random.default_rng(seed)
     offset = float(rng.uniform(-1.5, 1.5)) if offset is None else float(offset)
     width, height = size
-    cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0)),
-               VideoCamera("cam2", width, height, fps[1], start=max(-offset, 0.0), variable=variable)]
+    cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0), motion=motion[0]),
+               VideoCamera("cam2", width, height, fps[1], start=max(-offset, 0.0), variable=variable,
+                           motion=motion[1])]
     return render_scene(folder, cameras, duration=duration, speed=speed, seed=int(rng.integers(2**31)))

@@ -90,7 +90,7 @@ class Clock:
 def on_clock(tracks: Tracks, clock: Clock) -> Tracks:
     """The tracks with each sample's frame replaced by its clock frame."""
     rows = [np.column_stack([clock.frames(s), t[:, 1:3]]) for t, s in zip(tracks, tracks.times)]
-    return Tracks(rows, tracks.name, tracks.times, clock.fps)
+    return Tracks(rows, tracks.name, tracks.times, clock.fps, tracks.caveats)
 
 
 def pair_clocks(cam1: Tracks, cam2: Tracks, fps1: float | None, fps2: float | None):

@@ -26,6 +26,9 @@ class Tracks:
         Each sample's time in seconds on the camera's clock, increasing with the frames.
     fps : float, optional
         The camera's nominal frame rate, when known.
+    caveats : sequence of str, optional
+        Why the positions may not hold (a moving camera's tracking that lost the camera's motion,
+        or saw it translate): every result synchronized from these tracks says so, unreliable.
 
     Raises
     ------
@@ -34,7 +37,7 @@ class Tracks:
         that do not increase, a bad fps.
     """
 
-    def __init__(self, tracks, name: str = "tracks", times=None, fps: float | None = None):
+    def __init__(self, tracks, name: str = "tracks", times=None, fps: float | None = None, caveats=()):
         if isinstance(tracks, np.ndarray) and tracks.ndim == 2:
             tracks = [tracks]
         if isinstance(tracks, np.ndarray) and tracks.ndim != 3:
@@ -63,6 +66,7 @@ class Tracks:
         self.name = name
         self.times: list[np.ndarray] | None = None if times is None else _checked_times(times, arrays, name)
         self.fps = fps if fps is None else check_positive(fps, f"{name} fps")
+        self.caveats = tuple(str(c) for c in caveats)
 
     @classmethod
     def coerce(cls, data, name: str) -> "Tracks":
@@ -123,7 +127,7 @@ class Tracks:
         if stride <= 1:
             return self
         times = None if self.times is None else [t[::stride] for t in self.times]
-        return Tracks([t[::stride] for t in self.tracks], self.name, times, self.fps)
+        return Tracks([t[::stride] for t in self.tracks], self.name, times, self.fps, self.caveats)
 
     def __repr__(self) -> str:
         first, last = self.frame_range
@@ -160,4 +164,4 @@ def one_object(tracks: Tracks) -> Tracks:
     kept.sort(key=lambda k: tracks.tracks[k][0, 0])
     rows = np.concatenate([tracks.tracks[k] for k in kept])
     times = None if tracks.times is None else [np.concatenate([tracks.times[k] for k in kept])]
-    return Tracks([rows], tracks.name, times, tracks.fps)
+    return Tracks([rows], tracks.name, times, tracks.fps, tracks.caveats)

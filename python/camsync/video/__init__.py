@@ -1,19 +1,20 @@
-"""Videos in: decoding with exact timestamps (probe, frames) and the moving objects of a static
-camera as timed tracks (track), which camsync.synchronize takes as they are."""
+"""Videos in: decoding with exact timestamps (probe, frames) and the moving objects of a still or
+moving camera as timed tracks (track), which camsync.synchronize takes as they are."""
 
 from __future__ import annotations
 
 from ..tracks.container import Tracks
 from .decode import Frame, VideoError, VideoInfo, frames, presentation_times, probe
 from .detect import DetectorSettings
+from .motion import CameraMotion
 from .run import TrackingRun
 from .tracker import TrackerSettings
 from .tracking import read_mask, run_tracking
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm", ".mts", ".m2ts", ".3gp", ".ts")
 
-__all__ = ["DetectorSettings", "Frame", "TrackerSettings", "TrackingRun", "VIDEO_SUFFIXES", "VideoError", "VideoInfo",
-           "frames", "is_video", "presentation_times", "probe", "read_mask", "run_tracking", "track"]
+__all__ = ["CameraMotion", "DetectorSettings", "Frame", "TrackerSettings", "TrackingRun", "VIDEO_SUFFIXES", "VideoError",
+           "VideoInfo", "frames", "is_video", "presentation_times", "probe", "read_mask", "run_tracking", "track"]
 
 
 def is_video(path) -> bool:
@@ -23,8 +24,9 @@ def is_video(path) -> bool:
 
 def track(path, *, start: float | None = None, end: float | None = None, mask=None,
           detector: DetectorSettings | None = None, tracker: TrackerSettings | None = None,
-          cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None) -> Tracks:
-    """The tracks of the moving objects seen by a static camera, with every sample's time.
+          cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None,
+          motion: str = "auto") -> Tracks:
+    """The tracks of the moving objects seen by a camera, with every sample's time.
 
     Parameters
     ----------
@@ -43,12 +45,18 @@ def track(path, *, start: float | None = None, end: float | None = None, mask=No
         Decoder threads (0: FFmpeg's choice).
     progress : callable, optional
         progress(done, total) as the frames go by.
+    motion : "auto", "static" or "moving"
+        "moving": the camera pans, tilts, rolls or zooms (or is held in the hand); every frame is
+        mapped to a reference view (the first frame's picture, extended as a plane) and objects are
+        detected and tracked there. "auto" (default) decides from the background's motion over the
+        first seconds; run_tracking(...).motion says what it chose and how the camera moved.
 
     Returns
     -------
     Tracks
-        Samples (frame index, x, y) in the picture as displayed (rotation metadata applied),
-        pixel centres at integers, with times in seconds; Tracks.fps is the stream's nominal rate.
+        Samples (frame index, x, y) in the picture as displayed (rotation metadata applied), or
+        for a moving camera in its reference view, pixel centres at integers, with times in
+        seconds; Tracks.fps is the stream's nominal rate.
 
     Raises
     ------
@@ -58,4 +66,4 @@ def track(path, *, start: float | None = None, end: float | None = None, mask=No
     """
     return run_tracking(path, start=start, end=end, mask=mask, detector=detector, tracker=tracker,
                         cache_folder=cache_folder, use_cache=use_cache, threads=threads,
-                        progress=progress).require_tracks()
+                        progress=progress, motion=motion).require_tracks()

@@ -13,9 +13,10 @@ import numpy as np
 
 from ..outputs import atomic_path
 from ..tracks.container import Tracks
+from .motion import CameraMotion
 from .run import TrackingRun
 
-FORMAT = 1  # bump when the tracking changes what it computes for the same settings
+FORMAT = 2  # bump when the tracking changes what it computes for the same settings
 CHUNK = 1 << 20
 
 
@@ -48,13 +49,16 @@ def load(folder: Path, name: str, info):
     try:
         with np.load(file) as data:
             ids, rows, times = data["track"], data["rows"], data["time"]
-            run = TrackingRun(info, None, data["frame_time"], data["detections"])
+            motion = CameraMotion(str(data["motion"]), str(data["motion_reason"]), data["motion_time"],
+                                  data["homography"], data["residual"], tuple(data["centre"]))
+            frame_times, detections = data["frame_time"], data["detections"]
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return None
+    tracks = None
     if len(ids):
         groups = [ids == k for k in np.unique(ids)]
-        run.tracks = Tracks([rows[g] for g in groups], info.path, [times[g] for g in groups], info.fps)
-    return run
+        tracks = Tracks([rows[g] for g in groups], info.path, [times[g] for g in groups], info.fps)
+    return TrackingRun(info, tracks, frame_times, detections, motion)
 
 
 def store(folder: Path, name: str, run) -> None:
@@ -65,4 +69,6 @@ def store(folder: Path, name: str, run) -> None:
         np.savez(partial, track=np.zeros(0, int) if tracks is None else tracks.track_ids,
                  rows=np.zeros((0, 3)) if tracks is None else np.concatenate(tracks.tracks),
                  time=np.zeros(0) if tracks is None else tracks.sample_times, frame_time=run.frame_times,
-                 detections=run.detections)
+                 detections=run.detections, motion=run.motion.chosen, motion_reason=run.motion.reason,
+                 motion_time=run.motion.times, homography=run.motion.homographies, residual=run.motion.residuals,
+                 centre=np.array(run.motion.centre))

@@ -1,6 +1,7 @@
-"""Moving objects in a static camera's frames: OpenCV background subtraction on a downscaled copy,
-cleaned by morphology, blobs by connected components with area limits, each blob's centre refined
-to sub-pixel precision on the full-resolution luma."""
+"""Moving objects in a camera's frames: background subtraction on a downscaled copy (OpenCV's, or
+for a moving camera the mosaic's in its reference view), cleaned by morphology, blobs by
+connected components with area limits, each blob's centre refined to sub-pixel precision on the
+full-resolution luma."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import numpy as np
 
 from ..fields import check_fields, count_of_at_least, option
 from ..validate import check_non_negative, check_positive
+from .mosaic import MosaicBackground
+from .motion import scaling
 
 SUBTRACTORS = ("mog2", "knn")
 NOISE_SIGMAS = 3.0  # full-resolution pixels count toward a centre where they differ from the background this much
@@ -64,14 +67,19 @@ def _subtractor(settings: DetectorSettings):
 
 class Detector:
     """Detections frame by frame for one video of coded size (height, width). ignore: an optional
-    (height, width) bool array, True where nothing is detected (in coded orientation)."""
+    (height, width) bool array, True where nothing is detected (in coded orientation); moving:
+    the background is held in the reference view (each frame then comes with its homography)."""
 
-    def __init__(self, settings: DetectorSettings, shape: tuple[int, int], ignore: np.ndarray | None = None):
+    def __init__(self, settings: DetectorSettings, shape: tuple[int, int], ignore: np.ndarray | None = None,
+                 moving: bool = False):
         self.settings = settings
         self.shape = shape
         self.scale = min(1.0, settings.width / shape[1])
         self.small_size = (max(1, round(shape[1] * self.scale)), max(1, round(shape[0] * self.scale)))
-        self.subtractor = _subtractor(settings)
+        self.to_small = scaling(self.scale)
+        self.subtractor = (MosaicBackground(self.small_size, settings.history, settings.var_threshold) if moving
+                           else _subtractor(settings))
+        self.mask = None  # the last frame's foreground, downscaled
         self.kernel = None if settings.opening == 0 else np.ones((settings.opening, settings.opening), np.uint8)
         self.joiner = None if settings.join == 0 else np.ones((2 * settings.join + 1,) * 2, np.uint8)
         self.keep = None
@@ -79,10 +87,19 @@ class Detector:
             small = cv2.resize(ignore.astype(np.uint8), self.small_size, interpolation=cv2.INTER_NEAREST)
             self.keep = (small == 0).astype(np.uint8)
 
-    def __call__(self, luma: np.ndarray) -> Detections:
+    def __call__(self, luma: np.ndarray, to_reference: np.ndarray | None = None) -> Detections:
+        """The frame's blobs; to_reference: a moving camera's homography of the frame (coded
+        full-resolution pixels to the reference view's)."""
         # Bilinear at a 1/k scale averages 2x2 pixels: a third of the time of INTER_AREA.
         small = cv2.resize(luma, self.small_size, interpolation=cv2.INTER_LINEAR)
-        mask = self.subtractor.apply(small)
+        if to_reference is None:
+            mask = self.subtractor.apply(small)
+        else:
+            mask = self.subtractor.apply(small, self.to_small @ to_reference @ np.linalg.inv(self.to_small))
+        if mask is None:
+            self.mask = None
+            return Detections(np.zeros((0, 2)), np.zeros(0))
+        self.mask = mask
         if self.keep is not None:
             mask *= self.keep
         if self.kernel is not None:

@@ -17,3 +17,11 @@ def displayed_points(points: np.ndarray, rotation: int, coded_shape: tuple[int, 
 def coded_image(displayed: np.ndarray, rotation: int) -> np.ndarray:
     """A displayed-orientation image (a mask) turned back to the coded orientation."""
     return np.rot90(displayed, -(rotation // 90))
+
+
+def displayed_homographies(homographies: np.ndarray, rotation: int, coded_shape: tuple[int, int]) -> np.ndarray:
+    """(n, 3, 3) homographies between coded pixels turned into ones between displayed pixels."""
+    basis = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    origin, x_axis, y_axis = displayed_points(basis, rotation, coded_shape)
+    turn = np.array([[*(x_axis - origin), 0], [*(y_axis - origin), 0], [*origin, 1]]).T
+    return turn @ homographies @ np.linalg.inv(turn)

@@ -13,11 +13,16 @@ from ..validate import check_finite
 from . import cache
 from .decode import VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
-from .orientation import coded_image, displayed_points
+from .motion import CameraMotion, MotionEstimator, apply
+from .orientation import coded_image, displayed_homographies, displayed_points
 from .run import TrackingRun
 from .tracker import Tracker, TrackerSettings
 
 PROGRESS_EVERY = 25  # frames between progress calls
+MOTIONS = ("auto", "static", "moving")
+AUTO_SECONDS = 2.0  # of the video that motion="auto" looks at
+AUTO_MOTION_PX = 1.0  # a picture corner moving farther than this over them: a moving camera
+MIN_TEXTURE = 24  # corners of the first frame below which a camera's motion cannot be followed
 
 
 def read_mask(path, info: VideoInfo) -> np.ndarray:
@@ -34,12 +39,13 @@ def read_mask(path, info: VideoInfo) -> np.ndarray:
 
 def run_tracking(path, *, start: float | None = None, end: float | None = None, mask=None,
                  detector: DetectorSettings | None = None, tracker: TrackerSettings | None = None,
-                 cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None) -> TrackingRun:
+                 cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None,
+                 motion: str = "auto") -> TrackingRun:
     """camsync.video.track's work, with everything it saw.
 
     Parameters
     ----------
-    path, start, end, mask, detector, tracker, cache_folder, use_cache, threads, progress
+    path, start, end, mask, detector, tracker, cache_folder, use_cache, threads, progress, motion
         As camsync.video.track.
 
     Returns
@@ -59,38 +65,92 @@ def run_tracking(path, *, start: float | None = None, end: float | None = None, 
     end = None if end is None else check_finite(end, "end")
     if start is not None and end is not None and end <= start:
         raise ValueError(f"end ({end:g} s) must come after start ({start:g} s)")
+    if motion not in MOTIONS:
+        raise ValueError(f"motion must be one of {MOTIONS}, got {motion!r}")
     info, times = inspect(path)
     mask_image = None if mask is None else read_mask(mask, info)
+    job = _Job(path, info, times, start, end, threads)
     if not use_cache:
-        return _run(path, info, times, start, end, mask_image, detector, tracker, threads, progress)
+        return job.run(mask_image, detector, tracker, motion, progress)
     folder = Path(cache_folder) if cache_folder is not None else cache.default_folder()
     settings = {"start": start, "end": end, "mask": None if mask is None else cache.content_hash(mask),
-                "detector": asdict(detector), "tracker": asdict(tracker)}
+                "detector": asdict(detector), "tracker": asdict(tracker), "motion": motion}
     name = cache.key(path, settings)
     run = cache.load(folder, name, info)
     if run is None:
-        run = _run(path, info, times, start, end, mask_image, detector, tracker, threads, progress)
+        run = job.run(mask_image, detector, tracker, motion, progress)
         cache.store(folder, name, run)
     return run
 
 
-def _run(path, info: VideoInfo, presentation, start, end, mask_image, detector_settings, tracker_settings,
-         threads, progress) -> TrackingRun:
-    ignore = None if mask_image is None else coded_image(mask_image, info.rotation)
-    coded_shape = (info.width, info.height) if info.rotation in (90, 270) else (info.height, info.width)
-    detect = Detector(detector_settings, coded_shape, ignore)
-    linker = Tracker(tracker_settings)
-    times, counts = [], []
-    for frame in frames(path, start, end, threads, presentation):
-        found = detect(frame.luma)
-        linker.update(frame.index, frame.time, displayed_points(found.centres, info.rotation, coded_shape))
-        times.append(frame.time)
-        counts.append(len(found.centres))
-        if progress is not None and len(times) % PROGRESS_EVERY == 0:
-            progress(frame.index + 1, info.frame_count)
-    if progress is not None:
-        progress(info.frame_count, info.frame_count)
-    found_tracks = linker.finish()
-    tracks = None if not found_tracks else Tracks(
-        [np.column_stack([f, p]) for f, _, p in found_tracks], str(path), [t for _, t, _ in found_tracks], info.fps)
-    return TrackingRun(info, tracks, np.array(times), np.array(counts, dtype=int))
+class _Job:
+    """Tracking one video's frames between start and end."""
+
+    def __init__(self, path, info: VideoInfo, presentation: np.ndarray, start, end, threads: int):
+        self.path, self.info, self.presentation = path, info, presentation
+        self.start, self.end, self.threads = start, end, threads
+        rotated = info.rotation in (90, 270)
+        self.coded_shape = (info.width, info.height) if rotated else (info.height, info.width)
+
+    def frames(self, end=None):
+        return frames(self.path, self.start, self.end if end is None else end, self.threads, self.presentation)
+
+    def run(self, mask_image, detector_settings, tracker_settings, motion: str, progress) -> TrackingRun:
+        camera = self.choose_motion() if motion == "auto" else CameraMotion(motion, "asked for")
+        ignore = None if mask_image is None else coded_image(mask_image, self.info.rotation)
+        detect = Detector(detector_settings, self.coded_shape, ignore, moving=camera.moving)
+        estimator = MotionEstimator(self.coded_shape) if camera.moving else None
+        linker = Tracker(tracker_settings)
+        times, counts, homographies, residuals = [], [], [], []
+        for frame in self.frames():
+            points = np.zeros((0, 2))
+            step = None if estimator is None else estimator(frame.luma, detect.mask)
+            if step is None or step.to_reference is not None:
+                points = detect(frame.luma, None if step is None else step.to_reference).centres
+            if step is not None:
+                points = apply(step.to_reference, points) if len(points) else points
+                homographies.append(np.full((3, 3), np.nan) if step.to_reference is None else step.to_reference)
+                residuals.append(step.residual)
+            linker.update(frame.index, frame.time, displayed_points(points, self.info.rotation, self.coded_shape))
+            times.append(frame.time)
+            counts.append(len(points))
+            if progress is not None and len(times) % PROGRESS_EVERY == 0:
+                progress(frame.index + 1, self.info.frame_count)
+        if progress is not None:
+            progress(self.info.frame_count, self.info.frame_count)
+        if camera.moving:
+            camera = self._moved(camera, times, homographies, residuals)
+        return TrackingRun(self.info, self._tracks(linker.finish()), np.array(times), np.array(counts, dtype=int),
+                           camera)
+
+    def _moved(self, camera: CameraMotion, times, homographies, residuals) -> CameraMotion:
+        shown = displayed_homographies(np.array(homographies).reshape(-1, 3, 3), self.info.rotation, self.coded_shape)
+        centre = ((self.info.width - 1) / 2, (self.info.height - 1) / 2)
+        return CameraMotion(camera.chosen, camera.reason, np.array(times), shown, np.array(residuals), centre)
+
+    def _tracks(self, found) -> Tracks | None:
+        if not found:
+            return None
+        return Tracks([np.column_stack([f, p]) for f, _, p in found], str(self.path), [t for _, t, _ in found],
+                      self.info.fps)
+
+    def choose_motion(self) -> CameraMotion:
+        """motion="auto": static or moving, from how far the background moves over the first
+        AUTO_SECONDS of the frames to process."""
+        estimator, first, worst, seconds = None, None, 0.0, 0.0
+        height, width = self.coded_shape
+        corners = np.array([[0, 0], [width - 1, 0], [0, height - 1], [width - 1, height - 1]], float)
+        for frame in self.frames(end=(self.presentation[0] if self.start is None else self.start) + AUTO_SECONDS):
+            estimator = estimator or MotionEstimator(self.coded_shape)
+            step = estimator(frame.luma)
+            first = frame.time if first is None else first
+            seconds = frame.time - first
+            if len(estimator.keyframes[0].corners) < MIN_TEXTURE:
+                return CameraMotion("static", "too little background texture to follow a camera's motion: "
+                                              "static assumed")
+            if step.to_reference is None:
+                return CameraMotion("moving", f"the background could not be followed at {frame.time:.2f} s")
+            worst = max(worst, float(np.linalg.norm(apply(step.to_reference, corners) - corners, axis=1).max()))
+        if worst > AUTO_MOTION_PX:
+            return CameraMotion("moving", f"the background moves up to {worst:.1f} px over the first {seconds:.1f} s")
+        return CameraMotion("static", f"the background moves at most {worst:.2f} px over the first {seconds:.1f} s")
