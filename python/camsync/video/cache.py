@@ -16,7 +16,7 @@ from ..tracks.container import Tracks
 from .motion import CameraMotion
 from .run import TrackingRun
 
-FORMAT = 2  # bump when the tracking changes what it computes for the same settings
+FORMAT = 3  # bump when the tracking changes what it computes for the same settings
 CHUNK = 1 << 20
 
 

@@ -120,11 +120,7 @@ class Detector:
             area = foreground[label]
             if not self.settings.min_area <= area <= self.settings.max_area:
                 continue
-            box = boxes[label]
-            others = np.delete(boxes[1:], label - 1, axis=0)
-            crowded = bool(((others[:, 0] < box[2]) & (others[:, 2] > box[0]) & (others[:, 1] < box[3])
-                            & (others[:, 3] > box[1])).any())
-            centre = self._refined_centre(luma, labels, (x, y), label, box, crowded)
+            centre = self._refined_centre(luma, labels, (x, y), label, boxes[label])
             if centre is not None:
                 centres.append(centre)
                 areas.append(area)
@@ -137,10 +133,10 @@ class Detector:
         return (max(0, int(np.floor(x / s)) - m), max(0, int(np.floor(y / s)) - m),
                 min(self.shape[1], int(np.ceil((x + w) / s)) + m), min(self.shape[0], int(np.ceil((y + h) / s)) + m))
 
-    def _refined_centre(self, luma, labels, corner, label, box, crowded: bool) -> np.ndarray | None:
-        """The centroid of |luma - background| over the blob's full-resolution box, the
-        background and its noise from the box's border; where another blob's box reaches into it
-        (crowded), that blob's pixels excluded."""
+    def _refined_centre(self, luma, labels, corner, label, box) -> np.ndarray | None:
+        """The centroid of |luma - background| over the blob's own pixels (its component,
+        joined, at full resolution) inside its box, the background and its noise from the box's
+        border: neither another blob nor a textured background around it pulls the centre."""
         x0, y0, x1, y1 = box
         patch = luma[y0:y1, x0:x1].astype(np.float32)
         if patch.shape[0] < 3 or patch.shape[1] < 3:
@@ -149,19 +145,18 @@ class Detector:
         background = _median(ring)
         noise = 1.4826 * _median(np.abs(ring - background)) + 0.5
         weight = np.abs(patch - background) - NOISE_SIGMAS * noise
-        if crowded:
-            weight[self._others(labels, corner, label, box)] = 0
+        weight[~self._own(labels, corner, label, box)] = 0
         np.maximum(weight, 0, out=weight)
         moments = cv2.moments(weight)
         if not moments["m00"] > 0:
             return None
         return np.array([x0 + moments["m10"] / moments["m00"], y0 + moments["m01"] / moments["m00"]])
 
-    def _others(self, labels, corner, label, box) -> np.ndarray:
-        """Over the full-resolution box (x0, y0, x1, y1): pixels of other blobs than label."""
+    def _own(self, labels, corner, label, box) -> np.ndarray:
+        """Over the full-resolution box (x0, y0, x1, y1): the pixels of the blob's component."""
         x0, y0, x1, y1 = box
         rows = ((np.arange(y0, y1) + 0.5) * self.scale).astype(int) - corner[1]
         cols = ((np.arange(x0, x1) + 0.5) * self.scale).astype(int) - corner[0]
         inside = np.outer((rows >= 0) & (rows < labels.shape[0]), (cols >= 0) & (cols < labels.shape[1]))
         owner = labels[np.ix_(rows.clip(0, labels.shape[0] - 1), cols.clip(0, labels.shape[1] - 1))]
-        return inside & (owner != 0) & (owner != label)
+        return inside & (owner == label)
