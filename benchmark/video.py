@@ -1,6 +1,7 @@
 """Videos in: centroid accuracy, synchronization accuracy, throughput and memory on rendered videos.
 
-    python benchmark/video.py [--pairs 20] [--variable-pairs 10] [--seconds 10] [--only SECTION ...]
+    python benchmark/video.py [--pairs 20] [--variable-pairs 10] [--moving-pairs 6] [--seconds 10]
+                              [--only SECTION ...]
 
 Sections (all by default):
 - centroids: tracked drone centres against the renderer's truth on 1920x1080 renders;
@@ -8,8 +9,14 @@ Sections (all by default):
   second camera is phone-like (variable frame rate: jittered intervals, dropped frames); error of
   the offset in frames of camera 2, and confident-wrong results (reliable, yet off by more than
   one frame);
+- moving: rendered 640x360 pairs before a textured world (ground, buildings), still cameras
+  beside cameras that pan, zoom, roll and shake in the hand, one or both, and one that sways
+  sideways (which must come out unreliable) or whips faster than it can be followed; the same
+  columns, with the background's residual and the frames whose motion was lost;
 - throughput: decode + detect + track of a 1920x1080 H.264 render on one core (one decoder
   thread, OpenCV on one thread), beside plain PyAV decoding of the same file, medians of 3 runs;
+- moving throughput: the same for a 1920x1080 render of a panning, zooming, shaking camera
+  (motion="moving"), beside a still camera's render of that size;
 - memory: peak resident memory of tracking 1920x1080 renders of two lengths, each in a fresh process.
 Every video is rendered into a temporary folder first.
 """
@@ -29,10 +36,18 @@ import numpy as np
 
 import camsync
 from camsync.synthetic import VideoCamera, render_pair, render_scene
+from camsync.synthetic.world import CameraPath
 from camsync.tracks.container import one_object
-from camsync.video import track
+from camsync.video import probe, run_tracking, track
 
-SECTIONS = ("centroids", "sync", "throughput", "memory")
+SECTIONS = ("centroids", "sync", "moving", "throughput", "moving-throughput", "memory")
+HAND = CameraPath(tilt=4, roll=3, pan=-8, tremor=0.3, period=6)  # a camera held in the hand
+MOVING_PAIRS = (("still cameras", (CameraPath(), None)),
+                ("one pans, zooms, shakes", (CameraPath(pan=15, zoom=1.3, tremor=0.2), None)),
+                ("both move", (CameraPath(pan=12, zoom=1.4, tremor=0.2), HAND)),
+                ("one zooms 2x, one pans", (CameraPath(zoom=2.0, tremor=0.1, period=10), CameraPath(pan=-10))),
+                ("one sways 1 m sideways", (CameraPath(pan=10, sway=1.0, tremor=0.1), None)),
+                ("one whips (250 deg/s)", (CameraPath(pan=60, period=1.5), None)))
 HD = (1920, 1080)
 
 
@@ -67,6 +82,33 @@ def sync(folder: Path, pairs: int, variable_pairs: int) -> None:
               f"{reliable.sum():5d}/{count:<3d} {wrong:16d}")
 
 
+def moving(folder: Path, pairs: int) -> None:
+    print("\nmoving, 640x360 pairs of 10 s before a textured world, one drone, 30 and 25 fps; error of the offset "
+          "in frames of camera 2")
+    print(f"{'pairs':<26} {'n':>3} {'median':>8} {'p90':>8} {'max':>8} {'reliable':>9} {'confident-wrong':>16} "
+          f"{'residual px':>12} {'lost %':>7}")
+    for row, (name, motion) in enumerate(MOVING_PAIRS):
+        errors, reliable, residual, lost = [], [], [], []
+        for seed in range(pairs):
+            scene = render_pair(folder / f"moving{row}_{seed}", seed=seed, motion=motion)
+            runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
+            moved = [run.motion for run in runs if run.motion.moving]
+            residual += [m.parallax for m in moved]
+            lost += [100 * m.lost.mean() for m in moved]
+            if any(run.tracks is None for run in runs):
+                errors.append(np.inf)
+                reliable.append(False)
+                continue
+            result = camsync.synchronize(*(one_object(run.tracks) for run in runs), seed=0)
+            errors.append(abs(result.offset_seconds - scene.offset()) * scene.videos[1].camera.fps)
+            reliable.append(result.reliable)
+        errors, reliable = np.array(errors), np.array(reliable)
+        wrong = int((reliable & (errors > 1.0)).sum())
+        moved = f"{np.median(residual):12.2f} {np.median(lost):7.1f}" if residual else f"{'-':>12} {'-':>7}"
+        print(f"{name:<26} {pairs:3d} {np.median(errors):8.4f} {np.percentile(errors, 90):8.4f} {errors.max():8.4f} "
+              f"{reliable.sum():5d}/{pairs:<3d} {wrong:16d} {moved}")
+
+
 def _plain_decode(path: Path) -> int:
     with av.open(str(path)) as container:
         stream = container.streams.video[0]
@@ -97,6 +139,34 @@ def throughput(folder: Path, seconds: float) -> None:
         print(f"{mbit:9.1f} Mbit/s {n:7d} {n / plain:17.1f} {n / tracking:13.1f} {tracking / plain:6.2f}")
 
 
+def moving_throughput(folder: Path, seconds: float) -> None:
+    cv2.setNumThreads(1)
+    print(f"\nmoving throughput, {HD[0]}x{HD[1]} H.264, one core, median of 3 runs side by side")
+    print(f"{'video':<40} {'frames':>7} {'plain decode f/s':>17} {'tracking f/s':>13} {'ratio':>6}")
+    still = render_scene(folder / "still_hd", [VideoCamera("hd", *HD, 30.0, motion=CameraPath())],
+                         duration=seconds, seed=7).videos[0].path
+    panning = render_scene(folder / "moving_hd", [VideoCamera("hd", *HD, 30.0, motion=MOVING_PAIRS[1][1][0])],
+                           duration=seconds, seed=7).videos[0].path
+    rows = (("still camera, motion static", still, "static"), ("panning camera, motion moving", panning, "moving"),
+            ("panning camera, motion auto", panning, "auto"))
+    timings = {name: ([], []) for name, _, _ in rows}
+    for _ in range(3):
+        for name, path, motion in rows:
+            plain, tracking = timings[name]
+            start = time.perf_counter()
+            _plain_decode(path)
+            plain.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            track(path, use_cache=False, threads=1, motion=motion)
+            tracking.append(time.perf_counter() - start)
+    still_time = np.median(timings[rows[0][0]][1])
+    for name, path, _ in rows:
+        n = probe(path).frame_count
+        plain, tracking = np.median(timings[name][0]), np.median(timings[name][1])
+        print(f"{name:<40} {n:7d} {n / plain:17.1f} {n / tracking:13.1f} {tracking / plain:6.2f}")
+    print(f"moving / still tracking time: {np.median(timings[rows[1][0]][1]) / still_time:.2f}")
+
+
 MEMORY_PROBE = """
 import resource, sys
 from camsync.video import track
@@ -125,6 +195,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pairs", type=int, default=20)
     parser.add_argument("--variable-pairs", type=int, default=10)
+    parser.add_argument("--moving-pairs", type=int, default=6)
     parser.add_argument("--seconds", type=float, default=10.0, help="Length of the 1080p renders.")
     parser.add_argument("--only", nargs="+", choices=SECTIONS, default=SECTIONS)
     args = parser.parse_args()
@@ -134,8 +205,12 @@ def main() -> None:
             centroids(folder, args.seconds / 2)
         if "sync" in args.only:
             sync(folder, args.pairs, args.variable_pairs)
+        if "moving" in args.only:
+            moving(folder, args.moving_pairs)
         if "throughput" in args.only:
             throughput(folder, args.seconds)
+        if "moving-throughput" in args.only:
+            moving_throughput(folder, args.seconds)
         if "memory" in args.only:
             memory(folder, args.seconds)
 

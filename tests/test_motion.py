@@ -192,3 +192,15 @@ def test_a_network_entry_takes_motion_for_a_video_only(tmp_path):
     (tmp_path / "net.yaml").write_text("cameras:\n  - detections: a.txt\n    motion: moving\n  - detections: a.txt\n")
     with pytest.raises(ValueError, match="motion are for a 'video'"):
         read_config(tmp_path / "net.yaml")
+
+
+def test_the_reports_show_a_moving_camera_in_its_reference_view(tmp_path, panning):
+    paths = [str(v.path) for v in panning.videos]
+    runner = CliRunner()
+    assert runner.invoke(main, ["track", paths[0], "-o", str(tmp_path / "t.csv"), "--report", str(tmp_path / "track"),
+                                "--no-cache", "-q"]).exit_code == 0
+    page = (tmp_path / "track" / "report.html").read_text()
+    assert "moving (pan" in page and "in the camera&#x27;s reference view" in page
+    runner.invoke(main, ["sync", *paths, "--report", str(tmp_path / "sync"), "--no-cache", "-q"])
+    page = (tmp_path / "sync" / "report.html").read_text()
+    assert "camera 1 moving (pan" in page and (tmp_path / "sync" / "stills.png").is_file()

@@ -129,7 +129,9 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
         if colmap_dir:
             write_colmap(result, colmap_dir, force=force)
     if report_dir:
-        _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), videos, time.perf_counter() - start, quiet)
+        motions = tuple(None if run is None else run.motion for run in (run1, run2))
+        _sync_report(report_dir, result, (cam1, cam2), (calib1, calib2), videos, motions, time.perf_counter() - start,
+                     quiet)
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
@@ -140,9 +142,9 @@ def _sound(path1, path2, result, videos) -> dict | None:
     return audio_check(path1, path2, result) if result.timed and videos else None
 
 
-def _sync_report(report_dir, result, inputs, calibrations, videos, seconds: float, quiet: bool) -> None:
-    """The pair's report; of two videos synchronized in time (videos: their probes), with both
-    frames at synced instants and both videos playing in sync."""
+def _sync_report(report_dir, result, inputs, calibrations, videos, motions, seconds: float, quiet: bool) -> None:
+    """The pair's report; of two videos synchronized in time (videos: their probes; motions: how
+    their cameras moved), with both frames at synced instants and both videos playing in sync."""
     from ..report.page import provenance
     from ..report.pair import write_sync_report
 
@@ -150,7 +152,7 @@ def _sync_report(report_dir, result, inputs, calibrations, videos, seconds: floa
     files = [("camera 1", inputs[0]), ("camera 2", inputs[1]), ("calibration 1", calibrations[0]),
              ("calibration 2", calibrations[1])]
     path = write_sync_report(report_dir, result, provenance=provenance(
-        files, invocation(click.get_current_context()), seconds), videos=videos)
+        files, invocation(click.get_current_context()), seconds), videos=videos, motions=motions)
     if not quiet:
         click.echo(f"report  {path}", err=True)
 

@@ -319,7 +319,7 @@ def figure_matches(result, out) -> str | None:
 
 
 def write_sync_report(out, result, title="camsync: two-camera synchronization", provenance=None,
-                      videos=None) -> Path:
+                      videos=None, motions=(None, None)) -> Path:
     """DIR/report.html for a SyncResult, drawn from the tracks and trajectories it was computed
     from (result.pair: undistorted, cleaned).
 
@@ -335,6 +335,9 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     videos : (VideoInfo, VideoInfo), optional
         Both cameras' videos (camsync.video.probe) of a pair synchronized in time: the report
         then shows both frames at synced instants and plays both videos in sync.
+    motions : (CameraMotion, CameraMotion), optional
+        How the videos' cameras moved (camsync.video.run_tracking(...).motion): a moving camera's
+        stills are shown in its reference view, where its tracks are.
 
     Returns
     -------
@@ -344,7 +347,7 @@ def write_sync_report(out, result, title="camsync: two-camera synchronization", 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     summary = summary_rows(result)
-    images = [figure_stills(result, videos, out) if videos else None,
+    images = [figure_stills(result, videos, out, motions) if videos else None,
               figure_trajectories(result, out), figure_matches(result, out), figure_optimum(result, out),
               figure_search(result, out), figure_local_shift(result, out), figure_trace(result, out),
               figure_residuals(result, out), figure_before_after(result, out)]

@@ -10,8 +10,10 @@ import numpy as np
 
 from ..outputs import atomic_write_text
 from .page import html_page, save_figure
-from .video import displayed_frame
+from ..pair.result import motion_words
+from .video import camera_view, reference_mosaic
 
+MOSAIC_QUANTILES = np.linspace(0, 1, 9)  # of a moving camera's frame times: the frames of its mosaic
 LABELLED_TRACKS = 20  # tracks numbered on the frame, the longest first (more would hide the picture)
 CAPTIONS = {
     "tracks.png": "The tracks drawn over a frame of the video: each moving object's path, as the tracker "
@@ -23,8 +25,12 @@ CAPTIONS = {
 def figure_tracks_on_frame(run, out) -> str:
     tracks = run.tracks
     middle = float(np.median(run.frame_times)) if len(run.frame_times) else 0.0
-    fig, ax = plt.subplots(figsize=(12, 12 * run.info.height / max(run.info.width, 1) + 0.6))
-    ax.imshow(displayed_frame(run.info, middle), cmap="gray", vmin=0, vmax=255)
+    if run.motion.moving:  # the reference view grows as the camera turns: frames over the whole recording
+        image, extent = reference_mosaic(run.info, run.motion, np.quantile(run.frame_times, MOSAIC_QUANTILES))
+    else:
+        image, extent = camera_view(run.info, run.motion, middle)
+    fig, ax = plt.subplots(figsize=(12, 12 * image.shape[0] / max(image.shape[1], 1) + 0.6))
+    ax.imshow(image, cmap="gray", vmin=0, vmax=255, extent=extent)
     tracks = list(tracks or [])
     colours = plt.cm.tab10(np.arange(len(tracks)) % 10)
     labelled = set(sorted(range(len(tracks)), key=lambda k: -len(tracks[k]))[:LABELLED_TRACKS])
@@ -33,7 +39,9 @@ def figure_tracks_on_frame(run, out) -> str:
         if k in labelled:
             ax.text(track[0, 1], track[0, 2], str(k), color=colours[k], fontsize=8)
     shown = "" if len(tracks) <= LABELLED_TRACKS else f" (the {LABELLED_TRACKS} longest numbered)"
-    ax.set_title(f"{len(tracks)} track(s) over the frame at {middle:.2f} s{shown}")
+    frame = "a mosaic of its frames in the camera's reference view" if run.motion.moving else \
+        f"the frame at {middle:.2f} s"
+    ax.set_title(f"{len(tracks)} track(s) over {frame}{shown}")
     ax.set_axis_off()
     return save_figure(fig, out, "tracks.png")
 
@@ -86,9 +94,16 @@ def write_tracking_report(out, run, title="camsync: moving objects of one video"
                           f"{info.fps:.3f} fps nominal, {info.frame_count} frames, {info.duration:.2f} s"),
                ("timestamps", "irregular (variable frame rate)" if info.variable_frame_rate else "regular"),
                ("processed", f"{len(run.frame_times)} frames, {int(run.detections.sum())} detections"),
+               ("camera", motion_words(run.motion.to_dict())),
                ("tracks", "none" if tracks is None else f"{len(tracks)}, {tracks.n_samples} samples")]
     images = [figure_tracks_on_frame(run, out), figure_tracking_activity(run, out)]
-    nothing = None if tracks else [f"no moving object was tracked in {len(run.frame_times)} frames"]
-    atomic_write_text(out / "report.html", html_page(title, summary, images, "x, y as displayed; times in seconds.",
-                                                     nothing, captions=CAPTIONS, warning_title="Nothing tracked."))
+    caveats = run.motion.caveats(info.width)
+    warning, warning_title = caveats or None, "The tracks may not hold."
+    if not tracks:
+        warning, warning_title = [f"no moving object was tracked in {len(run.frame_times)} frames", *caveats], \
+            "Nothing tracked."
+    where = "in the camera's reference view (the first frame's picture, extended)" if run.motion.moving else \
+        "as displayed"
+    atomic_write_text(out / "report.html", html_page(title, summary, images, f"x, y {where}; times in seconds.",
+                                                     warning, captions=CAPTIONS, warning_title=warning_title))
     return out / "report.html"

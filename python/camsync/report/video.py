@@ -8,6 +8,7 @@ import json
 import os
 from pathlib import Path
 
+import cv2
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Circle
@@ -17,6 +18,7 @@ from .page import save_figure
 
 STILL_QUANTILES = (0.15, 0.38, 0.62, 0.85)  # of camera 1's inlier frames: the instants shown
 CIRCLE_RADIUS = 18.0  # px around a matched object
+MOSAIC_SIDE = 2400  # px: the largest side of a moving camera's mosaic in a figure
 CAPTIONS = {
     "stills.png": "Both cameras at the same instants: camera 2's frame at camera 1's instant by the mapping. The "
                   "object camera 1 sees is circled in both; in camera 2 the epipolar line of camera 1's point "
@@ -33,6 +35,40 @@ def displayed_frame(info, time: float) -> np.ndarray:
     return np.zeros((info.height, info.width), np.uint8)
 
 
+def camera_view(info, motion, time: float) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """The frame at `time` as displayed, or for a moving camera (motion: its CameraMotion) warped
+    into its reference view, where its tracks are; with the image's extent for imshow (left,
+    right, bottom, top in the view's pixels)."""
+    if motion is None or not motion.moving:
+        return displayed_frame(info, time), (-0.5, info.width - 0.5, info.height - 0.5, -0.5)
+    return reference_mosaic(info, motion, [time])
+
+
+def reference_mosaic(info, motion, times) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """A moving camera's frames at `times` warped into its reference view and laid over each
+    other (the later on top), at most MOSAIC_SIDE px across; with its extent for imshow."""
+    corners = np.array([[0, 0], [info.width, 0], [0, info.height], [info.width, info.height]], float) - 0.5
+    warps = [motion.homography_at(t) for t in times]
+    placed = np.concatenate([_through(H, corners) for H in warps])
+    (x0, y0), (x1, y1) = np.floor(placed.min(axis=0)), np.ceil(placed.max(axis=0))
+    scale = min(1.0, MOSAIC_SIDE / max(x1 - x0, y1 - y0))
+    fit = np.array([[scale, 0, -scale * x0], [0, scale, -scale * y0], [0, 0, 1]])
+    size = (int(np.ceil(scale * (x1 - x0))), int(np.ceil(scale * (y1 - y0))))
+    mosaic = np.zeros(size[::-1], np.uint8)
+    for t, H in zip(times, warps):
+        image = displayed_frame(info, t)
+        warped = cv2.warpPerspective(image, fit @ H, size, flags=cv2.INTER_LINEAR)
+        seen = cv2.warpPerspective(np.full(image.shape, 255, np.uint8), fit @ H, size, flags=cv2.INTER_NEAREST)
+        seen = cv2.erode(seen, None, iterations=2) > 0  # not the border, where the warp blends in black
+        mosaic[seen] = warped[seen]
+    return mosaic, (x0 - 0.5, x1 - 0.5, y1 - 0.5, y0 - 0.5)
+
+
+def _through(H: np.ndarray, points: np.ndarray) -> np.ndarray:
+    mapped = np.column_stack([points, np.ones(len(points))]) @ H.T
+    return mapped[:, :2] / mapped[:, 2:]
+
+
 def synced_instants(result) -> list[tuple[float, float, int]]:
     """(t1, t2, row) at STILL_QUANTILES of camera 1's inlier samples: times on each camera's clock
     and the sample's row in the prepared pair."""
@@ -44,9 +80,10 @@ def synced_instants(result) -> list[tuple[float, float, int]]:
     return [(float(t1), float(result.time_mapping(t1)), row) for t1, row in zip(times1, picked)]
 
 
-def figure_stills(result, videos, out) -> str | None:
+def figure_stills(result, videos, out, motions=(None, None)) -> str | None:
     """Camera 1's and camera 2's frames side by side at synced instants, the object circled and
-    camera 1's point's epipolar line (or H-transfer) drawn in camera 2."""
+    camera 1's point's epipolar line (or H-transfer) drawn in camera 2; a moving camera's frame
+    (motions: its CameraMotion) in its reference view."""
     if result.matrix is None or not result.timed:
         return None
     cam1 = result.pair.cam1
@@ -56,35 +93,38 @@ def figure_stills(result, videos, out) -> str | None:
         x1 = cam1.points[row]
         j = result.mapping(cam1.frames[row])
         x2, valid = trajectory_points(result.pair.trajectory, cam1.track_ids[[row]], np.array([j]))
-        for ax, info, t, point, name in ((ax1, videos[0], t1, x1, "camera 1"), (ax2, videos[1], t2, x2[0], "camera 2")):
-            image = displayed_frame(info, t - 0.5 / info.fps)
-            ax.imshow(image, cmap="gray", vmin=0, vmax=255)
+        views = ((ax1, videos[0], motions[0], t1, x1, "camera 1"), (ax2, videos[1], motions[1], t2, x2[0], "camera 2"))
+        for ax, info, motion, t, point, name in views:
+            image, extent = camera_view(info, motion, t - 0.5 / info.fps)
+            ax.imshow(image, cmap="gray", vmin=0, vmax=255, extent=extent)
             if name == "camera 1" or valid[0]:
                 ax.add_patch(Circle(point, CIRCLE_RADIUS, fill=False, color="C1", lw=2))
-            ax.set_title(f"{name} at {t:.3f} s", fontsize=10)
+            moved = "" if motion is None or not motion.moving else ", in its reference view"
+            ax.set_title(f"{name} at {t:.3f} s{moved}", fontsize=10)
             ax.set_axis_off()
-        _draw_model(ax2, result, x1, videos[1])
+        _draw_model(ax2, result, x1, ax2.images[0].get_extent())
     return save_figure(fig, out, "stills.png")
 
 
-def _draw_model(ax, result, x1: np.ndarray, info) -> None:
-    """Camera 1's point in camera 2: its epipolar line (F) or its transfer (H)."""
+def _draw_model(ax, result, x1: np.ndarray, extent) -> None:
+    """Camera 1's point in camera 2: its epipolar line (F) or its transfer (H), over the image's
+    extent (left, right, bottom, top)."""
     p = np.array([x1[0], x1[1], 1.0])
     if result.model == "H":
         q = result.matrix @ p
         ax.plot(q[0] / q[2], q[1] / q[2], "+", color="C0", ms=16, mew=2)
         return
     a, b, c = result.matrix @ p
-    width, height = info.width, info.height
+    left, right, bottom, top = extent
     if abs(b) > abs(a):
-        xs = np.array([0.0, width - 1.0])
+        xs = np.array([left, right])
         ys = -(a * xs + c) / b
     else:
-        ys = np.array([0.0, height - 1.0])
+        ys = np.array([top, bottom])
         xs = -(b * ys + c) / a
     ax.plot(xs, ys, "-", color="C0", lw=1)
-    ax.set_xlim(0, width - 1)
-    ax.set_ylim(height - 1, 0)
+    ax.set_xlim(left, right)
+    ax.set_ylim(bottom, top)
 
 
 def player_html(result, videos, out) -> str:

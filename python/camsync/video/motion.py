@@ -279,6 +279,13 @@ class CameraMotion:
         """Per frame: whether its motion could not be followed."""
         return ~np.isfinite(self.homographies).all(axis=(1, 2))
 
+    def homography_at(self, time: float) -> np.ndarray:
+        """The homography of the followed frame nearest `time` (seconds)."""
+        followed = np.flatnonzero(~self.lost)
+        if not len(followed):
+            raise ValueError("the camera's motion was followed in no frame")
+        return self.homographies[followed[np.argmin(np.abs(self.times[followed] - time))]]
+
     def sample_homographies(self, tracks) -> list[np.ndarray]:
         """Per track of tracks (from this camera's tracking), each sample's homography (n_k, 3, 3)
         from its frame's displayed picture to the reference view, found by the sample's time."""
