@@ -16,7 +16,8 @@ from camsync.formats.track_files import read_tracks
 from camsync.synthetic import render_pair
 from camsync.synthetic.world import CameraPath
 from camsync.video import run_tracking
-from camsync.video.motion import MotionEstimator, apply
+from camsync.video.camera_motion import apply
+from camsync.video.motion import MotionEstimator
 
 SIZE = (640, 360)
 CORNERS = np.array([[0, 0], [SIZE[0] - 1, 0], [0, SIZE[1] - 1], [SIZE[0] - 1, SIZE[1] - 1]], float)

@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..outputs import atomic_write_text
-from .page import html_page, save_figure
 from ..pair.result import motion_words
+from .page import html_page, save_figure
 from .video import camera_view, reference_mosaic
 
 MOSAIC_QUANTILES = np.linspace(0, 1, 9)  # of a moving camera's frame times: the frames of its mosaic

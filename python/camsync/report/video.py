@@ -14,6 +14,7 @@ import numpy as np
 from matplotlib.patches import Circle
 
 from ..tracks.trajectory import trajectory_points
+from ..video.camera_motion import apply
 from .page import save_figure
 
 STILL_QUANTILES = (0.15, 0.38, 0.62, 0.85)  # of camera 1's inlier frames: the instants shown
@@ -49,7 +50,7 @@ def reference_mosaic(info, motion, times) -> tuple[np.ndarray, tuple[float, floa
     other (the later on top), at most MOSAIC_SIDE px across; with its extent for imshow."""
     corners = np.array([[0, 0], [info.width, 0], [0, info.height], [info.width, info.height]], float) - 0.5
     warps = [motion.homography_at(t) for t in times]
-    placed = np.concatenate([_through(H, corners) for H in warps])
+    placed = np.concatenate([apply(H, corners) for H in warps])
     (x0, y0), (x1, y1) = np.floor(placed.min(axis=0)), np.ceil(placed.max(axis=0))
     scale = min(1.0, MOSAIC_SIDE / max(x1 - x0, y1 - y0))
     fit = np.array([[scale, 0, -scale * x0], [0, scale, -scale * y0], [0, 0, 1]])
@@ -62,11 +63,6 @@ def reference_mosaic(info, motion, times) -> tuple[np.ndarray, tuple[float, floa
         seen = cv2.erode(seen, None, iterations=2) > 0  # not the border, where the warp blends in black
         mosaic[seen] = warped[seen]
     return mosaic, (x0 - 0.5, x1 - 0.5, y1 - 0.5, y0 - 0.5)
-
-
-def _through(H: np.ndarray, points: np.ndarray) -> np.ndarray:
-    mapped = np.column_stack([points, np.ones(len(points))]) @ H.T
-    return mapped[:, :2] / mapped[:, 2:]
 
 
 def synced_instants(result) -> list[tuple[float, float, int]]:

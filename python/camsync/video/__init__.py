@@ -4,9 +4,9 @@ moving camera as timed tracks (track), which camsync.synchronize takes as they a
 from __future__ import annotations
 
 from ..tracks.container import Tracks
+from .camera_motion import CameraMotion
 from .decode import Frame, VideoError, VideoInfo, frames, presentation_times, probe
 from .detect import DetectorSettings
-from .motion import CameraMotion
 from .run import TrackingRun
 from .tracker import TrackerSettings
 from .tracking import read_mask, run_tracking

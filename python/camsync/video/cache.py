@@ -13,7 +13,7 @@ import numpy as np
 
 from ..outputs import atomic_path
 from ..tracks.container import Tracks
-from .motion import CameraMotion
+from .camera_motion import CameraMotion
 from .run import TrackingRun
 
 FORMAT = 3  # bump when the tracking changes what it computes for the same settings

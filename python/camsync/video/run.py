@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..tracks.container import Tracks
+from .camera_motion import CameraMotion
 from .decode import VideoError, VideoInfo
-from .motion import CameraMotion
 
 
 @dataclass

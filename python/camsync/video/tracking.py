@@ -11,9 +11,10 @@ import numpy as np
 from ..tracks.container import Tracks
 from ..validate import check_finite
 from . import cache
+from .camera_motion import CameraMotion, apply
 from .decode import VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
-from .motion import CameraMotion, MotionEstimator, apply
+from .motion import MotionEstimator
 from .orientation import coded_image, displayed_homographies, displayed_points
 from .run import TrackingRun
 from .tracker import Tracker, TrackerSettings
