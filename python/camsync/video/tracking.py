@@ -84,6 +84,16 @@ def run_tracking(path, *, start: float | None = None, end: float | None = None, 
     return run
 
 
+def _detected(luma: np.ndarray, detect: Detector, step) -> np.ndarray:
+    """A frame's detections in coded pixels, or for a moving camera (step: the frame's
+    FrameMotion) in its reference view's, none where its motion was lost."""
+    if step is None:
+        return detect(luma).centres
+    if step.to_reference is None:
+        return np.zeros((0, 2))
+    return apply(step.to_reference, detect(luma, step.to_reference).centres)
+
+
 class _Job:
     """Tracking one video's frames between start and end."""
 
@@ -102,32 +112,29 @@ class _Job:
         detect = Detector(detector_settings, self.coded_shape, ignore, moving=camera.moving)
         estimator = MotionEstimator(self.coded_shape) if camera.moving else None
         linker = Tracker(tracker_settings)
-        times, counts, homographies, residuals = [], [], [], []
+        times, counts, steps = [], [], []
         for frame in self.frames():
-            points = np.zeros((0, 2))
             step = None if estimator is None else estimator(frame.luma, detect.mask)
-            if step is None or step.to_reference is not None:
-                points = detect(frame.luma, None if step is None else step.to_reference).centres
-            if step is not None:
-                points = apply(step.to_reference, points) if len(points) else points
-                homographies.append(np.full((3, 3), np.nan) if step.to_reference is None else step.to_reference)
-                residuals.append(step.residual)
+            points = _detected(frame.luma, detect, step)
             linker.update(frame.index, frame.time, displayed_points(points, self.info.rotation, self.coded_shape))
             times.append(frame.time)
             counts.append(len(points))
+            steps.append(step)
             if progress is not None and len(times) % PROGRESS_EVERY == 0:
                 progress(frame.index + 1, self.info.frame_count)
         if progress is not None:
             progress(self.info.frame_count, self.info.frame_count)
         if camera.moving:
-            camera = self._moved(camera, times, homographies, residuals)
+            camera = self._moved(camera, np.array(times), steps)
         return TrackingRun(self.info, self._tracks(linker.finish()), np.array(times), np.array(counts, dtype=int),
                            camera)
 
-    def _moved(self, camera: CameraMotion, times, homographies, residuals) -> CameraMotion:
-        shown = displayed_homographies(np.array(homographies).reshape(-1, 3, 3), self.info.rotation, self.coded_shape)
+    def _moved(self, camera: CameraMotion, times: np.ndarray, steps) -> CameraMotion:
+        """The camera's motion over the frames (steps: each frame's FrameMotion), as displayed."""
+        coded = np.array([np.full((3, 3), np.nan) if s.to_reference is None else s.to_reference for s in steps])
+        shown = displayed_homographies(coded.reshape(-1, 3, 3), self.info.rotation, self.coded_shape)
         centre = ((self.info.width - 1) / 2, (self.info.height - 1) / 2)
-        return CameraMotion(camera.chosen, camera.reason, np.array(times), shown, np.array(residuals), centre)
+        return CameraMotion(camera.chosen, camera.reason, times, shown, np.array([s.residual for s in steps]), centre)
 
     def _tracks(self, found) -> Tracks | None:
         if not found:
