@@ -11,8 +11,9 @@ Sections (all by default):
   one frame);
 - moving: rendered 640x360 pairs before a textured world (ground, buildings), still cameras
   beside cameras that pan, zoom, roll and shake in the hand, one or both, and one that sways
-  sideways (which must come out unreliable) or whips faster than it can be followed; the same
-  columns, with the background's residual and the frames whose motion was lost;
+  sideways (its parallax makes the answer unreliable) or whips faster than it can be followed
+  (answered: the pairs where both cameras gave tracks); the same columns, with the background's
+  residual and the share of frames whose motion was lost;
 - throughput: decode + detect + track of a 1920x1080 H.264 render on one core (one decoder
   thread, OpenCV on one thread), beside plain PyAV decoding of the same file, medians of 3 runs;
 - moving throughput: the same for a 1920x1080 render of a panning, zooming, shaking camera
@@ -85,8 +86,8 @@ def sync(folder: Path, pairs: int, variable_pairs: int) -> None:
 def moving(folder: Path, pairs: int) -> None:
     print("\nmoving, 640x360 pairs of 10 s before a textured world, one drone, 30 and 25 fps; error of the offset "
           "in frames of camera 2")
-    print(f"{'pairs':<26} {'n':>3} {'median':>8} {'p90':>8} {'max':>8} {'reliable':>9} {'confident-wrong':>16} "
-          f"{'residual px':>12} {'lost %':>7}")
+    print(f"{'pairs':<26} {'n':>3} {'answered':>8} {'median':>8} {'p90':>8} {'max':>8} {'reliable':>9} "
+          f"{'confident-wrong':>16} {'residual px':>12} {'lost %':>7}")
     for row, (name, motion) in enumerate(MOVING_PAIRS):
         errors, reliable, residual, lost = [], [], [], []
         for seed in range(pairs):
@@ -95,8 +96,8 @@ def moving(folder: Path, pairs: int) -> None:
             moved = [run.motion for run in runs if run.motion.moving]
             residual += [m.parallax for m in moved]
             lost += [100 * m.lost.mean() for m in moved]
-            if any(run.tracks is None for run in runs):
-                errors.append(np.inf)
+            if any(run.tracks is None for run in runs):  # nothing tracked: no answer at all
+                errors.append(np.nan)
                 reliable.append(False)
                 continue
             result = camsync.synchronize(*(one_object(run.tracks) for run in runs), seed=0)
@@ -104,9 +105,11 @@ def moving(folder: Path, pairs: int) -> None:
             reliable.append(result.reliable)
         errors, reliable = np.array(errors), np.array(reliable)
         wrong = int((reliable & (errors > 1.0)).sum())
+        answered = errors[np.isfinite(errors)]
+        spread = (f"{np.median(answered):8.4f} {np.percentile(answered, 90):8.4f} {answered.max():8.4f}" if len(answered)
+                  else f"{'-':>8} {'-':>8} {'-':>8}")
         moved = f"{np.median(residual):12.2f} {np.median(lost):7.1f}" if residual else f"{'-':>12} {'-':>7}"
-        print(f"{name:<26} {pairs:3d} {np.median(errors):8.4f} {np.percentile(errors, 90):8.4f} {errors.max():8.4f} "
-              f"{reliable.sum():5d}/{pairs:<3d} {wrong:16d} {moved}")
+        print(f"{name:<26} {pairs:3d} {len(answered):8d} {spread} {reliable.sum():5d}/{pairs:<3d} {wrong:16d} {moved}")
 
 
 def _plain_decode(path: Path) -> int:

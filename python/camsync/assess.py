@@ -63,8 +63,9 @@ MAX_SOUND_DELAY = 0.5
 # A moving camera's background after the best homography between a frame and an early keyframe
 # (the median over the measured frames of the median distance of its followed corners), as a share
 # of the picture's width: a camera that turns and zooms leaves LK's noise, 0.0004 of the width on
-# the rendered pans and zooms; one that sways by a metre before a scene 10-40 m away leaves 0.0023.
-MAX_PARALLAX_SHARE = 0.001
+# the rendered pans and zooms (0.00026 at 1080p); one that sways by a metre before a scene 10-40 m
+# away leaves 0.0013 (the median over benchmark/video.py's pairs; 0.0023 on one).
+MAX_PARALLAX_SHARE = 0.0008
 # A moving camera: the share of its frames whose motion could not be followed.
 MAX_LOST_SHARE = 0.05
 # A network: a pair's link agrees with the timeline (or a triangle of links with itself) within
@@ -198,6 +199,12 @@ def refinement_reasons(kept_inliers: bool) -> list[str]:
 def homography_explains(h_inliers: float, f_inliers: float) -> bool:
     """model="auto": H explains at least MIN_HOMOGRAPHY_SHARE of F's inliers."""
     return f_inliers > 0 and h_inliers >= MIN_HOMOGRAPHY_SHARE * f_inliers
+
+
+def audio_peak_clear(peak: float, elsewhere: float) -> bool:
+    """Sound: a correlation peak stands MIN_AUDIO_CONTRAST times above the best elsewhere (a window
+    of the recording whose peak does not says nothing of the offset)."""
+    return elsewhere <= 0 or peak >= MIN_AUDIO_CONTRAST * elsewhere
 
 
 def audio_reasons(contrast: float) -> list[str]:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..assess import audio_reasons
+from ..assess import audio_peak_clear, audio_reasons
 from .decode import Audio, read_audio
 
 MAX_COARSE_SAMPLES = 2**21  # per signal in the whole-overlap pass: longer sound is decimated first
@@ -139,6 +139,8 @@ def _window_lags(a: np.ndarray, b: np.ndarray, rate: int, lag: float) -> tuple[n
         r, n = gcc_phat(piece_a, b[at - reach:at + size + reach].astype(np.float64))
         local = r[:2 * reach + 1]  # b's piece starts reach samples early: index reach is lag 0
         k = int(np.argmax(local))
+        if not audio_peak_clear(local[k], float(np.max(r[2 * reach + 1:]))):
+            continue  # nothing heard by both in this window (a pause between claps): its peak is noise
         if 0 < k < len(local) - 1:
             shift = 0.5 * (local[k - 1] - local[k + 1]) / (local[k - 1] - 2 * local[k] + local[k + 1])
         else:

@@ -23,6 +23,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .scenes import _look_at, _smooth_curve
+from .sound import SPEED_OF_SOUND, Microphone, WorldSound
 from .world import CameraPath, Poses, World, project
 
 TIME_BASE = Fraction(1, 90000)  # the container's clock tick, as MPEG streams use
@@ -37,7 +38,9 @@ class VideoCamera:
     variable: a phone-like variable frame rate (jittered intervals, some dropped frames);
     rotation: display rotation metadata in degrees counterclockwise (the file stores the coded,
     unrotated picture; truth is as displayed); crf: x264's constant rate factor (lower: more
-    bits, more of the sensor noise kept); motion: how the camera moves (None: it stands still)."""
+    bits, more of the sensor noise kept); motion: how the camera moves (None: it stands still);
+    sound: its sound track, "aac" (in an .mp4 file, 48 kHz) or "pcm" (16-bit, in a .mov file,
+    44.1 kHz), None for none."""
 
     name: str
     width: int = 640
@@ -48,6 +51,11 @@ class VideoCamera:
     rotation: int = 0
     crf: int = 23
     motion: CameraPath | None = None
+    sound: str | None = None
+
+    @property
+    def file_name(self) -> str:
+        return f"{self.name}.mov" if self.sound == "pcm" else f"{self.name}.mp4"
 
 
 @dataclass(frozen=True)
@@ -79,6 +87,14 @@ class RenderedVideo:
 class VideoScene:
     videos: list[RenderedVideo]
     objects: list[MovingObject] = field(default_factory=list)
+    sound: WorldSound | None = None  # the sources the cameras with sound recorded
+
+    def sound_offset(self, a: int = 0, b: int = 1) -> float:
+        """With sound="claps": the offset the sound gives, t_b = t_a + this: the clocks' offset and
+        how much later camera b hears the claps than camera a (their travel times)."""
+        spot = self.sound.claps[0].position
+        far = [float(np.linalg.norm(spot + self.videos[k].R.T @ self.videos[k].t)) for k in (a, b)]
+        return self.offset(a, b) + (far[1] - far[0]) / SPEED_OF_SOUND
 
     def offset(self, a: int = 0, b: int = 1) -> float:
         """The true offset in seconds: t_b = t_a + offset."""
@@ -184,6 +200,37 @@ def _yuv(luma: np.ndarray) -> np.ndarray:
     return np.concatenate([luma, chroma])
 
 
+SOUND_RATES = {"aac": 48000, "pcm": 44100}
+SOUND_BLOCK = 1024  # samples per audio frame
+
+
+class _SoundTrack:
+    """A camera's sound written beside its pictures, a block of samples at a time."""
+
+    def __init__(self, container, codec: str, microphone):
+        self.rate, self.microphone, self.container = SOUND_RATES[codec], microphone, container
+        self.stream = container.add_stream("aac" if codec == "aac" else "pcm_s16le", rate=self.rate)
+        self.stream.layout = "mono"
+        self.format = "fltp" if codec == "aac" else "s16"
+        self.written = 0  # samples
+
+    def until(self, seconds: float) -> None:
+        while (self.written + SOUND_BLOCK) / self.rate <= seconds:
+            self._write()
+
+    def finish(self, seconds: float) -> None:
+        self.until(seconds)
+        self.container.mux(self.stream.encode(None))
+
+    def _write(self) -> None:
+        samples = self.microphone((self.written + np.arange(SOUND_BLOCK)) / self.rate)
+        data = samples[None] if self.format == "fltp" else np.round(samples * 32767).astype(np.int16)[None]
+        frame = av.AudioFrame.from_ndarray(data, format=self.format, layout="mono")
+        frame.sample_rate, frame.pts = self.rate, self.written
+        self.container.mux(self.stream.encode(frame))
+        self.written += SOUND_BLOCK
+
+
 @dataclass
 class Sprite:
     """One object as a camera sees it: positions(camera times, s) -> (m, 2) displayed px (NaN
@@ -225,10 +272,11 @@ def detections_sprite(track: np.ndarray, first_frame: float, fps: float, radius:
 
 
 def render_video(path, camera: VideoCamera, sprites: list[Sprite], times: np.ndarray,
-                 rng: np.random.Generator, backdrop=None) -> list[np.ndarray]:
+                 rng: np.random.Generator, backdrop=None, microphone=None) -> list[np.ndarray]:
     """Encode the camera's frames at `times` (s) with every sprite drawn, motion-blurred over half
-    a frame period, over backdrop (default: the sky); returns per sprite its true displayed
-    centre per frame (NaN: not seen)."""
+    a frame period, over backdrop (default: the sky), and its sound (camera.sound) from
+    microphone (a synthetic.sound.Microphone); returns per sprite its true displayed centre per
+    frame (NaN: not seen)."""
     exposure = 0.5 / camera.fps
     offsets = np.linspace(-exposure / 2, exposure / 2, BLUR_SAMPLES)
     k_turns = camera.rotation // 90
@@ -237,6 +285,7 @@ def render_video(path, camera: VideoCamera, sprites: list[Sprite], times: np.nda
     truth = [np.full((len(times), 2), np.nan) for _ in sprites]
     container, stream = _encoder(Path(path), camera, coded)
     with container:
+        sound = None if camera.sound is None else _SoundTrack(container, camera.sound, microphone)
         for n, time in enumerate(times):
             image = sky.image(time, rng)
             for k, sprite in enumerate(sprites):
@@ -253,7 +302,11 @@ def render_video(path, camera: VideoCamera, sprites: list[Sprite], times: np.nda
             frame.pts = int(round(time / float(TIME_BASE)))
             frame.time_base = TIME_BASE
             container.mux(stream.encode(frame))
+            if sound is not None:
+                sound.until(time)
         container.mux(stream.encode(None))
+        if sound is not None:
+            sound.finish(times[-1] + 1.0 / camera.fps)
     return truth
 
 
@@ -284,17 +337,21 @@ def _object_path(rng, speed: float, height: float):
 
 
 def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, objects=None, speed: float = 1.5,
-                 seed: int | None = None) -> VideoScene:
+                 seed: int | None = None, sound_sources: str = "scene") -> VideoScene:
     """Render every camera (files folder/<name>.mp4) watching the objects (default: one drone)
     for `duration` seconds of each camera's clock. Cameras stand 10-12 m from the scene, spread
     over about 60 degrees around it; speed: the objects' speed in m/s. Where a camera moves,
-    every camera sees the textured world (else the sky)."""
+    every camera sees the textured world (else the sky). Cameras with sound record the scene's
+    sound_sources (synthetic.sound.WorldSound)."""
     rng = np.random.default_rng(seed)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     objects = [MovingObject()] if objects is None else list(objects)
     paths = [_object_path(rng, speed, 0.5 * k) for k in range(len(objects))]
     world = World(np.random.default_rng(rng.integers(2**31))) if any(c.motion for c in cameras) else None
+    sound_rng = np.random.default_rng(None if seed is None else [seed, 1])  # apart: pictures render as without sound
+    latest = max(c.start for c in cameras) + duration
+    sound = WorldSound(sound_rng, latest, paths[0], sound_sources) if any(c.sound for c in cameras) else None
     videos = []
     for k, camera in enumerate(cameras):
         angle = (k - (len(cameras) - 1) / 2) * 1.0 / max(1, len(cameras) - 1) + rng.uniform(-0.1, 0.1)
@@ -302,30 +359,36 @@ def render_scene(folder, cameras: list[VideoCamera], *, duration: float = 10.0, 
         R, t = _look_at(centre, np.array([0.0, -0.25 * len(objects), 0.0]))
         shake_seed = 0 if camera.motion is None else int(rng.integers(2**31))  # still cameras draw as before
         poses = Poses(_intrinsics(camera), R, t, camera.motion, shake_seed)
-        path = folder / f"{camera.name}.mp4"
+        path = folder / camera.file_name
         sprites = [projected_sprite(moving, obj, camera, poses) for moving, obj in zip(paths, objects)]
         times = frame_times(camera, duration, rng)
         backdrop = None if world is None else _WorldView(rng, world, poses, camera.width, camera.height)
-        truth = render_video(path, camera, sprites, times, rng, backdrop)
+        microphone = None if sound is None else Microphone(sound, poses.centre, camera.start, sound_rng.uniform(0.6, 1.4),
+                                                           0.003, int(sound_rng.integers(2**31)))
+        truth = render_video(path, camera, sprites, times, rng, backdrop, microphone)
         K0, R0, t0 = (p[0] for p in poses(times[:1]))
         video = RenderedVideo(path, camera, times, truth, K0, R0, t0)
         if camera.motion is not None:
             still = tuple(np.repeat(p, len(times), 0) for p in poses(times[:1]))
             video.reference = [project(still, moving(camera.start + times)) for moving in paths]
         videos.append(video)
-    return VideoScene(videos, objects)
+    return VideoScene(videos, objects, sound)
 
 
 def render_pair(folder, *, seed: int | None = None, duration: float = 10.0, size=(640, 360), fps=(30.0, 25.0),
                 offset: float | None = None, variable: bool = False, speed: float = 2.5,
-                motion=(None, None)) -> VideoScene:
+                motion=(None, None), sound: str | None = None) -> VideoScene:
     """Two cameras of `size` at frame rates `fps` watching one drone flying at `speed` m/s;
     camera 2 starts `offset` seconds before camera 1 (default: a draw in [-1.5, 1.5] s);
-    variable: camera 2 is phone-like; motion: each camera's CameraPath (None: still)."""
+    variable: camera 2 is phone-like; motion: each camera's CameraPath (None: still); sound:
+    both record the scene's sound (camera 1 AAC in cam1.mp4, camera 2 PCM in cam2.mov), "scene"
+    (engine, claps, voice) or "claps" (from one spot), None for silent files."""
     rng = np.random.default_rng(seed)
     offset = float(rng.uniform(-1.5, 1.5)) if offset is None else float(offset)
     width, height = size
-    cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0), motion=motion[0]),
+    codecs = (None, None) if sound is None else ("aac", "pcm")
+    cameras = [VideoCamera("cam1", width, height, fps[0], start=max(offset, 0.0), motion=motion[0], sound=codecs[0]),
                VideoCamera("cam2", width, height, fps[1], start=max(-offset, 0.0), variable=variable,
-                           motion=motion[1])]
-    return render_scene(folder, cameras, duration=duration, speed=speed, seed=int(rng.integers(2**31)))
+                           motion=motion[1], sound=codecs[1])]
+    return render_scene(folder, cameras, duration=duration, speed=speed, seed=int(rng.integers(2**31)),
+                        sound_sources=sound or "scene")
