@@ -27,7 +27,7 @@ def main_picture() -> None:
         raise SystemExit("report_picture.py needs chromium (apt-get install chromium)")
     out = Path(__file__).resolve().parents[1] / "docs" / "figures" / "report.png"
     with tempfile.TemporaryDirectory() as folder:
-        scene = render_pair(Path(folder) / "videos", seed=1, variable=True)
+        scene = render_pair(Path(folder) / "videos", seed=1, variable=True, sound="scene")
         report = Path(folder) / "report"
         run = CliRunner().invoke(main, ["sync", *(str(v.path) for v in scene.videos), "--report", str(report),
                                         "--no-cache", "-q"])

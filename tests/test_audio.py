@@ -141,3 +141,66 @@ def test_sync_of_two_videos_reports_their_sound_and_its_travel_delay(tmp_path):
     assert abs(audio["offset_seconds"] - (scene.offset() + 0.025)) < 2e-3 and abs(audio["distance_m"] - 8.6) < 0.7
     # The visual answer stands alone: the sound never moves it.
     assert abs(data["offset_seconds"] - scene.offset()) * 25 < 0.1
+
+
+@pytest.fixture(scope="module")
+def clapped(tmp_path_factory):
+    """Two rendered cameras that hear claps from one spot: camera 1 AAC in MP4, camera 2 PCM in MOV."""
+    from camsync.synthetic import render_pair
+
+    return render_pair(tmp_path_factory.mktemp("clapped"), seed=3, variable=True, sound="claps")
+
+
+def test_the_renderer_records_each_cameras_sound_after_its_travel_time(clapped):
+    codecs = []
+    for video in clapped.videos:
+        with av.open(str(video.path)) as container:
+            codecs.append((video.path.suffix, container.streams.audio[0].codec_context.name))
+    assert codecs == [(".mp4", "aac"), (".mov", "pcm_s16le")]
+    result = audio_offset(*(v.path for v in clapped.videos))
+    assert result.reliable and abs(result.offset_seconds - clapped.sound_offset()) < 1e-3
+
+
+def test_the_sound_narrows_the_search_and_a_window_elsewhere_finds_nothing_reliable(clapped):
+    from camsync.pair.options import SearchOptions, SyncOptions
+    from camsync.pair.sound_window import sound_window
+    from camsync.video import track
+
+    tracks = [track(v.path, use_cache=False) for v in clapped.videos]
+    sound = audio_offset(*(v.path for v in clapped.videos))
+    window = sound_window(*tracks, sound.offset_seconds, sound.time1)
+    free = camsync.synchronize(*tracks, seed=0)
+    narrowed = camsync.synchronize(*tracks, options=SyncOptions(seed=0, search=SearchOptions(window=window)))
+    assert narrowed.reliable and abs(narrowed.offset_seconds - free.offset_seconds) < 1e-3
+    assert narrowed.n_ransac <= free.n_ransac
+    elsewhere = sound_window(*tracks, sound.offset_seconds + 3.0, sound.time1)
+    lost = camsync.synchronize(*tracks, options=SyncOptions(seed=0, search=SearchOptions(window=elsewhere)))
+    assert not lost.reliable or abs(lost.offset_seconds - clapped.offset()) < 0.01
+
+
+def test_a_search_window_must_be_ordered():
+    from camsync.pair.options import SearchOptions, SyncOptions, resolved
+
+    with pytest.raises(ValueError, match=r"search\.window must be finite with j_low < j_high"):
+        resolved(SyncOptions(model="F", search=SearchOptions(window=(0.0, 5.0, 1.0))))
+
+
+@pytest.mark.slow
+def test_without_a_moving_object_the_answer_comes_from_the_sound(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from camsync.cli import main
+    from camsync.synthetic import render_pair
+
+    scene = render_pair(tmp_path / "still", seed=1, variable=True, sound="claps", speed=0.0, duration=6.0)
+    out = tmp_path / "sync.json"
+    run = CliRunner().invoke(main, ["sync", *(str(v.path) for v in scene.videos), "--json", str(out), "--no-cache",
+                                    "--report", str(tmp_path / "report")])
+    assert run.exit_code == 0, run.output
+    data = json.loads(out.read_text())
+    assert data["time_source"] == "audio" and data["reliable"]
+    assert abs(data["offset_seconds"] - scene.sound_offset()) < 2e-3
+    assert "no moving object tracked" in data["visual_reasons"][0]
+    assert "--report not written" in run.output

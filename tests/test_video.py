@@ -248,7 +248,7 @@ def test_video_demo(tmp_path):
     assert result.exit_code == 0, result.output
     assert "truth   offset" in result.output and "reliable yes" in result.output
     kept = sorted(p.name for p in (tmp_path / "demo").iterdir())
-    assert kept == ["cam1.mp4", "cam2.mp4"] and "try next:" in result.output
+    assert kept == ["cam1.mp4", "cam2.mov"] and "try next:" in result.output
     sync = next(line.strip() for line in result.output.splitlines() if line.strip().startswith("camsync sync"))
     again = CliRunner().invoke(main, shlex.split(sync)[1:] + ["-q", "--no-cache"])
     assert again.exit_code == 0, again.output

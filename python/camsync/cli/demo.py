@@ -37,8 +37,9 @@ def demo(seed, frames, model, video, moving, out_dir):
     reports both with standard errors (method "auto").
 
     With --video: two 640x360 H.264 videos of a small drone over a cloudy sky (10 s; 30 fps, and
-    a phone-like 25 fps camera with a variable frame rate) are rendered, tracked and synchronized
-    in seconds. With --moving as well, camera 1 pans and zooms and camera 2 is held in the hand,
+    a phone-like 25 fps camera with a variable frame rate), each with the scene's sound (the
+    drone's engine, claps, a voice; AAC in MP4 and PCM in MOV), are rendered, tracked and
+    synchronized in seconds, the sound beside the answer. With --moving as well, camera 1 pans and zooms and camera 2 is held in the hand,
     in front of ground and buildings: each is tracked in its reference view.
 
     \b
@@ -75,19 +76,22 @@ def _video_demo(seed: int, model: str, out_dir=None, moving: bool = False):
     import tempfile
     from contextlib import nullcontext
 
+    from ..audio import audio_check, videos_sound
     from ..synthetic import render_pair
     from ..video import run_tracking
 
     kept = nullcontext(out_dir) if out_dir else tempfile.TemporaryDirectory()
     with kept as folder:
         start = time.perf_counter()
-        scene = render_pair(folder, seed=seed, variable=True, motion=DEMO_MOTION if moving else (None, None))
+        scene = render_pair(folder, seed=seed, variable=True, motion=DEMO_MOTION if moving else (None, None),
+                            sound="scene")
         rendered = time.perf_counter()
         runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
         tracks = [run.require_tracks() for run in runs]
         tracked = time.perf_counter()
         result = synchronize(*tracks, model=model, seed=seed)
         done = time.perf_counter()
+        result.audio = audio_check(videos_sound(*(v.path for v in scene.videos)), result)
     result.camera_motion = [run.motion.to_dict() for run in runs]
     fps2 = scene.videos[1].camera.fps
     click.echo(f"rendered videos: seed {seed}, 640x360, 30 fps and {fps2:g} fps with a variable frame rate, "

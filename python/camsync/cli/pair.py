@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 
 import click
 
+from ..audio.check import SoundResult, audio_check
 from ..formats.track_files import READ_FORMATS, write_frame_table
 from ..geometry.camera import Camera
 from ..log3d.options import Sync3DOptions
 from ..pair.options import SyncOptions
+from ..pair.sound_window import sound_window
 from ..pair.sync import synchronize
 from ..progress import progress_bar
+from ..video.decode import VideoError
 from .common import (
     EXIT_UNRELIABLE,
     cache_options,
@@ -103,16 +107,32 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     start = time.perf_counter()
     camera1 = fitted_camera(Camera.from_file(calib1, camera=1) if calib1 else None, cam1)
     camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
-    (tracks1, run1), (tracks2, run2) = (camera_input(path, file_format, quiet, cache_dir, no_cache, columns,
-                                                      box_point, motion) for path in (cam1, cam2))
+    sound = _videos_sound(cam1, cam2)
+    try:
+        (tracks1, run1), (tracks2, run2) = (camera_input(path, file_format, quiet, cache_dir, no_cache, columns,
+                                                          box_point, motion) for path in (cam1, cam2))
+    except VideoError as error:  # a video without a moving object: the sound may still tell
+        if sound is None or not sound.reliable:
+            raise
+        _sound_only(SoundResult(sound, [str(error)]), (cam1, cam2), quiet, json_path, ffmpeg_dir,
+                    {"--mapping": mapping_path, "--report": report_dir, "--export-opencv": opencv_path,
+                     "--export-colmap": colmap_dir})
     videos = (run1.info, run2.info) if run1 and run2 else None  # their probes, read once by the tracking
+    if sound is not None and sound.reliable:  # the search keeps to the sound's travel time
+        window = sound_window(tracks1, tracks2, sound.offset_seconds, sound.time1, options, camera1, camera2)
+        options = replace(options, search=replace(options.search, window=window))
     progress, close = progress_bar(not quiet)
     try:
         result = synchronize(tracks1, tracks2, camera1=camera1, camera2=camera2, match=match, options=options,
                              progress=progress)
     finally:
         close()
-    result.audio = _sound(cam1, cam2, result, videos)
+    if sound is not None and result.timed:
+        result.audio = audio_check(sound, result)
+    if not result.reliable and sound is not None and sound.reliable:
+        _sound_only(SoundResult(sound, result.reasons), (cam1, cam2), quiet, json_path, ffmpeg_dir,
+                    {"--mapping": mapping_path, "--report": report_dir, "--export-opencv": opencv_path,
+                     "--export-colmap": colmap_dir})
     if run1 or run2:
         result.camera_motion = [None if run is None else run.motion.to_dict() for run in (run1, run2)]
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
@@ -135,11 +155,28 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
-def _sound(path1, path2, result, videos) -> dict | None:
-    """Two videos synchronized in time: their sound beside the answer (None otherwise)."""
-    from ..audio import audio_check
+def _videos_sound(path1, path2):
+    """Two videos' sound (camsync.audio.videos_sound), None where either is a track file."""
+    from ..audio import videos_sound
+    from ..video import is_video
 
-    return audio_check(path1, path2, result) if result.timed and videos else None
+    return videos_sound(path1, path2) if is_video(path1) and is_video(path2) else None
+
+
+def _sound_only(result, paths, quiet: bool, json_path, ffmpeg_dir, visual_outputs: dict) -> None:
+    """The answer of the sound alone (a SoundResult): its summary, JSON and cuts, and the exit; the
+    outputs that need the pictures' answer are not written, and said so."""
+    from ..video import probe
+    from ..video.cut import common_cuts
+
+    print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
+    for flag, value in visual_outputs.items():
+        if value:
+            click.echo(f"{flag} not written: it needs an answer from the pictures, and this one is the sound's", err=True)
+    if ffmpeg_dir:
+        for cut in common_cuts([(path, probe(path)) for path in paths], [(1.0, 0.0), result.clock_line], ffmpeg_dir):
+            click.echo(cut.shell())
+    sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 
 
 def _sync_report(report_dir, result, inputs, calibrations, videos, motions, seconds: float, quiet: bool) -> None:

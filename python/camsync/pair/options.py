@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
+import numpy as np
+
 from ..fields import checked, count_of_at_least, draw_seed, option, optional, seed_or_none
 from ..geometry.camera import Camera
 from ..geometry.models import DEFAULT_THRESHOLD, ERRORS, MODELS, SOLVERS, check_error, check_solver
@@ -49,6 +51,17 @@ class WalkOptions:
                                       "H; the final RANSAC uses the options' solver).", choices=SOLVER_NAMES)
 
 
+def check_window(value, name: str) -> tuple[float, float, float]:
+    """A search window (i, j_low, j_high): finite, j_low < j_high."""
+    try:
+        i, low, high = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be (i, j_low, j_high), got {value!r}") from None
+    if not (np.isfinite([i, low, high]).all() and low < high):
+        raise ValueError(f"{name} must be finite with j_low < j_high, got {value!r}")
+    return i, low, high
+
+
 @dataclass(frozen=True)
 class SearchOptions:
     """method="auto": the global search over every shift."""
@@ -60,6 +73,10 @@ class SearchOptions:
     windows: tuple[float, ...] | None = option(None, "Shares of the overlap that round 1 fits each candidate "
                                                      "on (default: camsync.pair.search.ROUND1_WINDOWS).")
     prior: bool = option(True, "Try the shift prior's best shifts first (camsync.pair.prior).", check_bool)
+    window: tuple[float, float, float] | None = option(
+        None, "(i, j_low, j_high): only mappings that take camera 1's frame i into camera 2's frames j_low..j_high "
+              "are searched, clock frames for timed tracks (camsync.pair.sound_window: from the sound's offset).",
+        optional(check_window))
 
 
 @dataclass(frozen=True)

@@ -199,6 +199,13 @@ def shift_intervals(cam1: Tracks, cam2: Tracks, rho: float) -> list[tuple[float,
     return merged
 
 
+def window_shifts(window: tuple[float, float, float], rho: float) -> tuple[float, float]:
+    """The shifts beta (at camera 1's frame 0) of the mappings j = rho * i + beta that take the
+    window's frame i into its j_low..j_high."""
+    i, low, high = window
+    return low - rho * i, high - rho * i
+
+
 def central_rows(data: Correspondences, share: float) -> Correspondences:
     """The rows of the central share of the data's camera-1 frames."""
     if share >= 1.0:
@@ -251,13 +258,22 @@ class GlobalSearch:
                 return result
             spent = result.n_ransac
         grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
-                 for rho in o.search.rhos if (intervals := shift_intervals(self.cam1, self.pair.cam2, rho))]
+                 for rho in o.search.rhos if (intervals := self._intervals(rho))]
         with phase("full search", lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
             result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES,
                                   progress)
         result.n_ransac += spent
         result.prior = prior
         return result
+
+    def _intervals(self, rho: float) -> list[tuple[float, float]]:
+        """The shifts with overlap at rho (shift_intervals), inside the search's window if it has one."""
+        intervals = shift_intervals(self.cam1, self.pair.cam2, rho)
+        window = self.options.search.window
+        if window is None:
+            return intervals
+        low, high = window_shifts(window, rho)
+        return [(max(a, low), min(b, high)) for a, b in intervals if a < high and b > low]
 
     def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
         """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
@@ -271,11 +287,15 @@ class GlobalSearch:
 
     def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
         """The best PRIOR_PEAKS shifts of each score at each rho, as (rho, shifts) grids."""
-        grids = []
+        grids, window = [], self.options.search.window
         for p in prior:
             shifts: list[float] = []
+            outside = np.zeros(len(p.beta), bool)
+            if window is not None:
+                low, high = window_shifts(window, p.rho)
+                outside = (p.beta < low) | (p.beta > high)
             for score in (p.geometric, p.speed):
-                for k in p.peaks(score, d, PRIOR_PEAKS):
+                for k in p.peaks(np.where(outside, -np.inf, score), d, PRIOR_PEAKS):
                     if all(abs(p.beta[k] - b) > d / 2 for b in shifts):
                         shifts.append(float(p.beta[k]))
             if shifts:

@@ -33,7 +33,7 @@ def summary_rows(result) -> list[tuple[str, str]]:
     if result.audio is not None:
         summary.append(("sound", result.sound_line().removeprefix("sound").strip()))
     if result.camera_motion is not None:
-        summary.append(("motion", result.motion_line().removeprefix("motion").strip()))
+        summary.append(("cameras", result.motion_line().removeprefix("motion").strip()))
     return summary + score_rows(result)
 
 
