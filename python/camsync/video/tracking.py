@@ -24,6 +24,7 @@ MOTIONS = ("auto", "static", "moving")
 AUTO_SECONDS = 2.0  # of the video that motion="auto" looks at
 AUTO_MOTION_PX = 1.0  # a picture corner moving farther than this over them: a moving camera
 MIN_TEXTURE = 24  # corners of the first frame below which a camera's motion cannot be followed
+WATCH_EVERY = 5  # of the frames over AUTO_SECONDS, the ones whose motion motion="auto" follows
 
 
 def read_mask(path, info: VideoInfo) -> np.ndarray:
@@ -94,6 +95,52 @@ def _detected(luma: np.ndarray, detect: Detector, step) -> np.ndarray:
     return apply(step.to_reference, detect(luma, step.to_reference).centres)
 
 
+class _Watch:
+    """motion="auto": the background followed over the first AUTO_SECONDS of the frames (every
+    WATCH_EVERY-th, beside the still camera's tracking, which goes on unless the camera moves);
+    verdict: the CameraMotion once decided."""
+
+    def __init__(self, shape: tuple[int, int]):
+        self.estimator = MotionEstimator(shape)
+        height, width = shape
+        self.corners = np.array([[0, 0], [width - 1, 0], [0, height - 1], [width - 1, height - 1]], float)
+        self.first, self.seconds, self.worst, self.seen = None, 0.0, 0.0, 0
+        self.verdict: CameraMotion | None = None
+
+    def see(self, frame) -> CameraMotion | None:
+        if self.verdict is not None:
+            return self.verdict
+        self.first = frame.time if self.first is None else self.first
+        self.seconds = frame.time - self.first
+        if self.seconds >= AUTO_SECONDS:
+            self.verdict = self.decided()
+        elif self.seen % WATCH_EVERY == 0:
+            self._follow(frame)
+        self.seen += 1
+        return self.verdict
+
+    def _follow(self, frame) -> None:
+        step = self.estimator(frame.luma)
+        if len(self.estimator.keyframes[0].corners) < MIN_TEXTURE:
+            self.verdict = CameraMotion("static", "too little background texture to follow a camera's motion: "
+                                                  "static assumed")
+        elif step.to_reference is None:
+            self.verdict = CameraMotion("moving", f"the background could not be followed at {frame.time:.2f} s")
+        else:
+            moved = np.linalg.norm(apply(step.to_reference, self.corners) - self.corners, axis=1).max()
+            self.worst = max(self.worst, float(moved))
+
+    def decided(self) -> CameraMotion:
+        """The verdict, or the one of the frames seen so far (a video shorter than AUTO_SECONDS)."""
+        if self.verdict is not None:
+            return self.verdict
+        if self.worst > AUTO_MOTION_PX:
+            return CameraMotion("moving", f"the background moves up to {self.worst:.1f} px over the first "
+                                          f"{self.seconds:.1f} s")
+        return CameraMotion("static", f"the background moves at most {self.worst:.2f} px over the first "
+                                      f"{self.seconds:.1f} s")
+
+
 class _Job:
     """Tracking one video's frames between start and end."""
 
@@ -103,17 +150,27 @@ class _Job:
         rotated = info.rotation in (90, 270)
         self.coded_shape = (info.width, info.height) if rotated else (info.height, info.width)
 
-    def frames(self, end=None):
-        return frames(self.path, self.start, self.end if end is None else end, self.threads, self.presentation)
-
     def run(self, mask_image, detector_settings, tracker_settings, motion: str, progress) -> TrackingRun:
-        camera = self.choose_motion() if motion == "auto" else CameraMotion(motion, "asked for")
+        """The tracking run; motion="auto" tracks as a still camera while it watches the
+        background, and starts again as a moving one where the background moves."""
         ignore = None if mask_image is None else coded_image(mask_image, self.info.rotation)
-        detect = Detector(detector_settings, self.coded_shape, ignore, moving=camera.moving)
-        estimator = MotionEstimator(self.coded_shape) if camera.moving else None
+        settings = (ignore, detector_settings, tracker_settings, progress)
+        if motion != "auto":
+            return self._pass(CameraMotion(motion, "asked for"), *settings)
+        watch = _Watch(self.coded_shape)
+        return self._pass(None, *settings, watch=watch) or self._pass(watch.decided(), *settings)
+
+    def _pass(self, camera, ignore, detector_settings, tracker_settings, progress, watch=None) -> TrackingRun | None:
+        """One pass over the frames (camera: its motion, None while a watch decides it); None when
+        the watch finds the camera moving."""
+        moving = camera is not None and camera.moving
+        detect = Detector(detector_settings, self.coded_shape, ignore, moving=moving)
+        estimator = MotionEstimator(self.coded_shape) if moving else None
         linker = Tracker(tracker_settings)
         times, counts, steps = [], [], []
-        for frame in self.frames():
+        for frame in frames(self.path, self.start, self.end, self.threads, self.presentation):
+            if watch is not None and watch.verdict is None and (seen := watch.see(frame)) is not None and seen.moving:
+                return None
             step = None if estimator is None else estimator(frame.luma, detect.mask)
             points = _detected(frame.luma, detect, step)
             linker.update(frame.index, frame.time, displayed_points(points, self.info.rotation, self.coded_shape))
@@ -122,9 +179,13 @@ class _Job:
             steps.append(step)
             if progress is not None and len(times) % PROGRESS_EVERY == 0:
                 progress(frame.index + 1, self.info.frame_count)
+        if watch is not None:
+            camera = watch.decided()
+            if camera.moving:
+                return None
         if progress is not None:
             progress(self.info.frame_count, self.info.frame_count)
-        if camera.moving:
+        if moving:
             camera = self._moved(camera, np.array(times), steps)
         return TrackingRun(self.info, self._tracks(linker.finish()), np.array(times), np.array(counts, dtype=int),
                            camera)
@@ -141,24 +202,3 @@ class _Job:
             return None
         return Tracks([np.column_stack([f, p]) for f, _, p in found], str(self.path), [t for _, t, _ in found],
                       self.info.fps)
-
-    def choose_motion(self) -> CameraMotion:
-        """motion="auto": static or moving, from how far the background moves over the first
-        AUTO_SECONDS of the frames to process."""
-        estimator, first, worst, seconds = None, None, 0.0, 0.0
-        height, width = self.coded_shape
-        corners = np.array([[0, 0], [width - 1, 0], [0, height - 1], [width - 1, height - 1]], float)
-        for frame in self.frames(end=(self.presentation[0] if self.start is None else self.start) + AUTO_SECONDS):
-            estimator = estimator or MotionEstimator(self.coded_shape)
-            step = estimator(frame.luma)
-            first = frame.time if first is None else first
-            seconds = frame.time - first
-            if len(estimator.keyframes[0].corners) < MIN_TEXTURE:
-                return CameraMotion("static", "too little background texture to follow a camera's motion: "
-                                              "static assumed")
-            if step.to_reference is None:
-                return CameraMotion("moving", f"the background could not be followed at {frame.time:.2f} s")
-            worst = max(worst, float(np.linalg.norm(apply(step.to_reference, corners) - corners, axis=1).max()))
-        if worst > AUTO_MOTION_PX:
-            return CameraMotion("moving", f"the background moves up to {worst:.1f} px over the first {seconds:.1f} s")
-        return CameraMotion("static", f"the background moves at most {worst:.2f} px over the first {seconds:.1f} s")
