@@ -60,7 +60,21 @@ def check_count(value, name: str, minimum: int = 0) -> int:
     return int(value)
 
 
-class MissingFile(ValueError):
+class InputError(ValueError):
+    """A ValueError whose subclass composes its message from its arguments: it crosses to another
+    process (a worker's error) whole, as its message."""
+
+    def __reduce__(self):
+        return _from_message, (type(self), str(self))
+
+
+def _from_message(cls, message: str) -> InputError:
+    error = cls.__new__(cls)
+    ValueError.__init__(error, message)
+    return error
+
+
+class MissingFile(InputError):
     """An input file that does not exist (the command line's usage error, exit code 2)."""
 
     def __init__(self, path, what: str = "file"):

@@ -10,7 +10,7 @@ from pathlib import Path
 import av
 import numpy as np
 
-from ..validate import MissingFile
+from ..validate import InputError, MissingFile
 
 AUDIO_RATE = 8000  # samples per second of the mono mix: 0.125 ms a sample, refined to a fraction
 
@@ -32,7 +32,7 @@ class Audio:
         return self.start, self.start + self.duration
 
 
-class AudioError(ValueError):
+class AudioError(InputError):
     """A file whose sound cannot be read, naming it and why."""
 
     def __init__(self, path, reason: str):

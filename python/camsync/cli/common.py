@@ -115,6 +115,22 @@ def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
         close()
 
 
+def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, workers=None) -> list:
+    """The tracks of camsync.video.jobs.TrackJob jobs, every video a task on the workers (a local
+    process pool, or the Dask scheduler), through the cache; a progress bar over the videos."""
+    from dataclasses import replace
+
+    from ..video.jobs import track_all
+
+    jobs = [replace(job, cache_folder=cache_dir, use_cache=not no_cache) for job in jobs]
+    progress, close = progress_bar(not quiet, "videos")
+    try:
+        runs = track_all(jobs, scheduler=scheduler, workers=workers, progress=progress)
+    finally:
+        close()
+    return [run.require_tracks() for run in runs]
+
+
 def fitted_camera(camera, path):
     """The calibration for a video's picture size (camsync.Camera.at_resolution), as given for a
     track file or without a calibration."""
@@ -137,6 +153,27 @@ def camera_input(path, file_format: str, quiet: bool, cache_dir, no_cache: bool,
         return read_tracks(path, file_format, columns=columns, box_point=box_point), None
     run = track_video(path, quiet, cache_dir, no_cache, motion=motion)
     return run.require_tracks(), run
+
+
+def camera_inputs(paths, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,
+                  box_point: str = "centre", motion: str = "auto") -> list:
+    """Each camera's (tracks, TrackingRun or None), as camera_input gives them; two or more videos
+    are tracked at once, each in a process of its own (the machine's cores)."""
+    from ..video import is_video
+    from ..video.jobs import TrackJob, track_all
+
+    videos = [path for path in paths if is_video(path)]
+    if len(videos) < 2:
+        return [camera_input(path, file_format, quiet, cache_dir, no_cache, columns, box_point, motion)
+                for path in paths]
+    jobs = [TrackJob(str(path), motion=motion, cache_folder=cache_dir, use_cache=not no_cache) for path in videos]
+    progress, close = progress_bar(not quiet, "tracking the videos")
+    try:
+        runs = dict(zip(videos, track_all(jobs, workers=len(jobs), progress=progress)))
+    finally:
+        close()
+    return [(runs[path].require_tracks(), runs[path]) if path in runs
+            else (read_tracks(path, file_format, columns=columns, box_point=box_point), None) for path in paths]
 
 
 def camera_tracks(path, file_format: str, quiet: bool, cache_dir, no_cache: bool, columns=None,

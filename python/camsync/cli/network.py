@@ -15,7 +15,7 @@ from .common import (
     cache_options,
     check_run_outputs,
     start_logging,
-    track_video,
+    track_videos,
     verbose_option,
     write_json,
 )
@@ -37,8 +37,9 @@ def _network_cuts(net, videos, folder):
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, allow_dash=True),
               help="Write the timeline as JSON here ('-': standard output, the summary then goes to standard error).")
-@click.option("--workers", type=int, help="Local processes (default: every core).")
-@click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): run the pairs on that cluster.")
+@click.option("--workers", type=int, help="Local processes (default: every core), for the videos and the pairs.")
+@click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): track the videos and run the pairs on "
+                                  "that cluster (its workers reach the videos by the same paths).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
 @click.option("--pairs", type=click.Choice(SELECTIONS), default="auto", show_default=True,
               help=f"Pairs to synchronize: all, or a spanning set with redundancy chosen from co-visibility "
@@ -71,7 +72,7 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     """
     start_logging(quiet, stages=False)
     check_run_outputs({"configuration": config}, {"--json": json_path}, report_dir)
-    cfg = read_config(config, lambda path, **part: track_video(path, quiet, cache_dir, no_cache, **part).require_tracks(),
+    cfg = read_config(config, lambda jobs: track_videos(jobs, quiet, cache_dir, no_cache, scheduler, workers),
                       check_inputs=lambda inputs: check_run_outputs(inputs, {"--json": json_path}, report_dir))
     progress, close = progress_bar(not quiet, "pairs")
     try:

@@ -20,7 +20,7 @@ from ..video.decode import VideoError
 from .common import (
     EXIT_UNRELIABLE,
     cache_options,
-    camera_input,
+    camera_inputs,
     camera_tracks,
     check_run_outputs,
     fitted_camera,
@@ -109,8 +109,8 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
     sound = _videos_sound(cam1, cam2)
     try:
-        (tracks1, run1), (tracks2, run2) = (camera_input(path, file_format, quiet, cache_dir, no_cache, columns,
-                                                          box_point, motion) for path in (cam1, cam2))
+        (tracks1, run1), (tracks2, run2) = camera_inputs((cam1, cam2), file_format, quiet, cache_dir, no_cache, columns,
+                                                         box_point, motion)
     except VideoError as error:  # a video without a moving object: the sound may still tell
         if sound is None or not sound.reliable:
             raise

@@ -25,13 +25,13 @@ import numpy as np
 
 from ..outputs import atomic_open
 from ..tracks.container import Tracks
-from ..validate import MissingFile
+from ..validate import InputError, MissingFile
 
 FORMATS = ("text", "csv", "twoview")  # written and read
 READ_FORMATS = FORMATS + ("mot",)  # "mot": MOTChallenge's CSV, its 9 or 10 columns required
 
 
-class TrackFileError(ValueError):
+class TrackFileError(InputError):
     """A track file that cannot be read; the message names the file and line."""
 
     def __init__(self, path, line: int | None, message: str):

@@ -48,6 +48,7 @@ from ..log3d.trajectory3d import Trajectory3D, read_trajectory
 from ..pair.options import SyncOptions
 from ..tracks.container import Tracks
 from ..validate import MissingFile
+from ..video.jobs import TrackJob, run_job
 
 MODEL = leaf_fields(SyncOptions)["model"]  # a network's model is its pairs' option
 
@@ -220,19 +221,20 @@ def _validated(path: Path, data) -> NetworkFile:
         raise _error(path, f"{where}: {message}" if where else message) from None
 
 
-def _entry_tracks(base: Path, entry: CameraEntry, track_video) -> Tracks:
-    if entry.video is None:
-        return read_tracks(_resolve(base, entry.detections), entry.format, columns=entry.columns,
-                           box_point=entry.box_point)
-    mask = None if entry.mask is None else _resolve(base, entry.mask)
-    return track_video(_resolve(base, entry.video), start=entry.start, end=entry.end, mask=mask,
-                       motion=entry.motion or "auto")
+def _video_job(base: Path, entry: CameraEntry) -> TrackJob:
+    mask = None if entry.mask is None else str(_resolve(base, entry.mask))
+    return TrackJob(str(_resolve(base, entry.video)), entry.start, entry.end, mask, entry.motion or "auto")
 
 
-def read_config(path, track_video=None, check_inputs=None) -> NetworkConfig:
+def _track_in_turn(jobs: list[TrackJob]) -> list[Tracks]:
+    return [run_job(job).require_tracks() for job in jobs]
+
+
+def read_config(path, track_videos=None, check_inputs=None) -> NetworkConfig:
     """A network configuration, validated against its schema (ValueError naming the file, the
     camera and the key), with every track file and calibration read and every video tracked by
-    track_video(path, start=, end=, mask=, motion=) -> Tracks (default: camsync.video.track, cached).
+    track_videos(jobs: list of camsync.video.jobs.TrackJob) -> their Tracks (default: one after
+    another in this process, cached; the CLI runs them on its workers).
     check_inputs({label: path}), when given, sees every file the configuration names before any
     is read (the CLI refuses outputs that would replace one)."""
     path = Path(path)
@@ -256,7 +258,7 @@ def read_config(path, track_video=None, check_inputs=None) -> NetworkConfig:
     if check_inputs is not None:
         check_inputs(_named_files(path, config))
     try:
-        return _read_entries(path, config, track_video)
+        return _read_entries(path, config, track_videos or _track_in_turn)
     except MissingFile as error:  # a file the configuration names: bad input, not a usage mistake
         raise ValueError(f"{path}: {error}") from None
 
@@ -271,7 +273,7 @@ def _named_files(path: Path, config: NetworkFile) -> dict:
     return files
 
 
-def _read_entries(path: Path, config: NetworkFile, track_video) -> NetworkConfig:
+def _read_entries(path: Path, config: NetworkFile, track_videos) -> NetworkConfig:
     names, tracks, cameras, fps, logs, log_names, videos = [], [], [], [], [], [], []
     for k, entry in enumerate(config.cameras):
         if entry.trajectory is not None:
@@ -286,13 +288,16 @@ def _read_entries(path: Path, config: NetworkFile, track_video) -> NetworkConfig
             camera = camera.at_resolution(info.width, info.height, f"the video {entry.video}")
         rate = entry.fps if entry.fps is not None else (None if camera is None else camera.fps)
         names.append(entry.name if entry.name is not None else f"cam{len(names)}")
-        if track_video is None and entry.video is not None:
-            from ..video import track as track_video
-        tracks.append(_entry_tracks(path.parent, entry, track_video))
+        tracks.append(_video_job(path.parent, entry) if entry.video is not None else
+                      read_tracks(_resolve(path.parent, entry.detections), entry.format, columns=entry.columns,
+                                  box_point=entry.box_point))
         videos.append(None if entry.video is None else _resolve(path.parent, entry.video))
         cameras.append(camera)
         fps.append(None if rate is None else float(rate))
     if config.reference is not None and config.reference >= len(names):
         raise _error(path, f"reference: must be a camera index in [0, {len(names)}), got {config.reference}")
+    jobs = [t for t in tracks if isinstance(t, TrackJob)]
+    tracked = iter(track_videos(jobs) if jobs else [])  # every video at once: the caller's workers share them
+    tracks = [next(tracked) if isinstance(t, TrackJob) else t for t in tracks]
     return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference, logs or None, log_names or None,
                          videos)

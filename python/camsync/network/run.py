@@ -16,11 +16,11 @@ from ..log3d.sync3d import synchronize_3d
 from ..log3d.trajectory3d import Trajectory3D
 from ..pair.options import SyncOptions, checked_models, given_fps
 from ..pair.sync import SyncResult, synchronize
+from ..parallel import map_jobs
 from ..phases import log
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
 from ..validate import check_seed
-from .parallel import map_pairs
 from .result import NetworkResult
 from .selection import (
     MAX_ROUNDS,
@@ -206,7 +206,7 @@ class _Network:
             if self.fps is not None:
                 options = replace(options, fps1=self.fps[a], fps2=self.fps[b])
             jobs.append((self.cams[a], self.cams[b], self.cameras[a], self.cameras[b], self.match, options))
-        results = map_pairs(_sync_pair, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
+        results = map_jobs(_sync_pair, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (a, b), (r, seconds) in zip(chosen, results):
             log.info("pair %d-%d: beta %+.3f, rho %.6f, %s in %.2f s", a, b, r.beta, r.rho,
                      "reliable" if r.reliable else "unreliable", seconds)
@@ -219,7 +219,7 @@ class _Network:
         logged = [(c, k) for c in range(n) for k in range(len(logs))]
         jobs = [(self.cams[c], logs[k], self.cameras[c], None if self.fps is None else self.fps[c], first_seed + m)
                 for m, (c, k) in enumerate(logged)]
-        results = map_pairs(_sync_log, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
+        results = map_jobs(_sync_log, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (c, k), (r, seconds) in zip(logged, results):
             log.info("camera %d against trajectory %d: %s in %.2f s", c, k, "reliable" if r.reliable else "unreliable",
                      seconds)

@@ -15,13 +15,13 @@ from typing import Iterator
 import av
 import numpy as np
 
-from ..validate import MissingFile
+from ..validate import InputError, MissingFile
 
 log = logging.getLogger(__name__)
 IRREGULAR_TOLERANCE = 0.01  # relative spread of the frame intervals above which timestamps are irregular
 
 
-class VideoError(ValueError):
+class VideoError(InputError):
     """A file that cannot be read as a video; the message names the file."""
 
     def __init__(self, path, message: str):

@@ -1,4 +1,5 @@
-"""Running independent jobs (camera pairs) in parallel: a local process pool or a Dask cluster."""
+"""Running independent jobs (videos to track, camera pairs) in parallel: a local process pool or a
+Dask cluster."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 
-def map_pairs(function, jobs: list, *, scheduler=None, workers: int | None = None, progress=None) -> list:
+def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None, progress=None) -> list:
     """[function(job) for job in jobs], in order.
 
     scheduler: None for a local process pool of `workers` processes (default: the CPU count;
