@@ -10,7 +10,7 @@ from camsync.geometry.timescale import common_ratios
 from camsync.pair.options import SyncOptions, resolved
 from camsync.pair.prepare import prepare
 from camsync.pair.refine import NOMINAL_RHO_STD, Refinement, refine_mapping, residual_correlation, with_nominal_rho
-from camsync.pair.search import scan_distance
+from camsync.pair.shifts import scan_distance
 from camsync.pair.solution import Solution
 from camsync.synthetic import make_scene
 from camsync.synthetic.area import make_area_network

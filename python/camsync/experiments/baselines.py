@@ -22,7 +22,7 @@ import numpy as np
 from ..geometry.models import CLASSICAL_SOLVER, DEFAULT_ERROR, DEFAULT_SOLVER, DEFAULT_THRESHOLD, check_model
 from ..geometry.robust import ransac, ransac_options
 from ..pair.refine import refine
-from ..pair.search import shift_intervals
+from ..pair.shifts import shift_intervals
 from ..tracks.container import Tracks
 from ..tracks.trajectory import correspondences, trajectories
 
