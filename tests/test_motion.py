@@ -205,3 +205,11 @@ def test_the_reports_show_a_moving_camera_in_its_reference_view(tmp_path, pannin
     runner.invoke(main, ["sync", *paths, "--report", str(tmp_path / "sync"), "--no-cache", "-q"])
     page = (tmp_path / "sync" / "report.html").read_text()
     assert "camera 1 moving (pan" in page and (tmp_path / "sync" / "stills.png").is_file()
+
+
+def test_a_moving_camera_asked_of_the_sky_alone_fails_with_the_reason(tmp_path):
+    scene = render_pair(tmp_path, seed=2, duration=3.0)  # the sky: nothing to follow
+    result = CliRunner().invoke(main, ["track", str(scene.videos[0].path), "--motion", "moving", "--no-cache",
+                                       "-o", str(tmp_path / "t.csv")])
+    assert result.exit_code == 1 and result.output.count("\n") == 1
+    assert "camera motion lost at 0.0-" in result.output

@@ -32,10 +32,6 @@ class TrackingRun:
             first, last = self.info.start_time, self.info.start_time + self.info.duration
             raise VideoError(self.info.path, f"no frame between the start and end times asked for (the video "
                                              f"runs from {first:.3f} s to {last:.3f} s)")
-        if self.tracks is None and self.motion.moving and self.motion.lost.all():
-            raise VideoError(self.info.path, f"no moving object tracked: the camera's motion could not be followed "
-                                             f"in any of {len(self.frame_times)} frames (too little background "
-                                             f"texture, or motion too fast)")
         if self.tracks is None:
             caveats = "".join(f"; {c}" for c in self.motion.caveats(self.info.width))
             raise VideoError(self.info.path, f"no moving object tracked in {len(self.frame_times)} frames "
