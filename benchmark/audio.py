@@ -10,8 +10,8 @@ Sections (all by default):
   the time per pair of each as a whole process (its imports included), median over the clips;
 - prior: the same clips, camsync's visual answer with the sound's window against without it
   (their difference over its standard error) and the search's RANSACs and time;
-- long: one rendered pair of --long seconds: the auto search's time with the sound's window
-  against without it, side by side.
+- long: one rendered pair of --long seconds: camsync.synchronize's time with the sound's window
+  against without it, and its search stage's alone, side by side.
 The tools run from a virtual environment of their own (--tools, default
 ~/.cache/camsync/bench-tools, made with pip on first use: audio-offset-finder needs numpy < 2).
 """
@@ -25,14 +25,18 @@ import sys
 import tempfile
 import time
 import venv
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 import camsync
-from camsync.pair.options import SearchOptions, SyncOptions
+from camsync.pair.options import SearchOptions, SyncOptions, resolved
+from camsync.pair.prepare import prepare
+from camsync.pair.search import GlobalSearch
 from camsync.pair.sound_window import sound_window
 from camsync.synthetic import render_pair
+from camsync.tracks.clock import on_clock, pair_clocks
 from camsync.video import track
 
 SECTIONS = ("offsets", "prior", "long")
@@ -128,25 +132,39 @@ def prior(folder: Path, count: int, seconds: float) -> None:
         print(f"{k:5d} {z:17.3f} {free.n_ransac:16d} {narrow.n_ransac:6d} {free_s:17.2f} {narrow_s:6.2f}")
 
 
+def _search_seconds(tracks, options: SyncOptions) -> float:
+    """The time of the search stage alone (prepare, then the global search) on timed tracks."""
+    cam1, cam2 = (on_clock(t, c) for t, c in zip(tracks, pair_clocks(*tracks, None, None)))
+    options = resolved(replace(options, model="F", fps1=cam1.fps, fps2=cam2.fps))
+    pair = prepare(cam1, cam2, options)
+    start = time.perf_counter()
+    GlobalSearch(pair, options).search()
+    return time.perf_counter() - start
+
+
 def long(folder: Path, seconds: float) -> None:
-    print(f"\nlong: one rendered pair of {seconds:g} s (30 and 25 fps), the auto search with the sound's window and "
-          f"without, median of 3 side by side")
+    print(f"\nlong: one rendered pair of {seconds:g} s (30 and 25 fps), with the sound's window and without, "
+          f"median of 3 side by side: camsync.synchronize as a whole, and its search stage alone (model F)")
     scene = render_pair(folder / "long", seed=11, variable=True, sound="scene", duration=seconds)
     tracks = [track(v.path) for v in scene.videos]
     sound = camsync.audio_offset(*(v.path for v in scene.videos))
-    runs = {"without the sound": ([], None), "with the sound's window": ([], None)}
+    runs = {"without the sound": (SyncOptions(seed=0), [], [], None),
+            "with the sound's window": (_windowed(tracks, sound), [], [], None)}
     for _ in range(3):
-        for name, options in (("without the sound", SyncOptions(seed=0)),
-                              ("with the sound's window", _windowed(tracks, sound))):
+        for name, (options, whole, search, _) in runs.items():
             start = time.perf_counter()
             result = camsync.synchronize(*tracks, options=options)
-            runs[name] = (runs[name][0] + [time.perf_counter() - start], result)
-    print(f"{'search':<26} {'time s':>7} {'RANSACs':>8} {'error frames':>13} {'reliable':>9}")
-    for name, (spent, result) in runs.items():
+            whole.append(time.perf_counter() - start)
+            search.append(_search_seconds(tracks, options))
+            runs[name] = (options, whole, search, result)
+    print(f"{'':<26} {'synchronize s':>14} {'search s':>9} {'RANSACs':>8} {'error frames':>13} {'reliable':>9}")
+    for name, (_, whole, search, result) in runs.items():
         error = (result.offset_seconds - scene.offset()) * scene.videos[1].camera.fps
-        print(f"{name:<26} {np.median(spent):7.2f} {result.n_ransac:8d} {error:+13.4f} {str(result.reliable):>9}")
-    ratio = np.median(runs["without the sound"][0]) / np.median(runs["with the sound's window"][0])
-    print(f"without / with: {ratio:.2f}")
+        print(f"{name:<26} {np.median(whole):14.2f} {np.median(search):9.3f} {result.n_ransac:8d} {error:+13.4f} "
+              f"{str(result.reliable):>9}")
+    (_, whole0, search0, _), (_, whole1, search1, _) = runs.values()
+    print(f"without / with: synchronize {np.median(whole0) / np.median(whole1):.2f}, "
+          f"search {np.median(search0) / np.median(search1):.2f}")
 
 
 def main() -> None:

@@ -209,3 +209,13 @@ def test_the_full_search_decides_where_the_priors_answer_fails_the_rules(monkeyp
     scene = make_scene(600, beta=4.0, seed=5)
     assert camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=0).reliable
     assert searches == [(True, True)]
+
+
+@pytest.mark.parametrize("seed", [2, 5])
+def test_no_frame_rate_known_stays_on_the_priors_path(seed):
+    # The coarse screen of the time scales missed the right one here by the geometric score alone,
+    # and the full search then ran once per time scale (26-53 thousand RANSACs).
+    scene = make_scene(3000, seed=seed, max_shift=1000)
+    result = camsync.synchronize(scene.cam1, scene.cam2, seed=0)
+    assert result.reliable and abs(result.beta - scene.beta) < 0.05 and abs(result.rho - 1.0) < 1e-4
+    assert result.search.from_prior and result.n_ransac < 500

@@ -71,8 +71,10 @@ PRIOR_PEAKS = 6
 PRIOR_SHORTLIST = 2
 PRIOR_CENTRAL = 0
 # No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
-# the SCREEN_RHOS best by the geometric score (the speed's says little of rho: on dataset4 pair 0-1,
-# a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by the geometric score, 6th by speed).
+# the SCREEN_RHOS best by the geometric score and the SCREEN_RHOS best by the speed's: neither alone
+# is enough (on dataset4 pair 0-1, a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by
+# the geometric score, 6th by speed; on synthetic 3k pairs the coarse grid misses the geometric
+# score's narrow peak, 12th of 17, where the speed's stands 2x above every other rho's).
 SCREEN_STEP = 8
 SCREEN_RHOS = 3
 
@@ -202,8 +204,11 @@ class GlobalSearch:
                 result.prior, result.from_prior = prior, True
                 return result
             spent = result.n_ransac
+        # The full search at the rhos the prior screened (every rho without a prior): the rules at the
+        # estimate send a miss to the full search without the prior (camsync.pair.sync).
+        rhos = [p.rho for p in prior] if prior else o.search.rhos
         grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
-                 for rho in o.search.rhos if (intervals := self._intervals(rho))]
+                 for rho in rhos if (intervals := self._intervals(rho))]
         with phase("full search", lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
             result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES,
                                   progress)
@@ -227,7 +232,7 @@ class GlobalSearch:
                            SPIKE_THRESHOLDS * self.options.threshold)
         if len(rhos) > SCREEN_RHOS:
             screened = [p for rho in rhos if (p := prior.scores(rho, SCREEN_STEP)) is not None]
-            rhos = [p.rho for p in sorted(screened, key=lambda p: -p.best[0])[:SCREEN_RHOS]]
+            rhos = {p.rho for k in (0, 1) for p in sorted(screened, key=lambda p: -p.best[k])[:SCREEN_RHOS]}
         return [p for rho in sorted(rhos) if (p := prior.scores(rho)) is not None]
 
     def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
