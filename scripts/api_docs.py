@@ -12,16 +12,21 @@ import camsync
 from camsync import audio, report, synthetic, tracks, video
 from camsync.experiments import baselines
 from camsync.formats import drone, export
+from camsync.synthetic import world
+from camsync.video import jobs
 from camsync.formats import track_files as io
 from camsync.geometry import calibration, camera, relative_pose
-from camsync.pair import matching
+from camsync.pair import matching, sound_window
 from camsync.tracks import clock
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),
     ("camsync.video", video, ["probe", "frames", "track", "run_tracking", "VideoInfo", "DetectorSettings",
-                              "TrackerSettings", "TrackingRun"]),
-    ("camsync.audio", audio, ["read_audio", "audio_offset", "Audio", "AudioOffset"]),
+                              "TrackerSettings", "TrackingRun", "CameraMotion"]),
+    ("camsync.video.jobs", jobs, ["TrackJob", "track_all"]),
+    ("camsync.audio", audio, ["read_audio", "audio_offset", "Audio", "AudioOffset", "videos_sound", "audio_check",
+                              "SoundResult"]),
+    ("camsync.pair.sound_window", sound_window, ["sound_window"]),
     ("camsync.formats.track_files", io, ["read_tracks", "write_tracks", "write_frame_table"]),
     ("camsync.geometry.camera", camera, ["read_opencv", "read_colmap"]),
     ("camsync.geometry.calibration", calibration, []),
@@ -33,6 +38,7 @@ SECTIONS = [
     ("camsync.synthetic", synthetic, ["make_scene", "make_network", "make_multi_scene", "make_logged_scene",
                                       "make_logged_cameras", "render_pair",
                                       "render_scene", "VideoCamera", "MovingObject", "VideoScene"]),
+    ("camsync.synthetic.world", world, ["CameraPath"]),
     ("camsync.formats.drone", drone, ["load", "data_root", "DroneDataset"]),
     ("camsync.report", report, ["write_sync_report", "write_network_report", "write_tracking_report"]),
     ("camsync.experiments.baselines", baselines, ["classical", "nonlinear", "nonlinear_iterative",
