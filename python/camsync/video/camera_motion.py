@@ -21,7 +21,8 @@ def apply(H: np.ndarray, points: np.ndarray) -> np.ndarray:
 class CameraMotion:
     """How a camera moved: chosen "static" or "moving", and why; for a moving camera every
     processed frame's homography (n, 3, 3) from its displayed picture to the reference view's
-    (NaN where the motion was lost), the background's residual (n,) in px, and the frames' times.
+    (NaN where the motion was lost), the background's residual (n,) in px (measured on every
+    tenth frame against an early keyframe, NaN on the others), and the frames' times.
     The reference view is the first processed frame's picture, as displayed."""
 
     chosen: str
