@@ -24,11 +24,13 @@ def world_sound(seconds: float, seed: int) -> np.ndarray:
     return sound
 
 
-def recording(path, sound, first: float, seconds: float, rate: int, codec: str, clock_rate: float = 1.0):
+def recording(path, sound, first: float, seconds: float, rate: int, codec: str, clock_rate: float = 1.0,
+              late: float = 0.0, gain: float = 1.0):
     """The world's sound from world time `first` for `seconds`, sampled by a camera whose clock runs
-    clock_rate times the world's, written with its timestamps from 0."""
+    clock_rate times the world's, written with its timestamps from `late` seconds (a stream that
+    starts late on its file's clock), `gain` times as loud (clipped at full scale)."""
     times = first + np.arange(int(seconds * rate)) / (rate * clock_rate)
-    signal = np.interp(times, np.arange(len(sound)) / WORLD_RATE, sound)
+    signal = np.clip(gain * np.interp(times, np.arange(len(sound)) / WORLD_RATE, sound), -1, 1)
     fmt = "fltp" if codec == "aac" else "s16"
     with av.open(str(path), "w") as container:
         stream = container.add_stream(codec, rate=rate)
@@ -37,7 +39,7 @@ def recording(path, sound, first: float, seconds: float, rate: int, codec: str, 
             piece = signal[k:k + 1024].astype(np.float32)
             data = piece.reshape(1, -1) if fmt == "fltp" else (np.clip(piece, -1, 1) * 32000).astype(np.int16)[None]
             frame = av.AudioFrame.from_ndarray(data, format=fmt, layout="mono")
-            frame.sample_rate, frame.pts = rate, k
+            frame.sample_rate, frame.pts = rate, k + int(round(late * rate))
             for packet in stream.encode(frame):
                 container.mux(packet)
         for packet in stream.encode(None):
@@ -59,6 +61,14 @@ def test_the_offset_of_two_recordings_within_a_millisecond(tmp_path, sound):
     assert result.reliable and abs(result.offset_seconds - (-3.0)) < 1e-3, result
     assert abs(result.rate - 1.0) < 1e-5 and result.windows >= 3 and result.contrast > 5
     assert result.to_dict()["reliable"] is True
+
+
+def test_a_stream_that_starts_late_and_one_that_clips_keep_their_offset(tmp_path, sound):
+    # Camera 2's sound starts 1.5 s into its file's clock: its clock read 1.5 s at world time 5.
+    a = recording(tmp_path / "a.mov", sound, 2.0, 30.0, 16000, "pcm_s16le", gain=12.0)  # mostly clipped
+    b = recording(tmp_path / "b.mov", sound, 5.0, 20.0, 16000, "pcm_s16le", late=1.5)
+    result = audio_offset(a, b)
+    assert result.reliable and abs(result.offset_seconds - (-1.5)) < 1e-3, result
 
 
 def test_the_rate_of_a_drifting_clock(tmp_path, sound):
