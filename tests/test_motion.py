@@ -213,3 +213,16 @@ def test_a_moving_camera_asked_of_the_sky_alone_fails_with_the_reason(tmp_path):
                                        "-o", str(tmp_path / "t.csv")])
     assert result.exit_code == 1 and result.output.count("\n") == 1
     assert "camera motion lost at 0.0-" in result.output
+
+
+def test_auto_takes_a_background_it_cannot_follow_for_a_still_one(turning):
+    # Drifting clouds, water or a crowd fill some pictures: that the background cannot be followed
+    # is no evidence that the camera moves.
+    from camsync.video.decode import Frame
+    from camsync.video.tracking import _Watch
+
+    watch = _Watch(SIZE[::-1])
+    other = _texture(np.random.default_rng(9), SIZE[::-1])
+    for k, luma in enumerate([turning[0][0]] * 5 + [other] * 5):
+        verdict = watch.see(Frame(k, k / 30, luma, 30.0))
+    assert verdict.chosen == "static" and "could not be followed" in verdict.reason

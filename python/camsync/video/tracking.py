@@ -124,8 +124,9 @@ class _Watch:
         if len(self.estimator.keyframes[0].corners) < MIN_TEXTURE:
             self.verdict = CameraMotion("static", "too little background texture to follow a camera's motion: "
                                                   "static assumed")
-        elif step.to_reference is None:
-            self.verdict = CameraMotion("moving", f"the background could not be followed at {frame.time:.2f} s")
+        elif step.to_reference is None:  # drifting clouds, water, a crowd: no evidence that the camera moves
+            self.verdict = CameraMotion("static", f"the background could not be followed at {frame.time:.2f} s: "
+                                                  f"static assumed (motion='moving' follows what it can)")
         else:
             moved = np.linalg.norm(apply(step.to_reference, self.corners) - self.corners, axis=1).max()
             self.worst = max(self.worst, float(moved))
