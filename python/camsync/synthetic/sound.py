@@ -40,6 +40,8 @@ class WorldSound:
         self.engine = engine if sources == "scene" else None
         self.claps = [_Clap(float(t), spot if spot is not None else rng.uniform([-4, -1, -3], [4, 2, 3]), _burst(rng))
                       for t in np.sort(rng.uniform(0.2, max(duration - 0.2, 0.3), max(1, int(duration / 2))))]
+        self.clap_times = np.array([c.time for c in self.claps])
+        self.clap_positions = np.array([c.position for c in self.claps]).reshape(-1, 3)
         self.voice = sources == "scene"
         self.voice_at = rng.uniform([-6, 1.5, -4], [6, 2.5, 4])
         self.voice_pitch = rng.uniform(110, 220)
@@ -58,12 +60,13 @@ class WorldSound:
         if self.voice:
             distance = float(np.linalg.norm(self.voice_at - centre))
             out += 0.6 * _voice(world_times - distance / SPEED_OF_SOUND, self.voice_pitch) / max(distance, 1.0)
-        for clap in self.claps:
-            distance = float(np.linalg.norm(clap.position - centre))
-            offset = (world_times - clap.time - distance / SPEED_OF_SOUND) * CLAP_RATE
-            inside = (offset >= 0) & (offset < len(clap.burst) - 1)
-            if inside.any():
-                out[inside] += np.interp(offset[inside], np.arange(len(clap.burst)), clap.burst) * 8 / max(distance, 1)
+        heard_at = self.clap_times + np.linalg.norm(self.clap_positions - centre, axis=1) / SPEED_OF_SOUND
+        near = (heard_at <= world_times[-1]) & (heard_at + CLAP_SECONDS >= world_times[0])  # claps of these times
+        for k in np.flatnonzero(near):
+            burst, distance = self.claps[k].burst, (heard_at[k] - self.clap_times[k]) * SPEED_OF_SOUND
+            offset = (world_times - heard_at[k]) * CLAP_RATE
+            inside = (offset >= 0) & (offset < len(burst) - 1)
+            out[inside] += np.interp(offset[inside], np.arange(len(burst)), burst) * 8 / max(distance, 1)
         return out
 
 
