@@ -37,6 +37,7 @@ from camsync.pair.search import GlobalSearch
 from camsync.pair.sound_window import sound_window
 from camsync.synthetic import render_pair
 from camsync.tracks.clock import on_clock, pair_clocks
+from camsync.tracks.container import one_object
 from camsync.video import track
 
 SECTIONS = ("offsets", "prior", "long")
@@ -146,7 +147,7 @@ def long(folder: Path, seconds: float) -> None:
     print(f"\nlong: one rendered pair of {seconds:g} s (30 and 25 fps), with the sound's window and without, "
           f"median of 3 side by side: camsync.synchronize as a whole, and its search stage alone (model F)")
     scene = render_pair(folder / "long", seed=11, variable=True, sound="scene", duration=seconds)
-    tracks = [track(v.path) for v in scene.videos]
+    tracks = [one_object(track(v.path)) for v in scene.videos]  # the search alone takes matched tracks
     sound = camsync.audio_offset(*(v.path for v in scene.videos))
     runs = {"without the sound": (SyncOptions(seed=0), [], [], None),
             "with the sound's window": (_windowed(tracks, sound), [], [], None)}
