@@ -135,6 +135,7 @@ def test_the_track_csv_of_a_moving_camera_maps_back_to_its_picture(tmp_path, pan
     assert read_tracks(out).n_samples == len(table)  # the homography columns are read past
 
 
+@pytest.mark.slow
 def test_camsync_sync_says_how_each_camera_moved(tmp_path, panning):
     out = tmp_path / "sync.json"
     paths = [str(v.path) for v in panning.videos]
@@ -195,6 +196,7 @@ def test_a_network_entry_takes_motion_for_a_video_only(tmp_path):
         read_config(tmp_path / "net.yaml")
 
 
+@pytest.mark.slow
 def test_the_reports_show_a_moving_camera_in_its_reference_view(tmp_path, panning):
     paths = [str(v.path) for v in panning.videos]
     runner = CliRunner()
