@@ -34,6 +34,8 @@ class TrackingRun:
                                              f"runs from {first:.3f} s to {last:.3f} s)")
         if self.tracks is None:
             caveats = "".join(f"; {c}" for c in self.motion.caveats(self.info.width))
+            if not self.motion.moving and self.motion.reason != "asked for":  # motion="auto" took it as still
+                caveats += f"; the camera was taken as still: {self.motion.reason}"
             raise VideoError(self.info.path, f"no moving object tracked in {len(self.frame_times)} frames "
                                              f"({int(self.detections.sum())} detections): a static scene, or "
                                              f"objects too small, too faint or too short-lived{caveats}")
