@@ -120,7 +120,7 @@ def _windowed(tracks, sound) -> SyncOptions:
 
 def prior(folder: Path, count: int, seconds: float) -> None:
     print(f"\nprior: the same {count} pairs, camsync's visual answer with the sound's window and without")
-    print(f"{'pair':>5} {'difference / std':>17} {'RANSACs without':>16} {'with':>6} {'search s without':>17} {'with':>6}")
+    print(f"{'pair':>5} {'difference / std':>17} {'RANSACs without':>16} {'with':>6} {'sync s without':>15} {'with':>6}")
     for k, scene in enumerate(_clips(folder, count, seconds)):
         tracks = [track(v.path) for v in scene.videos]
         sound = camsync.audio_offset(*(v.path for v in scene.videos))
@@ -130,7 +130,7 @@ def prior(folder: Path, count: int, seconds: float) -> None:
             timed.append((camsync.synchronize(*tracks, options=options), time.perf_counter() - start))
         (free, free_s), (narrow, narrow_s) = timed
         z = abs(narrow.offset_seconds - free.offset_seconds) / max(free.offset_seconds_std or np.inf, 1e-12)
-        print(f"{k:5d} {z:17.3f} {free.n_ransac:16d} {narrow.n_ransac:6d} {free_s:17.2f} {narrow_s:6.2f}")
+        print(f"{k:5d} {z:17.3f} {free.n_ransac:16d} {narrow.n_ransac:6d} {free_s:15.2f} {narrow_s:6.2f}")
 
 
 def _search_seconds(tracks, options: SyncOptions) -> float:
