@@ -228,3 +228,13 @@ def test_auto_takes_a_background_it_cannot_follow_for_a_still_one(turning):
     for k, luma in enumerate([turning[0][0]] * 5 + [other] * 5):
         verdict = watch.see(Frame(k, k / 30, luma, 30.0))
     assert verdict.chosen == "static" and "could not be followed" in verdict.reason
+
+
+@pytest.mark.slow
+def test_a_networks_json_says_how_its_video_cameras_moved(tmp_path, panning):
+    config = tmp_path / "net.yaml"
+    config.write_text("cameras:\n" + "".join(f"  - {{video: {v.path}}}\n" for v in panning.videos))
+    result = CliRunner().invoke(main, ["network", str(config), "--json", str(tmp_path / "net.json"), "--no-cache"])
+    assert result.exit_code == 0, result.output
+    motion = json.loads((tmp_path / "net.json").read_text())["camera_motion"]
+    assert [m["chosen"] for m in motion] == ["moving", "static"] and "camera 0 moving (pan" in result.output

@@ -116,8 +116,8 @@ def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
 
 
 def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, workers=None) -> list:
-    """The tracks of camsync.video.jobs.TrackJob jobs, every video a task on the workers (a local
-    process pool, or the Dask scheduler), through the cache; a progress bar over the videos."""
+    """The TrackingRun of each camsync.video.jobs.TrackJob, every video a task on the workers (a
+    local process pool, or the Dask scheduler), through the cache; a progress bar over the videos."""
     from dataclasses import replace
 
     from ..video.jobs import track_all
@@ -125,10 +125,9 @@ def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, w
     jobs = [replace(job, cache_folder=cache_dir, use_cache=not no_cache) for job in jobs]
     progress, close = progress_bar(not quiet, "videos")
     try:
-        runs = track_all(jobs, scheduler=scheduler, workers=workers, progress=progress)
+        return track_all(jobs, scheduler=scheduler, workers=workers, progress=progress)
     finally:
         close()
-    return [run.require_tracks() for run in runs]
 
 
 def fitted_camera(camera, path):

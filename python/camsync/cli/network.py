@@ -9,6 +9,7 @@ import click
 from ..network.config import read_config
 from ..network.run import synchronize_network
 from ..network.selection import MAX_ALL_PAIRS, SELECTIONS
+from ..pair.result import motion_words
 from ..progress import progress_bar
 from .common import (
     EXIT_UNRELIABLE,
@@ -72,7 +73,14 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
     """
     start_logging(quiet, stages=False)
     check_run_outputs({"configuration": config}, {"--json": json_path}, report_dir)
-    cfg = read_config(config, lambda jobs: track_videos(jobs, quiet, cache_dir, no_cache, scheduler, workers),
+    motions = {}  # video -> how its camera moved
+
+    def tracked(jobs):
+        runs = track_videos(jobs, quiet, cache_dir, no_cache, scheduler, workers)
+        motions.update({job.path: run.motion.to_dict() for job, run in zip(jobs, runs)})
+        return [run.require_tracks() for run in runs]
+
+    cfg = read_config(config, tracked,
                       check_inputs=lambda inputs: check_run_outputs(inputs, {"--json": json_path}, report_dir))
     progress, close = progress_bar(not quiet, "pairs")
     try:
@@ -82,10 +90,12 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
                                   trajectory_names=cfg.trajectory_names)
     finally:
         close()
+    camera_motion = [None if video is None else motions.get(str(video)) for video in cfg.videos or []]
     if not quiet:
-        click.echo(net.summary(), err=json_path == "-" or bool(ffmpeg_dir))
+        moved = [f"camera {k} {motion_words(m)}" for k, m in enumerate(camera_motion) if m and m["chosen"] == "moving"]
+        click.echo("\n".join([net.summary(), *moved]), err=json_path == "-" or bool(ffmpeg_dir))
     if json_path:
-        write_json(json_path, net.to_dict())
+        write_json(json_path, {**net.to_dict(), "camera_motion": camera_motion or None})
     if ffmpeg_dir:
         for cut in _network_cuts(net, cfg.videos, ffmpeg_dir):
             click.echo(cut.shell())
