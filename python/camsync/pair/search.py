@@ -67,6 +67,7 @@ REACH = 1.5  # a candidate's solver finds shifts up to REACH * d from its linear
 # The prior's path: the best PRIOR_PEAKS shifts of each of its two scores at each rho, round 2 on
 # the best PRIOR_SHORTLIST of them (and PRIOR_CENTRAL of the central-quarter ranking). On dataset4
 # pair 0-1 with no rho known, the right shift is the geometric score's 4th peak at rho 0.5.
+NARROW_WINDOW = 8  # candidates d apart: a search window this narrow is scanned in full, without the prior
 PRIOR_PEAKS = 6
 PRIOR_SHORTLIST = 2
 PRIOR_CENTRAL = 0
@@ -194,7 +195,8 @@ class GlobalSearch:
         o = self.options
         d = scan_distance(self.trajectory)
         with phase("shift prior", lambda: f"{len(prior)} time scale(s)"):
-            prior = self._prior(o.search.rhos) if o.search.prior else []
+            # A window narrow enough to scan outright needs no prior ranking of every shift.
+            prior = self._prior(o.search.rhos) if o.search.prior and not self._narrow(d) else []
         spent = 0
         if prior:
             with phase("RANSACs on the prior's best shifts", lambda: f"{result.n_ransac} RANSACs, "
@@ -215,6 +217,11 @@ class GlobalSearch:
         result.n_ransac += spent
         result.prior = prior
         return result
+
+    def _narrow(self, d: float) -> bool:
+        """Whether the search's window spans at most NARROW_WINDOW candidates d apart at each rho."""
+        window = self.options.search.window
+        return window is not None and window[2] - window[1] <= NARROW_WINDOW * d
 
     def _intervals(self, rho: float) -> list[tuple[float, float]]:
         """The shifts with overlap at rho (shift_intervals), inside the search's window if it has one."""
