@@ -3,6 +3,7 @@ Dask cluster."""
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -25,7 +26,10 @@ def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None
                 progress(len(results), total)
         return results
     results = [None] * total
-    with ProcessPoolExecutor(max_workers=min(workers, total)) as pool:
+    # Workers forked from a fresh server, not from this process: a process that already runs
+    # threads (OpenCV's, BLAS's, a caller's) can leave a forked copy holding a lock forever, or kill it.
+    context = multiprocessing.get_context("forkserver")
+    with ProcessPoolExecutor(max_workers=min(workers, total), mp_context=context) as pool:
         futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
         for done, future in enumerate(as_completed(futures), start=1):
             results[futures[future]] = future.result()
