@@ -108,15 +108,15 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     camera1 = fitted_camera(Camera.from_file(calib1, camera=1) if calib1 else None, cam1)
     camera2 = fitted_camera(Camera.from_file(calib2, camera=2) if calib2 else None, cam2)
     sound = _videos_sound(cam1, cam2)
+    visual_outputs = {"--mapping": mapping_path, "--report": report_dir, "--export-opencv": opencv_path,
+                      "--export-colmap": colmap_dir}  # what an answer of the sound alone cannot write
     try:
         (tracks1, run1), (tracks2, run2) = camera_inputs((cam1, cam2), file_format, quiet, cache_dir, no_cache, columns,
                                                          box_point, motion)
     except VideoError as error:  # a video without a moving object: the sound may still tell
         if sound is None or not sound.reliable:
             raise
-        _sound_only(SoundResult(sound, [str(error)]), (cam1, cam2), quiet, json_path, ffmpeg_dir,
-                    {"--mapping": mapping_path, "--report": report_dir, "--export-opencv": opencv_path,
-                     "--export-colmap": colmap_dir})
+        _sound_only(SoundResult(sound, [str(error)]), (cam1, cam2), None, quiet, json_path, ffmpeg_dir, visual_outputs)
     videos = (run1.info, run2.info) if run1 and run2 else None  # their probes, read once by the tracking
     if sound is not None and sound.reliable:  # the search keeps to the sound's travel time
         window = sound_window(tracks1, tracks2, sound.offset_seconds, sound.time1, options, camera1, camera2)
@@ -130,9 +130,8 @@ def sync(cam1, cam2, options, calib1, calib2, json_path, file_format, match, rep
     if sound is not None and result.timed:
         result.audio = audio_check(sound, result)
     if not result.reliable and sound is not None and sound.reliable:
-        _sound_only(SoundResult(sound, result.reasons), (cam1, cam2), quiet, json_path, ffmpeg_dir,
-                    {"--mapping": mapping_path, "--report": report_dir, "--export-opencv": opencv_path,
-                     "--export-colmap": colmap_dir})
+        _sound_only(SoundResult(sound, result.reasons), (cam1, cam2), videos, quiet, json_path, ffmpeg_dir,
+                    visual_outputs)
     if run1 or run2:
         result.camera_motion = [None if run is None else run.motion.to_dict() for run in (run1, run2)]
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
@@ -163,18 +162,21 @@ def _videos_sound(path1, path2):
     return videos_sound(path1, path2) if is_video(path1) and is_video(path2) else None
 
 
-def _sound_only(result, paths, quiet: bool, json_path, ffmpeg_dir, visual_outputs: dict) -> None:
-    """The answer of the sound alone (a SoundResult): its summary, JSON and cuts, and the exit; the
-    outputs that need the pictures' answer are not written, and said so."""
+def _sound_only(result, paths, videos, quiet: bool, json_path, ffmpeg_dir, visual_outputs: dict) -> None:
+    """The answer of the sound alone (a SoundResult): its summary, JSON and cuts (videos: both
+    probes where the tracking read them, else read here), and the exit; the outputs that need the
+    pictures' answer are not written, and said so."""
     from ..video import probe
     from ..video.cut import common_cuts
 
     print_and_write(result, quiet, json_path, stdout_taken=bool(ffmpeg_dir))
     for flag, value in visual_outputs.items():
         if value:
-            click.echo(f"{flag} not written: it needs an answer from the pictures, and this one is the sound's", err=True)
+            click.echo(f"{flag} not written: it needs an answer from the pictures, and this one is the sound's",
+                       err=True)
     if ffmpeg_dir:
-        for cut in common_cuts([(path, probe(path)) for path in paths], [(1.0, 0.0), result.clock_line], ffmpeg_dir):
+        infos = videos or [probe(path) for path in paths]
+        for cut in common_cuts(list(zip(paths, infos)), [(1.0, 0.0), result.clock_line], ffmpeg_dir):
             click.echo(cut.shell())
     sys.exit(0 if result.reliable else EXIT_UNRELIABLE)
 

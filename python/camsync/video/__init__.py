@@ -13,8 +13,8 @@ from .tracking import read_mask, run_tracking
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".m4v", ".mkv", ".avi", ".webm", ".mts", ".m2ts", ".3gp", ".ts")
 
-__all__ = ["CameraMotion", "DetectorSettings", "Frame", "TrackerSettings", "TrackingRun", "VIDEO_SUFFIXES", "VideoError",
-           "VideoInfo", "frames", "is_video", "presentation_times", "probe", "read_mask", "run_tracking", "track"]
+__all__ = ["CameraMotion", "DetectorSettings", "Frame", "TrackerSettings", "TrackingRun", "VIDEO_SUFFIXES",
+           "VideoError", "VideoInfo", "frames", "is_video", "presentation_times", "probe", "read_mask", "run_tracking", "track"]
 
 
 def is_video(path) -> bool:

@@ -17,6 +17,15 @@ def apply(H: np.ndarray, points: np.ndarray) -> np.ndarray:
     return mapped[:, :2] / mapped[:, 2:3]
 
 
+def picture_corners(H: np.ndarray, width: float, height: float) -> np.ndarray | None:
+    """Where H puts the corners (0, 0), (width, 0), (0, height), (width, height) of a picture,
+    (4, 2); None when one of them falls behind (the picture does not land on the plane whole)."""
+    mapped = np.array([[0, 0, 1], [width, 0, 1], [0, height, 1], [width, height, 1]], float) @ H.T
+    if not (mapped[:, 2] > 0).all():
+        return None
+    return mapped[:, :2] / mapped[:, 2:]
+
+
 @dataclass
 class CameraMotion:
     """How a camera moved: chosen "static" or "moving", and why; for a moving camera every

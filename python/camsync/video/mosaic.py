@@ -8,6 +8,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from .camera_motion import picture_corners
+
 LEARN_FRAMES = 10  # frames a mosaic pixel is seen before it may hold a detection
 VARIANCE_INIT, VARIANCE_MIN, VARIANCE_MAX = 15.0, 4.0, 75.0  # grey levels^2, MOG2's defaults
 MAX_SPAN = 6  # the mosaic spans at most this many pictures across and down (memory stays bounded)
@@ -65,11 +67,9 @@ class MosaicBackground:
     def _footprint(self, to_reference: np.ndarray):
         """The picture's box in the reference view (x0, y0, x1, y1), the mosaic grown to hold it;
         None when it would grow past its bounds."""
-        width, height = self.size
-        corners = np.array([[0, 0, 1], [width, 0, 1], [0, height, 1], [width, height, 1]], float) @ to_reference.T
-        if not (corners[:, 2] > 0).all():
+        xy = picture_corners(to_reference, *self.size)
+        if xy is None:
             return None
-        xy = corners[:, :2] / corners[:, 2:]
         x0, y0 = np.floor(xy.min(axis=0)).astype(int) - 1
         x1, y1 = np.ceil(xy.max(axis=0)).astype(int) + 1
         if not self._grow(x0, y0, x1, y1):

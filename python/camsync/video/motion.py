@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .camera_motion import apply
+from .camera_motion import apply, picture_corners
 
 SHRINK = cv2.INTER_LINEAR  # how frames are downscaled (INTER_AREA: a third slower, hardly more precise)
 WIDTH = 640  # px of the copy the corners are followed on (never upscaled)
@@ -135,22 +135,26 @@ class MotionEstimator:
         """Whether the picture lands in the reference view's plane within MAX_REACH pictures of
         it (a camera turned farther, towards 90 degrees, is beyond what one plane can hold)."""
         width, height = self.small_size
-        corners = np.array([[0, 0, 1], [width, 0, 1], [0, height, 1], [width, height, 1]], float) @ to_reference.T
-        if not (corners[:, 2] > 0).all():
-            return False
-        xy = corners[:, :2] / corners[:, 2:]
-        return bool((np.abs(xy - [width / 2, height / 2]) <= MAX_REACH * np.array([width, height])).all())
+        xy = picture_corners(to_reference, width, height)
+        reach = MAX_REACH * np.array([width, height])
+        return xy is not None and bool((np.abs(xy - [width / 2, height / 2]) <= reach).all())
 
     def _probe(self, small: np.ndarray, to_reference: np.ndarray) -> float:
         """The background's residual after the best single homography between the frame and the
         earliest kept keyframe that covers it: the parallax a camera's translation since then
         leaves (LK's noise alone for one that turns and zooms); NaN when none covers it."""
-        for old in self.keyframes:
-            predicted = np.linalg.inv(to_reference) @ old.to_reference  # old's pixels -> the frame's
-            if _overlap(np.linalg.inv(predicted), self.small_size[::-1]) >= ANCHOR_OVERLAP:
-                found = self._follow(old, small, predicted)
-                return float("nan") if found is None else found[1]
+        for old, predicted in self._covering(to_reference):
+            found = self._follow(old, small, predicted)
+            return float("nan") if found is None else found[1]
         return float("nan")
+
+    def _covering(self, to_reference: np.ndarray):
+        """The kept keyframes, earliest first, that cover at least ANCHOR_OVERLAP of a picture whose
+        pixels to_reference maps to the reference view's, each with its pixels -> that picture's."""
+        for old in self.keyframes:
+            predicted = np.linalg.inv(to_reference) @ old.to_reference
+            if _overlap(np.linalg.inv(predicted), self.small_size[::-1]) >= ANCHOR_OVERLAP:
+                yield old, predicted
 
     def _follow(self, key: _Keyframe, small: np.ndarray, predicted: np.ndarray):
         """The key -> frame homography: the frame warped onto the key by `predicted` (a key ->
@@ -216,11 +220,7 @@ class MotionEstimator:
     def _anchor(self, key: _Keyframe) -> np.ndarray | None:
         """The new key's map to the reference through the earliest kept keyframe that covers it
         (fewer links in the chain, so less drift); None when none does."""
-        shape = self.small_size[::-1]
-        for old in self.keyframes:
-            predicted = np.linalg.inv(key.to_reference) @ old.to_reference  # old's pixels -> the new key's
-            if _overlap(np.linalg.inv(predicted), shape) < ANCHOR_OVERLAP:
-                continue
+        for old, predicted in self._covering(key.to_reference):
             found = self._follow(old, key.image, predicted)
             if found is not None:
                 return old.to_reference @ np.linalg.inv(found[0])

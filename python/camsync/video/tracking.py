@@ -14,7 +14,7 @@ from . import cache
 from .camera_motion import CameraMotion, apply
 from .decode import VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
-from .motion import MotionEstimator
+from .motion import MIN_POINTS, MotionEstimator
 from .orientation import coded_image, displayed_homographies, displayed_points
 from .run import TrackingRun
 from .tracker import Tracker, TrackerSettings
@@ -23,7 +23,6 @@ PROGRESS_EVERY = 25  # frames between progress calls
 MOTIONS = ("auto", "static", "moving")
 AUTO_SECONDS = 2.0  # of the video that motion="auto" looks at
 AUTO_MOTION_PX = 1.0  # a picture corner moving farther than this over them: a moving camera
-MIN_TEXTURE = 24  # corners of the first frame below which a camera's motion cannot be followed
 WATCH_EVERY = 5  # of the frames over AUTO_SECONDS, the ones whose motion motion="auto" follows
 
 
@@ -121,7 +120,7 @@ class _Watch:
 
     def _follow(self, frame) -> None:
         step = self.estimator(frame.luma)
-        if len(self.estimator.keyframes[0].corners) < MIN_TEXTURE:
+        if len(self.estimator.keyframes[0].corners) < MIN_POINTS:  # too few corners to follow, ever
             self.verdict = CameraMotion("static", "too little background texture to follow a camera's motion: "
                                                   "static assumed")
         elif step.to_reference is None:  # drifting clouds, water, a crowd: no evidence that the camera moves
