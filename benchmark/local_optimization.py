@@ -20,7 +20,7 @@ from camsync import native
 from camsync.geometry import robust
 from camsync.geometry.robust import ransac, ransac_options
 from camsync.synthetic import make_scene
-from camsync.tracks.trajectory import correspondences, trajectories
+from camsync.tracks.curve import correspondences, track_curves
 
 MODES = {"each new best": True, "final only": False}
 
@@ -29,7 +29,7 @@ def one_ransac_rows(repeats: int) -> None:
     print(f"{'one RANSAC':<44}{'mode':<16}{'median ms':>10}{'inliers':>9}{'LO runs':>9}")
     for n in (1_000, 10_000):
         scene = make_scene(n, beta=0.0, seed=2)
-        data = correspondences(scene.cam1, trajectories(scene.cam2), 0.0, 1.0, 1.0)
+        data = correspondences(scene.cam1, track_curves(scene.cam2), 0.0, 1.0, 1.0)
         for solver in ("f_beta_8pt", "f_7pt"):
             for mode, each in MODES.items():
                 times, options = [], ransac_options(threshold=2.0, seed=1, optimize_each_best=each)

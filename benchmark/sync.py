@@ -33,7 +33,7 @@ from camsync.geometry.robust import ransac, ransac_options
 from camsync.pair.iterative import WALK_RANSAC
 from camsync.pair.options import WALK_SOLVER
 from camsync.synthetic import make_scene
-from camsync.tracks.trajectory import correspondences, trajectories
+from camsync.tracks.curve import correspondences, track_curves
 
 
 def timed(call, repeats):
@@ -80,7 +80,7 @@ def search_targets(count: int, large: bool) -> None:
     for k in range(count):
         beta = float(rng.uniform(-3333.0, 3333.0))
         scene = make_scene(10_000, beta=beta, seed=500 + k)
-        truth = correspondences(scene.cam1, trajectories(scene.cam2), beta, 1.0, 1.0)
+        truth = correspondences(scene.cam1, track_curves(scene.cam2), beta, 1.0, 1.0)
         seconds, _ = timed(lambda: cv2.findFundamentalMat(truth.x1, truth.u, cv2.USAC_DEFAULT, 2.0, 0.9999), 3)
         usac.append(seconds)
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=k), 1)
@@ -146,7 +146,7 @@ def main() -> None:
     print(f"\n{'one RANSAC on beta = 0 data':<52}{'median ms':>10}{'inliers':>10}{'iters':>9}")
     for n in (1_000, 10_000):
         scene = make_scene(n, beta=0.0, seed=2)
-        data = correspondences(scene.cam1, trajectories(scene.cam2), 0.0, 1.0, 1.0)
+        data = correspondences(scene.cam1, track_curves(scene.cam2), 0.0, 1.0, 1.0)
         for solver in ("f_beta_8pt", "f_7pt"):
             seconds, e = timed(lambda: ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson",
                                               options=ransac_options(threshold=2.0, seed=1)), args.repeats)
@@ -158,7 +158,7 @@ def main() -> None:
     # and rejection test, no local optimisation, 2000 correspondences) linearised 17.3 frames off,
     # where few points fit.
     scene = make_scene(10_000, beta=17.3, seed=1)
-    data = correspondences(scene.cam1.every(5), trajectories(scene.cam2), 0.0, 1.0, 1.0)
+    data = correspondences(scene.cam1.every(5), track_curves(scene.cam2), 0.0, 1.0, 1.0)
     for solver in ("f_beta_8pt", WALK_SOLVER["F"]):  # the 8-point solver and the walk's
         seconds, e = timed(lambda: ransac(data, solver=solver, beta0=0.0, d=1.0, error="sampson",
                                           options=ransac_options(threshold=2.0, seed=1, **WALK_RANSAC)),

@@ -23,7 +23,7 @@ import numpy as np
 from camsync.pair.iterative import WALK_CONFIDENCE, WALK_ITERATIONS, WALK_REJECTION_SIGMAS, iterative_sync
 from camsync.pair.options import WALK_SOLVER, SyncOptions, WalkOptions, resolved
 from camsync.synthetic import make_scene
-from camsync.tracks.trajectory import trajectories
+from camsync.tracks.curve import track_curves
 
 
 def setting(text: str) -> tuple[int, float, float]:
@@ -57,7 +57,7 @@ def main() -> None:
             options = resolved(SyncOptions(model="F", rho=1.0, seed=k, walk=WalkOptions(solver=solver)))
             settings = dict(max_iterations=iterations, confidence=confidence, rejection_sigmas=sigmas,
                             local_optimization=False)
-            walk = iterative_sync(scene.cam1, trajectories(scene.cam2), options, ransac_settings=settings)
+            walk = iterative_sync(scene.cam1, track_curves(scene.cam2), options, ransac_settings=settings)
             seconds.append(time.perf_counter() - start)
             ok.append(abs(walk.beta - scene.beta) < 1.0)
             ransacs.append(walk.n_ransac)

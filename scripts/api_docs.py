@@ -12,12 +12,12 @@ import camsync
 from camsync import audio, report, synthetic, tracks, video
 from camsync.experiments import baselines
 from camsync.formats import drone, export
-from camsync.synthetic import world
-from camsync.video import jobs
 from camsync.formats import track_files as io
 from camsync.geometry import calibration, camera, relative_pose
 from camsync.pair import matching, sound_window
+from camsync.synthetic import world
 from camsync.tracks import clock
+from camsync.video import jobs
 
 SECTIONS = [
     ("camsync", camsync, camsync.__all__),

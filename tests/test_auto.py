@@ -14,7 +14,7 @@ from camsync.pair.shifts import scan_distance
 from camsync.pair.solution import Solution
 from camsync.synthetic import make_scene
 from camsync.synthetic.area import make_area_network
-from camsync.tracks.trajectory import correspondences, trajectories
+from camsync.tracks.curve import correspondences, track_curves
 
 
 def test_auto_is_the_default_and_reaches_any_offset():
@@ -111,8 +111,8 @@ def test_residual_correlation_is_the_lag_one_autocorrelation_within_tracks():
 
 def test_scan_distance_follows_the_trajectory():
     # The paper's setting (8 px/frame on a curving path) allows d = 8; a slow one much more.
-    fast = scan_distance(trajectories(make_scene(1000, seed=1).cam2))
-    slow = scan_distance(trajectories(make_scene(1000, speed=1.0, seed=1).cam2))
+    fast = scan_distance(track_curves(make_scene(1000, seed=1).cam2))
+    slow = scan_distance(track_curves(make_scene(1000, speed=1.0, seed=1).cam2))
     assert fast <= 8 and slow >= 4 * fast
 
 
@@ -171,7 +171,7 @@ def test_a_chance_fit_of_cameras_that_never_saw_the_object_at_once_is_unreliable
     # refinement of that chance fit loses its inliers.
     scene = make_area_network(100, seed=1)
     rho, beta = scene.mapping(0, 52)
-    assert len(correspondences(scene.cams[0], trajectories(scene.cams[52]), beta, rho, 1.0)) == 0
+    assert len(correspondences(scene.cams[0], track_curves(scene.cams[52]), beta, rho, 1.0)) == 0
     result = camsync.synchronize(scene.cams[0], scene.cams[52], fps1=scene.fps[0], fps2=scene.fps[52], seed=51)
     assert not result.reliable and "the refinement lost the inliers of the estimate" in result.reasons
 

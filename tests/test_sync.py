@@ -11,7 +11,7 @@ import camsync
 from camsync import SyncOptions, WalkOptions
 from camsync.geometry.models import errors
 from camsync.synthetic import make_scene
-from camsync.tracks.trajectory import correspondences, trajectories
+from camsync.tracks.curve import correspondences, track_curves
 
 
 def model_error(A, B):
@@ -53,7 +53,7 @@ def test_inliers_scored_in_float_agree_with_the_errors_in_double(model, metric, 
     scene = make_scene(3000, model=model, beta=3.3, noise=1.0, seed=13)
     e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1, error=metric,
                          threshold=threshold)
-    data = correspondences(scene.cam1, trajectories(scene.cam2), 3.0, 1.0, 1)
+    data = correspondences(scene.cam1, track_curves(scene.cam2), 3.0, 1.0, 1)
     error = errors(e.matrix, data.x1, data.u + e.dbeta * data.v, metric)
     clear = np.abs(error - threshold) > 1e-3
     assert clear.mean() > 0.99 and e.n_inliers == e.inliers.sum() > 0.5 * len(data)

@@ -1,19 +1,19 @@
-"""Tracks, camera 2's interpolated trajectory, and correspondence generation."""
+"""Tracks, camera 2's interpolated track curves, and correspondence generation."""
 
 import numpy as np
 import pytest
 
 from camsync import Tracks
 from camsync.formats.track_files import read_tracks
-from camsync.tracks.spikes import without_spikes
-from camsync.tracks.spline import run_index, smoothed, smoothing_penalty, smoothing_spline_values
-from camsync.tracks.trajectory import (
-    Trajectory,
+from camsync.tracks.curve import (
+    TrackCurve,
     correspondences,
     measured_points,
     sampled_correspondences,
-    trajectories,
+    track_curves,
 )
+from camsync.tracks.spikes import without_spikes
+from camsync.tracks.spline import run_index, smoothed, smoothing_penalty, smoothing_spline_values
 
 
 def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
@@ -23,17 +23,17 @@ def linear_track(frames, start=(100.0, 200.0), velocity=(3.0, -2.0)):
 
 @pytest.mark.parametrize("interpolation", ["linear", "cubic"])
 def test_interpolation_is_exact_on_uniform_motion(interpolation):
-    trajectory = Trajectory(linear_track(range(0, 50)), interpolation)
+    curves = TrackCurve(linear_track(range(0, 50)), interpolation)
     j = np.array([0.0, 0.25, 10.5, 48.9, 49.0])
-    points, valid = trajectory(j)
+    points, valid = curves(j)
     assert valid.all()
     assert np.allclose(points, linear_track(j)[:, 1:], atol=1e-9)
 
 
 def test_interpolation_never_crosses_a_long_gap():
     frames = list(range(0, 10)) + [11, 12] + list(range(20, 30))  # a gap of 2 (allowed), one of 8
-    trajectory = Trajectory(linear_track(frames), max_gap=2)
-    _, valid = trajectory(np.array([-0.5, 0.0, 10.5, 15.0, 12.5, 20.0, 29.0, 29.5]))
+    curves = TrackCurve(linear_track(frames), max_gap=2)
+    _, valid = curves(np.array([-0.5, 0.0, 10.5, 15.0, 12.5, 20.0, 29.0, 29.5]))
     assert valid.tolist() == [False, True, True, False, False, True, True, False]
 
 
@@ -43,10 +43,10 @@ def test_linear_interpolation_matches_numpy_inside_runs_for_any_query_order():
         frames = np.sort(rng.choice(80, size=int(rng.integers(1, 40)), replace=False)).astype(float)
         track = np.column_stack([frames, rng.normal(size=(len(frames), 2))])
         j = np.concatenate([rng.uniform(-5, 85, 100), np.sort(rng.uniform(-5, 85, 100)), frames])
-        points, valid = Trajectory(track, "linear")(j)
+        points, valid = TrackCurve(track, "linear")(j)
         # The run logic of the cubic path (runs of >= 4 samples are splines, shorter ones linear)
-        # must agree on where the trajectory exists.
-        assert (Trajectory(track, "cubic")(j)[1] == valid).all()
+        # must agree on where the curves exists.
+        assert (TrackCurve(track, "cubic")(j)[1] == valid).all()
         expected = np.column_stack([np.interp(j, frames, track[:, c]) for c in (1, 2)])
         assert np.allclose(points[valid], expected[valid])
         assert (points[~valid] == 0).all()
@@ -55,7 +55,7 @@ def test_linear_interpolation_matches_numpy_inside_runs_for_any_query_order():
 def test_correspondences_follow_the_time_model_with_rho_and_backward_d():
     cam1 = Tracks(linear_track(range(0, 40), start=(0, 0), velocity=(1, 1)))
     cam2 = Tracks(linear_track(np.arange(0, 100), start=(500, 500), velocity=(2.0, 0.5)))
-    data = correspondences(cam1, trajectories(cam2), beta0=3.5, rho=0.5, d=-2)
+    data = correspondences(cam1, track_curves(cam2), beta0=3.5, rho=0.5, d=-2)
     j0 = 0.5 * data.frames + 3.5
     assert np.allclose(data.u, linear_track(j0, start=(500, 500), velocity=(2.0, 0.5))[:, 1:])
     assert np.allclose(data.v, [2.0, 0.5])  # per frame, whatever the sign of d
@@ -65,16 +65,16 @@ def test_correspondences_follow_the_time_model_with_rho_and_backward_d():
 
 @pytest.mark.parametrize("central", [False, True])
 def test_linear_correspondences_in_the_core_equal_the_sampled_ones(central):
-    # The core's one-pass path against the same correspondences from the trajectory's points: equal
+    # The core's one-pass path against the same correspondences from the curves's points: equal
     # to the last bit, on tracks with gaps, strided camera-1 rows, rho != 1 and either sign of d.
     rng = np.random.default_rng(5)
     for _ in range(20):
         frames = np.sort(rng.choice(300, size=200, replace=False)).astype(float)
-        trajectory = Trajectory(np.column_stack([frames, rng.normal(size=(200, 2)) * 50]), "linear")
+        curves = TrackCurve(np.column_stack([frames, rng.normal(size=(200, 2)) * 50]), "linear")
         track = np.column_stack([np.arange(0.0, 400.0), rng.normal(size=(400, 2))])[:: int(rng.integers(1, 4))]
         beta0, rho, d = rng.uniform(-50, 50), rng.choice([0.5, 1.0, 1.3]), rng.choice([-8.0, -1.0, 2.0, 16.0])
-        fast = trajectory.correspondences(track, beta0, rho, d, central)
-        sampled = sampled_correspondences(trajectory, track, beta0, rho, d, central)
+        fast = curves.correspondences(track, beta0, rho, d, central)
+        sampled = sampled_correspondences(curves, track, beta0, rho, d, central)
         assert 0 < len(fast[0]) < len(track)
         for a, b in zip(fast, sampled):
             assert a.shape == b.shape and np.array_equal(a, b)
@@ -83,7 +83,7 @@ def test_linear_correspondences_in_the_core_equal_the_sampled_ones(central):
 def test_correspondences_skip_samples_outside_camera_2():
     cam1 = Tracks(linear_track(range(0, 100)))
     cam2 = Tracks(linear_track(range(0, 50)))
-    data = correspondences(cam1, trajectories(cam2), beta0=-10.0, rho=1.0, d=4)
+    data = correspondences(cam1, track_curves(cam2), beta0=-10.0, rho=1.0, d=4)
     assert data.frames.min() == 10 and data.frames.max() == 55  # j0 = i - 10 and j0 + 4 within 0..49
 
 
@@ -123,13 +123,13 @@ def test_the_cubic_trajectory_is_scipys_spline_in_every_run_and_the_chord_in_sho
     rng = np.random.default_rng(3)
     frames = np.cumsum(rng.choice([1, 1, 1, 2, 3, 5, 9], 400)).astype(float)
     points = rng.normal(size=(400, 2)).cumsum(axis=0)
-    trajectory = Trajectory(np.column_stack([frames, points]), "cubic", max_gap=2.0)
+    curves = TrackCurve(np.column_stack([frames, points]), "cubic", max_gap=2.0)
     breaks = np.flatnonzero(np.diff(frames) > 2.0) + 1
     for a, b in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [len(frames)]])):
         if b - a < 2:
             continue
         j = np.linspace(frames[a], frames[b - 1], 17)
-        got, valid = trajectory(j)
+        got, valid = curves(j)
         assert valid.all()
         if b - a >= 4:
             expected = CubicSpline(frames[a:b], points[a:b])(j)
@@ -192,7 +192,7 @@ def test_measured_points_move_the_nearest_sample_along_the_trajectory():
     track = linear_track(np.concatenate([np.arange(50), np.arange(60, 100)]))
     noisy = track.copy()
     noisy[:, 1:3] += np.random.default_rng(0).normal(size=(len(track), 2))
-    spline = trajectories(Tracks(track), "cubic", 2.0)
+    spline = track_curves(Tracks(track), "cubic", 2.0)
     j = np.array([10.3, 10.7, 49.0, 49.6, 55.0, 61.2])
     points, valid = measured_points(Tracks(noisy), spline, np.zeros(len(j), int), j)
     np.testing.assert_array_equal(valid, [True, True, True, False, False, True])  # 49.6: past the run's end

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .geometry.scoring import TimeContrast, median_speed, refit_inliers, sample_masks, time_contrast
-from .tracks.trajectory import trajectory_points
+from .tracks.curve import curve_points
 
 MIN_CORRESPONDENCES = 30  # overlap at the estimate (and the least a search candidate may overlap)
 MIN_INLIER_RATIO = 0.3  # inliers over the overlap at the estimate
@@ -32,7 +32,7 @@ MIN_SPEED = 0.5  # px per frame of camera 2: slower motion says nothing about ti
 MIN_SIGNIFICANCE = 3.0
 # The inliers must spread in both directions of both images, by at least this many thresholds
 # (standard deviation across their main axis): points on a line, or all in one place, determine
-# neither F nor H, and any shift along such a trajectory can be absorbed by the model.
+# neither F nor H, and any shift along such a curve can be absorbed by the model.
 MIN_SPREAD_THRESHOLDS = 5.0
 # A camera against a 3D log: the inliers' 3D points must spread across their main axis, by this
 # share of their spread along it (second principal spread over the first): less is a line, along
@@ -121,12 +121,12 @@ def minor_spread(points: np.ndarray) -> float:
     return float(np.sqrt(max(np.linalg.eigvalsh(np.cov(points.T))[0], 0.0)))
 
 
-def degenerate_spreads(cam1, trajectory, inliers, beta, rho, threshold) -> list[tuple[int, float]]:
+def degenerate_spreads(cam1, curves, inliers, beta, rho, threshold) -> list[tuple[int, float]]:
     """(camera, spread) for each camera whose inlier points spread less than MIN_SPREAD_THRESHOLDS
     thresholds across their main axis."""
     if not inliers.any():
         return []
-    x2, _ = trajectory_points(trajectory, cam1.track_ids[inliers], rho * cam1.frames[inliers] + beta)
+    x2, _ = curve_points(curves, cam1.track_ids[inliers], rho * cam1.frames[inliers] + beta)
     spreads = [(1, minor_spread(cam1.points[inliers])), (2, minor_spread(x2))]
     return [(camera, spread) for camera, spread in spreads if spread < MIN_SPREAD_THRESHOLDS * threshold]
 
@@ -292,9 +292,9 @@ def assess(pair, solution, options, matching=None, aliases=(), caveats=()) -> As
     (caveat_reasons), the strategy's own reasons (solution.reasons) and the matching's
     (match="auto"); aliases: other shifts and what a model refitted there explains
     (camsync.pair.aliases)."""
-    cam1, trajectory = pair.cam1, pair.trajectory
+    cam1, curves = pair.cam1, pair.curves
     beta, rho, matrix = solution.beta, solution.rho, solution.matrix
-    speed = median_speed(cam1, trajectory, beta, rho)
+    speed = median_speed(cam1, curves, beta, rho)
     reasons = list(caveats) + matching_reasons(matching) + list(solution.reasons)
     if solution.supports is not None:
         reasons += runner_up_reasons(*solution.supports)
@@ -302,8 +302,8 @@ def assess(pair, solution, options, matching=None, aliases=(), caveats=()) -> As
         reasons.insert(0, "no model found")
         mask, contrast, overlap = np.zeros(cam1.n_samples, bool), None, 0
     else:
-        mask, valid = sample_masks(cam1, trajectory, matrix, beta, rho, options.threshold, options.error)
-        contrast = time_contrast(cam1, trajectory, matrix, beta, rho, threshold=options.threshold,
+        mask, valid = sample_masks(cam1, curves, matrix, beta, rho, options.threshold, options.error)
+        contrast = time_contrast(cam1, curves, matrix, beta, rho, threshold=options.threshold,
                                  error=options.error, speed=speed)
         overlap = int(valid.sum())
     shorter = min(cam1.n_samples, pair.cam2.n_samples / rho)
@@ -315,7 +315,7 @@ def assess(pair, solution, options, matching=None, aliases=(), caveats=()) -> As
     reasons += inlier_ratio_reasons(result.inlier_ratio)
     result.aliases = ambiguous_aliases(result.inlier_ratio, aliases)
     reasons += alias_reasons(beta, result.inlier_ratio, result.aliases)
-    for camera, points in degenerate_spreads(cam1, trajectory, mask, beta, rho, options.threshold):
+    for camera, points in degenerate_spreads(cam1, curves, mask, beta, rho, options.threshold):
         reasons.append(f"the inliers lie on a line or a point in camera {camera} (spread {points:.1f} px across "
                        f"it): they determine no {options.model}, and a model that fits any shift along them fits")
     if contrast is not None:
@@ -340,7 +340,7 @@ def refit_reasons(pair, contrast: TimeContrast, beta: float, rho: float, options
     """A model refitted REFIT_DELTAS deltas away must explain fewer samples than the estimate does,
     by MIN_TIME_CONTRAST and beyond the noise: else the shift is not observable."""
     shift = REFIT_DELTAS * contrast.delta
-    shifted = max(refit_inliers(pair.cam1, pair.trajectory, options.model, beta + s * shift, rho,
+    shifted = max(refit_inliers(pair.cam1, pair.curves, options.model, beta + s * shift, rho,
                                 threshold=options.threshold, error=options.error, seed=options.seed)
                   for s in (-1.0, 1.0))
     if not clear_of(contrast.inliers, shifted, MIN_TIME_CONTRAST):

@@ -3,7 +3,7 @@
 - classical ("T"): the 7-point F / 4-point H in RANSAC, no time shift (beta = beta0).
 - nonlinear ("T_beta-lin", Noguchi & Kato 2007; "T_beta-spl", Nischt & Swaminathan 2009):
   Levenberg-Marquardt over (F or H, beta) on the inliers of the classical RANSAC, with camera 2's
-  trajectory taken as the line to the next sample or as a cubic spline; 100 iterations.
+  track curves taken as the line to the next sample or as a cubic spline; 100 iterations.
 - nonlinear_iterative ("T_beta-new-lin-iter"): Algorithm 1 with T_beta-lin inside: restart from
   each new estimate while the residual drops.
 - exhaustive_search (Stein 1999; Tresadern & Reid 2009 style): every shift on a grid over the whole
@@ -24,7 +24,7 @@ from ..geometry.robust import ransac, ransac_options
 from ..pair.refine import refine
 from ..pair.shifts import shift_intervals
 from ..tracks.container import Tracks
-from ..tracks.trajectory import correspondences, trajectories
+from ..tracks.curve import correspondences, track_curves
 
 BASELINES = ("T", "T_beta-lin", "T_beta-spl", "T_beta-new-lin-iter", "exhaustive")
 
@@ -41,7 +41,7 @@ class BaselineResult:
 def _classical_ransac(cam1, cam2, model: str, rho: float, beta0: float, threshold: float, seed: int):
     """The classical solver in RANSAC on the correspondences at beta0: (cam1, cam2, data, estimate)."""
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    data = correspondences(cam1, trajectories(cam2), beta0, rho, 1.0)
+    data = correspondences(cam1, track_curves(cam2), beta0, rho, 1.0)
     e = ransac(data, solver=CLASSICAL_SOLVER[model], beta0=beta0, d=1.0, error=DEFAULT_ERROR[model],
                options=ransac_options(threshold=threshold, seed=seed, max_iterations=2000))
     return cam1, cam2, data, e
@@ -69,7 +69,7 @@ def nonlinear(cam1, cam2, *, model: str = "F", rho: float = 1.0, beta0: float = 
     cam1, cam2, data, e = _classical_ransac(cam1, cam2, model, rho, beta0, threshold, seed)
     if e.matrix is None:
         return BaselineResult(beta0, None, 0.0)
-    r = refine(cam1, trajectories(cam2, "cubic" if spline else "linear"), (e.matrix, beta0, rho),
+    r = refine(cam1, track_curves(cam2, "cubic" if spline else "linear"), (e.matrix, beta0, rho),
                _inlier_samples(cam1, data, e.inliers), model=model, threshold=threshold, fix_rho=True, robust=False)
     if r is None:
         return BaselineResult(beta0, e.matrix, e.inlier_ratio)
@@ -108,11 +108,11 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
     model = check_model(model)
     threshold = DEFAULT_THRESHOLD[model] if threshold is None else threshold
     cam1, cam2 = Tracks.coerce(cam1, "cam1"), Tracks.coerce(cam2, "cam2")
-    trajectory = trajectories(cam2)
+    curves = track_curves(cam2)
     shifts = [np.arange(np.ceil(low), high, step) for low, high in shift_intervals(cam1, cam2, rho)]
     scores, best, n_ransac = [], None, 0
     for k, shift in enumerate(np.concatenate(shifts) if shifts else []):
-        data = correspondences(cam1, trajectory, float(shift), rho, 1.0)
+        data = correspondences(cam1, curves, float(shift), rho, 1.0)
         if len(data) < min_overlap:
             continue
         e = ransac(data.subset(max_correspondences), solver=CLASSICAL_SOLVER[model], beta0=float(shift), d=1.0,
@@ -127,7 +127,7 @@ def exhaustive_search(cam1, cam2, *, model: str = "F", rho: float = 1.0, step: f
             best = (float(shift), inliers)
     if best is None:
         return ExhaustiveResult(0.0, None, 0, np.zeros((0, 2)), n_ransac)
-    data = correspondences(cam1, trajectory, best[0], rho, 1.0)
+    data = correspondences(cam1, curves, best[0], rho, 1.0)
     refined = ransac(data, solver=DEFAULT_SOLVER[model], beta0=best[0], d=1.0, error=DEFAULT_ERROR[model],
                      options=ransac_options(threshold=threshold, seed=seed, max_iterations=2000))
     n_ransac += 1

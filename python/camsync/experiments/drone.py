@@ -31,7 +31,7 @@ from ..network.timeline import inlier_frames
 from ..progress import progress_bar
 from ..synthetic.scenes import clutter_track
 from ..tracks.container import Tracks
-from ..tracks.trajectory import correspondences, trajectories
+from ..tracks.curve import correspondences, track_curves
 
 FIT_RATIO = 0.4
 THRESHOLD = 2.0
@@ -53,7 +53,7 @@ def _fmt_places(row: dict, prefix: str = "err") -> str:
 
 def refit_ratio(tracks1, tracks2, rho: float, beta: float, seed: int = 0) -> float:
     """Inlier ratio of F refitted (7-point RANSAC, no time shift) with camera 2 at rho * i + beta."""
-    data = correspondences(tracks1, trajectories(tracks2), beta, rho, 1.0)
+    data = correspondences(tracks1, track_curves(tracks2), beta, rho, 1.0)
     e = ransac(data, solver="f_7pt", beta0=beta, d=1.0, error="sampson",
                options=ransac_options(threshold=THRESHOLD, seed=seed, max_iterations=2000))
     return e.inlier_ratio

@@ -174,7 +174,7 @@ def _pose_errors(F, scene, data) -> tuple[float, float]:
 
 
 def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = None, echo=print) -> list[dict]:
-    from ..tracks.trajectory import correspondences, trajectories
+    from ..tracks.curve import correspondences, track_curves
 
     shifts = np.arange(0, 21, 5 if quick else 1, dtype=float)
     scenes = scenes or (3 if quick else 100)
@@ -182,11 +182,11 @@ def fig8(out: Path, quick: bool = False, seed: int = 0, scenes: int | None = Non
     for beta in _progress(shifts, "fig8"):
         for k in range(scenes):
             scene = make_scene(1000, beta=float(beta) + 0.3, seed=seed + 9000 + 100 * k + int(beta))
-            trajectory = trajectories(scene.cam2)
+            curves = track_curves(scene.cam2)
             for solver in ("f_beta_8pt", "f_7pt"):
                 e = estimate(scene.cam1, scene.cam2, d=4 if solver == "f_beta_8pt" else 1, solver=solver, seed=k)
                 # The pose from the points F explains, camera 2 taken at the estimated shift.
-                data = correspondences(scene.cam1, trajectory, e.beta, 1.0, 1.0)
+                data = correspondences(scene.cam1, curves, e.beta, 1.0, 1.0)
                 if e.matrix is not None:
                     explained = errors(e.matrix, data.x1, data.u, "sampson") < 2.0
                     data = data.rows(explained) if explained.sum() >= 8 else data

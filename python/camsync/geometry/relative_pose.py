@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from ..tracks.trajectory import trajectory_points
+from ..tracks.curve import curve_points
 
 
 @dataclass
@@ -45,7 +45,7 @@ def relative_pose(result) -> RelativePose | None:
     if inliers.sum() < 5:
         return None
     x1 = pair.cam1.points[inliers]
-    x2, ok = trajectory_points(pair.trajectory, pair.cam1.track_ids[inliers], result.mapping(pair.cam1.frames[inliers]))
+    x2, ok = curve_points(pair.curves, pair.cam1.track_ids[inliers], result.mapping(pair.cam1.frames[inliers]))
     x1, x2 = x1[ok], x2[ok]
     K1, K2 = pair.camera1.K, pair.camera2.K
     U, _, Vt = np.linalg.svd(K2.T @ result.matrix @ K1)

@@ -11,7 +11,7 @@ from ..native import ransac as native_ransac
 from ..native import ransac_options as native_options
 from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
-from ..tracks.trajectory import MAX_GAP, correspondences, trajectories
+from ..tracks.curve import MAX_GAP, correspondences, track_curves
 from ..validate import SEED_LIMIT, check_count, check_finite, check_positive, check_seed
 from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
 
@@ -70,7 +70,7 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
              max_iterations: int = 2000) -> Estimate:
     """One RANSAC of F (or H) and the time shift at one interpolation distance d.
 
-    Camera-1 samples at frames i are matched with camera 2's trajectory at j0 = rho * i + beta0;
+    Camera-1 samples at frames i are matched with camera 2's track curves at j0 = rho * i + beta0;
     the solver estimates the correction dbeta (frames of camera 2) and the model, so that
     beta = beta0 + dbeta.
 
@@ -120,6 +120,6 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
     if max_iterations > MAX_ITERATIONS:
         raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
     cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
-    data = correspondences(cam1, trajectories(cam2, interpolation, max_gap), beta0, rho, d)
+    data = correspondences(cam1, track_curves(cam2, interpolation, max_gap), beta0, rho, d)
     return ransac(data, solver=solver, beta0=beta0, d=d, error=error,
                   options=ransac_options(threshold=threshold, seed=seed, max_iterations=max_iterations))

@@ -13,7 +13,7 @@ from itertools import product
 import numpy as np
 
 from ..tracks.container import Tracks
-from ..tracks.trajectory import Trajectory, correspondences
+from ..tracks.curve import TrackCurve, correspondences
 from .models import errors
 
 COMMON_FPS = (24.0, 25.0, 29.97, 30.0, 50.0, 59.94, 60.0)
@@ -36,14 +36,14 @@ def common_ratios(tolerance: float = 3e-3) -> list[float]:
     return [float(np.mean(c)) for c in clusters]
 
 
-def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
+def local_shifts(cam1: Tracks, curves: list[TrackCurve], matrix, beta: float, rho: float, *, threshold: float,
                  error: str, max_offset: float, n_windows: int = N_WINDOWS):
     """Best offset of beta in each window of camera 1's overlap, with the model fixed, on a grid of
     OFFSET_STEP frames.
 
     Returns (window centres i, offsets, inlier counts at the best offset)."""
     offsets = np.arange(-max_offset, max_offset + OFFSET_STEP / 2, OFFSET_STEP)
-    windows = _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows)
+    windows = _window_errors(cam1, curves, matrix, beta, rho, offsets, error, n_windows)
     if windows is None:
         return np.zeros(0), np.zeros(0), np.zeros(0, int)
     centres, window, e = windows
@@ -57,7 +57,7 @@ def local_shifts(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float
     return centres[keep], offsets[best][keep], counts[np.arange(n_windows), best][keep]
 
 
-def local_optima(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *, threshold: float,
+def local_optima(cam1: Tracks, curves: list[TrackCurve], matrix, beta: float, rho: float, *, threshold: float,
                  error: str, max_offset: float, step: float = 0.05, n_windows: int = N_WINDOWS):
     """The shift of each window of camera 1's overlap that minimises its robust cost (the sum of
     min(e^2, threshold^2), the model fixed), to a fraction of a frame, and its standard error from
@@ -67,7 +67,7 @@ def local_optima(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float
 
     Returns (window centres i, offsets, standard errors, inlier counts at the offset)."""
     offsets = np.arange(-max_offset, max_offset + step / 2, step)
-    windows = _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows)
+    windows = _window_errors(cam1, curves, matrix, beta, rho, offsets, error, n_windows)
     if windows is None:
         return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, int)
     centres, window, e = windows
@@ -88,12 +88,12 @@ def local_optima(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float
     return centre, shift, std, count.astype(int)
 
 
-def _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_windows):
+def _window_errors(cam1, curves, matrix, beta, rho, offsets, error, n_windows):
     """Camera 1's overlap in n_windows windows of equal sample counts, and every sample's error at
     every offset of beta: (window centres, each sample's window, errors (samples, offsets)), or
     None when the overlap is too small for the windows."""
     cam1 = cam1.every(max(1, cam1.n_samples // MAX_SAMPLES))
-    base = correspondences(cam1, trajectory, beta, rho, 1.0)
+    base = correspondences(cam1, curves, beta, rho, 1.0)
     if len(base) < n_windows * MIN_WINDOW_INLIERS:
         return None
     edges = np.quantile(base.frames, np.linspace(0, 1, n_windows + 1))
@@ -103,7 +103,7 @@ def _window_errors(cam1, trajectory, matrix, beta, rho, offsets, error, n_window
     for k in np.unique(base.track):
         rows = np.flatnonzero(base.track == k)
         j = (rho * base.frames[rows] + beta)[:, None] + offsets[None, :]
-        points, valid = trajectory[k](j.ravel())
+        points, valid = curves[k](j.ravel())
         x1 = np.repeat(base.x1[rows], len(offsets), axis=0)
         e[rows] = np.where(valid, errors(matrix, x1, points, error), np.inf).reshape(j.shape)
     return (edges[:-1] + edges[1:]) / 2, window, e
@@ -124,13 +124,13 @@ def fit_line(x: np.ndarray, y: np.ndarray, weights: np.ndarray, scale: float, it
     return float(a), float(b), np.abs(r) < scale
 
 
-def refine_timescale(cam1: Tracks, trajectory: list[Trajectory], matrix, beta: float, rho: float, *,
+def refine_timescale(cam1: Tracks, curves: list[TrackCurve], matrix, beta: float, rho: float, *,
                      threshold: float, error: str, max_offset: float) -> tuple[float, float, int]:
     """(rho, beta) from the line through the local shifts, and the number of windows that agree.
 
     Unchanged when fewer than 3 windows agree (too little to tell a drift), or when the line asks
     for more than MAX_RELATIVE_CHANGE: clocks drift by far less, such a line fits noise."""
-    centres, offsets, counts = local_shifts(cam1, trajectory, matrix, beta, rho, threshold=threshold, error=error,
+    centres, offsets, counts = local_shifts(cam1, curves, matrix, beta, rho, threshold=threshold, error=error,
                                             max_offset=max_offset)
     if len(centres) < 3:
         return rho, beta, len(centres)

@@ -20,8 +20,8 @@ from ..assess import MIN_CORRESPONDENCES
 from ..geometry.robust import ransac, ransac_options
 from ..geometry.scoring import inliers_at
 from ..tracks.container import Tracks
+from ..tracks.curve import correspondences
 from ..tracks.spikes import running_median
-from ..tracks.trajectory import correspondences
 
 GRID_CELLS = 256  # a camera's self-similarity is first judged on this many cells of its span
 MAX_TRACKS = 8  # the longest tracks of a camera judge its self-similarity
@@ -146,10 +146,10 @@ def find_aliases(pair, solution, options) -> list[Alias]:
     (those without overlap left out)."""
     if solution.matrix is None:
         return []
-    cam1, trajectory, o = pair.cam1, pair.trajectory, options
+    cam1, curves, o = pair.cam1, pair.curves, options
     found: list[Alias] = []
     for k, (shift, period) in enumerate(alias_shifts(pair, solution.beta, solution.rho)):
-        data = correspondences(cam1, trajectory, shift, solution.rho, REACH)
+        data = correspondences(cam1, curves, shift, solution.rho, REACH)
         if len(data) < MIN_CORRESPONDENCES:
             continue
         fit = ransac(data.subset(ALIAS_ROWS), solver=o.solver, beta0=shift, d=REACH, error=o.error,
@@ -157,7 +157,7 @@ def find_aliases(pair, solution, options) -> list[Alias]:
                                             max_iterations=ALIAS_ITERATIONS))
         if fit.matrix is None:
             continue
-        inliers, overlap = inliers_at(cam1, trajectory, fit.matrix, fit.beta, solution.rho, o.threshold, o.error)
+        inliers, overlap = inliers_at(cam1, curves, fit.matrix, fit.beta, solution.rho, o.threshold, o.error)
         if overlap >= MIN_CORRESPONDENCES:
             found.append(Alias(float(fit.beta), float(period), inliers, overlap))
     return distinct(found, solution.beta)

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from ..assess import convergence_reasons
 from ..geometry.robust import Estimate, ransac, ransac_options
 from ..tracks.container import Tracks
-from ..tracks.trajectory import Trajectory, correspondences
+from ..tracks.curve import TrackCurve, correspondences
 from .options import SyncOptions
 from .prepare import PreparedPair
 from .solution import Solution
@@ -55,10 +55,10 @@ class IterativeResult:
     converged: bool = False  # stopped by skipped > p_max rather than k_max
 
 
-def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], options: SyncOptions, *,
+def iterative_sync(cam1: Tracks, curves: list[TrackCurve], options: SyncOptions, *,
                    max_correspondences: int = 2000, ransac_settings: dict | None = None,
                    progress=None) -> IterativeResult:
-    """Algorithm 1 on camera 1's tracks and camera 2's interpolated trajectory, with resolved
+    """Algorithm 1 on camera 1's tracks and camera 2's interpolated track curves, with resolved
     options (the walk's own, and the model, rho, threshold, error and seed).
 
     Each RANSAC sees every k-th sample of camera 1, k fixed for the walk so that camera 1 gives at
@@ -76,7 +76,7 @@ def iterative_sync(cam1: Tracks, trajectory: list[Trajectory], options: SyncOpti
         d = 2.0**p
         runs = []
         for direction in (1, -1):
-            data = correspondences(thinned, trajectory, j, rho, direction * d)
+            data = correspondences(thinned, curves, j, rho, direction * d)
             runs.append(ransac(data, solver=walk.solver, beta0=j, d=direction * d, error=error,
                                options=ransac_options(threshold=threshold, seed=seed + result.n_ransac, **settings)))
             result.n_ransac += 1
@@ -113,7 +113,7 @@ class Walk:
 
     def estimate(self, progress=None) -> tuple[Solution, IterativeResult]:
         o = self.options
-        walk = iterative_sync(self.pair.cam1, self.pair.trajectory, o,
+        walk = iterative_sync(self.pair.cam1, self.pair.curves, o,
                               progress=None if progress is None else lambda k, _: progress(k + 1, o.walk.k_max))
         self.result = walk
         reasons = convergence_reasons(walk.converged, o.walk.k_max)
@@ -124,7 +124,7 @@ class Walk:
         o, final = self.options, self.result.estimate
         if final is None:
             return solution
-        data = correspondences(self.pair.cam1, self.pair.trajectory, solution.beta, o.rho, 1.0)
+        data = correspondences(self.pair.cam1, self.pair.curves, solution.beta, o.rho, 1.0)
         refined = ransac(data, solver=o.solver, beta0=solution.beta, d=1.0, error=o.error,
                          options=ransac_options(threshold=o.threshold, seed=o.seed + solution.n_ransac))
         n_ransac = solution.n_ransac + 1

@@ -20,7 +20,7 @@ from scipy.optimize import linear_sum_assignment
 from ..assess import MIN_INLIER_RATIO, clear_of, runner_up_contrast
 from ..geometry.models import errors
 from ..tracks.container import Tracks
-from ..tracks.trajectory import Trajectory
+from ..tracks.curve import TrackCurve
 from .options import SearchOptions
 from .prepare import prepare
 from .search import GlobalSearch
@@ -42,7 +42,7 @@ MATCHES = ("given", "auto")
 @dataclass(frozen=True)
 class TrackMatch:
     """Track track1 of camera 1 and track track2 of camera 2 see the same object: camera-1
-    samples with camera 2's trajectory at the mapping (overlap) and the inliers among them."""
+    samples with camera 2's track curves at the mapping (overlap) and the inliers among them."""
 
     track1: int
     track2: int
@@ -124,17 +124,17 @@ def _overlap_in_time(a: tuple[float, float], b: tuple[float, float]) -> bool:
 def support_matrix(cam1: Tracks, cam2: Tracks, hypothesis: Hypothesis, threshold: float, error: str,
                    max_gap: float) -> tuple[np.ndarray, np.ndarray]:
     """(inliers, overlap), each (n1, n2): per track pair, camera-1 samples with camera 2's
-    trajectory at rho * i + beta and the inliers of the fixed model among them."""
+    track curve at rho * i + beta and the inliers of the fixed model among them."""
     inliers = np.zeros((len(cam1), len(cam2)), int)
     overlap = np.zeros((len(cam1), len(cam2)), int)
     spans2 = [_span(t) for t in cam2]
     for b, track2 in enumerate(cam2):
-        trajectory = Trajectory(track2, "linear", max_gap)
+        curve = TrackCurve(track2, "linear", max_gap)
         for a, track1 in enumerate(cam1):
             first, last = (hypothesis.rho * f + hypothesis.beta for f in _span(track1))
             if not _overlap_in_time((first, last), spans2[b]):
                 continue
-            points, valid = trajectory(hypothesis.rho * track1[:, 0] + hypothesis.beta)
+            points, valid = curve(hypothesis.rho * track1[:, 0] + hypothesis.beta)
             if not valid.any():
                 continue
             e = errors(hypothesis.matrix, track1[valid, 1:3], points[valid], error)

@@ -47,7 +47,7 @@ def homography_share(f: SyncResult, options: SyncOptions) -> float:
         return 0.0
     threshold = DEFAULT_THRESHOLD["H"] if options.threshold is None else options.threshold
     pair = f.pair
-    inliers = refit_inliers(pair.cam1, pair.trajectory, "H", f.beta, f.rho, threshold=threshold, error="transfer",
+    inliers = refit_inliers(pair.cam1, pair.curves, "H", f.beta, f.rho, threshold=threshold, error="transfer",
                             seed=f.seed)
     return inliers / f.n_inliers
 

@@ -12,7 +12,7 @@ from ..fields import checked, count_of_at_least, draw_seed, option, optional, se
 from ..geometry.camera import Camera
 from ..geometry.models import DEFAULT_THRESHOLD, ERRORS, MODELS, SOLVERS, check_error, check_solver
 from ..geometry.timescale import common_ratios
-from ..tracks.trajectory import INTERPOLATIONS, MAX_GAP
+from ..tracks.curve import INTERPOLATIONS, MAX_GAP
 from ..validate import check_bool, check_count, check_finite, check_positive, check_positive_or_none
 
 METHODS = ("auto", "iterative")

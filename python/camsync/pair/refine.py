@@ -1,6 +1,6 @@
 """Final refinement: (F or H, beta, rho) on the inliers by the core's one refiner.
 
-Camera 2's trajectory is a cubic spline through its samples smoothed (camsync.tracks.spline.smoothed),
+Camera 2's track curves are cubic splines through its samples smoothed (camsync.tracks.spline.smoothed),
 so beta and rho move continuously (sub-frame) on a cost without a ripple at every frame. The
 mapping is fitted about camera 1's middle frame m, j = rho (i - m) + b_m, which decorrelates the
 two. Each round linearises the spline at the current mapping (its point u and derivative v at j)
@@ -25,7 +25,7 @@ from ..native import refine as refine_core
 from ..native import refinement_options
 from ..tracks.clock import ClockErrors
 from ..tracks.container import Tracks
-from ..tracks.trajectory import Trajectory, measured_points, trajectory_points, trajectory_velocities
+from ..tracks.curve import TrackCurve, curve_points, curve_velocities, measured_points
 
 MAX_ROUNDS = 20  # relinearisations of the spline
 ROUND_ITERATIONS = 10  # refiner iterations per round
@@ -66,16 +66,16 @@ def residual_correlation(residuals: np.ndarray, track: np.ndarray) -> float:
     return float(np.clip(products / squares, 0.0, 0.95)) if squares > 0 else 0.0
 
 
-def refine(cam1: Tracks, trajectory: list[Trajectory], start: tuple, inliers, *, model: str, threshold: float,
+def refine(cam1: Tracks, curves: list[TrackCurve], start: tuple, inliers, *, model: str, threshold: float,
            fix_rho: bool = False, robust: bool = True, measured: Tracks | None = None) -> Refinement | None:
     """Refine from start = (matrix, beta, rho) on the camera-1 samples where `inliers` (one mask
-    over the concatenated samples); None when too few samples stay inside camera 2's trajectory. A
+    over the concatenated samples); None when too few samples stay inside camera 2's track curves. A
     cubic spline through a gross outlier rings over its neighbours and biases beta toward whole
     frames: build it from camera 2 without spikes (camsync.tracks.spikes.without_spikes). A linear
-    trajectory with fix_rho=True and robust=False gives the Noguchi-Kato baseline
-    (camsync.experiments.baselines). measured: camera 2's samples when the trajectory smooths them
+    curves with fix_rho=True and robust=False gives the Noguchi-Kato baseline
+    (camsync.experiments.baselines). measured: camera 2's samples when the curves smooth them
     (`measured_points`)."""
-    problem = _Problem.of(cam1, trajectory, np.asarray(inliers, bool), model, threshold, fix_rho, robust)
+    problem = _Problem.of(cam1, curves, np.asarray(inliers, bool), model, threshold, fix_rho, robust)
     if problem is None:
         return None
     matrix, beta, rho = start
@@ -94,20 +94,20 @@ def refine(cam1: Tracks, trajectory: list[Trajectory], start: tuple, inliers, *,
 @dataclass
 class _Problem:
     """The refinement's samples about camera 1's middle inlier frame (t = frame - middle), camera
-    2's trajectory, and the loss."""
+    2's curves, and the loss."""
 
     x1: np.ndarray
     t: np.ndarray
     track: np.ndarray
     middle: float
-    trajectory: list[Trajectory]
+    curves: list[TrackCurve]
     model: str
     fix_rho: bool
     loss_scale: float
     threshold_cost: float  # the loss of one residual of one threshold
 
     @classmethod
-    def of(cls, cam1: Tracks, trajectory, keep: np.ndarray, model: str, threshold: float, fix_rho: bool,
+    def of(cls, cam1: Tracks, curves, keep: np.ndarray, model: str, threshold: float, fix_rho: bool,
            robust: bool) -> "_Problem | None":
         frames = cam1.frames[keep]
         if len(frames) < cls.min_rows(model):
@@ -115,7 +115,7 @@ class _Problem:
         middle = float(np.median(frames))
         # Soft-L1 of scale c at r = c, or least squares.
         threshold_cost = 2 * threshold**2 * (np.sqrt(2) - 1) if robust else threshold**2
-        return cls(cam1.points[keep], frames - middle, cam1.track_ids[keep], middle, trajectory, model, fix_rho,
+        return cls(cam1.points[keep], frames - middle, cam1.track_ids[keep], middle, curves, model, fix_rho,
                    threshold if robust else 0.0, threshold_cost)
 
     @staticmethod
@@ -124,13 +124,13 @@ class _Problem:
 
     def linearised(self, matrix, at_middle: float, rho: float, iterations: int):
         """The refiner on the spline linearised at the mapping: (its RefinedModel, the rows inside
-        the trajectory), or None when too few are."""
+        the curves), or None when too few are."""
         j = rho * self.t + at_middle
-        u, valid = trajectory_points(self.trajectory, self.track, j)
+        u, valid = curve_points(self.curves, self.track, j)
         if valid.sum() < self.min_rows(self.model):
             return None
         rows = np.flatnonzero(valid)
-        v = (trajectory_velocities(self.trajectory, self.track[rows], j[rows]) if iterations
+        v = (curve_velocities(self.curves, self.track[rows], j[rows]) if iterations
              else np.zeros((len(rows), 2)))
         refined = refine_core(matrix, 0.0, np.ascontiguousarray(self.x1[rows]), np.ascontiguousarray(u[rows]), v,
                               np.ascontiguousarray(self.t[rows]), self.model,
@@ -140,7 +140,7 @@ class _Problem:
 
     def cost(self, matrix, at_middle: float, rho: float) -> float:
         """The robust cost at a mapping on the spline itself; a sample pushed outside the
-        trajectory costs what a residual of one threshold does (it neither pulls nor helps)."""
+        curves cost what a residual of one threshold does (it neither pulls nor helps)."""
         at = self.linearised(matrix, at_middle, rho, 0)
         if at is None:
             return np.inf
@@ -151,7 +151,7 @@ class _Problem:
     def solve(self, matrix, at_middle: float, rho: float):
         """Rounds of the refiner, each linearised at the mapping so far: (the last RefinedModel, its
         rows, the mapping at the middle frame, rho, converged), or None when the samples leave the
-        trajectory or a step is not finite."""
+        curves or a step is not finite."""
         span = float(np.abs(self.t).max())
         converged, refined, rows = False, None, None
         for _ in range(MAX_ROUNDS):
@@ -181,12 +181,12 @@ class _Problem:
     def time_covariance(self, refined, rows, at_middle: float, rho: float, measured: Tracks | None) -> np.ndarray:
         """The covariance of (the mapping at the middle frame, rho) at the optimum: the refiner's
         (J^T W J)^-1 times the residual variance, judged on camera 2's measured samples when given
-        (the smoothed trajectory keeps only the noise's slow part, which is the part that moves
+        (the smoothed curves keep only the noise's slow part, which is the part that moves
         beta, so its residuals understate what beta's error is made of: 1.5 times over repeated
         noise on slow motion)."""
         noise, noise_rows = refined.report.residuals.reshape(len(rows), -1), rows
         if measured is not None:
-            y, near = measured_points(measured, self.trajectory, self.track, rho * self.t + at_middle)
+            y, near = measured_points(measured, self.curves, self.track, rho * self.t + at_middle)
             near = np.flatnonzero(near)
             if len(near) >= self.min_rows(self.model):
                 noise_rows = near
@@ -209,17 +209,17 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     them again at the refined mapping and repeat while the inliers grow (a better rho brings back
     the ends of the overlap). Gathering wider than the threshold keeps the samples that a small
     error in beta pushes out, which are the very ones that tell beta; the robust loss tames the
-    rest. The inliers are counted on the refinement's own trajectory (pair.spline). A nominal_rho
+    rest. The inliers are counted on the refinement's own curves (pair.spline). A nominal_rho
     joins as a measurement of rho (`with_nominal_rho`)."""
-    cam1, trajectory = pair.cam1, pair.spline
+    cam1, curves = pair.cam1, pair.spline
 
     def inliers(matrix, beta, rho, scale=1.0):
-        return inlier_mask(cam1, trajectory, matrix, beta, rho, scale * threshold, error)
+        return inlier_mask(cam1, curves, matrix, beta, rho, scale * threshold, error)
 
     count = inliers(matrix, beta, rho).sum()
     mask, best = inliers(matrix, beta, rho, GATHER_THRESHOLDS), None
     for _ in range(rounds):
-        r = refine(cam1, trajectory, (matrix, beta, rho), mask, model=model, threshold=threshold, measured=pair.cam2)
+        r = refine(cam1, curves, (matrix, beta, rho), mask, model=model, threshold=threshold, measured=pair.cam2)
         if r is None or abs(r.rho / rho - 1) > MAX_RELATIVE_CHANGE:  # clocks do not drift that much
             break
         grown = inliers(r.matrix, r.beta, r.rho).sum()
@@ -234,7 +234,7 @@ def refine_mapping(pair, matrix, beta: float, rho: float, *, model: str, thresho
     # The refit's own covariance is not kept (with_nominal_rho keeps the updated one), so it needs
     # no measured samples.
     return with_nominal_rho(best, nominal_rho, lambda r: refine(
-        cam1, trajectory, (best.matrix, r.beta, r.rho), inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
+        cam1, curves, (best.matrix, r.beta, r.rho), inliers(best.matrix, r.beta, r.rho, GATHER_THRESHOLDS),
         model=model, threshold=threshold, fix_rho=True))
 
 

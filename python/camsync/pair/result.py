@@ -71,7 +71,7 @@ class SyncResult(ClockErrors):
     reference_frame) of the final refinement, beta_std, rho_std and mapping_std(i) its standard
     errors (NaN when there was none). reliable is False when the evidence is too weak;
     reasons says why and score() gives the numbers behind it. options (with the seed), version
-    and pair (the prepared tracks and trajectories) say what it was computed from."""
+    and pair (the prepared tracks and track curves) say what it was computed from."""
 
     beta: float
     rho: float
@@ -139,7 +139,7 @@ class SyncResult(ClockErrors):
 
     @property
     def n_overlap(self) -> int:
-        """The overlap: camera-1 samples with camera 2's trajectory at rho * i + beta."""
+        """The overlap: camera-1 samples with camera 2's track curves at rho * i + beta."""
         return self.assessment.n_overlap
 
     @property

@@ -7,7 +7,7 @@ full search below, on every shift where the cameras' sample segments can overlap
 bare span of frame numbers).
 
 A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
-d away, as long as camera 2's trajectory is close to a line over d frames. The search picks the
+d away, as long as camera 2's track curves are close to a line over d frames. The search picks the
 largest such d from the data (scan_distance), tries candidates about d apart over every shift that
 leaves enough overlap, each with a short RANSAC on its whole overlap and one on the overlap's
 central quarter (round 1), and confirms the best few of both rankings with longer RANSACs at a
@@ -39,7 +39,7 @@ from ..geometry.timescale import refine_timescale
 from ..phases import phase
 from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
-from ..tracks.trajectory import correspondences
+from ..tracks.curve import correspondences
 from .options import SyncOptions
 from .prepare import SPIKE_THRESHOLDS, PreparedPair
 from .prior import ShiftPrior, ShiftScores
@@ -169,7 +169,7 @@ class GlobalSearch:
 
     def __init__(self, pair: PreparedPair, options: SyncOptions):
         self.pair, self.options = pair, options
-        self.cam1, self.trajectory = pair.cam1, pair.trajectory
+        self.cam1, self.curves = pair.cam1, pair.curves
         shorter = min(pair.cam1.n_samples, pair.cam2.n_samples / max(options.search.rhos))
         self.min_overlap = max(MIN_CORRESPONDENCES, MIN_CANDIDATE_OVERLAP * shorter)
 
@@ -193,7 +193,7 @@ class GlobalSearch:
 
     def search(self, progress=None) -> SearchResult:
         o = self.options
-        d = scan_distance(self.trajectory)
+        d = scan_distance(self.curves)
         with phase("shift prior", lambda: f"{len(prior)} time scale(s)"):
             # A window narrow enough to scan outright needs no prior ranking of every shift.
             prior = self._prior(o.search.rhos) if o.search.prior and not self._narrow(d) else []
@@ -311,7 +311,7 @@ class GlobalSearch:
         support scaled to the whole overlap. cam1 may be thinned to every stride-th sample, which
         counts stride times."""
         o = self.options
-        data = correspondences(cam1, self.trajectory, beta0, rho, d, central=True)
+        data = correspondences(cam1, self.curves, beta0, rho, d, central=True)
         # Only moving points tell time: a hovering stretch would fit a wrong shift as well as the right one.
         data = data.rows(np.linalg.norm(data.v, axis=1) >= MIN_SPEED)
         n_overlap = len(data) * stride
@@ -339,10 +339,10 @@ class GlobalSearch:
         o = self.options
 
         def with_contrast(r: Candidate) -> Candidate:
-            r.contrast = time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+            r.contrast = time_contrast(self.cam1, self.curves, r.estimate.matrix, r.beta, r.rho,
                                        threshold=o.threshold, error=o.error, max_delta=d)
             wide = max(r.contrast.delta, SUPPORT_SHIFT * d)
-            r.support = float(time_contrast(self.cam1, self.trajectory, r.estimate.matrix, r.beta, r.rho,
+            r.support = float(time_contrast(self.cam1, self.curves, r.estimate.matrix, r.beta, r.rho,
                                             threshold=o.threshold, error=o.error, delta=wide).excess)
             return r
 
@@ -357,7 +357,7 @@ class GlobalSearch:
         if not results:
             return c
         best = max(results, key=lambda r: r.support)
-        rho, beta, _ = refine_timescale(self.cam1, self.trajectory, best.estimate.matrix, best.beta, best.rho,
+        rho, beta, _ = refine_timescale(self.cam1, self.curves, best.estimate.matrix, best.beta, best.rho,
                                         threshold=o.threshold, error=o.error, max_offset=d)
         refined = self._candidates(self.cam1, beta, rho, 1.0, seed + 1, ROUND2)[0]
         if refined.estimate is not None:

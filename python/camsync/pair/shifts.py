@@ -1,5 +1,5 @@
 """The shifts a search scans: the distance between scanned shifts (from how straight camera 2's
-trajectory runs), the shifts where the cameras' sample segments overlap, and those a search window
+track curves run), the shifts where the cameras' sample segments overlap, and those a search window
 allows."""
 
 from __future__ import annotations
@@ -8,26 +8,26 @@ import numpy as np
 
 from ..assess import MIN_CORRESPONDENCES, MIN_SPEED
 from ..tracks.container import Tracks
+from ..tracks.curve import TrackCurve
 from ..tracks.spikes import running_median
-from ..tracks.trajectory import Trajectory
 from .prior import segments
 
 # Interpolation distances tried, largest first; the scan takes the largest over which camera 2's
-# trajectory deviates from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
+# track curves deviate from its chord by at most MAX_CHORD_DEVIATION px (median): measured 4-5 px at
 # d = 32 on the drone recordings (30 fps), 6-10 px at d = 8 on the paper's synthetic setting.
 SCAN_DISTANCES = (64.0, 32.0, 16.0, 8.0, 4.0, 2.0, 1.0)
 MAX_CHORD_DEVIATION = 10.0
 
 
-def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2000) -> float:
+def chord_deviation(curves: list[TrackCurve], d: float, max_samples: int = 2000) -> float:
     """Median distance of s(j + d/2) from the chord's midpoint (s(j) + s(j + d)) / 2, in px, on
     the running median of camera 2's samples (gross outliers say nothing about the motion)."""
     deviations = []
-    for t in trajectory:
+    for t in curves:
         if len(t.frames) < 5:
             continue
-        s = Trajectory(np.column_stack([t.frames, running_median(t.points)]), "linear", t.max_gap)
-        frames = t.frames[:: max(1, len(t.frames) * len(trajectory) // max_samples)]
+        s = TrackCurve(np.column_stack([t.frames, running_median(t.points)]), "linear", t.max_gap)
+        frames = t.frames[:: max(1, len(t.frames) * len(curves) // max_samples)]
         p0, ok0 = s(frames)
         p1, ok1 = s(frames + d / 2)
         p2, ok2 = s(frames + d)
@@ -38,10 +38,10 @@ def chord_deviation(trajectory: list[Trajectory], d: float, max_samples: int = 2
     return float(np.median(deviations)) if len(deviations) else np.inf
 
 
-def scan_distance(trajectory: list[Trajectory]) -> float:
-    """The largest interpolation distance over which camera 2's trajectory is nearly straight."""
+def scan_distance(curves: list[TrackCurve]) -> float:
+    """The largest interpolation distance over which camera 2's track curves are nearly straight."""
     for d in SCAN_DISTANCES:
-        if chord_deviation(trajectory, d) <= MAX_CHORD_DEVIATION:
+        if chord_deviation(curves, d) <= MAX_CHORD_DEVIATION:
             return d
     return SCAN_DISTANCES[-1]
 

@@ -1,7 +1,7 @@
 """The high-level API: camsync.synchronize, as stages.
 
 (match="auto": the tracks matched across the cameras first, camsync.pair.matching) -> prepare
-(options validated once, tracks undistorted and cleaned, camera 2's trajectory built:
+(options validated once, tracks undistorted and cleaned, camera 2's track curves built:
 camsync.pair.options, camsync.pair.prepare) -> estimate (the strategy of the method:
 camsync.pair.search's GlobalSearch or camsync.pair.iterative's Walk) -> refine (the same
 strategy) -> assess (every reliability rule: camsync.assess) -> SyncResult (camsync.pair.result).

@@ -19,7 +19,7 @@ import numpy as np
 from ..geometry.models import errors
 from ..geometry.timescale import local_optima
 from ..outputs import atomic_write_text
-from ..tracks.trajectory import trajectory_points
+from ..tracks.curve import curve_points
 from .page import html_page, save_figure
 from .pair_table import summary_rows
 from .video import CAPTIONS as VIDEO_CAPTIONS
@@ -58,7 +58,7 @@ def _synced(result):
     """Camera-1 frames and points, camera 2 at rho * i + beta (the trajectory the estimate saw),
     and where camera 2 has a point."""
     cam1, frames = result.pair.cam1, result.pair.cam1.frames
-    x2, valid = trajectory_points(result.pair.trajectory, cam1.track_ids, result.mapping(frames))
+    x2, valid = curve_points(result.pair.curves, cam1.track_ids, result.mapping(frames))
     return frames, cam1.points, x2, valid
 
 
@@ -161,7 +161,7 @@ def _errors_at(result, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Every camera-1 sample's error (px) with camera 2 at its frames j (one per sample), the
     model fixed, and which samples camera 2 reaches there."""
     p1 = result.pair.cam1.points
-    p2, valid = trajectory_points(result.pair.trajectory, result.pair.cam1.track_ids, j)
+    p2, valid = curve_points(result.pair.curves, result.pair.cam1.track_ids, j)
     e = np.full(len(p1), np.inf)
     e[valid] = errors(result.matrix, p1[valid], p2[valid], result.options.error)
     return e, valid
@@ -203,7 +203,7 @@ def figure_local_shift(result, out) -> str | None:
     shows as a slope or a bend."""
     if result.matrix is None:
         return None
-    centres, offsets, stds, counts = local_optima(result.pair.cam1, result.pair.trajectory, result.matrix,
+    centres, offsets, stds, counts = local_optima(result.pair.cam1, result.pair.curves, result.matrix,
                                                   result.beta, result.rho, threshold=result.options.threshold,
                                                   error=result.options.error, max_offset=NEAR)
     if len(centres) < 2:

@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Circle
 
-from ..tracks.trajectory import trajectory_points
+from ..tracks.curve import curve_points
 from ..video.camera_motion import apply
 from .page import save_figure
 
@@ -88,7 +88,7 @@ def figure_stills(result, videos, out, motions=(None, None)) -> str | None:
     for (t1, t2, row), (ax1, ax2) in zip(instants, axes):
         x1 = cam1.points[row]
         j = result.mapping(cam1.frames[row])
-        x2, valid = trajectory_points(result.pair.trajectory, cam1.track_ids[[row]], np.array([j]))
+        x2, valid = curve_points(result.pair.curves, cam1.track_ids[[row]], np.array([j]))
         views = ((ax1, videos[0], motions[0], t1, x1, "camera 1"), (ax2, videos[1], motions[1], t2, x2[0], "camera 2"))
         for ax, info, motion, t, point, name in views:
             image, extent = camera_view(info, motion, t - 0.5 / info.fps)

@@ -1,4 +1,4 @@
-"""Tracks of moving points, camera 2's interpolated trajectory, correspondences, clocks."""
+"""Tracks of moving points, camera 2's interpolated track curves, correspondences, clocks."""
 
 from .container import Tracks, one_object
 

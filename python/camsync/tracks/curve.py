@@ -1,4 +1,4 @@
-"""Camera 2's image trajectory: samples interpolated inside runs, never across a long gap; its
+"""Camera 2's track curves: samples interpolated inside runs, never across a long gap; its
 points, velocities and correspondences with camera 1's tracks at mapped frames."""
 
 from __future__ import annotations
@@ -12,11 +12,11 @@ from .spline import runs_spline
 
 INTERPOLATIONS = ("linear", "cubic")
 MAX_GAP = 2.0  # frames of camera 2: the longest gap of samples interpolated across, by default
-VELOCITY_STEP = 1e-3  # frames: the slope of a linear trajectory from points this far on either side
+VELOCITY_STEP = 1e-3  # frames: the slope of a linear curve from points this far on either side
 
 
-class Trajectory:
-    """Camera 2's image trajectory s'(j) of one track, interpolated inside runs of samples whose
+class TrackCurve:
+    """Camera 2's curve s'(j) of one track, interpolated inside runs of samples whose
     frame gaps are at most `max_gap`, never across a longer gap."""
 
     def __init__(self, track: np.ndarray, interpolation: str = "linear", max_gap: float = MAX_GAP):
@@ -58,43 +58,43 @@ class Trajectory:
         return (ahead - back) / np.where(span > 0, span, 1.0)[:, None]
 
     def correspondences(self, track: np.ndarray, beta0: float, rho: float, d: float, central: bool):
-        """(x1, u, v, frames) of camera 1's track against this trajectory: see `correspondences`."""
+        """(x1, u, v, frames) of camera 1's track against this curve: see `correspondences`."""
         if self.spline is None:  # linear: one pass in the C++ core
             return native.linear_correspondences(self.frames, self.points, self.max_gap, track, beta0, rho, d, central)
         return sampled_correspondences(self, track, beta0, rho, d, central)
 
 
-def sampled_correspondences(trajectory: Trajectory, track: np.ndarray, beta0: float, rho: float, d: float,
+def sampled_correspondences(curve: TrackCurve, track: np.ndarray, beta0: float, rho: float, d: float,
                             central: bool):
-    """Trajectory.correspondences from the trajectory's points at the frames it needs, for any
+    """TrackCurve.correspondences from the curve's points at the frames it needs, for any
     interpolation."""
     j0 = rho * track[:, 0] + beta0
-    u, ok = trajectory(j0)
+    u, ok = curve(j0)
     back, ahead = (-d / 2, d / 2) if central else (0.0, d)
-    ub, ok_back = trajectory(j0 + back) if central else (u, ok)
-    ua, ok_ahead = trajectory(j0 + ahead)
+    ub, ok_back = curve(j0 + back) if central else (u, ok)
+    ua, ok_ahead = curve(j0 + ahead)
     pick = row_picker(ok & ok_back & ok_ahead)
     return np.ascontiguousarray(pick(track[:, 1:3])), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0])
 
 
-def trajectory_points(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray):
+def curve_points(curves: list[TrackCurve], track_ids: np.ndarray, j: np.ndarray):
     """Camera 2's points at frames j, one per sample of track track_ids[k]: ((m, 2) points, valid mask)."""
-    if len(trajectory) == 1:  # the common case, without selecting rows
-        return trajectory[0](j)
+    if len(curves) == 1:  # the common case, without selecting rows
+        return curves[0](j)
     points, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
-    for k, t in enumerate(trajectory):
+    for k, t in enumerate(curves):
         rows = track_ids == k
         points[rows], valid[rows] = t(j[rows])
     return points, valid
 
 
-def measured_points(cam2: Tracks, trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray):
+def measured_points(cam2: Tracks, curves: list[TrackCurve], track_ids: np.ndarray, j: np.ndarray):
     """Camera 2's sample nearest to each frame j of track track_ids[k], moved to j along the
-    trajectory's velocity: the point at j with all the noise of one measurement (a smoothing
-    trajectory keeps only part of it). ((m, 2) points, valid: a sample within a frame of j and j
-    on the trajectory)."""
-    points, valid = trajectory_points(trajectory, track_ids, j)
-    velocity = trajectory_velocities(trajectory, track_ids, j)
+    curve's velocity: the point at j with all the noise of one measurement (a smoothing
+    curve keeps only part of it). ((m, 2) points, valid: a sample within a frame of j and j
+    on the curve)."""
+    points, valid = curve_points(curves, track_ids, j)
+    velocity = curve_velocities(curves, track_ids, j)
     for k, track in enumerate(cam2):
         rows = np.flatnonzero((track_ids == k) & valid)
         if len(track) < 2 or not len(rows):
@@ -109,30 +109,30 @@ def measured_points(cam2: Tracks, trajectory: list[Trajectory], track_ids: np.nd
     return points, valid
 
 
-def trajectory_velocities(trajectory: list[Trajectory], track_ids: np.ndarray, j: np.ndarray) -> np.ndarray:
+def curve_velocities(curves: list[TrackCurve], track_ids: np.ndarray, j: np.ndarray) -> np.ndarray:
     """Camera 2's velocities ds'/dj at frames j, one per sample of track track_ids[k]: (m, 2)."""
-    if len(trajectory) == 1:
-        return trajectory[0].velocity(j)
+    if len(curves) == 1:
+        return curves[0].velocity(j)
     out = np.zeros((len(j), 2))
-    for k, t in enumerate(trajectory):
+    for k, t in enumerate(curves):
         rows = track_ids == k
         out[rows] = t.velocity(j[rows])
     return out
 
 
-def trajectories(cam2: Tracks, interpolation: str = "linear", max_gap: float = MAX_GAP) -> list[Trajectory]:
-    return [Trajectory(t, interpolation, max_gap) for t in cam2]
+def track_curves(cam2: Tracks, interpolation: str = "linear", max_gap: float = MAX_GAP) -> list[TrackCurve]:
+    return [TrackCurve(t, interpolation, max_gap) for t in cam2]
 
 
-def correspondences(cam1: Tracks, trajectory: list[Trajectory], beta0: float, rho: float, d: float,
+def correspondences(cam1: Tracks, curves: list[TrackCurve], beta0: float, rho: float, d: float,
                     central: bool = False) -> Correspondences:
-    """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's trajectory.
+    """Every camera-1 sample whose j0 and j0 + d fall inside a run of camera 2's track curves.
 
     central=True takes the velocity from j0 - d/2 to j0 + d/2 instead: a tangent that reaches
     shifts of either sign equally far (the global search uses it)."""
     if d == 0:
         raise ValueError("interpolation distance d must be non-zero")
-    parts = [t.correspondences(track, beta0, rho, d, central) for track, t in zip(cam1, trajectory)]
+    parts = [t.correspondences(track, beta0, rho, d, central) for track, t in zip(cam1, curves)]
     if len(parts) == 1:  # the common case, without copies
         x1, u, v, frames = parts[0]
         return Correspondences(x1, u, v, frames, np.zeros(len(frames), int))
