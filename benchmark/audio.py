@@ -103,7 +103,7 @@ def offsets(folder: Path, tools: Path, count: int, seconds: float) -> None:
             rows[name][0].append(1000 * abs(offset - scene.sound_offset()))
             rows[name][1].append(spent)
         start = time.perf_counter()
-        tracks = [track(v.path, use_cache=False) for v in scene.videos]
+        tracks = [track(v.path, cache=False) for v in scene.videos]
         visual = camsync.synchronize(*tracks, seed=0)
         rows["camsync visual"][1].append(time.perf_counter() - start)
         rows["camsync visual"][0].append(1000 * abs(visual.offset_seconds - scene.offset()))

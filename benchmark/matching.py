@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 import camsync
-from camsync.synthetic import make_multi_scene
+from camsync.synthetic import Sightings, make_multi_scene
 from camsync.tracks.container import Tracks
 
 
@@ -39,8 +39,8 @@ def run(model: str, scenes: int, frames: int, objects: int, clutter: int, fragme
     """Every scene's line as it is done; returns the model's summary row."""
     rows = []
     for k in range(scenes):
-        scene = make_multi_scene(frames, objects, model=model, n_clutter=clutter, fragment_length=fragment,
-                                 visible=visible, seed=seed + k)
+        scene = make_multi_scene(frames, objects, model=model, seed=seed + k,
+                                 sightings=Sightings(visible, fragment, clutter))
         if not scene.covisible:
             continue
         start = time.perf_counter()

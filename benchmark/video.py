@@ -57,7 +57,7 @@ def centroids(folder: Path, seconds: float) -> None:
     for seed in range(2):
         scene = render_scene(folder / f"hd{seed}", [VideoCamera("hd", *HD, 30.0)], duration=seconds, seed=seed)
         video = scene.videos[0]
-        rows = np.concatenate(track(video.path, use_cache=False).tracks)
+        rows = np.concatenate(track(video.path, cache=False).tracks)
         errors.append(np.linalg.norm(rows[:, 1:3] - video.truth[0][rows[:, 0].astype(int)], axis=1))
     errors = np.concatenate(errors)
     print(f"\ncentroids, {HD[0]}x{HD[1]}, {len(errors)} samples of 2 renders")
@@ -72,7 +72,7 @@ def sync(folder: Path, pairs: int, variable_pairs: int) -> None:
         errors, reliable = [], []
         for seed in range(count):
             scene = render_pair(folder / f"pair{int(variable)}_{seed}", seed=seed, variable=variable)
-            tracks = [one_object(track(v.path, use_cache=False)) for v in scene.videos]
+            tracks = [one_object(track(v.path, cache=False)) for v in scene.videos]
             result = camsync.synchronize(*tracks, seed=0)
             errors.append(abs(result.offset_seconds - scene.offset()) * scene.videos[1].camera.fps)
             reliable.append(result.reliable)
@@ -92,7 +92,7 @@ def moving(folder: Path, pairs: int) -> None:
         errors, reliable, residual, lost = [], [], [], []
         for seed in range(pairs):
             scene = render_pair(folder / f"moving{row}_{seed}", seed=seed, motion=motion)
-            runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
+            runs = [run_tracking(v.path, cache=False) for v in scene.videos]
             moved = [run.motion for run in runs if run.motion.moving]
             residual += [m.parallax for m in moved]
             lost += [100 * m.lost.mean() for m in moved]
@@ -133,7 +133,7 @@ def throughput(folder: Path, seconds: float) -> None:
         plain, tracking = [], []
         for _ in range(3):
             for times, work in ((plain, lambda: _plain_decode(path)),
-                                (tracking, lambda: track(path, use_cache=False, threads=1))):
+                                (tracking, lambda: track(path, cache=False, threads=1))):
                 start = time.perf_counter()
                 work()
                 times.append(time.perf_counter() - start)
@@ -160,7 +160,7 @@ def moving_throughput(folder: Path, seconds: float) -> None:
             _plain_decode(path)
             plain.append(time.perf_counter() - start)
             start = time.perf_counter()
-            track(path, use_cache=False, threads=1, motion=motion)
+            track(path, cache=False, threads=1, motion=motion)
             tracking.append(time.perf_counter() - start)
     still_time = np.median(timings[rows[0][0]][1])
     for name, path, _ in rows:
@@ -174,7 +174,7 @@ MEMORY_PROBE = """
 import resource, sys
 from camsync.video import track
 if sys.argv[1] != "-":
-    track(sys.argv[1], use_cache=False, threads=1)
+    track(sys.argv[1], cache=False, threads=1)
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 

@@ -6,13 +6,13 @@ import pytest
 
 from camsync import synchronize
 from camsync.pair.aliases import self_similar_lags
-from camsync.synthetic import make_scene
+from camsync.synthetic import Flight, make_scene
 from camsync.tracks.container import Tracks
 
 
 @pytest.mark.parametrize("seed, period, drift", [(0, 750, 0.0), (1, 800, 0.05), (2, 700, 0.0)])
 def test_a_loop_one_lap_later_is_ambiguous_not_confidently_wrong(seed, period, drift):
-    scene = make_scene(1000, beta=-period + 3.3, seed=seed, period=period, drift=drift)
+    scene = make_scene(1000, beta=-period + 3.3, seed=seed, flight=Flight(period, drift))
     result = synchronize(scene.cam1, scene.cam2, seed=1, fps1=30.0, fps2=30.0)
     assert not result.reliable
     assert any(r.startswith("ambiguous: shifts") and "periodic motion" in r for r in result.reasons)
@@ -25,7 +25,7 @@ def test_a_loop_one_lap_later_is_ambiguous_not_confidently_wrong(seed, period, d
 
 
 def test_a_loop_is_seen_repeating_itself_at_its_period():
-    scene = make_scene(2000, beta=0.0, seed=3, period=600)
+    scene = make_scene(2000, beta=0.0, seed=3, flight=Flight(600))
     lags = self_similar_lags(scene.cam1)
     assert lags and min(abs(lag - 600) for lag in lags) <= 1.0
 
@@ -40,7 +40,7 @@ def test_a_path_that_never_repeats_has_no_alias(model):
 
 
 def test_tracks_on_fractional_clock_frames_are_judged_like_frame_numbers():
-    scene = make_scene(1000, beta=0.0, seed=5, period=300)
+    scene = make_scene(1000, beta=0.0, seed=5, flight=Flight(300))
     rows = scene.cam1.tracks[0]
     clock = Tracks(np.column_stack([rows[:, 0] * 1.0004 + 0.37, rows[:, 1:]]), "clock frames")
     lags = self_similar_lags(clock)

@@ -176,7 +176,7 @@ def test_the_sound_narrows_the_search_and_a_window_elsewhere_finds_nothing_relia
     from camsync.pair.sound_window import sound_window
     from camsync.video import track
 
-    tracks = [track(v.path, use_cache=False) for v in clapped.videos]
+    tracks = [track(v.path, cache=False) for v in clapped.videos]
     sound = audio_offset(*(v.path for v in clapped.videos))
     window = sound_window(*tracks, sound.offset_seconds, sound.time1)
     free = camsync.synchronize(*tracks, seed=0)

@@ -21,7 +21,7 @@ import camsync
 from camsync.formats.track_files import read_tracks
 from camsync.geometry import solvers
 from camsync.network.config import read_config
-from camsync.synthetic import make_scene
+from camsync.synthetic import Flight, make_scene
 
 settings.register_profile("ci", max_examples=25, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
@@ -103,7 +103,8 @@ def test_synchronize_with_arbitrary_parameters_raises_value_error_or_answers_fin
     "max_gap": ODD_VALUES, "max_iterations": ODD_VALUES, "model": st.sampled_from(["F", "H", None])}))
 def test_estimate_with_arbitrary_parameters_raises_value_error_or_answers_finitely(parameters):
     scene = make_scene(150, beta=2.0, seed=2)
-    e = answer(lambda: camsync.estimate(scene.cam1, scene.cam2, **parameters))
+    options = camsync.EstimateOptions(**{k: parameters.pop(k) for k in ("max_gap", "max_iterations") if k in parameters})
+    e = answer(lambda: camsync.estimate(scene.cam1, scene.cam2, options=options, **parameters))
     if e is not None:
         assert np.isfinite(e.beta) and (e.matrix is None or np.all(np.isfinite(e.matrix)))
 
@@ -232,7 +233,7 @@ def truth_at_reference(result, scene, frames1=0.0, frames2=0.0) -> float:
        laps=st.integers(-1, 1))
 @pytest.mark.slow
 def test_a_reliable_result_on_a_loop_is_within_a_frame_or_says_it_is_ambiguous(seed, period, drift, laps):
-    scene = make_scene(1000, beta=laps * period + 2.5, seed=seed, period=period, drift=drift)
+    scene = make_scene(1000, beta=laps * period + 2.5, seed=seed, flight=Flight(period, drift))
     result = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=seed)
     finite_result(result)
     if result.reliable:

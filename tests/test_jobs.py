@@ -20,11 +20,11 @@ def pair(tmp_path_factory):
 
 
 def test_videos_tracked_on_two_workers_match_those_tracked_here(pair):
-    jobs = [TrackJob(str(v.path), use_cache=False) for v in pair.videos]
+    jobs = [TrackJob(str(v.path), cache=False) for v in pair.videos]
     done = []
     runs = track_all(jobs, workers=2, progress=lambda k, n: done.append((k, n)))
     for video, run in zip(pair.videos, runs):
-        here = run_tracking(video.path, use_cache=False)
+        here = run_tracking(video.path, cache=False)
         assert run.info == here.info and len(run.tracks) == len(here.tracks)
         assert all(np.array_equal(a, b) for a, b in zip(run.tracks, here.tracks))
     assert done[-1] == (2, 2)

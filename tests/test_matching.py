@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import camsync
-from camsync.synthetic import MovingObject, VideoCamera, make_multi_scene, make_scene, render_scene
+from camsync.synthetic import Flight, MovingObject, VideoCamera, make_multi_scene, make_scene, render_scene
 from camsync.tracks.container import Tracks
 from camsync.video import track
 
@@ -65,7 +65,7 @@ def test_rendered_videos_of_two_objects(tmp_path):
     cameras = [VideoCamera("a", 640, 360, 30.0, start=0.6), VideoCamera("b", 640, 360, 25.0, start=0.0)]
     scene = render_scene(tmp_path, cameras, duration=12.0, objects=[MovingObject("drone"), MovingObject("ball", 0.25)],
                          speed=2.5, seed=11)
-    tracks = [track(v.path, use_cache=False) for v in scene.videos]
+    tracks = [track(v.path, cache=False) for v in scene.videos]
     result = camsync.synchronize(*tracks, seed=0)  # timed tracks: match="auto"
     assert result.matching is not None and result.reliable, result.reasons
     assert abs(result.offset_seconds - scene.offset()) * 25 < 0.1
@@ -86,7 +86,7 @@ def test_report_colours_the_matches(tmp_path):
 
 def _formation(seed):
     rng = np.random.default_rng(seed)
-    return make_scene(1500, seed=seed, max_shift=300, twin=rng.uniform(-1, 1, 3) * np.array([1, 0.3, 1]))
+    return make_scene(1500, seed=seed, max_shift=300, flight=Flight(twin=rng.uniform(-1, 1, 3) * np.array([1, 0.3, 1])))
 
 
 @pytest.mark.parametrize("seed", [1, 4])

@@ -92,7 +92,7 @@ def panning(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def panning_runs(panning):
-    return [run_tracking(v.path, use_cache=False) for v in panning.videos]
+    return [run_tracking(v.path, cache=False) for v in panning.videos]
 
 
 def test_motion_auto_tells_a_moving_camera_from_a_still_one(panning_runs):
@@ -147,12 +147,12 @@ def test_camsync_sync_says_how_each_camera_moved(tmp_path, panning):
 
 def test_a_motion_that_is_not_known_is_refused(panning):
     with pytest.raises(ValueError, match="motion must be one of"):
-        run_tracking(panning.videos[0].path, motion="wobbly", use_cache=False)
+        run_tracking(panning.videos[0].path, motion="wobbly", cache=False)
 
 
 def test_a_still_camera_with_little_texture_is_assumed_static(tmp_path):
     scene = render_pair(tmp_path, seed=2, duration=3.0)  # the sky alone
-    motion = run_tracking(scene.videos[0].path, use_cache=False).motion
+    motion = run_tracking(scene.videos[0].path, cache=False).motion
     assert motion.chosen == "static"
 
 
@@ -160,7 +160,7 @@ def test_a_still_camera_with_little_texture_is_assumed_static(tmp_path):
 def test_a_pair_of_cameras_that_both_move_and_zoom_is_synchronized(tmp_path):
     scene = render_pair(tmp_path, seed=1, motion=(CameraPath(pan=12, zoom=1.4, tremor=0.2),
                                                   CameraPath(tilt=4, roll=3, pan=-8, tremor=0.3, period=6)))
-    runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
+    runs = [run_tracking(v.path, cache=False) for v in scene.videos]
     assert [run.motion.chosen for run in runs] == ["moving", "moving"]
     result = camsync.synchronize(runs[0].tracks, runs[1].tracks, seed=0)
     assert result.reliable, result.reasons
@@ -170,7 +170,7 @@ def test_a_pair_of_cameras_that_both_move_and_zoom_is_synchronized(tmp_path):
 @pytest.mark.slow
 def test_a_camera_that_translates_makes_the_answer_unreliable(tmp_path):
     scene = render_pair(tmp_path, seed=2, motion=(CameraPath(pan=10, sway=1.0, tremor=0.1), None))
-    runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
+    runs = [run_tracking(v.path, cache=False) for v in scene.videos]
     assert any("the camera translates: parallax" in c for c in runs[0].tracks.caveats)
     result = camsync.synchronize(runs[0].tracks, runs[1].tracks, seed=0)
     assert not result.reliable and any(r.startswith("camera 1: the camera translates") for r in result.reasons)
@@ -179,7 +179,7 @@ def test_a_camera_that_translates_makes_the_answer_unreliable(tmp_path):
 @pytest.mark.slow
 def test_a_camera_that_whips_faster_than_it_can_be_followed_says_where(tmp_path):
     scene = render_pair(tmp_path, seed=2, duration=6.0, motion=(CameraPath(pan=60, period=1.5), None))
-    run = run_tracking(scene.videos[0].path, use_cache=False, motion="moving")
+    run = run_tracking(scene.videos[0].path, cache=False, motion="moving")
     assert run.motion.lost.any()
     assert any(c.startswith("camera motion lost at") for c in run.motion.caveats(640))
     if run.tracks is None:

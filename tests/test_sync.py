@@ -31,12 +31,13 @@ def test_one_ransac_recovers_a_small_shift_and_the_classical_solver_does_not(mod
 
 def test_symmetric_epipolar_error_recovers_the_shift_too():
     scene = make_scene(800, beta=-1.8, seed=12)
-    e = camsync.estimate(scene.cam1, scene.cam2, seed=1, error="symmetric_epipolar", threshold=3.0)
+    e = camsync.estimate(scene.cam1, scene.cam2, seed=1, threshold=3.0,
+                         options=camsync.EstimateOptions(error="symmetric_epipolar"))
     assert abs(e.beta + 1.8) < 0.2
     with pytest.raises(ValueError, match="error must be"):
-        camsync.estimate(scene.cam1, scene.cam2, error="euclid")
+        camsync.estimate(scene.cam1, scene.cam2, options=camsync.EstimateOptions(error="euclid"))
     with pytest.raises(ValueError, match="symmetric transfer error"):
-        camsync.estimate(scene.cam1, scene.cam2, model="H", error="sampson")
+        camsync.estimate(scene.cam1, scene.cam2, model="H", options=camsync.EstimateOptions(error="sampson"))
 
 
 def test_estimate_is_deterministic_with_a_seed():
@@ -51,8 +52,8 @@ def test_estimate_is_deterministic_with_a_seed():
 def test_inliers_scored_in_float_agree_with_the_errors_in_double(model, metric, threshold):
     # RANSAC scores in float; away from the threshold its inliers are those of the double errors.
     scene = make_scene(3000, model=model, beta=3.3, noise=1.0, seed=13)
-    e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1, error=metric,
-                         threshold=threshold)
+    e = camsync.estimate(scene.cam1, scene.cam2, model=model, d=1, beta0=3.0, seed=1, threshold=threshold,
+                         options=camsync.EstimateOptions(error=metric))
     data = correspondences(scene.cam1, track_curves(scene.cam2), 3.0, 1.0, 1)
     error = errors(e.matrix, data.x1, data.u + e.dbeta * data.v, metric)
     clear = np.abs(error - threshold) > 1e-3
@@ -205,7 +206,9 @@ def test_a_result_keeps_its_seed_and_options_and_prints_compactly():
     (dict(beta0=np.inf), "beta0 must be finite"),
     (dict(d=np.nan), "d must be finite"),
     (dict(rho=np.nan), "rho must be a positive number"),
-    (dict(max_gap=np.inf), "max_gap must be a positive number"),
+    (dict(options=camsync.EstimateOptions(max_gap=np.inf)), "max_gap must be a positive number"),
+    (dict(options=camsync.EstimateOptions(max_iterations=0)), "max_iterations must be"),
+    (dict(options=dict(max_gap=2.0)), "options must be a camsync.EstimateOptions"),
     (dict(rho="1"), "rho must be a number"),
     (dict(beta0="0"), "beta0 must be a number"),
     (dict(seed=-1), "seed must be"),

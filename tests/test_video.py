@@ -29,7 +29,7 @@ def pair(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def tracked(pair):
-    return [track(v.path, use_cache=False) for v in pair.videos]
+    return [track(v.path, cache=False) for v in pair.videos]
 
 
 def _errors(tracks: Tracks, video) -> np.ndarray:
@@ -83,7 +83,7 @@ def test_variable_frame_rate_pair_synchronizes_in_seconds(pair, tracked):
 @pytest.mark.slow
 def test_constant_rate_pair_within_a_twentieth_of_a_frame(tmp_path):
     scene = render_pair(tmp_path, seed=2)
-    tracks = [one_object(track(v.path, use_cache=False)) for v in scene.videos]
+    tracks = [one_object(track(v.path, cache=False)) for v in scene.videos]
     result = camsync.synchronize(*tracks, seed=0)
     assert result.reliable
     assert abs(result.offset_seconds - scene.offset()) * 25.0 < 0.05
@@ -97,7 +97,7 @@ def test_rotation_metadata_is_applied(tmp_path):
     scene = render_scene(tmp_path, [camera], duration=4.0, seed=3)
     info = probe(scene.videos[0].path)
     assert (info.rotation, info.width, info.height) == (90, 320, 240)
-    tracks = track(scene.videos[0].path, use_cache=False)
+    tracks = track(scene.videos[0].path, cache=False)
     assert np.median(_errors(tracks, scene.videos[0])) < 0.1
 
 
@@ -107,26 +107,26 @@ def test_a_mask_hides_its_region(tmp_path, pair):
     path = tmp_path / "mask.png"
     cv2.imwrite(str(path), mask)
     with pytest.raises(VideoError, match="no moving object"):
-        track(video.path, mask=path, use_cache=False)
+        track(video.path, mask=path, cache=False)
     cv2.imwrite(str(path), mask[:100])
     with pytest.raises(ValueError, match="mask is 640x100 px but the video displays 640x360"):
-        track(video.path, mask=path, use_cache=False)
+        track(video.path, mask=path, cache=False)
 
 
 def test_the_cache_skips_decoding_on_a_second_run(tmp_path, pair, monkeypatch):
     video = pair.videos[0]
-    first = track(video.path, cache_folder=tmp_path)
+    first = track(video.path, cache=tmp_path)
     from camsync.video import tracking
 
     def fail(*args, **kwargs):
         raise AssertionError("decoded again")
 
     monkeypatch.setattr(tracking, "frames", fail)
-    second = track(video.path, cache_folder=tmp_path)
+    second = track(video.path, cache=tmp_path)
     assert all(np.array_equal(a, b) for a, b in zip(first.tracks, second.tracks))
     assert all(np.array_equal(a, b) for a, b in zip(first.times, second.times)) and second.fps == first.fps
     with pytest.raises(AssertionError, match="decoded again"):
-        track(video.path, cache_folder=tmp_path, tracker=TrackerSettings(min_length=12))
+        track(video.path, cache=tmp_path, tracker=TrackerSettings(min_length=12))
 
 
 def test_crossing_objects_never_swap_tracks():
@@ -200,7 +200,7 @@ def test_truncated_video(tmp_path, pair):
     path = tmp_path / "cut.mp4"
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(ValueError, match="cut.mp4"):
-        track(path, use_cache=False)
+        track(path, cache=False)
 
 
 def test_a_video_without_motion(tmp_path):
@@ -208,7 +208,7 @@ def test_a_video_without_motion(tmp_path):
     scene = render_scene(tmp_path, [VideoCamera("still", 320, 180, 30.0)], duration=2.0, speed=0.0, seed=4)
     scene.videos[0].path.rename(path)
     with pytest.raises(VideoError, match="still.mp4: no moving object tracked"):
-        track(path, use_cache=False)
+        track(path, cache=False)
     result = CliRunner().invoke(main, ["track", str(path), "--no-cache"])
     assert result.exit_code == 1 and "no moving object tracked" in result.output
 
@@ -320,7 +320,7 @@ def test_ffmpeg_cuts_start_both_clips_at_the_same_instant(tmp_path, pair):
     assert abs(starts[1] - (starts[0] + pair.offset())) <= 1 / 25 + 1e-3
     # The clips keep their frames' own timestamps (the phone's variable intervals are not re-timed):
     # synchronized again, they start at the same instant.
-    clips = [track(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", use_cache=False) for v in pair.videos]
+    clips = [track(tmp_path / "clips" / f"{v.path.stem}.synced.mp4", cache=False) for v in pair.videos]
     again = camsync.synchronize(*clips, seed=0)
     assert again.reliable and abs(again.offset_seconds) < 0.1 / 25, again  # a tenth of a frame
 

@@ -14,7 +14,7 @@ from . import synthetic, video
 from .audio import audio_offset
 from .geometry import solvers
 from .geometry.camera import Camera
-from .geometry.robust import Estimate, estimate
+from .geometry.robust import Estimate, EstimateOptions, estimate
 from .log3d.options import Sync3DOptions
 from .log3d.result3d import Sync3DResult
 from .log3d.sync3d import synchronize_3d
@@ -30,6 +30,6 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
+__all__ = ["Camera", "Estimate", "EstimateOptions", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
            "WalkOptions", "SearchOptions", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory",
            "synchronize", "synchronize_3d", "audio_offset", "synthetic", "video", "__version__"]

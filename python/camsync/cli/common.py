@@ -104,13 +104,18 @@ def cache_options(command):
                         help="Track cache folder (default: $CAMSYNC_CACHE, else ~/.cache/camsync).")(command)
 
 
+def cache_argument(cache_dir, no_cache: bool):
+    """camsync.video.track's cache from --cache DIR and --no-cache."""
+    return False if no_cache else str(cache_dir) if cache_dir is not None else True
+
+
 def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
     """A video's TrackingRun, with a progress bar over its frames."""
     from ..video import run_tracking
 
     progress, close = progress_bar(not quiet, f"tracking {path}")
     try:
-        return run_tracking(path, cache_folder=cache_dir, use_cache=not no_cache, progress=progress, **settings)
+        return run_tracking(path, cache=cache_argument(cache_dir, no_cache), progress=progress, **settings)
     finally:
         close()
 
@@ -122,7 +127,7 @@ def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, w
 
     from ..video.jobs import track_all
 
-    jobs = [replace(job, cache_folder=cache_dir, use_cache=not no_cache) for job in jobs]
+    jobs = [replace(job, cache=cache_argument(cache_dir, no_cache)) for job in jobs]
     progress, close = progress_bar(not quiet, "videos")
     try:
         return track_all(jobs, scheduler=scheduler, workers=workers, progress=progress)
@@ -165,7 +170,7 @@ def camera_inputs(paths, file_format: str, quiet: bool, cache_dir, no_cache: boo
     if len(videos) < 2:
         return [camera_input(path, file_format, quiet, cache_dir, no_cache, columns, box_point, motion)
                 for path in paths]
-    jobs = [TrackJob(str(path), motion=motion, cache_folder=cache_dir, use_cache=not no_cache) for path in videos]
+    jobs = [TrackJob(str(path), motion=motion, cache=cache_argument(cache_dir, no_cache)) for path in videos]
     progress, close = progress_bar(not quiet, "tracking the videos")
     try:
         runs = dict(zip(videos, track_all(jobs, workers=len(jobs), progress=progress)))

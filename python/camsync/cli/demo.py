@@ -86,7 +86,7 @@ def _video_demo(seed: int, model: str, out_dir=None, moving: bool = False):
         scene = render_pair(folder, seed=seed, variable=True, motion=DEMO_MOTION if moving else (None, None),
                             sound="scene")
         rendered = time.perf_counter()
-        runs = [run_tracking(v.path, use_cache=False) for v in scene.videos]
+        runs = [run_tracking(v.path, cache=False) for v in scene.videos]
         tracks = [run.require_tracks() for run in runs]
         tracked = time.perf_counter()
         result = synchronize(*tracks, model=model, seed=seed)

@@ -72,7 +72,7 @@ def run(out: Path | None = None, *, seconds: float = 60.0, cameras=CAMERAS, seed
             start = time.perf_counter()
             video = render_detections(Path(folder) / f"cam{k}.mp4", camera, rows, first, count, seed=seed + k)
             rendered = time.perf_counter()
-            tracks = one_object(track(video.path, use_cache=False))
+            tracks = one_object(track(video.path, cache=False))
             tracked_at = time.perf_counter()
             samples = np.concatenate(tracks.tracks)
             error = np.linalg.norm(samples[:, 1:3] - video.truth[0][samples[:, 0].astype(int)], axis=1)

@@ -6,17 +6,38 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..fields import checked, option
 from ..native import RansacOptions
 from ..native import ransac as native_ransac
 from ..native import ransac_options as native_options
 from ..tracks.container import Tracks
 from ..tracks.correspondences import Correspondences
-from ..tracks.curve import MAX_GAP, correspondences, track_curves
+from ..tracks.curve import INTERPOLATIONS, MAX_GAP, correspondences, track_curves
 from ..validate import SEED_LIMIT, check_count, check_finite, check_positive, check_seed
 from .models import DEFAULT_THRESHOLD, check_error, check_model, check_solver
 
 MAX_ITERATIONS = 10**7  # a RANSAC's iterations (the core counts them in 32 bits)
 RANSAC_ITERATIONS = 500  # a RANSAC's iteration cap unless its caller sets one
+
+
+def check_iterations(value, name: str) -> int:
+    """A check: an iteration cap the core can count (1 to MAX_ITERATIONS)."""
+    value = check_count(value, name, 1)
+    if value > MAX_ITERATIONS:
+        raise ValueError(f"{name} must be at most {MAX_ITERATIONS}, got {value}")
+    return value
+
+
+@dataclass(frozen=True)
+class EstimateOptions:
+    """camsync.estimate's settings beyond the model, the linearisation, the solver and the seed."""
+
+    error: str | None = option(None, "sampson (default) or symmetric_epipolar for F, transfer for H.")
+    interpolation: str = option("linear", "Camera 2's interpolation within runs of samples.",
+                                choices=INTERPOLATIONS)
+    max_gap: float = option(MAX_GAP, "Camera 2's longest gap interpolated across, frames of camera 2.",
+                            check_positive)
+    max_iterations: int = option(2000, "RANSAC's iteration cap.", check_iterations)
 
 
 @dataclass
@@ -66,8 +87,7 @@ def ransac(data: Correspondences, *, solver: str, error: str, beta0: float, d: f
 
 def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho: float = 1.0,
              solver: str | None = None, threshold: float | None = None, seed: int = 0, *,
-             error: str | None = None, interpolation: str = "linear", max_gap: float = MAX_GAP,
-             max_iterations: int = 2000) -> Estimate:
+             options: EstimateOptions | None = None) -> Estimate:
     """One RANSAC of F (or H) and the time shift at one interpolation distance d.
 
     Camera-1 samples at frames i are matched with camera 2's track curves at j0 = rho * i + beta0;
@@ -89,12 +109,9 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
         Inlier threshold in pixels (default 2 for F, 4 for H).
     seed : int
         Random seed in [0, 2**64).
-    error : str, optional
-        "sampson" (default) or "symmetric_epipolar" for F, "transfer" for H.
-    interpolation, max_gap
-        Camera 2's interpolation ("linear" or "cubic") inside runs with gaps of at most max_gap frames.
-    max_iterations : int
-        RANSAC's iteration cap.
+    options : camsync.EstimateOptions, optional
+        The error function, camera 2's interpolation ("linear" or "cubic") inside runs with gaps of
+        at most max_gap frames, and RANSAC's iteration cap.
 
     Returns
     -------
@@ -108,18 +125,17 @@ def estimate(cam1, cam2, model: str = "F", d: float = 1, beta0: float = 0.0, rho
     """
     model = check_model(model)
     solver = check_solver(model, solver)
-    error = check_error(model, error)
+    if options is not None and not isinstance(options, EstimateOptions):
+        raise ValueError(f"options must be a camsync.EstimateOptions, got {type(options).__name__}")
+    o = checked(options or EstimateOptions())
+    error = check_error(model, o.error)
     d, beta0 = check_finite(d, "d"), check_finite(beta0, "beta0")
     if d == 0:
         raise ValueError("interpolation distance d must be non-zero")
     rho = check_positive(rho, "rho")
-    max_gap = check_positive(max_gap, "max_gap")
     threshold = DEFAULT_THRESHOLD[model] if threshold is None else check_positive(threshold, "threshold")
     seed = check_seed(seed)
-    max_iterations = check_count(max_iterations, "max_iterations", 1)
-    if max_iterations > MAX_ITERATIONS:
-        raise ValueError(f"max_iterations must be at most {MAX_ITERATIONS}, got {max_iterations}")
     cam1, cam2 = Tracks.coerce_pair(cam1, cam2)
-    data = correspondences(cam1, track_curves(cam2, interpolation, max_gap), beta0, rho, d)
+    data = correspondences(cam1, track_curves(cam2, o.interpolation, o.max_gap), beta0, rho, d)
     return ransac(data, solver=solver, beta0=beta0, d=d, error=error,
-                  options=ransac_options(threshold=threshold, seed=seed, max_iterations=max_iterations))
+                  options=ransac_options(threshold=threshold, seed=seed, max_iterations=o.max_iterations))

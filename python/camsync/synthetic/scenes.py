@@ -88,26 +88,35 @@ def _corrupt(rng, x, noise: float, outlier_ratio: float) -> None:
     x[outliers] = rng.uniform(0, 1000, (int(outliers.sum()), 2))
 
 
+@dataclass(frozen=True)
+class Flight:
+    """How make_scene's point flies, where not along a smooth random curve. period: a closed loop,
+    once every `period` frames of camera 1 (the speed then follows from the loop's size), moving by
+    `drift` metres per lap. twin: a 3D offset (metres) of a second object that flies the same path
+    rigidly translated (formation flight); each camera then has two tracks, camera 1 [object, twin]
+    and camera 2 [twin, object]."""
+
+    period: float | None = None
+    drift: float = 0.0
+    twin: tuple[float, float, float] | None = None
+
+
 def make_scene(n_frames: int = 1000, *, model: str = "F", beta: float | None = None, rho: float = 1.0,
                noise: float = 0.5, outlier_ratio: float = 0.1, speed: float = 8.0, max_shift: float = 50.0,
-               seed: int | None = None, period: float | None = None, drift: float = 0.0,
-               twin=None) -> Scene:
+               seed: int | None = None, flight: Flight = Flight()) -> Scene:
     """Two cameras (1000x1000 px, focal 1000 px) observing one moving point for n_frames frames each.
 
     model "H" keeps the point on a plane. beta defaults to a uniform draw in [-max_shift, max_shift].
     noise: Gaussian pixel noise; outlier_ratio: fraction of each camera's samples replaced by random
-    image points; speed: median image speed in camera 1, px per frame. period: the point flies a
-    closed loop, once every `period` frames of camera 1 (speed then follows from the loop's size),
-    moving by `drift` metres per lap. twin: a 3D offset (metres) of a second object that flies the
-    same path rigidly translated (formation flight); each camera then has two tracks, camera 1
-    [object, twin] and camera 2 [twin, object].
+    image points; speed: median image speed in camera 1, px per frame; flight: a loop or a twin.
     """
     if model not in ("F", "H"):
         raise ValueError(f"model must be 'F' or 'H', got {model!r}")
     rng = np.random.default_rng(seed)
     beta = float(rng.uniform(-max_shift, max_shift)) if beta is None else float(beta)
     K, (R1, t1), (R2, t2) = _camera_pair(rng)
-    curve = _smooth_curve(rng) if period is None else _loop_curve(rng, drift)
+    period, twin = flight.period, flight.twin
+    curve = _smooth_curve(rng) if period is None else _loop_curve(rng, flight.drift)
     normal = _plane_normal(rng) if model == "H" else None
     path = _on_plane(curve, normal)
 
@@ -274,15 +283,24 @@ def clutter_track(rng, first: int, length: int, speed: float, size=(1000, 1000))
     return np.column_stack([np.arange(first, first + length, dtype=float), points])
 
 
+@dataclass(frozen=True)
+class Sightings:
+    """How make_multi_scene's cameras see its objects: each object with probability `visible`, its
+    tracks cut into fragments of about `fragment_length` frames, with n_clutter random-walk tracks
+    besides."""
+
+    visible: float = 0.7
+    fragment_length: float = 300.0
+    n_clutter: int = 5
+
+
 def make_multi_scene(n_frames: int = 2000, n_objects: int = 8, *, model: str = "F", beta: float | None = None,
-                     rho: float = 1.0, visible: float = 0.7, noise: float = 0.5, fragment_length: float = 300.0,
-                     n_clutter: int = 5, speed: float = 6.0, max_shift: float | None = None,
-                     seed: int | None = None) -> MultiScene:
+                     rho: float = 1.0, noise: float = 0.5, speed: float = 6.0, max_shift: float | None = None,
+                     seed: int | None = None, sightings: Sightings = Sightings()) -> MultiScene:
     """Two 1000x1000 px cameras (as make_scene) watching n_objects moving along their own smooth 3D
-    curves (model "H": all on one plane), each for a random part of the recording. Each camera
-    sees each object with probability `visible`; its tracks are cut into fragments, joined by
-    n_clutter random-walk tracks, and shuffled. beta defaults to a draw within max_shift (default:
-    a third of the recording)."""
+    curves (model "H": all on one plane), each for a random part of the recording, seen as
+    `sightings` says (fragments and clutter, shuffled). beta defaults to a draw within max_shift
+    (default: a third of the recording)."""
     if model not in ("F", "H"):
         raise ValueError(f"model must be 'F' or 'H', got {model!r}")
     rng = np.random.default_rng(seed)
@@ -299,7 +317,7 @@ def make_multi_scene(n_frames: int = 2000, n_objects: int = 8, *, model: str = "
         dt = _curve_step(lambda X: _project(K, *pose1, X), path, speed)
         life = np.sort(rng.uniform(-0.2, 1.2, 2) * n_frames)
         for camera, (Rc, tc) in ((1, pose1), (2, pose2)):
-            if rng.random() > visible:
+            if rng.random() > sightings.visible:
                 continue
             frames = np.arange(n_frames, dtype=float)
             own = frames if camera == 1 else (frames - beta) / rho  # camera-1 time of each frame
@@ -308,12 +326,12 @@ def make_multi_scene(n_frames: int = 2000, n_objects: int = 8, *, model: str = "
             x = _project(K, Rc, tc, path(own * dt))
             inside = (x >= 0).all(axis=1) & (x < 1000).all(axis=1)
             frames, x = frames[inside], x[inside] + noise * rng.standard_normal((int(inside.sum()), 2))
-            for piece in _fragments(rng, frames, fragment_length):
+            for piece in _fragments(rng, frames, sightings.fragment_length):
                 if len(piece) >= 20:
                     tracks[camera].append(np.column_stack([frames[piece], x[piece]]))
                     objects[camera].append(obj)
     for camera in (1, 2):
-        for _ in range(n_clutter):
+        for _ in range(sightings.n_clutter):
             length = int(rng.integers(100, 400))
             tracks[camera].append(clutter_track(rng, int(rng.integers(0, n_frames - length)), length, speed))
             objects[camera].append(-1)

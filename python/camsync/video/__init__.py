@@ -24,8 +24,7 @@ def is_video(path) -> bool:
 
 def track(path, *, start: float | None = None, end: float | None = None, mask=None,
           detector: DetectorSettings | None = None, tracker: TrackerSettings | None = None,
-          cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None,
-          motion: str = "auto") -> Tracks:
+          cache=True, threads: int = 0, progress=None, motion: str = "auto") -> Tracks:
     """The tracks of the moving objects seen by a camera, with every sample's time.
 
     Parameters
@@ -38,9 +37,10 @@ def track(path, *, start: float | None = None, end: float | None = None, mask=No
         An image of the displayed picture, not black where nothing is to be detected.
     detector, tracker : DetectorSettings, TrackerSettings, optional
         Background subtraction and track linking settings.
-    cache_folder : str or Path, optional
-        Where tracks are cached by the file's content and these settings (default
-        camsync.video.cache.default_folder()); use_cache=False neither reads nor writes it.
+    cache : bool, str or Path
+        Where tracks are cached by the file's content and these settings: True (default) in
+        camsync.video.cache.default_folder(), a path in that folder, False neither reads nor
+        writes a cache.
     threads : int
         Decoder threads (0: FFmpeg's choice).
     progress : callable, optional
@@ -65,5 +65,4 @@ def track(path, *, start: float | None = None, end: float | None = None, mask=No
         start and end, and when no moving object is tracked.
     """
     return run_tracking(path, start=start, end=end, mask=mask, detector=detector, tracker=tracker,
-                        cache_folder=cache_folder, use_cache=use_cache, threads=threads,
-                        progress=progress, motion=motion).require_tracks()
+                        cache=cache, threads=threads, progress=progress, motion=motion).require_tracks()

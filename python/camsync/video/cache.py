@@ -27,6 +27,14 @@ def default_folder() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "camsync"
 
 
+def folder_of(cache) -> Path | None:
+    """The folder a `cache` argument names: False for none, True (or None) for default_folder(),
+    else the given path."""
+    if cache is False:
+        return None
+    return default_folder() if cache is True or cache is None else Path(cache)
+
+
 def content_hash(path) -> str:
     digest = hashlib.sha256()
     with open(path, "rb") as f:

@@ -21,14 +21,13 @@ class TrackJob:
     end: float | None = None
     mask: str | None = None
     motion: str = "auto"
-    cache_folder: str | None = None
-    use_cache: bool = True
+    cache: bool | str = True
 
 
 def run_job(job: TrackJob) -> TrackingRun:
     """The job's tracking run (threads: one decoder thread each, the jobs share the cores)."""
     return run_tracking(job.path, start=job.start, end=job.end, mask=job.mask, motion=job.motion,
-                        cache_folder=job.cache_folder, use_cache=job.use_cache, threads=1)
+                        cache=job.cache, threads=1)
 
 
 def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = None, progress=None) -> list[TrackingRun]:

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import asdict
-from pathlib import Path
 
 import cv2
 import numpy as np
 
 from ..tracks.container import Tracks
 from ..validate import check_finite
-from . import cache
+from . import cache as cache_store
 from .camera_motion import CameraMotion, apply
 from .decode import VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
@@ -40,13 +39,12 @@ def read_mask(path, info: VideoInfo) -> np.ndarray:
 
 def run_tracking(path, *, start: float | None = None, end: float | None = None, mask=None,
                  detector: DetectorSettings | None = None, tracker: TrackerSettings | None = None,
-                 cache_folder=None, use_cache: bool = True, threads: int = 0, progress=None,
-                 motion: str = "auto") -> TrackingRun:
+                 cache=True, threads: int = 0, progress=None, motion: str = "auto") -> TrackingRun:
     """camsync.video.track's work, with everything it saw.
 
     Parameters
     ----------
-    path, start, end, mask, detector, tracker, cache_folder, use_cache, threads, progress, motion
+    path, start, end, mask, detector, tracker, cache, threads, progress, motion
         As camsync.video.track.
 
     Returns
@@ -71,16 +69,16 @@ def run_tracking(path, *, start: float | None = None, end: float | None = None, 
     info, times = inspect(path)
     mask_image = None if mask is None else read_mask(mask, info)
     job = _Job(path, info, times, start, end, threads)
-    if not use_cache:
+    folder = cache_store.folder_of(cache)
+    if folder is None:
         return job.run(mask_image, detector, tracker, motion, progress)
-    folder = Path(cache_folder) if cache_folder is not None else cache.default_folder()
-    settings = {"start": start, "end": end, "mask": None if mask is None else cache.content_hash(mask),
+    settings = {"start": start, "end": end, "mask": None if mask is None else cache_store.content_hash(mask),
                 "detector": asdict(detector), "tracker": asdict(tracker), "motion": motion}
-    name = cache.key(path, settings)
-    run = cache.load(folder, name, info)
+    name = cache_store.key(path, settings)
+    run = cache_store.load(folder, name, info)
     if run is None:
         run = job.run(mask_image, detector, tracker, motion, progress)
-        cache.store(folder, name, run)
+        cache_store.store(folder, name, run)
     return run
 
 
