@@ -194,6 +194,40 @@ def test_the_reference_defaults_to_the_best_connected_camera():
     assert list(reliable) == [False, True, True, True] and beta[1] == 0.0 and abs(beta[2] - 0.0) < 1e-9
 
 
+def test_the_configurations_options_reach_the_pairs_and_a_flag_wins_over_them(tmp_path, scene):
+    cameras = []
+    for k, tracks in enumerate(scene.cams[:3]):
+        write_tracks(tracks, tmp_path / f"cam{k}.txt")
+        cameras.append({"name": f"cam{k}", "detections": f"cam{k}.txt", "fps": scene.fps[k]})
+    config = {"cameras": cameras, "seed": 40, "pairs": [[0, 1], [1, 2]], "match": "given", "reference": 1,
+              "model": "F"}
+    (tmp_path / "net.yaml").write_text(yaml.safe_dump(config))
+    out = tmp_path / "timeline.json"
+    for flags, seed in (([], 40), (["--seed", "7"], 7)):
+        result = CliRunner().invoke(main, ["network", str(tmp_path / "net.yaml"), "--json", str(out), "--workers",
+                                           "1", "--quiet", *flags])
+        assert result.exit_code == 0, result.output
+        timeline = json.loads(out.read_text())
+        assert timeline["selection"] == "given" and timeline["reference"] == 1
+        assert [(p["a"], p["b"]) for p in timeline["pairs"]] == [(0, 1), (1, 2)]
+        # Pair k's seed is the network's plus its index among all pairs: (0, 1) is 0, (1, 2) is 2.
+        assert [p["options"]["seed"] for p in timeline["pairs"]] == [seed, seed + 2]
+        assert all(p["options"]["model"] == "F" for p in timeline["pairs"])
+
+
+def test_network_options_are_checked_before_any_pair_runs(scene):
+    from camsync import NetworkOptions, SyncOptions
+
+    with pytest.raises(ValueError, match="pairs must be one of"):
+        synchronize_network(scene.cams, fps=scene.fps, options=NetworkOptions(pairs="every"))
+    with pytest.raises(ValueError, match="pair.max_gap must be a positive number"):
+        synchronize_network(scene.cams, fps=scene.fps, options=NetworkOptions(pair=SyncOptions(max_gap=-1.0)))
+    with pytest.raises(ValueError, match="seed must be an integer"):
+        synchronize_network(scene.cams, fps=scene.fps, seed=-1)
+    with pytest.raises(ValueError, match="match must be one of"):
+        synchronize_network(scene.cams, fps=scene.fps, options=NetworkOptions(match="maybe"))
+
+
 @pytest.mark.slow
 def test_network_cli_on_a_dask_scheduler_address_with_a_report(tmp_path, scene, local):
     distributed = pytest.importorskip("dask.distributed")

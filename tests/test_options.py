@@ -11,8 +11,9 @@ import pytest
 from click.testing import CliRunner
 
 import camsync
-from camsync import Sync3DOptions, SyncOptions, WalkOptions
+from camsync import NetworkOptions, Sync3DOptions, SyncOptions, WalkOptions
 from camsync.cli import main
+from camsync.cli.network import NETWORK_FLAGS, network
 from camsync.cli.pair import SYNC3D_FLAGS, SYNC_FLAGS, sync, sync3d
 from camsync.fields import default_of, doc_of, leaf_fields
 from camsync.formats.track_files import write_tracks
@@ -27,31 +28,35 @@ def scene():
     return make_scene(600, beta=6.3, seed=5)
 
 
-@pytest.mark.parametrize("options", [SyncOptions, Sync3DOptions, DetectorSettings, TrackerSettings])
+@pytest.mark.parametrize("options", [SyncOptions, Sync3DOptions, NetworkOptions, DetectorSettings, TrackerSettings])
 def test_every_option_has_a_one_line_doc(options):
     for path, f in leaf_fields(options).items():
         assert doc_of(f) and "\n" not in doc_of(f), path
 
 
-@pytest.mark.parametrize("command,options,own_flags", [(sync, SyncOptions, SYNC_FLAGS),
-                                                       (sync3d, Sync3DOptions, SYNC3D_FLAGS)])
-def test_the_cli_flags_read_their_defaults_choices_and_help_from_the_options(command, options, own_flags):
-    flags = {p.name: p for p in command.params if p.name.startswith("options_")}
+@pytest.mark.parametrize("command,options,own_flags,prefix", [(sync, SyncOptions, SYNC_FLAGS, "options_"),
+                                                              (sync3d, Sync3DOptions, SYNC3D_FLAGS, "options_"),
+                                                              (network, NetworkOptions, NETWORK_FLAGS, "flags_")])
+def test_the_cli_flags_read_their_defaults_choices_and_help_from_the_options(command, options, own_flags, prefix):
+    flags = {p.name: p for p in command.params if p.name.startswith(prefix)}
     assert len(flags) == len(own_flags)
     for path, own in own_flags.items():
-        field, flag = leaf_fields(options)[path], flags["options_" + path.replace(".", "_")]
+        field, flag = leaf_fields(options)[path], flags[prefix + path.replace(".", "_")]
         assert flag.default == own.get("default", default_of(field)), path
         assert flag.opts[0] == "--" + path.rsplit(".", 1)[-1].replace("_", "-"), path
         assert flag.help == own.get("help", doc_of(field)), path
-        if isinstance(flag.type, click.Choice):
+        if isinstance(flag.type, click.Choice) and "type" not in own:
             assert tuple(flag.type.choices) == field.metadata["choices"], path
 
 
-def test_the_network_configuration_reads_the_model_from_the_options():
+def test_the_network_configuration_reads_its_keys_from_the_options():
     model = NetworkFile.model_fields["model"]
     field = leaf_fields(SyncOptions)["model"]
     assert model.default == default_of(field) and get_args(model.annotation) == field.metadata["choices"]
     assert model.description == doc_of(field)
+    for key in ("reference", "pairs", "seed", "match"):
+        own, field = NetworkFile.model_fields[key], leaf_fields(NetworkOptions)[key]
+        assert own.default == default_of(field) and own.description == doc_of(field), key
 
 
 def test_a_keyword_wins_over_the_same_option_and_the_rest_of_the_options_hold(scene):

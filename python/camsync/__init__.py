@@ -19,6 +19,7 @@ from .log3d.options import Sync3DOptions
 from .log3d.result3d import Sync3DResult
 from .log3d.sync3d import synchronize_3d
 from .log3d.trajectory3d import Trajectory3D, read_trajectory
+from .network.options import NetworkOptions
 from .network.result import NetworkResult
 from .network.run import synchronize_network
 from .pair.options import SearchOptions, SyncOptions, WalkOptions
@@ -30,6 +31,6 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
-__all__ = ["Camera", "Estimate", "EstimateOptions", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
+__all__ = ["Camera", "Estimate", "EstimateOptions", "NetworkOptions", "NetworkResult", "synchronize_network", "Sync3DResult", "Sync3DOptions", "SyncResult", "SyncOptions",
            "WalkOptions", "SearchOptions", "Tracks", "Trajectory3D", "estimate", "solvers", "read_trajectory",
            "synchronize", "synchronize_3d", "audio_offset", "synthetic", "video", "__version__"]

@@ -6,20 +6,32 @@ import sys
 
 import click
 
+from ..fields import doc_of, leaf_fields, with_keywords
 from ..network.config import read_config
+from ..network.options import NetworkOptions
 from ..network.run import synchronize_network
-from ..network.selection import MAX_ALL_PAIRS, SELECTIONS
+from ..network.selection import SELECTIONS
 from ..pair.result import motion_words
 from ..progress import progress_bar
 from .common import (
     EXIT_UNRELIABLE,
     cache_options,
     check_run_outputs,
+    options_flags,
     start_logging,
     track_videos,
     verbose_option,
     write_json,
 )
+
+_OPTIONS = leaf_fields(NetworkOptions)
+# A flag given wins over the configuration file's key, which wins over the option's default.
+NETWORK_FLAGS = {
+    "seed": dict(type=int, default=None, show_default=False,
+                 help=doc_of(_OPTIONS["seed"]) + " Default: the configuration's seed, else 0."),
+    "pairs": dict(type=click.Choice(SELECTIONS), default=None, show_default=False,
+                  help=doc_of(_OPTIONS["pairs"]) + " Default: the configuration's pairs, else auto."),
+}
 
 
 def _network_cuts(net, videos, folder):
@@ -41,10 +53,7 @@ def _network_cuts(net, videos, folder):
 @click.option("--workers", type=int, help="Local processes (default: every core), for the videos and the pairs.")
 @click.option("--scheduler", help="Dask scheduler address (tcp://host:8786): track the videos and run the pairs on "
                                   "that cluster (its workers reach the videos by the same paths).")
-@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (pair k uses seed + k).")
-@click.option("--pairs", type=click.Choice(SELECTIONS), default="auto", show_default=True,
-              help=f"Pairs to synchronize: all, or a spanning set with redundancy chosen from co-visibility "
-                   f"evidence (auto: all up to {MAX_ALL_PAIRS} cameras).")
+@options_flags(NetworkOptions, NETWORK_FLAGS, name="flags")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write DIR/report.html with the timeline and the pair graph.")
 @click.option("--ffmpeg", "ffmpeg_dir", type=click.Path(file_okay=False),
@@ -53,7 +62,7 @@ def _network_cuts(net, videos, folder):
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmpeg_dir, cache_dir, no_cache, quiet):
+def network(config, json_path, workers, scheduler, flags, report_dir, ffmpeg_dir, cache_dir, no_cache, quiet):
     """Synchronize N cameras on one timeline from a configuration file (JSON or YAML).
 
     \b
@@ -84,10 +93,10 @@ def network(config, json_path, workers, scheduler, seed, pairs, report_dir, ffmp
                       check_inputs=lambda inputs: check_run_outputs(inputs, {"--json": json_path}, report_dir))
     progress, close = progress_bar(not quiet, "pairs")
     try:
-        net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, model=cfg.model,
-                                  reference=cfg.reference, seed=seed, scheduler=scheduler, workers=workers,
-                                  names=cfg.names, progress=progress, pairs=pairs, trajectories=cfg.trajectories,
-                                  trajectory_names=cfg.trajectory_names)
+        net = synchronize_network(cfg.tracks, fps=cfg.fps, cameras=cfg.cameras, scheduler=scheduler, workers=workers,
+                                  names=cfg.names, progress=progress, trajectories=cfg.trajectories,
+                                  trajectory_names=cfg.trajectory_names,
+                                  options=with_keywords(NetworkOptions, cfg.options, seed=flags.seed, pairs=flags.pairs))
     finally:
         close()
     camera_motion = [None if video is None else motions.get(str(video)) for video in cfg.videos or []]

@@ -15,6 +15,9 @@
         max_gap: 3                      # optional: its longest gap interpolated across
     model: auto                         # optional: F, H or auto (the default)
     reference: 0                        # optional (default: the best-connected camera)
+    pairs: auto                         # optional: all, spanning, auto, or a list of [a, b]
+    seed: 0                             # optional: pair k uses seed + k
+    match: auto                         # optional: given or auto (default: auto for videos)
 
 Paths may use ~ and $VARIABLES; relative ones are relative to the configuration file. Trajectory
 entries join the timeline after the cameras (camsync.network); reference counts cameras only.
@@ -49,8 +52,11 @@ from ..pair.options import SyncOptions
 from ..tracks.container import Tracks
 from ..validate import MissingFile
 from ..video.jobs import TrackJob, run_job
+from .options import NetworkOptions
+from .selection import SELECTIONS
 
-MODEL = leaf_fields(SyncOptions)["model"]  # a network's model is its pairs' option
+OPTIONS = leaf_fields(NetworkOptions)  # the configuration's keys read their defaults and docs here
+MODEL = OPTIONS["pair.model"]  # a network's model is its pairs' option
 
 
 class CameraEntry(BaseModel):
@@ -116,7 +122,19 @@ class NetworkFile(BaseModel):
     model_config = ConfigDict(extra="forbid")
     cameras: list[CameraEntry] = Field(min_length=2)
     model: Literal["F", "H", "auto"] = Field(default=default_of(MODEL), description=doc_of(MODEL))
-    reference: StrictInt | None = Field(default=None, ge=0, description="camera index of the timeline")
+    reference: StrictInt | None = Field(default=default_of(OPTIONS["reference"]), ge=0,
+                                        description=doc_of(OPTIONS["reference"]))
+    pairs: Literal[SELECTIONS] | list[tuple[StrictInt, StrictInt]] = Field(default=default_of(OPTIONS["pairs"]),
+                                                                          description=doc_of(OPTIONS["pairs"]))
+    seed: StrictInt = Field(default=default_of(OPTIONS["seed"]), ge=0, lt=2**64, description=doc_of(OPTIONS["seed"]))
+    match: Literal["given", "auto"] | None = Field(default=default_of(OPTIONS["match"]),
+                                                   description=doc_of(OPTIONS["match"]))
+
+    def options(self) -> NetworkOptions:
+        """The file's options (every pair's model among them)."""
+        pairs = self.pairs if isinstance(self.pairs, str) else tuple(self.pairs)
+        return NetworkOptions(reference=self.reference, pairs=pairs, seed=self.seed, match=self.match,
+                              pair=SyncOptions(model=self.model))
 
     @field_validator("cameras")
     @classmethod
@@ -141,8 +159,7 @@ class NetworkConfig:
     tracks: list[Tracks]
     cameras: list[Camera | None]
     fps: list[float | None]
-    model: str = "auto"
-    reference: int | None = None
+    options: NetworkOptions = NetworkOptions()
     trajectories: list[Trajectory3D] | None = None
     trajectory_names: list[str] | None = None
     videos: list[Path | None] | None = None  # per camera: its video, None for a track file
@@ -299,5 +316,4 @@ def _read_entries(path: Path, config: NetworkFile, track_videos) -> NetworkConfi
     jobs = [t for t in tracks if isinstance(t, TrackJob)]
     tracked = iter(track_videos(jobs) if jobs else [])  # every video at once: the caller's workers share them
     tracks = [next(tracked) if isinstance(t, TrackJob) else t for t in tracks]
-    return NetworkConfig(names, tracks, cameras, fps, config.model, config.reference, logs or None, log_names or None,
-                         videos)
+    return NetworkConfig(names, tracks, cameras, fps, config.options(), logs or None, log_names or None, videos)

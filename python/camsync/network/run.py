@@ -9,18 +9,17 @@ from itertools import combinations
 
 import numpy as np
 
-from ..fields import with_keywords
 from ..geometry.camera import Camera
 from ..log3d.result3d import Sync3DResult
 from ..log3d.sync3d import synchronize_3d
 from ..log3d.trajectory3d import Trajectory3D
-from ..pair.options import SyncOptions, checked_models, given_fps
+from ..pair.options import SyncOptions, given_fps
 from ..pair.sync import SyncResult, synchronize
 from ..parallel import map_jobs
 from ..phases import log
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
-from ..validate import check_seed
+from .options import NetworkOptions, network_options
 from .result import NetworkResult
 from .selection import (
     MAX_ROUNDS,
@@ -49,9 +48,9 @@ def _sync_pair(job) -> tuple[SyncResult, float]:
 
 def _sync_log(job) -> tuple[Sync3DResult, float]:
     """One camera's synchronize_3d against a trajectory, and its wall time."""
-    tracks, trajectory, camera, fps, seed = job
+    tracks, trajectory, camera, fps, seed, options = job
     start = time.perf_counter()
-    result = synchronize_3d(tracks, trajectory, camera=camera, fps=fps, seed=seed)
+    result = synchronize_3d(tracks, trajectory, camera=camera, fps=fps, seed=seed, options=options)
     return result, time.perf_counter() - start
 
 
@@ -72,10 +71,10 @@ def _on_clocks(cams: list[Tracks], fps, cameras):
 
 
 def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, model: str | None = None,
-                        reference: int | None = None, seed: int = 0, scheduler=None, workers: int | None = None,
-                        names: list[str] | None = None, progress=None, pairs="auto", trajectories=None,
-                        trajectory_names: list[str] | None = None, match: str | None = None,
-                        options: SyncOptions | None = None) -> NetworkResult:
+                        reference: int | None = None, seed: int | None = None, scheduler=None,
+                        workers: int | None = None, names: list[str] | None = None, progress=None, pairs=None,
+                        trajectories=None, trajectory_names: list[str] | None = None, match: str | None = None,
+                        options: NetworkOptions | SyncOptions | None = None) -> NetworkResult:
     """Synchronize N cameras (and trajectory logs) on one timeline.
 
     Every pair (a < b) runs camsync.synchronize with seed + its index among all pairs (whichever
@@ -90,12 +89,13 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
         N nominal frame rates (default: from cameras).
     cameras : list of camsync.Camera, optional
         N calibrations for undistortion.
-    model : "F" or "H", optional
-        Every pair's model (default: options.model, "F").
+    model : "F", "H" or "auto", optional
+        Every pair's model (default: options.pair.model, "auto").
     reference : int, optional
         The camera whose frames are the timeline; None picks the camera with the most reliable
         pairs in the largest connected group, so one bad camera cannot sink the rest.
-    seed : int
+    seed : int, optional
+        Pair k's seed is seed + k (default: options.seed, 0).
     scheduler : str or dask.distributed.Client, optional
         None: a local process pool of `workers` processes (1: in this process); a Dask scheduler
         address or client runs the pairs on that cluster, with identical results for the same seeds.
@@ -103,8 +103,8 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     names : list of str, optional
     progress : callable, optional
         progress(done, total) as pairs finish.
-    pairs : "auto", "all", "spanning" or a list of (a, b)
-        "all": every pair; "spanning": a spanning set with redundancy from co-visibility evidence,
+    pairs : "auto", "all", "spanning" or a list of (a, b), optional
+        Default: options.pairs, "auto". "all": every pair; "spanning": a spanning set with redundancy from co-visibility evidence,
         pairs added where a camera is reached once or cycles disagree (camsync.network.selection); "auto":
         all up to camsync.network.selection.MAX_ALL_PAIRS cameras, else spanning.
     trajectories : list, optional
@@ -113,9 +113,10 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     trajectory_names : list of str, optional
     match : "given", "auto" or None
         How every pair's tracks are matched across its cameras (camsync.synchronize's match).
-    options : camsync.SyncOptions, optional
-        Every pair's options (model and seed as given here, the frame rates the cameras'); checked
-        once, before any pair runs.
+    options : camsync.NetworkOptions or camsync.SyncOptions, optional
+        The network's options (camsync.network.options), or every pair's; the keywords above win
+        over the same options. Checked once, before any pair runs; every pair's seed and frame
+        rates are the network's.
 
     Returns
     -------
@@ -132,11 +133,12 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
     n = len(cams)
     if n < 2 and not (n == 1 and trajectories):
         raise ValueError(f"a network needs at least 2 cameras, or a camera and a trajectory, got {n} cameras")
-    run = _Network.of(cams, fps, cameras, with_keywords(SyncOptions, options, model=model, seed=check_seed(seed)),
-                      match, scheduler, workers, progress)
+    o = network_options(options, model=model, reference=reference, seed=seed, pairs=pairs, match=match)
+    run = _Network.of(cams, fps, cameras, o, scheduler, workers, progress)
+    reference = o.reference
     if reference is not None and not 0 <= reference < n:
         raise ValueError(f"reference must be a camera index in [0, {n}), got {reference}")
-    selection = resolve_selection(pairs, n)
+    selection = resolve_selection(o.pairs, n)
     links, evidence = run.pair_links(selection, reference)
     logs = [Trajectory3D.coerce(t, f"trajectory {k}") for k, t in enumerate(trajectories or [])]
     links += run.log_links(logs)
@@ -153,30 +155,28 @@ def synchronize_network(cams, *, fps=None, cameras: list[Camera] | None = None, 
 
 @dataclass
 class _Network:
-    """A network's cameras on their clocks, the pairs' options checked once, and how its jobs run."""
+    """A network's cameras on their clocks, its options checked, and how its jobs run."""
 
     cams: list[Tracks]
     fps: list[float] | None
     cameras: list[Camera | None]
     clocks: list[Clock | None]
-    options: SyncOptions
-    match: str | None
+    options: NetworkOptions
     scheduler: object
     workers: int | None
     progress: object
 
     @classmethod
-    def of(cls, cams, fps, cameras, options: SyncOptions, match, scheduler, workers, progress) -> "_Network":
+    def of(cls, cams, fps, cameras, options: NetworkOptions, scheduler, workers, progress) -> "_Network":
         n = len(cams)
         cams = [Tracks.coerce(c, f"camera {k}") for k, c in enumerate(cams)]
         if cameras is not None and len(cameras) != n:
             raise ValueError(f"got {len(cameras)} cameras for {n} tracks")
         if fps is not None and len(fps) != n:
             raise ValueError(f"got {len(fps)} frame rates for {n} cameras")
-        checked_models(options)  # a bad option is an error before any pair runs
         cameras = cameras or [None] * n
         cams, fps, clocks = _on_clocks(cams, fps, cameras)
-        return cls(cams, fps, cameras, clocks, options, match, scheduler, workers, progress)
+        return cls(cams, fps, cameras, clocks, options, scheduler, workers, progress)
 
     @property
     def index(self) -> dict[tuple[int, int], int]:
@@ -202,10 +202,10 @@ class _Network:
     def synchronized(self, chosen: list[tuple[int, int]]) -> list[Link]:
         index, jobs = self.index, []
         for a, b in chosen:
-            options = replace(self.options, seed=self.options.seed + index[(a, b)])
+            options = replace(self.options.pair, seed=self.options.seed + index[(a, b)])
             if self.fps is not None:
                 options = replace(options, fps1=self.fps[a], fps2=self.fps[b])
-            jobs.append((self.cams[a], self.cams[b], self.cameras[a], self.cameras[b], self.match, options))
+            jobs.append((self.cams[a], self.cams[b], self.cameras[a], self.cameras[b], self.options.match, options))
         results = map_jobs(_sync_pair, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (a, b), (r, seconds) in zip(chosen, results):
             log.info("pair %d-%d: beta %+.3f, rho %.6f, %s in %.2f s", a, b, r.beta, r.rho,
@@ -217,8 +217,8 @@ class _Network:
         """Every camera against every trajectory: nodes N, N + 1, ... of the timeline."""
         n, first_seed = len(self.cams), self.options.seed + len(self.index)
         logged = [(c, k) for c in range(n) for k in range(len(logs))]
-        jobs = [(self.cams[c], logs[k], self.cameras[c], None if self.fps is None else self.fps[c], first_seed + m)
-                for m, (c, k) in enumerate(logged)]
+        jobs = [(self.cams[c], logs[k], self.cameras[c], None if self.fps is None else self.fps[c], first_seed + m,
+                 self.options.log) for m, (c, k) in enumerate(logged)]
         results = map_jobs(_sync_log, jobs, scheduler=self.scheduler, workers=self.workers, progress=self.progress)
         for (c, k), (r, seconds) in zip(logged, results):
             log.info("camera %d against trajectory %d: %s in %.2f s", c, k, "reliable" if r.reliable else "unreliable",
