@@ -19,6 +19,7 @@ import argparse
 import importlib
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -33,11 +34,39 @@ def _camsync_modules() -> list[str]:
     return [m for m in sys.modules if m == "camsync" or m.startswith("camsync.")]
 
 
+# Extension modules loaded so far, by the bytes of their file. nanobind registers a core's types once
+# per process, so two builds with the same core share its one loaded module.
+_EXTENSIONS: dict[bytes, object] = {}
+
+
+def _shared_extensions(directory: str) -> dict:
+    """sys.modules entries for this build's extension modules that an earlier build loaded from
+    identical files; SystemExit where a core differs (two cores cannot share one process)."""
+    shared = {}
+    for path in Path(directory, "camsync").glob("_*.so"):
+        name = "camsync." + path.name.split(".")[0]
+        content = path.read_bytes()
+        if content in _EXTENSIONS:
+            shared[name] = _EXTENSIONS[content]
+        elif any(module.__name__ == name for module in _EXTENSIONS.values()):
+            raise SystemExit(f"{path}: this build's {name} differs from the other build's; nanobind registers a "
+                             f"core's types once per process, so time such builds in two runs")
+    return shared
+
+
+def _remember_extensions(directory: str) -> None:
+    for path in Path(directory, "camsync").glob("_*.so"):
+        name = "camsync." + path.name.split(".")[0]
+        if name in sys.modules:
+            _EXTENSIONS.setdefault(path.read_bytes(), sys.modules[name])
+
+
 def load(directory: str):
     """The camsync package in `directory`, imported afresh (its modules import each other relatively),
     with its modules kept for `use`."""
     for name in _camsync_modules():
         del sys.modules[name]
+    sys.modules.update(_shared_extensions(directory))
     sys.path.insert(0, directory)
     try:
         package = importlib.import_module("camsync")
@@ -49,6 +78,7 @@ def load(directory: str):
             except ImportError:
                 continue
         package.modules = {name: sys.modules[name] for name in _camsync_modules()}
+        _remember_extensions(directory)
         return package
     finally:
         sys.path.pop(0)
