@@ -1,12 +1,15 @@
 """Synchronization benchmark: camsync.synchronize on synthetic pairs, the exhaustive-search
 baseline, and one RANSAC beside OpenCV.
 
-    python benchmark/sync.py [--repeats 3] [--scenes 20] [--search-scenes 10] [--no-large]
+    python benchmark/sync.py [--repeats 3] [--scenes 20] [--hard-pairs 8] [--search-scenes 10] [--no-large]
 
 Rows: method "auto" with no prior (nominal rho given) against exhaustive search over every
 integer shift (camsync.experiments.baselines) on pairs of 1k and 3k samples per camera; the paper's Algorithm 1
 ("iterative", from beta0 = 0) on 1k and 10k, and on 10k with the target's 50-frame shift (and
-"auto" on that pair); Algorithm 1 over --scenes pairs of 10k with shifts of 45-50 frames; then one
+"auto" on that pair); Algorithm 1 over --scenes pairs of 10k with shifts of 45-50 frames; --hard-pairs
+pairs of 3k samples with the shift anywhere in +-1000 frames, method "auto" with the nominal rho, with
+no frame rate known (rho=None) and with the prior's path skipped (SearchOptions(prior_peaks=0):
+the fallback on more of the prior's peaks), each pair's time ratios to the nominal rho's; then one
 RANSAC on the same correspondences (beta = 0 data, 10 % outliers per camera) with camsync's F+beta
 8-point, camsync's 7-point and cv2.findFundamentalMat(USAC_DEFAULT), and one RANSAC of the walk
 linearised far from the truth (where its time goes) with the 8-point solver and the walk's own.
@@ -14,7 +17,7 @@ Then the search's targets over --search-scenes pairs of 10k samples with the shi
 +-3333 frames (method "auto", no prior on the shift): its median time against one
 cv2.findFundamentalMat(USAC_DEFAULT) on each pair's 10k true correspondences, exhaustive search on
 the first pair against auto on it, the same pairs with
-no frame rate known (rho=None) against the nominal rho, and (unless --no-large) one pair of 1e5
+no frame rate known (rho=None) and with the fallback forced against the nominal rho, and (unless --no-large) one pair of 1e5
 and one of 1e6 samples: time ratio and peak memory (tracemalloc). Everything in one run, medians
 of --repeats.
 """
@@ -70,12 +73,43 @@ def target_scenes(count: int) -> None:
           f"the others: median {median(seconds[~found])})")
 
 
+FALLBACK = camsync.SyncOptions(search=camsync.SearchOptions(prior_peaks=0))  # straight to the fallback
+
+
+def ratio_line(what: str, numerator: list[float], denominator: list[float], target: float) -> None:
+    """The median and the worst over pairs of one time ratio, against its target on every pair."""
+    ratios = np.array(numerator) / np.array(denominator)
+    print(f"{'':<4}{what}: median {np.median(ratios):.1f}, worst {ratios.max():.1f} (target <= {target:g} on every pair)")
+
+
+def hard_pairs(count: int, repeats: int) -> None:
+    """Pairs of 3000 samples with the shift anywhere in +-1000 frames, method auto: the nominal rho
+    given, no frame rate known, and the fallback forced (prior_peaks=0), each against the first."""
+    print(f"\n{count} pairs of 3000 samples, shift anywhere in +-1000, method auto")
+    print(f"{'':<4}{'seed':>4}{'shift':>9}{'rho given ms':>14}{'no rho ms':>11}{'fallback ms':>13}"
+          f"{'errors (frames)':>26}")
+    given, unknown, fallback, lost = [], [], [], 0
+    for seed in range(count):
+        scene = make_scene(3000, seed=seed, max_shift=1000)
+        runs = [timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=rho, seed=1, options=options), repeats)
+                for rho, options in ((1.0, None), (None, None), (1.0, FALLBACK))]
+        for times, (seconds, _) in zip((given, unknown, fallback), runs):
+            times.append(seconds)
+        lost += sum(not (r.reliable and abs(r.beta - scene.beta) < 1.0) for _, r in runs)
+        errors = " ".join(f"{r.beta - scene.beta:+.3f}" for _, r in runs)
+        print(f"{'':<4}{seed:>4}{scene.beta:>+9.1f}{1e3 * given[-1]:>14.0f}{1e3 * unknown[-1]:>11.0f}"
+              f"{1e3 * fallback[-1]:>13.0f}{errors:>26}")
+    ratio_line("no frame rate known / rho given", unknown, given, 3)
+    ratio_line("fallback / the prior's path", fallback, given, 5)
+    print(f"{'':<4}runs lost (unreliable or > 1 frame off): {lost} of {3 * count}")
+
+
 def search_targets(count: int, large: bool) -> None:
     """method="auto" on pairs of 10k samples, shifts anywhere: against OpenCV's USAC, and with no rho."""
     import cv2
 
     rng = np.random.default_rng(11)
-    auto, usac, unknown, errors, lost, prior = [], [], [], [], 0, 0
+    auto, usac, unknown, fallback, errors, lost, prior = [], [], [], [], [], 0, 0
     print(f"\n{count} pairs of 10000 samples, shift anywhere in +-3333, method auto")
     for k in range(count):
         beta = float(rng.uniform(-3333.0, 3333.0))
@@ -91,6 +125,9 @@ def search_targets(count: int, large: bool) -> None:
         seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, seed=k), 1)
         unknown.append(seconds)
         lost += not (r.reliable and abs(r.beta - beta) < 1.0)
+        seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=k, options=FALLBACK), 1)
+        fallback.append(seconds)
+        lost += not (r.reliable and abs(r.beta - beta) < 1.0)
         if k == 0:
             exhaustive_s, e = timed(lambda: exhaustive_search(scene.cam1, scene.cam2, seed=1), 1)
             print(f"{'':<4}first pair (shift {beta:+.1f}): exhaustive search {exhaustive_s:.1f} s ({e.n_ransac} RANSACs, "
@@ -98,9 +135,11 @@ def search_targets(count: int, large: bool) -> None:
     print(f"{'':<4}median: auto {1e3 * np.median(auto):.0f} ms, one OpenCV USAC {1e3 * np.median(usac):.1f} ms, "
           f"auto / USAC {np.median(auto) / np.median(usac):.1f} (target <= 10)")
     print(f"{'':<4}median error {np.median(errors):.4f} frames, max {max(errors):.4f}; settled by the prior: {prior} of "
-          f"{count}; pairs lost (unreliable or > 1 frame off, either rho): {lost}")
-    print(f"{'':<4}no frame rate known: median {1e3 * np.median(unknown):.0f} ms, "
-          f"{np.median(unknown) / np.median(auto):.1f}x the nominal rho's (target <= 3)")
+          f"{count}; runs lost (unreliable or > 1 frame off; rho given, none, the fallback): {lost}")
+    print(f"{'':<4}no frame rate known: median {1e3 * np.median(unknown):.0f} ms; the fallback forced: median "
+          f"{1e3 * np.median(fallback):.0f} ms")
+    ratio_line("no frame rate known / rho given", unknown, auto, 3)
+    ratio_line("fallback / the prior's path", fallback, auto, 5)
     if not large:
         return
     used = {}
@@ -121,6 +160,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--scenes", type=int, default=20, help="scenes of the 45-50 frame row")
     parser.add_argument("--search-scenes", type=int, default=10, help="10k pairs of the search's targets")
+    parser.add_argument("--hard-pairs", type=int, default=8, help="3k pairs with the shift in +-1000 frames")
     parser.add_argument("--no-large", action="store_true", help="skip the 1e5 and 1e6 sample pairs")
     args = parser.parse_args()
     print(f"{'case':<52}{'median ms':>10}{'beta err':>10}{'RANSACs':>9}{'reliable':>9}")
@@ -139,6 +179,7 @@ def main() -> None:
     seconds, r = timed(lambda: camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1), 1)
     row(f"auto (1 run), {n} samples, beta {beta:+g}", seconds, r.beta - beta, r.n_ransac, r.reliable)
     target_scenes(args.scenes)
+    hard_pairs(args.hard_pairs, args.repeats)
     search_targets(args.search_scenes, not args.no_large)
 
     import cv2

@@ -167,13 +167,14 @@ def test_a_mapping_uncertain_by_more_than_half_a_frame_is_unreliable():
 
 def test_a_chance_fit_of_cameras_that_never_saw_the_object_at_once_is_unreliable():
     # Two cameras of an area network whose views of the object never overlap in time: a shift 426
-    # frames off lets an F fit 83 % of a 278-sample overlap, with clear contrasts, but the
-    # refinement of that chance fit loses its inliers.
+    # frames off lets an F fit 83 % of a 278-sample overlap, with clear contrasts (the prior's
+    # path); the fallback finds a rival nearly as good, and time barely matters at either.
     scene = make_area_network(100, seed=1)
     rho, beta = scene.mapping(0, 52)
     assert len(correspondences(scene.cams[0], track_curves(scene.cams[52]), beta, rho, 1.0)) == 0
     result = camsync.synchronize(scene.cams[0], scene.cams[52], fps1=scene.fps[0], fps2=scene.fps[52], seed=51)
-    assert not result.reliable and "the refinement lost the inliers of the estimate" in result.reasons
+    assert not result.reliable
+    assert any(reason.startswith("no clear optimum") for reason in result.reasons), result.reasons
 
 
 def test_a_wrong_shift_that_only_beats_the_priors_other_peaks_is_not_settled_by_them():
@@ -187,10 +188,11 @@ def test_a_wrong_shift_that_only_beats_the_priors_other_peaks_is_not_settled_by_
     assert result.reliable is False or abs(result.beta - beta) < 1.0, result
 
 
-def test_the_full_search_decides_where_the_priors_answer_fails_the_rules(monkeypatch):
+def test_the_fallback_decides_where_the_priors_answer_fails_the_rules(monkeypatch):
     # A shift along a straight line at constant speed looks clear to the search (the prior's path)
-    # and fails the rules at the estimate; then the full search runs, as it does for a video pair
-    # of the drone recordings whose prior's peaks all missed the right shift.
+    # and fails the rules at the estimate; then the fallback on more of the prior's peaks runs, as
+    # it does for a video pair of the drone recordings whose prior's first peaks all missed the
+    # right shift.
     from camsync.pair.search import GlobalSearch
 
     searches = []
@@ -198,17 +200,17 @@ def test_the_full_search_decides_where_the_priors_answer_fails_the_rules(monkeyp
 
     def counted(self, progress=None):
         result = search(self, progress)
-        searches.append((self.options.search.prior, result.from_prior))
+        searches.append((self.options.search.prior_peaks, result.from_prior))
         return result
 
     monkeypatch.setattr(GlobalSearch, "search", counted)
     cam1, cam2 = line_scene(300, -20.0, 4, "H")
     assert not camsync.synchronize(cam1, cam2, model="H", rho=1.0, seed=4).reliable
-    assert searches == [(True, True), (False, False)]
+    assert searches == [(None, True), (0, False)]
     searches.clear()
     scene = make_scene(600, beta=4.0, seed=5)
     assert camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=0).reliable
-    assert searches == [(True, True)]
+    assert searches == [(None, True)]
 
 
 @pytest.mark.parametrize("seed", [2, 5])

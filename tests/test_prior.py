@@ -5,10 +5,10 @@ import pytest
 
 import camsync
 from camsync import _core
-from camsync.pair.options import SyncOptions, resolved
+from camsync.pair.options import SearchOptions, SyncOptions, resolved
 from camsync.pair.prepare import SPIKE_THRESHOLDS, prepare
 from camsync.pair.prior import PAIRS, Grid, geometric_matrices, lag_sums, segments, shift_scores
-from camsync.pair.search import PRIOR_PEAKS, GlobalSearch
+from camsync.pair.search import FALLBACK_PEAKS, PRIOR_PEAKS, GlobalSearch
 from camsync.synthetic import make_scene
 
 
@@ -96,7 +96,7 @@ def test_the_search_fits_the_true_shift_among_the_priors_peaks_on_noisy_data(see
     scene = make_scene(5000, beta=beta, seed=seed)  # 0.5 px noise, 10 % outliers in both cameras
     options = resolved(SyncOptions(model="F", rho=1.0, seed=1))
     search = GlobalSearch(prepare(scene.cam1, scene.cam2, options), options)
-    (rho, peaks), = search._prior_peaks([_scores(scene, 1.0)], 8.0)
+    (rho, peaks), = search._prior_peaks([_scores(scene, 1.0)], 8.0, PRIOR_PEAKS)
     assert np.abs(peaks - beta).min() <= 2.0
     assert len(peaks) <= 2 * PRIOR_PEAKS
 
@@ -110,12 +110,29 @@ def test_a_clear_prior_settles_the_search_with_few_ransacs():
     assert result.n_ransac < 50
 
 
-def test_unrelated_tracks_fall_back_to_the_full_search():
+def test_unrelated_tracks_fall_back_to_more_of_the_priors_peaks():
     a, b = make_scene(1500, seed=6), make_scene(1500, seed=7)
     result = camsync.synchronize(a.cam1, b.cam2, rho=1.0, seed=1)
     assert not result.reliable
     assert not result.search.from_prior
-    assert len(result.search.scan) > 100  # every shift with overlap, d apart
+    # The fallback's candidates: more than the prior's path tries, bounded by the prior's peaks.
+    assert 2 * PRIOR_PEAKS < len(result.search.scan) <= 2 * FALLBACK_PEAKS
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_fallback_costs_a_few_times_the_priors_path_whatever_the_range(seed):
+    # prior_peaks=0 goes straight to the fallback: the same answer as the prior's path on a pair
+    # whose shift lies anywhere in +-3000 frames, with a bounded number of candidates (every shift
+    # d apart would be over a thousand).
+    beta = float(np.random.default_rng(seed).uniform(-3000, 3000))
+    scene = make_scene(5000, beta=beta, seed=seed)
+    fast = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1)
+    options = SyncOptions(search=SearchOptions(prior_peaks=0))
+    fallback = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=1, options=options)
+    assert fast.search.from_prior and not fallback.search.from_prior
+    assert fallback.reliable and abs(fallback.beta - beta) < 0.05
+    assert abs(fallback.beta - fast.beta) < 0.01
+    assert len(fallback.search.scan) <= 2 * FALLBACK_PEAKS
 
 
 @pytest.mark.slow

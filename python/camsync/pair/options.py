@@ -73,6 +73,9 @@ class SearchOptions:
     windows: tuple[float, ...] | None = option(None, "Shares of the overlap that round 1 fits each candidate "
                                                      "on (default: camsync.pair.search.ROUND1_WINDOWS).")
     prior: bool = option(True, "Try the shift prior's best shifts first (camsync.pair.prior).", check_bool)
+    prior_peaks: int | None = option(None, "The prior's best shifts of each score tried first (default: "
+                                           "camsync.pair.search.PRIOR_PEAKS); 0 goes straight to the fallback "
+                                           "on the prior's FALLBACK_PEAKS.", optional(check_count))
     window: tuple[float, float, float] | None = option(
         None, "(i, j_low, j_high): only mappings that take camera 1's frame i into camera 2's frames j_low..j_high "
               "are searched, clock frames for timed tracks (camsync.pair.sound_window: from the sound's offset).",

@@ -3,8 +3,10 @@
 The shift prior (camsync.pair.prior) ranks every shift at once; the search first fits only the
 best few of its peaks (PRIOR_PEAKS of each score) and keeps their result when it passes the rules
 of camsync.assess that the search can judge (SearchResult.clear). Otherwise it falls back to the
-full search below, on every shift where the cameras' sample segments can overlap (never on the
-bare span of frame numbers).
+search below on the prior's FALLBACK_PEAKS best peaks of each score, which bounds its cost by the
+prior whatever the range. Without a prior (none asked for, or no segments overlap) the search
+runs on every shift where the cameras' sample segments can overlap (never on the bare span of
+frame numbers).
 
 A time-shift solver linearised at beta0 with interpolation distance d finds shifts up to about
 d away, as long as camera 2's track curves are close to a line over d frames. The search picks the
@@ -71,6 +73,14 @@ NARROW_WINDOW = 8  # candidates d apart: a search window this narrow is scanned 
 PRIOR_PEAKS = 6
 PRIOR_SHORTLIST = 2
 PRIOR_CENTRAL = 0
+# The fallback where the prior's path is not clear: round 1 on the prior's FALLBACK_PEAKS best peaks
+# of each score at each rho, round 2 on the best FALLBACK_SHORTLIST (and FALLBACK_CENTRAL of the
+# central-quarter ranking). On every drone pair with a right answer that answer is the geometric
+# score's best peak; the fallback is the search's second chance where its rules or the estimate's
+# turn that peak down, not a scan of every shift.
+FALLBACK_PEAKS = 24
+FALLBACK_SHORTLIST = 6
+FALLBACK_CENTRAL = 2
 # No rho known: each common ratio's prior on a grid of SCREEN_STEP frames, then the full prior at
 # the SCREEN_RHOS best by the geometric score and the SCREEN_RHOS best by the speed's: neither alone
 # is enough (on dataset4 pair 0-1, a phone's 0.3 % off the nominal ratio, the right rho ranks 3rd by
@@ -131,7 +141,7 @@ class SearchResult:
     d: float
     n_ransac: int
     prior: list[ShiftScores]  # the prior's scores per rho searched (empty: no segments overlap)
-    from_prior: bool = False  # whether the result is the prior path's (else the full search's)
+    from_prior: bool = False  # whether the result is the prior path's (else the fallback's or the full search's)
 
     def __repr__(self) -> str:
         return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates"
@@ -198,25 +208,31 @@ class GlobalSearch:
             # A window narrow enough to scan outright needs no prior ranking of every shift.
             prior = self._prior(o.search.rhos) if o.search.prior and not self._narrow(d) else []
         spent = 0
-        if prior:
+        peaks = PRIOR_PEAKS if o.search.prior_peaks is None else o.search.prior_peaks
+        if prior and peaks:
             with phase("RANSACs on the prior's best shifts", lambda: f"{result.n_ransac} RANSACs, "
-                       + ("clear" if result.clear else "not clear: the full search follows")):
-                result = self._rounds(self._prior_peaks(prior, d), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
+                       + ("clear" if result.clear else "not clear: the fallback follows")):
+                result = self._rounds(self._prior_peaks(prior, d, peaks), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
             if result.clear:
                 result.prior, result.from_prior = prior, True
                 return result
             spent = result.n_ransac
-        # The full search at the rhos the prior screened (every rho without a prior): the rules at the
-        # estimate send a miss to the full search without the prior (camsync.pair.sync).
-        rhos = [p.rho for p in prior] if prior else o.search.rhos
-        grids = [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
-                 for rho in rhos if (intervals := self._intervals(rho))]
-        with phase("full search", lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
-            result = self._rounds(grids, d, o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES,
-                                  progress)
+        if prior:
+            name, grids = "fallback on the prior's peaks", self._prior_peaks(prior, d, FALLBACK_PEAKS)
+            sizes = (o.search.shortlist or FALLBACK_SHORTLIST, FALLBACK_CENTRAL)
+        else:
+            name, grids = "full search", self._every_shift(o.search.rhos, d)
+            sizes = (o.search.shortlist or ROUND2_CANDIDATES, ROUND2_CENTRAL_CANDIDATES)
+        with phase(name, lambda: f"{sum(len(g) for _, g in grids)} shifts, {result.n_ransac} RANSACs"):
+            result = self._rounds(grids, d, *sizes, progress)
         result.n_ransac += spent
         result.prior = prior
         return result
+
+    def _every_shift(self, rhos: tuple[float, ...], d: float) -> list[tuple[float, np.ndarray]]:
+        """Candidates d apart over every shift with overlap at each rho, as (rho, shifts) grids."""
+        return [(rho, np.concatenate([np.arange(low + d / 2, high, d) for low, high in intervals]))
+                for rho in rhos if (intervals := self._intervals(rho))]
 
     def _narrow(self, d: float) -> bool:
         """Whether the search's window spans at most NARROW_WINDOW candidates d apart at each rho."""
@@ -242,8 +258,8 @@ class GlobalSearch:
             rhos = {p.rho for k in (0, 1) for p in sorted(screened, key=lambda p: -p.best[k])[:SCREEN_RHOS]}
         return [p for rho in sorted(rhos) if (p := prior.scores(rho)) is not None]
 
-    def _prior_peaks(self, prior: list[ShiftScores], d: float) -> list[tuple[float, np.ndarray]]:
-        """The best PRIOR_PEAKS shifts of each score at each rho, as (rho, shifts) grids."""
+    def _prior_peaks(self, prior: list[ShiftScores], d: float, count: int) -> list[tuple[float, np.ndarray]]:
+        """The best `count` shifts of each score at each rho, as (rho, shifts) grids."""
         grids, window = [], self.options.search.window
         for p in prior:
             shifts: list[float] = []
@@ -252,7 +268,7 @@ class GlobalSearch:
                 low, high = window_shifts(window, p.rho)
                 outside = (p.beta < low) | (p.beta > high)
             for score in (p.geometric, p.speed):
-                for k in p.peaks(np.where(outside, -np.inf, score), d, PRIOR_PEAKS):
+                for k in p.peaks(np.where(outside, -np.inf, score), d, count):
                     if all(abs(p.beta[k] - b) > d / 2 for b in shifts):
                         shifts.append(float(p.beta[k]))
             if shifts:

@@ -155,10 +155,10 @@ class _Run:
         solution, details, assessment = self._stages(pair, options, matching)
         if not assessment.reliable and getattr(details, "from_prior", False):
             # The prior's few peaks can miss the right shift and still look clear to the search;
-            # the rules at the estimate see it first. Then the full search decides.
+            # the rules at the estimate see it first. Then the fallback on more of its peaks decides.
             spent, prior = solution.n_ransac, details.prior
-            full = replace(options, search=replace(options.search, prior=False))
-            solution, details, assessment = self._stages(pair, full, matching)
+            fallback = replace(options, search=replace(options.search, prior_peaks=0))
+            solution, details, assessment = self._stages(pair, fallback, matching)
             solution.n_ransac += spent
             details.prior = prior  # for the report
         reference = reference_frame(pair.cam1.frames, assessment.inliers)
