@@ -189,29 +189,34 @@ def summed(parts: list[tuple[int, np.ndarray]]) -> list[tuple[int, np.ndarray]]:
 
 def geometric_matrices(sums: np.ndarray, model: str) -> np.ndarray:
     """The 9x9 moment matrices of the constraint's rows at every lag, (lags, 9, 9)."""
+    return (_MOMENT_WEIGHTS[model] @ sums[:36]).T.reshape(-1, 9, 9)
+
+
+def moment_weights(model: str) -> np.ndarray:
+    """(81, 36): each entry of the model's moment matrix as a weighted sum of the point products'
+    lag sums (of PAIRS, camera 1's product p and camera 2's q at 6 q + p)."""
     index = {pair: k for k, pair in enumerate(PRODUCTS)}
 
-    def moment(a, b, c, d):  # sum x2_a x2_b x1_c x1_d
-        return sums[6 * index[tuple(sorted((a, b)))] + index[tuple(sorted((c, d)))]]
+    def column(a, b, c, d):  # sum x2_a x2_b x1_c x1_d
+        return 6 * index[tuple(sorted((a, b)))] + index[tuple(sorted((c, d)))]
 
     # Each row of the constraint is (S_0 . x2) x1, (S_1 . x2) x1, (S_2 . x2) x1 for a selector S.
     if model == "F":
         selectors = [np.eye(3)]
     else:  # x2 x H x1 = 0: two independent rows
         selectors = [np.array([[0, 0, 0], [0, 0, -1], [0, 1, 0]]), np.array([[0, 0, 1], [0, 0, 0], [-1, 0, 0]])]
-    m = np.zeros((sums.shape[1], 9, 9))
+    weights = np.zeros((9, 9, 36))
     for S in selectors:
         for i in range(3):
             for j in range(3):
                 for a, b in zip(*np.nonzero(np.outer(S[i], S[j]))):
-                    w = S[i][a] * S[j][b]
                     for c in range(3):
-                        for d in range(c, 3):
-                            value = w * moment(a, b, c, d)
-                            m[:, 3 * i + c, 3 * j + d] += value
-                            if d != c:
-                                m[:, 3 * i + d, 3 * j + c] += value
-    return m
+                        for d in range(3):
+                            weights[3 * i + c, 3 * j + d, column(a, b, c, d)] += S[i][a] * S[j][b]
+    return weights.reshape(81, 36)
+
+
+_MOMENT_WEIGHTS = {model: moment_weights(model) for model in ("F", "H")}
 
 
 class ShiftPrior:

@@ -18,7 +18,7 @@ if TYPE_CHECKING:  # a value type: the stages' types name its fields, no stage r
     from .matching import Matching
     from .options import SyncOptions
     from .prepare import PreparedPair
-    from .search import Candidate, SearchResult
+    from .search_result import Candidate, SearchResult
 
 JSON_SCHEMA_VERSION = 3
 

@@ -25,18 +25,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..assess import (
-    MIN_CORRESPONDENCES,
-    MIN_PRIOR_CONTRAST,
-    MIN_SPEED,
-    clear_of,
-    contrast_reasons,
-    inlier_ratio_reasons,
-    refinement_reasons,
-)
+from ..assess import MIN_CORRESPONDENCES, MIN_SPEED, refinement_reasons
 from ..geometry.models import errors
 from ..geometry.robust import Estimate, ransac, ransac_options
-from ..geometry.scoring import TimeContrast, time_contrast, time_step
+from ..geometry.scoring import time_contrast, time_step
 from ..geometry.timescale import refine_timescale
 from ..phases import phase
 from ..tracks.container import Tracks
@@ -46,6 +38,7 @@ from .options import SyncOptions
 from .prepare import SPIKE_THRESHOLDS, PreparedPair
 from .prior import ShiftPrior, ShiftScores
 from .refine import refine_mapping
+from .search_result import Candidate, SearchResult
 from .shifts import scan_distance, shift_intervals, window_shifts
 from .solution import Solution
 
@@ -88,6 +81,9 @@ FALLBACK_CENTRAL = 2
 # score's narrow peak, 12th of 17, where the speed's stands 2x above every other rho's).
 SCREEN_STEP = 8
 SCREEN_RHOS = 3
+# The screen's best rhos of each score whose full prior the search tries in turn: the best first (a
+# clear answer there ends the search at a third of the cost), then the SCREEN_RHOS best together.
+SCREEN_STAGES = (1, SCREEN_RHOS)
 
 
 # Both rounds' support counts the inliers that a shift of half the candidates' spacing d loses (or
@@ -109,59 +105,6 @@ class RoundBudget:
 
 ROUND1 = RoundBudget(iterations=40, max_rows=300, local_optimization=False)
 ROUND2 = RoundBudget(iterations=300, max_rows=1000, local_optimization=True)
-
-
-@dataclass
-class Candidate:
-    """One candidate of the search: the shift it was linearised at and what its RANSAC found."""
-
-    beta0: float
-    rho: float
-    beta: float
-    # Estimated inliers over the whole overlap that depend on time (round 1: along the
-    # linearisation; round 2: the time contrast's excess).
-    support: float
-    n_overlap: int
-    estimate: Estimate | None = None
-    contrast: TimeContrast | None = None  # round 2
-    n_ransac: int = 0  # RANSACs run for this candidate
-
-    def __repr__(self) -> str:
-        return (f"Candidate(beta0 {self.beta0:+.2f}, rho {self.rho:.6f}, beta {self.beta:+.3f}, "
-                f"support {self.support:.1f}, overlap {self.n_overlap})")
-
-
-@dataclass
-class SearchResult:
-    best: Candidate | None
-    runner_up: Candidate | None  # the best confirmed candidate far from the best
-    scan: list[Candidate]  # round 1, every candidate, fitted on its whole overlap
-    scan_central: list[Candidate]  # round 1 on the central quarter of each candidate's overlap
-    confirmed: list[Candidate]  # round 2
-    d: float
-    n_ransac: int
-    prior: list[ShiftScores]  # the prior's scores per rho searched (empty: no segments overlap)
-    from_prior: bool = False  # whether the result is the prior path's (else the fallback's or the full search's)
-
-    def __repr__(self) -> str:
-        return (f"SearchResult(best {self.best!r}, d {self.d:g}, {len(self.scan)} candidates"
-                f"{' (prior)' if self.from_prior else ''}, {len(self.confirmed)} confirmed, {self.n_ransac} RANSACs)")
-
-    @property
-    def supports(self) -> tuple[float, float]:
-        """The best candidate's support and the runner-up's (0 when there is none)."""
-        runner_up = 0.0 if self.runner_up is None else max(self.runner_up.support, 0.0)
-        return (0.0 if self.best is None else self.best.support), runner_up
-
-    @property
-    def clear(self) -> bool:
-        """Whether the best passes the reliability rules the search can judge (camsync.assess): it
-        beats the runner-up (MIN_PRIOR_CONTRAST times), most of its overlap are inliers, and time
-        matters."""
-        contrast = None if self.best is None else self.best.contrast
-        return (contrast is not None and clear_of(*self.supports, MIN_PRIOR_CONTRAST)
-                and not contrast_reasons(contrast)
-                and not inlier_ratio_reasons(contrast.inliers / max(contrast.n_overlap, 1)))
 
 
 def central_rows(data: Correspondences, share: float) -> Correspondences:
@@ -204,19 +147,20 @@ class GlobalSearch:
     def search(self, progress=None) -> SearchResult:
         o = self.options
         d = scan_distance(self.curves)
-        with phase("shift prior", lambda: f"{len(prior)} time scale(s)"):
-            # A window narrow enough to scan outright needs no prior ranking of every shift.
-            prior = self._prior(o.search.rhos) if o.search.prior and not self._narrow(d) else []
+        prior: list[ShiftScores] = []
         spent = 0
         peaks = PRIOR_PEAKS if o.search.prior_peaks is None else o.search.prior_peaks
-        if prior and peaks:
-            with phase("RANSACs on the prior's best shifts", lambda: f"{result.n_ransac} RANSACs, "
-                       + ("clear" if result.clear else "not clear: the fallback follows")):
+        # A window narrow enough to scan outright needs no prior ranking of every shift.
+        for prior in self._priors(o.search.rhos) if o.search.prior and not self._narrow(d) else ():
+            if not (prior and peaks):
+                continue
+            with phase("RANSACs on the prior's best shifts", lambda: f"{len(prior)} time scale(s), "
+                       f"{result.n_ransac} RANSACs, " + ("clear" if result.clear else "not clear")):
                 result = self._rounds(self._prior_peaks(prior, d, peaks), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
+            spent += result.n_ransac
             if result.clear:
-                result.prior, result.from_prior = prior, True
+                result.n_ransac, result.prior, result.from_prior = spent, prior, True
                 return result
-            spent = result.n_ransac
         if prior:
             name, grids = "fallback on the prior's peaks", self._prior_peaks(prior, d, FALLBACK_PEAKS)
             sizes = (o.search.shortlist or FALLBACK_SHORTLIST, FALLBACK_CENTRAL)
@@ -248,15 +192,29 @@ class GlobalSearch:
         low, high = window_shifts(window, rho)
         return [(max(a, low), min(b, high)) for a, b in intervals if a < high and b > low]
 
-    def _prior(self, rhos: tuple[float, ...]) -> list[ShiftScores]:
-        """The prior at each rho; with several, a coarse prior (every SCREEN_STEP frames) at each
-        first, and the full one at the SCREEN_RHOS best."""
-        prior = ShiftPrior(self.pair, self.options.model, self.min_overlap,
-                           SPIKE_THRESHOLDS * self.options.threshold)
-        if len(rhos) > SCREEN_RHOS:
-            screened = [p for rho in rhos if (p := prior.scores(rho, SCREEN_STEP)) is not None]
-            rhos = {p.rho for k in (0, 1) for p in sorted(screened, key=lambda p: -p.best[k])[:SCREEN_RHOS]}
-        return [p for rho in sorted(rhos) if (p := prior.scores(rho)) is not None]
+    def _priors(self, rhos: tuple[float, ...]):
+        """The prior at a growing set of rhos, each set after the search has tried the one before:
+        with few rhos, all of them at once; with more, a coarse prior (every SCREEN_STEP frames) at
+        each ranks them, then the full prior at the best rho of each score, then at the SCREEN_RHOS
+        best of each. A set's rhos are in the next."""
+        shift_prior = ShiftPrior(self.pair, self.options.model, self.min_overlap,
+                                 SPIKE_THRESHOLDS * self.options.threshold)
+        full: dict[float, ShiftScores | None] = {}
+
+        def scores(kept) -> list[ShiftScores]:
+            with phase("shift prior", lambda: f"{len(kept)} time scale(s)"):
+                for rho in kept:
+                    if rho not in full:
+                        full[rho] = shift_prior.scores(rho)
+            return [p for rho in sorted(kept) if (p := full[rho]) is not None]
+
+        if len(rhos) <= SCREEN_RHOS:
+            yield scores(rhos)
+            return
+        with phase("time scales screened", lambda: f"{len(screened)} of {len(rhos)} with overlap"):
+            screened = [p for rho in rhos if (p := shift_prior.scores(rho, SCREEN_STEP)) is not None]
+        for size in SCREEN_STAGES:
+            yield scores({p.rho for k in (0, 1) for p in sorted(screened, key=lambda p: -p.best[k])[:size]})
 
     def _prior_peaks(self, prior: list[ShiftScores], d: float, count: int) -> list[tuple[float, np.ndarray]]:
         """The best `count` shifts of each score at each rho, as (rho, shifts) grids."""
