@@ -2,7 +2,11 @@
 of camera 2, found from geometry and time alone, jointly with the mapping.
 
 Hypotheses (beta, rho, F or H) come from the global search on pairs of the longest tracks of
-each camera. Each hypothesis is scored over every track pair at once (inliers of the fixed model
+each camera, on the shift prior's best shifts. A hypothesis ends that search only once the search
+of a track pair that sees another object finds it too (two tracks of one camera that overlap in
+time are two objects): on fragments of one object that never meet in time the prior's clear
+answer can be a wrong mapping that the object's other fragments fit (benchmark/matching.py, F
+scene 2). Each hypothesis is scored over every track pair at once (inliers of the fixed model
 with camera 2 at rho * i + beta); the matching is then an optimal assignment on those inlier
 counts, with fragments of one object added where they do not overlap in time, and matches that a
 rival fits about as well left out. The hypothesis whose matching has the most inliers wins; its
@@ -127,13 +131,13 @@ def support_matrix(cam1: Tracks, cam2: Tracks, hypothesis: Hypothesis, threshold
     track curve at rho * i + beta and the inliers of the fixed model among them."""
     inliers = np.zeros((len(cam1), len(cam2)), int)
     overlap = np.zeros((len(cam1), len(cam2)), int)
-    spans2 = [_span(t) for t in cam2]
-    for b, track2 in enumerate(cam2):
-        curve = TrackCurve(track2, "linear", max_gap)
-        for a, track1 in enumerate(cam1):
-            first, last = (hypothesis.rho * f + hypothesis.beta for f in _span(track1))
-            if not _overlap_in_time((first, last), spans2[b]):
-                continue
+    mapped = hypothesis.rho * np.array([_span(t) for t in cam1]) + hypothesis.beta  # rho > 0: still (first, last)
+    spans2 = np.array([_span(t) for t in cam2])
+    meet = (mapped[:, :1] <= spans2[:, 1]) & (spans2[:, 0] <= mapped[:, 1:])  # (n1, n2)
+    for b in np.flatnonzero(meet.any(axis=0)):
+        curve = TrackCurve(cam2.tracks[b], "linear", max_gap)
+        for a in np.flatnonzero(meet[:, b]):
+            track1 = cam1.tracks[a]
             points, valid = curve(hypothesis.rho * track1[:, 0] + hypothesis.beta)
             if not valid.any():
                 continue
@@ -241,10 +245,9 @@ class HypothesisSearch:
     """The light global search on one track pair of each camera, for a hypothesis."""
 
     def __init__(self, options):
-        # Every shift of the pair, not the prior's best: on fragments of one object that do not meet
-        # in time, the prior's best shift is a wrong one that other objects' tracks support too
-        # (benchmark/matching.py, F scene 2).
-        light = SearchOptions(options.search.rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS, prior=False)
+        # The prior's best shifts, and no fallback where they are not clear: most candidate pairs see
+        # two objects, and what a hypothesis's search misses the other pairs find.
+        light = SearchOptions(options.search.rhos, HYPOTHESIS_SHORTLIST, HYPOTHESIS_WINDOWS, fallback=False)
         self.options = replace(options, method="auto", search=light)
 
     def __call__(self, cam1: Tracks, cam2: Tracks, a: int, b: int, k: int) -> Hypothesis | None:
@@ -264,11 +267,20 @@ def _matched_frames(cam1: Tracks, pairs) -> np.ndarray:
     return np.concatenate([cam1.tracks[a][:, 0] for a, _ in pairs]) if pairs else cam1.frames
 
 
-def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float]:
-    """The hypothesis with the most support and the support of its best rival."""
+def _best(hypotheses, evaluated, cam1: Tracks) -> tuple[int, float, list[int]]:
+    """The hypothesis with the most support, the support of its best rival, and the hypotheses
+    that found its mapping (itself included: within RIVAL_FRAMES at the middle)."""
     supports = [support for _, support, _, _ in evaluated]
     best = int(np.argmax(supports))
-    return best, rival_support(hypotheses, supports, best, _matched_frames(cam1, evaluated[best][0]))
+    middle = float(np.median(frames := _matched_frames(cam1, evaluated[best][0])))
+    agreeing = [k for k, h in enumerate(hypotheses) if _mapping_gap(h, hypotheses[best], middle) <= RIVAL_FRAMES]
+    return best, rival_support(hypotheses, supports, best, frames), agreeing
+
+
+def _other_object(cam1: Tracks, track: int, seed: int) -> bool:
+    """Whether camera 1's track sees another object than its seed track: one camera sees an object
+    once at a time, so two of its tracks that overlap in time are two objects."""
+    return track != seed and _overlap_in_time(_span(cam1.tracks[track]), _span(cam1.tracks[seed]))
 
 
 def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Matching, list[tuple[int, int]]]:
@@ -277,21 +289,30 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
     no clear matching; a pair that a clear best matching already matches is not searched again.
     progress(done, total) is called after each candidate pair of the batch."""
     search = HypothesisSearch(options)
-    hypotheses, evaluated, explained, searched, clear = [], [], set(), 0, False
+    hypotheses, seeds, evaluated, explained, searched, clear = [], [], [], set(), [], False
     for batch in candidate_batches(cam1, cam2):
-        for k, (a, b) in enumerate(batch):
+        queue = list(batch)
+        while queue:
+            a, b = queue.pop(0)
             if progress is not None:
-                progress(k, len(batch))
-            if (a, b) in explained:
+                progress(len(batch) - len(queue) - 1, len(batch))
+            if (a, b) in explained or (a, b) in searched:
                 continue  # matched by the best hypothesis so far: its search would find that again
-            hypothesis = search(cam1, cam2, a, b, searched)
-            searched += 1
+            hypothesis = search(cam1, cam2, a, b, len(searched))
+            searched.append((a, b))
             if hypothesis is None:
                 continue
             hypotheses.append(hypothesis)
+            seeds.append(a)
             evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
-            best, runner_up = _best(hypotheses, evaluated, cam1)
-            clear = clear_of(evaluated[best][1], runner_up)
+            best, runner_up, agreeing = _best(hypotheses, evaluated, cam1)
+            confirmed = any(_other_object(cam1, seeds[k], seeds[best]) for k in agreeing)
+            clear = clear_of(evaluated[best][1], runner_up) and confirmed
+            if clear_of(evaluated[best][1], runner_up) and not confirmed:
+                # Next, the search of one of its matches that sees another object: it finds the
+                # same mapping if that mapping is right.
+                queue[:0] = [p for p in evaluated[best][0] if p not in searched
+                             and _other_object(cam1, p[0], seeds[best])][:1]
             explained = set(evaluated[best][0]) if clear else set()
         if clear:
             break

@@ -76,6 +76,8 @@ class SearchOptions:
     prior_peaks: int | None = option(None, "The prior's best shifts of each score tried first (default: "
                                            "camsync.pair.search.PRIOR_PEAKS); 0 goes straight to the fallback "
                                            "on the prior's FALLBACK_PEAKS.", optional(check_count))
+    fallback: bool = option(True, "Where the answer of the prior's best shifts is not clear, search more of "
+                                  "its peaks (else that answer stands, as a light search's hypothesis).", check_bool)
     window: tuple[float, float, float] | None = option(
         None, "(i, j_low, j_high): only mappings that take camera 1's frame i into camera 2's frames j_low..j_high "
               "are searched, clock frames for timed tracks (camsync.pair.sound_window: from the sound's offset).",

@@ -158,7 +158,7 @@ class GlobalSearch:
                        f"{result.n_ransac} RANSACs, " + ("clear" if result.clear else "not clear")):
                 result = self._rounds(self._prior_peaks(prior, d, peaks), d, PRIOR_SHORTLIST, PRIOR_CENTRAL, progress)
             spent += result.n_ransac
-            if result.clear:
+            if result.clear or not o.search.fallback:
                 result.n_ransac, result.prior, result.from_prior = spent, prior, True
                 return result
         if prior:

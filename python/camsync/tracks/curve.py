@@ -77,14 +77,22 @@ def sampled_correspondences(curve: TrackCurve, track: np.ndarray, beta0: float, 
     return np.ascontiguousarray(pick(track[:, 1:3])), pick(u), (pick(ua) - pick(ub)) / d, pick(track[:, 0])
 
 
+def rows_by_track(track_ids: np.ndarray, count: int) -> list[np.ndarray]:
+    """The rows of each track 0..count-1 in track_ids: one sort, not one pass per track (a
+    matching's tracks number dozens)."""
+    order = np.argsort(track_ids, kind="stable")
+    bounds = np.searchsorted(track_ids[order], np.arange(count + 1))
+    return [order[bounds[k]:bounds[k + 1]] for k in range(count)]
+
+
 def curve_points(curves: list[TrackCurve], track_ids: np.ndarray, j: np.ndarray):
     """Camera 2's points at frames j, one per sample of track track_ids[k]: ((m, 2) points, valid mask)."""
     if len(curves) == 1:  # the common case, without selecting rows
         return curves[0](j)
     points, valid = np.zeros((len(j), 2)), np.zeros(len(j), bool)
-    for k, t in enumerate(curves):
-        rows = track_ids == k
-        points[rows], valid[rows] = t(j[rows])
+    for t, rows in zip(curves, rows_by_track(track_ids, len(curves))):
+        if len(rows):
+            points[rows], valid[rows] = t(j[rows])
     return points, valid
 
 
@@ -114,9 +122,9 @@ def curve_velocities(curves: list[TrackCurve], track_ids: np.ndarray, j: np.ndar
     if len(curves) == 1:
         return curves[0].velocity(j)
     out = np.zeros((len(j), 2))
-    for k, t in enumerate(curves):
-        rows = track_ids == k
-        out[rows] = t.velocity(j[rows])
+    for t, rows in zip(curves, rows_by_track(track_ids, len(curves))):
+        if len(rows):
+            out[rows] = t.velocity(j[rows])
     return out
 
 
