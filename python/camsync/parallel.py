@@ -29,13 +29,23 @@ def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None
     # Workers forked from a fresh server, not from this process: a process that already runs
     # threads (OpenCV's, BLAS's, a caller's) can leave a forked copy holding a lock forever, or kill it.
     context = multiprocessing.get_context("forkserver")
-    with ProcessPoolExecutor(max_workers=min(workers, total), mp_context=context) as pool:
+    with ProcessPoolExecutor(max_workers=min(workers, total), mp_context=context, initializer=one_thread_each) as pool:
         futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
         for done, future in enumerate(as_completed(futures), start=1):
             results[futures[future]] = future.result()
             if progress is not None:
                 progress(done, total)
     return results
+
+
+def one_thread_each() -> None:
+    """A worker's BLAS pools at one thread: the pool's processes already share the cores (two
+    workers of two BLAS threads each ran the drone network slower than one worker)."""
+    import numpy  # noqa: F401  the BLAS libraries loaded first: the limit holds for those loaded
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(limits=1)
 
 
 def _map_dask(function, jobs, scheduler, progress):
