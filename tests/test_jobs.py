@@ -11,6 +11,8 @@ from camsync.network.config import read_config
 from camsync.synthetic import render_pair
 from camsync.validate import MissingFile
 from camsync.video import VideoError, run_tracking
+from camsync.video.chunks import OVERLAP, plan_chunks, stitched
+from camsync.video.decode import VideoInfo
 from camsync.video.jobs import TrackJob, track_all
 
 
@@ -50,3 +52,49 @@ def test_a_networks_videos_are_tracked_as_one_batch(tmp_path, pair):
 
     cfg = read_config(config, track_videos)
     assert batches == [[str(v.path) for v in pair.videos]] and len(cfg.tracks) == 2
+
+
+def test_chunks_cover_the_video_and_overlap_where_they_are_cut():
+    plan = plan_chunks(2.0, 200.0, 60.0)
+    assert plan.spans[0][0] == 2.0 and plan.spans[-1][1] == 200.0
+    for (start, end), (after, _), cut in zip(plan.spans, plan.spans[1:], plan.cuts):
+        assert end - after == pytest.approx(OVERLAP) and cut == pytest.approx((after + end) / 2)
+    assert plan_chunks(0.0, 90.0, 60.0).spans == [(0.0, 90.0)]  # up to 1.5 chunks: whole
+    assert plan_chunks(0.0, 1000.0, None).spans == [(0.0, 1000.0)]
+
+
+def _run(tracks, frame_times):
+    from camsync.tracks.container import Tracks
+    from camsync.video.run import TrackingRun
+
+    info = VideoInfo("v.mp4", 10.0, len(frame_times), 64, 48, len(frame_times) / 10.0, 0, False, "h264", 0.0)
+    rows = [np.column_stack([frames, np.full(len(frames), x), np.arange(len(frames), dtype=float)])
+            for frames, x in tracks]
+    return TrackingRun(info, Tracks(rows, "v.mp4", [r[:, 0] / 10.0 for r in rows], 10.0), frame_times,
+                       np.ones(len(frame_times), int))
+
+
+def test_tracks_are_stitched_where_two_chunks_saw_the_same_samples():
+    frames = np.arange(100.0)
+    # Chunk 1 (frames 0-69) and chunk 2 (frames 40-99), cut at frame 55: an object seen through
+    # the cut, and one that only chunk 2 saw, whose samples chunk 1 never had.
+    one = _run([(frames[:70], 5.0)], frames[:70] / 10.0)
+    shifted = np.column_stack([frames[40:], np.full(60, 5.0), np.arange(40.0, 100.0)])
+    two = _run([(frames[40:], 5.0), (frames[60:], 30.0)], frames[40:] / 10.0)
+    two.tracks.tracks[0] = shifted  # the same samples as chunk 1 where both saw them
+    run = stitched([one, two], [5.5])
+    assert np.array_equal(run.frame_times, frames / 10.0) and len(run.detections) == 100
+    assert len(run.tracks) == 2
+    assert np.array_equal(run.tracks.tracks[0][:, 0], frames) and np.array_equal(run.tracks.times[0], frames / 10.0)
+    assert np.array_equal(run.tracks.tracks[1][:, 0], frames[60:])
+
+
+@pytest.mark.slow
+def test_a_long_video_tracked_in_chunks_on_two_workers_matches_it_tracked_whole(tmp_path):
+    video = render_pair(tmp_path, seed=4, duration=14.0).videos[0]
+    whole = run_tracking(video.path, cache=False)
+    (chunked,) = track_all([TrackJob(str(video.path), cache=False)], workers=2, chunk=4.0)  # 4 chunks
+    assert np.array_equal(chunked.frame_times, whole.frame_times)
+    assert len(chunked.tracks) == len(whole.tracks)
+    for a, b in zip(whole.tracks, chunked.tracks):
+        assert np.array_equal(a[:, 0], b[:, 0]) and np.abs(a[:, 1:] - b[:, 1:]).max() < 0.05

@@ -1,12 +1,14 @@
-"""Videos tracked as jobs: each video one task on a local process pool or a Dask cluster, its
-tracking run through the content-keyed cache (shared by the workers of one machine, or of a
-shared folder)."""
+"""Videos tracked as jobs: each video (each chunk of a long one) one task on a local process pool
+or a Dask cluster, its tracking run through the content-keyed cache (shared by the workers of one
+machine, or of a shared folder)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..parallel import map_jobs
+from .chunks import CHUNK_SECONDS, ChunkPlan, plan_chunks, stitched
+from .decode import probe
 from .run import TrackingRun
 from .tracking import run_tracking
 
@@ -30,8 +32,40 @@ def run_job(job: TrackJob) -> TrackingRun:
                         cache=job.cache, threads=1)
 
 
-def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = None, progress=None) -> list[TrackingRun]:
+def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = None, progress=None,
+              chunk: float | None = CHUNK_SECONDS) -> list[TrackingRun]:
     """Every job's tracking run, in order: on a process pool of `workers` (default: the CPU count;
     1 here, in this process) or on a Dask scheduler (camsync.parallel.map_jobs); progress(done,
-    total) as videos finish."""
-    return map_jobs(run_job, list(jobs), scheduler=scheduler, workers=workers, progress=progress)
+    total) as jobs finish. A video longer than 1.5 chunks of `chunk` seconds is tracked in chunks,
+    each a job of its own, and stitched (camsync.video.chunks; None: every video whole)."""
+    plans = [_plan(job, chunk) for job in jobs]
+    parts = [part for job, plan in zip(jobs, plans) for part in _parts(job, plan)]
+    runs = iter(map_jobs(run_job, parts, scheduler=scheduler, workers=workers, progress=progress))
+    out = []
+    for job, plan in zip(jobs, plans):
+        mine = [next(runs) for _ in plan.spans]
+        if len(mine) > 1 and any(run.motion.moving for run in mine):
+            out.append(run_job(job))  # a moving camera's chunks have views of their own: tracked whole
+        else:
+            out.append(stitched(mine, plan.cuts))
+    return out
+
+
+def _plan(job: TrackJob, chunk: float | None) -> ChunkPlan:
+    """The job's chunks (one, the job itself, where the video cannot be probed: its run says why)."""
+    whole = ChunkPlan([(job.start, job.end)], [])
+    if chunk is None or job.motion == "moving":
+        return whole
+    try:
+        info = probe(job.path)
+    except ValueError:
+        return whole
+    first = info.start_time if job.start is None else max(job.start, info.start_time)
+    last = info.start_time + info.duration if job.end is None else min(job.end, info.start_time + info.duration)
+    return plan_chunks(first, last, chunk) if last > first else whole
+
+
+def _parts(job: TrackJob, plan: ChunkPlan) -> list[TrackJob]:
+    if len(plan.spans) == 1:
+        return [job]  # as asked: the cache knows it by the job's own start and end
+    return [replace(job, start=start, end=end) for start, end in plan.spans]
