@@ -15,6 +15,7 @@ from .decode import VideoInfo, frames, inspect
 from .detect import Detector, DetectorSettings
 from .motion import MIN_POINTS, MotionEstimator
 from .orientation import coded_image, displayed_homographies, displayed_points
+from .prefetch import prefetched
 from .run import TrackingRun
 from .tracker import Tracker, TrackerSettings
 
@@ -166,7 +167,7 @@ class _Job:
         estimator = MotionEstimator(self.coded_shape) if moving else None
         linker = Tracker(tracker_settings)
         times, counts, steps = [], [], []
-        for frame in frames(self.path, self.start, self.end, self.threads, self.presentation):
+        for frame in prefetched(frames(self.path, self.start, self.end, self.threads, self.presentation)):
             if watch is not None and watch.verdict is None and (seen := watch.see(frame)) is not None and seen.moving:
                 return None
             step = None if estimator is None else estimator(frame.luma, detect.mask)
