@@ -1,6 +1,7 @@
 """Large networks: the spanning pair selection against all pairs, and 100 cameras on a Dask cluster.
 
     python benchmark/large_network.py [--cameras 100] [--subset 20] [--workers 2] [--seed 1]
+                                      [--evidence 100 200 400]
 
 A synthetic area network (camsync.synthetic.area: cameras along one object's path, each seeing it
 for a stretch of its recording). First the subset of the --subset cameras earliest along the path
@@ -8,7 +9,8 @@ with every pair and with pairs="spanning" (local process pool), then all --camer
 pairs="spanning" through a Dask LocalCluster of --workers processes, then the same through
 `camsync network --scheduler ADDRESS --pairs spanning` on files written to a temporary folder.
 Each row: pairs synchronized, cameras placed, the timeline's error against the truth (each placed
-camera's frame at the middle of its samples, frames of that camera) and the wall time.
+camera's frame at the middle of its samples, frames of that camera) and the wall time. Last, the
+time of the spanning selection's evidence (every pair's speed correlation) for --evidence cameras.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import numpy as np
 
 from camsync import synchronize_network
 from camsync.formats.track_files import write_tracks
+from camsync.network.selection import covisibility
 from camsync.synthetic.area import make_area_network
 
 
@@ -80,12 +83,23 @@ def through_cli(scene, address: str):
     return len(timeline["pairs"]), placed, errors, seconds
 
 
+def evidence_times(sizes: list[int], seed: int) -> None:
+    """The spanning selection's evidence (every pair's speed correlation) on area networks of each size."""
+    for n in sizes:
+        scene = make_area_network(n, seed=seed)
+        start = time.perf_counter()
+        covisibility(scene.cams, scene.fps)
+        print(f"{'':<4}evidence of every pair, {n} cameras: {time.perf_counter() - start:.1f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cameras", type=int, default=100)
     parser.add_argument("--subset", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--evidence", type=int, nargs="*", default=[100, 200, 400],
+                        help="network sizes whose pair selection evidence is timed")
     args = parser.parse_args()
     scene = make_area_network(args.cameras, seed=args.seed)
     along = np.argsort([np.median((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)])
@@ -104,6 +118,7 @@ def main() -> None:
         row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, seconds)
         synced, placed, errors, seconds = through_cli(scene, cluster.scheduler_address)
         row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, seconds)
+    evidence_times(args.evidence, args.seed)
 
 
 if __name__ == "__main__":
