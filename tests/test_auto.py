@@ -220,4 +220,7 @@ def test_no_frame_rate_known_stays_on_the_priors_path(seed):
     scene = make_scene(3000, seed=seed, max_shift=1000)
     result = camsync.synchronize(scene.cam1, scene.cam2, seed=0)
     assert result.reliable and abs(result.beta - scene.beta) < 0.05 and abs(result.rho - 1.0) < 1e-4
-    assert result.search.from_prior and result.n_ransac < 500
+    assert result.search.from_prior
+    # The screen's best rate of each score settles it: not many more RANSACs than with rho given.
+    given = camsync.synchronize(scene.cam1, scene.cam2, rho=1.0, seed=0)
+    assert result.n_ransac < 2 * given.n_ransac, (result.n_ransac, given.n_ransac)
