@@ -91,10 +91,24 @@ def test_tracks_are_stitched_where_two_chunks_saw_the_same_samples():
 
 @pytest.mark.slow
 def test_a_long_video_tracked_in_chunks_on_two_workers_matches_it_tracked_whole(tmp_path):
+    from click.testing import CliRunner
+
+    from camsync.cli import main
+    from camsync.formats.track_files import read_tracks
+
     video = render_pair(tmp_path, seed=4, duration=14.0).videos[0]
     whole = run_tracking(video.path, cache=False)
     (chunked,) = track_all([TrackJob(str(video.path), cache=False)], workers=2, chunk=4.0)  # 4 chunks
     assert np.array_equal(chunked.frame_times, whole.frame_times)
     assert len(chunked.tracks) == len(whole.tracks)
     for a, b in zip(whole.tracks, chunked.tracks):
+        assert np.array_equal(a[:, 0], b[:, 0]) and np.abs(a[:, 1:] - b[:, 1:]).max() < 0.05
+    # camsync track in chunks writes the tracks of the whole run.
+    out = tmp_path / "chunked.csv"
+    run = CliRunner().invoke(main, ["track", str(video.path), "-o", str(out), "--chunk", "4", "--workers", "2",
+                                    "--no-cache", "-q"])
+    assert run.exit_code == 0, run.output
+    written = read_tracks(out)
+    assert len(written) == len(whole.tracks)
+    for a, b in zip(whole.tracks, written):
         assert np.array_equal(a[:, 0], b[:, 0]) and np.abs(a[:, 1:] - b[:, 1:]).max() < 0.05

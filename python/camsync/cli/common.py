@@ -120,9 +120,10 @@ def track_video(path, quiet: bool, cache_dir, no_cache: bool, **settings):
         close()
 
 
-def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, workers=None) -> list:
-    """The TrackingRun of each camsync.video.jobs.TrackJob, every video a task on the workers (a
-    local process pool, or the Dask scheduler), through the cache; a progress bar over the videos."""
+def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, workers=None, **chunking) -> list:
+    """The TrackingRun of each camsync.video.jobs.TrackJob, every video (every chunk of a long one:
+    chunking, camsync.video.jobs.track_all's chunk) a task on the workers (a local process pool, or
+    the Dask scheduler), through the cache; a progress bar over the jobs."""
     from dataclasses import replace
 
     from ..video.jobs import track_all
@@ -130,7 +131,7 @@ def track_videos(jobs, quiet: bool, cache_dir, no_cache: bool, scheduler=None, w
     jobs = [replace(job, cache=cache_argument(cache_dir, no_cache)) for job in jobs]
     progress, close = progress_bar(not quiet, "videos")
     try:
-        return track_all(jobs, scheduler=scheduler, workers=workers, progress=progress)
+        return track_all(jobs, scheduler=scheduler, workers=workers, progress=progress, **chunking)
     finally:
         close()
 

@@ -9,7 +9,9 @@ import click
 from ..formats.track_files import READ_FORMATS, read_tracks, write_tracks
 from ..outputs import check_outputs
 from ..pair.result import motion_words
+from ..video.chunks import CHUNK_SECONDS
 from ..video.detect import DetectorSettings
+from ..video.jobs import TrackJob, chunks_of
 from ..video.tracker import TrackerSettings
 from .common import (
     cache_options,
@@ -19,6 +21,7 @@ from .common import (
     start_logging,
     track_file_options,
     track_video,
+    track_videos,
     verbose_option,
 )
 
@@ -60,10 +63,15 @@ def convert(source, target, source_format, target_format, columns, box_point):
 @options_flags(TrackerSettings, {path: {} for path in ("gate", "max_missed", "min_length", "min_travel")},
                name="tracker")
 @motion_option
+@click.option("--chunk", type=click.FloatRange(min=1.0), default=CHUNK_SECONDS, show_default=True,
+              help="A still camera's video longer than 1.5 times this many seconds is tracked in chunks of it, "
+                   "one per worker process.")
+@click.option("--workers", type=click.IntRange(min=1), help="Processes for the chunks (default: every core).")
 @cache_options
 @click.option("--quiet", "-q", is_flag=True, help="Print nothing but errors.")
 @verbose_option
-def track(video, output, mask, start, end, report_dir, detector, tracker, motion, cache_dir, no_cache, quiet):
+def track(video, output, mask, start, end, report_dir, detector, tracker, motion, chunk, workers, cache_dir,
+          no_cache, quiet):
     """Track the moving objects of one video, from a still or a moving camera.
 
     Every sample carries its frame index, its time in seconds (the container's timestamps, exact
@@ -80,8 +88,12 @@ def track(video, output, mask, start, end, report_dir, detector, tracker, motion
     start_logging(quiet)
     output = output or str(Path(video).with_suffix("")) + ".tracks.csv"
     check_run_outputs({"video": video, "mask": mask}, {"--output": output}, report_dir)
-    run = track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask, detector=detector,
-                      tracker=tracker, motion=motion)
+    job = TrackJob(str(video), start, end, mask, motion, detector=detector, tracker=tracker)
+    if len(chunks_of(job, chunk).spans) > 1:
+        (run,) = track_videos([job], quiet, cache_dir, no_cache, workers=workers, chunk=chunk)
+    else:  # one job: in this process, with a progress bar over its frames
+        run = track_video(video, quiet, cache_dir, no_cache, start=start, end=end, mask=mask, detector=detector,
+                          tracker=tracker, motion=motion)
     if report_dir:
         from ..report.tracking import write_tracking_report
 

@@ -9,7 +9,9 @@ from dataclasses import dataclass, replace
 from ..parallel import map_jobs
 from .chunks import CHUNK_SECONDS, ChunkPlan, plan_chunks, stitched
 from .decode import probe
+from .detect import DetectorSettings
 from .run import TrackingRun
+from .tracker import TrackerSettings
 from .tracking import run_tracking
 
 
@@ -24,12 +26,14 @@ class TrackJob:
     mask: str | None = None
     motion: str = "auto"
     cache: bool | str = True
+    detector: DetectorSettings | None = None
+    tracker: TrackerSettings | None = None
 
 
 def run_job(job: TrackJob) -> TrackingRun:
     """The job's tracking run (threads: one decoder thread each, the jobs share the cores)."""
     return run_tracking(job.path, start=job.start, end=job.end, mask=job.mask, motion=job.motion,
-                        cache=job.cache, threads=1)
+                        cache=job.cache, threads=1, detector=job.detector, tracker=job.tracker)
 
 
 def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = None, progress=None,
@@ -38,7 +42,7 @@ def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = Non
     1 here, in this process) or on a Dask scheduler (camsync.parallel.map_jobs); progress(done,
     total) as jobs finish. A video longer than 1.5 chunks of `chunk` seconds is tracked in chunks,
     each a job of its own, and stitched (camsync.video.chunks; None: every video whole)."""
-    plans = [_plan(job, chunk) for job in jobs]
+    plans = [chunks_of(job, chunk) for job in jobs]
     parts = [part for job, plan in zip(jobs, plans) for part in _parts(job, plan)]
     runs = iter(map_jobs(run_job, parts, scheduler=scheduler, workers=workers, progress=progress))
     out = []
@@ -51,8 +55,9 @@ def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = Non
     return out
 
 
-def _plan(job: TrackJob, chunk: float | None) -> ChunkPlan:
-    """The job's chunks (one, the job itself, where the video cannot be probed: its run says why)."""
+def chunks_of(job: TrackJob, chunk: float | None = CHUNK_SECONDS) -> ChunkPlan:
+    """The job's chunks of `chunk` seconds (one, the job itself, for a video up to 1.5 chunks long,
+    a moving camera, or a video that cannot be probed: its run says why)."""
     whole = ChunkPlan([(job.start, job.end)], [])
     if chunk is None or job.motion == "moving":
         return whole
