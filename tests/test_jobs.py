@@ -112,3 +112,17 @@ def test_a_long_video_tracked_in_chunks_on_two_workers_matches_it_tracked_whole(
     assert len(written) == len(whole.tracks)
     for a, b in zip(whole.tracks, written):
         assert np.array_equal(a[:, 0], b[:, 0]) and np.abs(a[:, 1:] - b[:, 1:]).max() < 0.05
+
+
+@pytest.mark.slow
+def test_a_moving_cameras_video_is_tracked_whole_not_stitched(tmp_path):
+    # Each chunk of a moving camera has a reference view of its own: no stitch can join them.
+    from camsync.synthetic.world import CameraPath
+
+    video = render_pair(tmp_path, seed=1, duration=14.0, motion=(CameraPath(pan=15, zoom=1.3, tremor=0.2), None)).videos[0]
+    whole = run_tracking(video.path, cache=False)
+    (chunked,) = track_all([TrackJob(str(video.path), cache=False)], workers=2, chunk=4.0)
+    assert whole.motion.moving and chunked.motion.moving
+    assert len(chunked.tracks) == len(whole.tracks)
+    assert all(np.array_equal(a, b) for a, b in zip(whole.tracks, chunked.tracks))
+    assert np.array_equal(chunked.frame_times, whole.frame_times)
