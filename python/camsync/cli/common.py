@@ -165,18 +165,14 @@ def camera_inputs(paths, file_format: str, quiet: bool, cache_dir, no_cache: boo
     """Each camera's (tracks, TrackingRun or None), as camera_input gives them; two or more videos
     are tracked at once, each in a process of its own (the machine's cores)."""
     from ..video import is_video
-    from ..video.jobs import TrackJob, track_all
+    from ..video.jobs import TrackJob
 
     videos = [path for path in paths if is_video(path)]
     if len(videos) < 2:
         return [camera_input(path, file_format, quiet, cache_dir, no_cache, columns, box_point, motion)
                 for path in paths]
-    jobs = [TrackJob(str(path), motion=motion, cache=cache_argument(cache_dir, no_cache)) for path in videos]
-    progress, close = progress_bar(not quiet, "tracking the videos")
-    try:
-        runs = dict(zip(videos, track_all(jobs, workers=len(jobs), progress=progress)))
-    finally:
-        close()
+    jobs = [TrackJob(str(path), motion=motion) for path in videos]
+    runs = dict(zip(videos, track_videos(jobs, quiet, cache_dir, no_cache, workers=len(jobs))))
     return [(runs[path].require_tracks(), runs[path]) if path in runs
             else (read_tracks(path, file_format, columns=columns, box_point=box_point), None) for path in paths]
 

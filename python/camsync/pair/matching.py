@@ -306,9 +306,10 @@ def match_tracks(cam1: Tracks, cam2: Tracks, options, progress=None) -> tuple[Ma
             seeds.append(a)
             evaluated.append(evaluate(cam1, cam2, hypothesis, options.threshold, options.error, options.max_gap))
             best, runner_up, agreeing = _best(hypotheses, evaluated, cam1)
+            ahead = clear_of(evaluated[best][1], runner_up)
             confirmed = any(_other_object(cam1, seeds[k], seeds[best]) for k in agreeing)
-            clear = clear_of(evaluated[best][1], runner_up) and confirmed
-            if clear_of(evaluated[best][1], runner_up) and not confirmed:
+            clear = ahead and confirmed
+            if ahead and not confirmed:
                 # Next, the search of one of its matches that sees another object: it finds the
                 # same mapping if that mapping is right.
                 queue[:0] = [p for p in evaluated[best][0] if p not in searched

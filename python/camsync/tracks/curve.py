@@ -103,10 +103,10 @@ def measured_points(cam2: Tracks, curves: list[TrackCurve], track_ids: np.ndarra
     on the curve)."""
     points, valid = curve_points(curves, track_ids, j)
     velocity = curve_velocities(curves, track_ids, j)
-    for k, track in enumerate(cam2):
-        rows = np.flatnonzero((track_ids == k) & valid)
+    for track, mine in zip(cam2, rows_by_track(track_ids, len(cam2))):
+        rows = mine[valid[mine]]
         if len(track) < 2 or not len(rows):
-            valid[track_ids == k] = False
+            valid[mine] = False
             continue
         frames = track[:, 0]
         after = np.clip(np.searchsorted(frames, j[rows]), 1, len(frames) - 1)

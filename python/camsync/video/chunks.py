@@ -95,12 +95,12 @@ def _links(before: TrackingRun, after: TrackingRun, cut: float, open_ends: dict[
     MIN_LINKED, the same frame within LINK_PX), each track linked once."""
     if before.tracks is None or after.tracks is None:
         return {}
+    later = [rows[times >= cut] for rows, times in zip(after.tracks.tracks, after.tracks.times)]
     scores = []
     for a, chain in open_ends.items():
-        rows_a, times_a = before.tracks.tracks[a], before.tracks.times[a]
-        rows_a = rows_a[times_a >= cut]
-        for b, rows_b in enumerate(after.tracks.tracks):
-            shared = _shared(rows_a, rows_b[after.tracks.times[b] >= cut])
+        rows_a = before.tracks.tracks[a][before.tracks.times[a] >= cut]
+        for b, rows_b in enumerate(later):
+            shared = _shared(rows_a, rows_b)
             if shared >= MIN_LINKED:
                 scores.append((shared, a, b, chain))
     links, used = {}, set()

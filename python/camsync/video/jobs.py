@@ -45,14 +45,14 @@ def track_all(jobs: list[TrackJob], *, scheduler=None, workers: int | None = Non
     plans = [chunks_of(job, chunk) for job in jobs]
     parts = [part for job, plan in zip(jobs, plans) for part in _parts(job, plan)]
     runs = iter(map_jobs(run_job, parts, scheduler=scheduler, workers=workers, progress=progress))
-    out = []
-    for job, plan in zip(jobs, plans):
-        mine = [next(runs) for _ in plan.spans]
-        if len(mine) > 1 and any(run.motion.moving for run in mine):
-            out.append(run_job(job))  # a moving camera's chunks have views of their own: tracked whole
-        else:
-            out.append(stitched(mine, plan.cuts))
-    return out
+    chunked = [[next(runs) for _ in plan.spans] for plan in plans]
+    # A moving camera's chunks have reference views of their own: such videos are tracked again
+    # whole, together on the workers.
+    again = [k for k, mine in enumerate(chunked) if len(mine) > 1 and any(run.motion.moving for run in mine)]
+    whole = dict(zip(again, map_jobs(run_job, [jobs[k] for k in again], scheduler=scheduler, workers=workers,
+                                     progress=progress)))
+    return [whole[k] if k in whole else stitched(mine, plan.cuts)
+            for k, (mine, plan) in enumerate(zip(chunked, plans))]
 
 
 def chunks_of(job: TrackJob, chunk: float | None = CHUNK_SECONDS) -> ChunkPlan:
