@@ -2,20 +2,30 @@
 
 import json
 from dataclasses import dataclass, field
+from itertools import combinations
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
+from scipy.sparse import csr_array
 
 from camsync.cli import main
 from camsync.formats.track_files import write_tracks
+from camsync.network.candidates import candidate_pairs
 from camsync.network.config import schema
 from camsync.network.result import NetworkResult
 from camsync.network.run import synchronize_network
-from camsync.network.selection import MAX_ALL_PAIRS, bridge_sides, covisibility, resolve_selection, spanning_pairs
-from camsync.network.timeline import Link, solve_timeline
+from camsync.network.selection import (
+    MAX_ALL_PAIRS,
+    _speed_grids,
+    bridge_sides,
+    covisibility,
+    resolve_selection,
+    spanning_pairs,
+)
+from camsync.network.timeline import Link, cycle_errors, solve_timeline
 from camsync.synthetic import make_logged_cameras, make_network
 from camsync.synthetic.area import make_area_network
 
@@ -70,6 +80,35 @@ def test_a_wrong_pair_is_rejected_by_the_others():
     rho, beta, reliable = solve_timeline(4, links)
     assert reliable.all() and np.allclose(rho, truth_rho) and np.allclose(beta, truth_beta, atol=1e-6)
     assert not links[1].used and all(p.used for p in links if p is not links[1])
+
+
+def test_a_long_line_of_cameras_is_solved_exactly_and_its_wrong_pairs_dropped():
+    # 600 cameras one after another, each linked to its 1st, 2nd and 3rd next, at frame rates
+    # from 0.5 to 2 times the reference's; three pairs confidently wrong, two of them agreeing in
+    # a triangle; 1200 more cameras that no pair reaches (fewer links than cameras: the wrong
+    # ones must still go).
+    rng = np.random.default_rng(4)
+    n, unreached = 600, 1200
+    truth_rho, truth_beta = 2.0 ** rng.uniform(-1, 1, n), rng.uniform(-3000, 3000, n)
+    truth_rho[0], truth_beta[0] = 1.0, 0.0
+    links = []
+    for a in range(n):
+        for b in range(a + 1, min(a + 4, n)):
+            rho = truth_rho[b] / truth_rho[a]
+            links.append(_link(a, b, rho, truth_beta[b] - rho * truth_beta[a]))
+    by_pair = {(p.a, p.b): p for p in links}
+    # 301 placed 40 frames late by its pair with 300 and early by its pair with 302: the triangle
+    # 300-301-302 agrees and confirms both, every other triangle of theirs disagrees.
+    wrong = [by_pair[(300, 301)], by_pair[(301, 302)], by_pair[(450, 452)]]
+    wrong[0].result.beta += 40.0
+    wrong[1].result.beta -= 40.0 * wrong[1].result.rho
+    wrong[2].result.beta += 40.0
+    rho, beta, reliable = solve_timeline(n + unreached, links, 0, 2)
+    assert reliable[:n].all() and not reliable[n:].any()
+    assert np.allclose(rho[:n], truth_rho) and np.allclose(beta[:n], truth_beta, atol=1e-6)
+    assert not any(p.used for p in wrong) and sum(p.used for p in links) == len(links) - 3
+    errors = cycle_errors(links)  # the triangles of used pairs: each with two others' line
+    assert len(errors) > 2 * n and max(e for _, e in errors) < 1e-6
 
 
 def test_unconnected_cameras_are_unreliable_not_guessed():
@@ -281,7 +320,7 @@ def test_spanning_pairs_connect_every_camera_to_its_best_partners():
     rng = np.random.default_rng(0)
     evidence = rng.uniform(0, 10, (9, 9))
     evidence = (evidence + evidence.T) / 2
-    pairs = spanning_pairs(evidence)
+    pairs = spanning_pairs(csr_array(evidence))
     graph = {k: set() for k in range(9)}
     for a, b in pairs:
         graph[a].add(b)
@@ -302,6 +341,21 @@ def test_bridges_are_the_edges_that_split_a_group():
     triangles = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5)]
     assert bridge_sides(6, triangles) == []
     assert [sorted(s) for s in bridge_sides(6, triangles + [(2, 3)])] == [[0, 1, 2]]
+    path = [(k, k + 1) for k in range(5)]  # every edge a bridge; the smaller side, the first camera's on a tie
+    assert [sorted(s) for s in bridge_sides(6, path)] == [[0], [0, 1], [0, 1, 2], [4, 5], [5]]
+
+
+def test_the_index_proposes_partners_that_share_the_view_among_few_pairs():
+    # 120 cameras: of those that share a long stretch of the object's time with another camera,
+    # nearly all get such a partner proposed, while a small fraction of all pairs is compared.
+    scene = make_area_network(120, seed=5)
+    proposed = candidate_pairs([_speed_grids(c, 1.0) for c in scene.cams])
+    assert len(proposed) < 0.2 * 120 * 119 / 2
+    seen = [np.round((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)]
+    sharing = {(a, b) for a, b in combinations(range(120), 2) if np.intersect1d(seen[a], seen[b]).size > 300}
+    cameras = {k for pair in sharing for k in pair}
+    found = {k for pair in sharing.intersection(proposed) for k in pair}
+    assert len(found) > 0.9 * len(cameras)
 
 
 def test_covisibility_ranks_cameras_that_share_their_view_above_those_that_do_not():

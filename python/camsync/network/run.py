@@ -178,16 +178,22 @@ class _Network:
         cams, fps, clocks = _on_clocks(cams, fps, cameras)
         return cls(cams, fps, cameras, clocks, options, scheduler, workers, progress)
 
+    def index(self, a: int, b: int) -> int:
+        """Pair (a < b)'s index among all pairs in order (0, 1), (0, 2), ...: its seed offset,
+        the same whatever the selection."""
+        n = len(self.cams)
+        return a * n - a * (a + 1) // 2 + b - a - 1
+
     @property
-    def index(self) -> dict[tuple[int, int], int]:
-        """Every pair's index among all pairs: its seed offset, the same whatever the selection."""
-        return {pair: k for k, pair in enumerate(combinations(range(len(self.cams)), 2))}
+    def pair_count(self) -> int:
+        n = len(self.cams)
+        return n * (n - 1) // 2
 
     def pair_links(self, selection, reference: int | None) -> tuple[list[Link], object]:
         """The links of the selected pairs (a spanning set grown where the timeline needs more),
         and the co-visibility evidence of a spanning selection."""
         if selection != "spanning":
-            return self.synchronized(list(self.index) if selection == "all" else selection), None
+            return self.synchronized(list(combinations(range(len(self.cams)), 2)) if selection == "all" else selection), None
         n = len(self.cams)
         evidence = covisibility(self.cams, self.fps)
         links = self.synchronized(spanning_pairs(evidence))
@@ -200,9 +206,9 @@ class _Network:
         return links, evidence
 
     def synchronized(self, chosen: list[tuple[int, int]]) -> list[Link]:
-        index, jobs = self.index, []
+        jobs = []
         for a, b in chosen:
-            options = replace(self.options.pair, seed=self.options.seed + index[(a, b)])
+            options = replace(self.options.pair, seed=self.options.seed + self.index(a, b))
             if self.fps is not None:
                 options = replace(options, fps1=self.fps[a], fps2=self.fps[b])
             jobs.append((self.cams[a], self.cams[b], self.cameras[a], self.cameras[b], self.options.match, options))
@@ -215,7 +221,7 @@ class _Network:
 
     def log_links(self, logs: list[Trajectory3D]) -> list[Link]:
         """Every camera against every trajectory: nodes N, N + 1, ... of the timeline."""
-        n, first_seed = len(self.cams), self.options.seed + len(self.index)
+        n, first_seed = len(self.cams), self.options.seed + self.pair_count
         logged = [(c, k) for c in range(n) for k in range(len(logs))]
         jobs = [(self.cams[c], logs[k], self.cameras[c], None if self.fps is None else self.fps[c], first_seed + m,
                  self.options.log) for m, (c, k) in enumerate(logged)]

@@ -1,9 +1,12 @@
 """Which pairs of a camera network to synchronize: all of them, or a spanning set with redundancy.
 
-N cameras have N(N-1)/2 pairs: 4950 for 100 cameras. The spanning selection first ranks every
-pair by cheap co-visibility evidence: the best z-score over all shifts of the correlation of both
-cameras' log image speed (camsync.pair.prior, by FFT on one time grid, no RANSAC). It synchronizes a
-maximum spanning tree of that evidence and each camera's INITIAL_PARTNERS best partners; then, in
+N cameras have N(N-1)/2 pairs: 4950 for 100 cameras. The spanning selection first ranks pairs by
+cheap co-visibility evidence: the best z-score over all shifts of the correlation of both cameras'
+log image speed (camsync.pair.prior, by FFT on one time grid, no RANSAC), for every pair of a
+network of fewer than INDEX_FROM cameras and, in a larger one, for the pairs that a shift-invariant
+index of the speed signals proposes (camsync.network.candidates), so that the evidence grows as
+N log N, not N^2. It synchronizes a maximum spanning tree of that evidence and each camera's
+INITIAL_PARTNERS best partners; then, in
 rounds, each camera with fewer than MIN_LINKS pairs on the timeline, each camera of a pair the
 timeline rejects (its cycles disagree) and each side of a bridge (a pair that is the only path
 between two groups of cameras) gets its next best partners, until no camera asks for more or
@@ -15,7 +18,7 @@ from __future__ import annotations
 from itertools import combinations
 
 import numpy as np
-from scipy.sparse import csr_matrix
+from scipy.sparse import csr_array, triu
 from scipy.sparse.csgraph import minimum_spanning_tree
 
 from ..pair.prior import (
@@ -29,6 +32,7 @@ from ..pair.prior import (
     summed,
 )
 from ..tracks.container import Tracks
+from .candidates import candidate_pairs
 
 SELECTIONS = ("auto", "all", "spanning")
 MAX_ALL_PAIRS = 12  # cameras up to which "auto" synchronizes every pair
@@ -37,6 +41,7 @@ ADDED_PARTNERS = 2
 MIN_LINKS = 2  # pairs on the timeline a camera should have: two independent paths to the others
 MAX_ROUNDS = 4
 MIN_EVIDENCE_OVERLAP = 30  # grid samples both cameras must share at a shift for its z-score to count
+INDEX_FROM = 64  # cameras from which the index proposes the pairs whose evidence is computed
 
 
 def resolve_selection(pairs, n: int) -> str | list[tuple[int, int]]:
@@ -61,21 +66,24 @@ def _speed_grids(tracks: Tracks, unit: float) -> list[list]:
             for t in tracks]
 
 
-def covisibility(cams: list[Tracks], fps) -> np.ndarray:
-    """(n, n) evidence that two cameras see the same motion: the best speed-correlation z-score
-    over every shift, on one time grid (the slowest camera's frame period; frames when no frame
-    rate is known). Track k of two cameras are compared when both have the same number of tracks,
-    else every pair of tracks (the best counts); 0 where nothing overlaps."""
+def covisibility(cams: list[Tracks], fps, pairs: list[tuple[int, int]] | None = None) -> csr_array:
+    """(n, n) sparse evidence that two cameras see the same motion: the best speed-correlation
+    z-score over every shift, on one time grid (the slowest camera's frame period; frames when no
+    frame rate is known), stored for every pair compared: the given pairs, else all pairs below
+    INDEX_FROM cameras and the index's candidates from there. Track k of two cameras are compared
+    when both have the same number of tracks, else every pair of tracks (the best counts); 0 where
+    nothing overlaps."""
     n = len(cams)
     rates = [f for f in (fps or []) if f is not None]
     default = float(np.median(rates)) if rates else 1.0
     rates = [default if fps is None or fps[k] is None else float(fps[k]) for k in range(n)]
     period = 1.0 / min(rates)
     grids = [_speed_grids(c, r * period) for c, r in zip(cams, rates)]
-    evidence = np.zeros((n, n))
-    for a, b in combinations(range(n), 2):
-        evidence[a, b] = evidence[b, a] = _pair_evidence(grids[a], grids[b])
-    return evidence
+    if pairs is None:
+        pairs = list(combinations(range(n), 2)) if n < INDEX_FROM else candidate_pairs(grids)
+    values = [_pair_evidence(grids[a], grids[b]) for a, b in pairs]
+    first, second = (np.array(side, dtype=int) for side in zip(*pairs)) if pairs else (np.zeros(0, int),) * 2
+    return csr_array((np.tile(values, 2), (np.r_[first, second], np.r_[second, first])), shape=(n, n))
 
 
 def _pair_evidence(tracks1: list[list], tracks2: list[list]) -> float:
@@ -96,25 +104,28 @@ def _best_z(segment_pairs) -> float:
     return best
 
 
-def spanning_pairs(evidence: np.ndarray) -> list[tuple[int, int]]:
-    """A maximum spanning tree of the evidence and each camera's INITIAL_PARTNERS best partners."""
-    n = len(evidence)
-    # Maximum spanning tree: minimum of (largest + 1 - evidence) on every pair (all positive).
-    cost = np.where(np.eye(n, dtype=bool), 0.0, evidence.max() + 1.0 - evidence)
-    tree = minimum_spanning_tree(csr_matrix(np.triu(cost))).tocoo()
+def spanning_pairs(evidence: csr_array) -> list[tuple[int, int]]:
+    """A maximum spanning tree (a forest where the compared pairs do not join every camera) of the
+    evidence and each camera's INITIAL_PARTNERS best partners."""
+    n = evidence.shape[0]
+    # Maximum spanning tree: minimum of (largest + 1 - evidence) on every compared pair (all positive).
+    cost = evidence.copy()
+    cost.data = evidence.data.max(initial=0.0) + 1.0 - cost.data
+    tree = minimum_spanning_tree(triu(cost, k=1)).tocoo()
     chosen = {tuple(sorted((int(a), int(b)))) for a, b in zip(tree.row, tree.col)}
     for k in range(n):
         chosen |= {tuple(sorted((k, j))) for j in _partners(evidence, k, set(), INITIAL_PARTNERS)}
     return sorted(chosen)
 
 
-def _partners(evidence: np.ndarray, k: int, synced: set, count: int) -> list[int]:
-    """Camera k's best `count` partners by evidence whose pair is not in synced."""
-    order = [int(j) for j in np.argsort(-evidence[k], kind="stable") if j != k]
-    return [j for j in order if tuple(sorted((k, j))) not in synced][:count]
+def _partners(evidence: csr_array, k: int, synced: set, count: int) -> list[int]:
+    """Camera k's best `count` compared partners by evidence whose pair is not in synced."""
+    partners, values = _row(evidence, k)
+    order = [int(j) for j in partners[np.lexsort((partners, -values))]]
+    return [j for j in order if j != k and tuple(sorted((k, j))) not in synced][:count]
 
 
-def needed_pairs(n: int, links, evidence: np.ndarray) -> list[tuple[int, int]]:
+def needed_pairs(n: int, links, evidence: csr_array) -> list[tuple[int, int]]:
     """The next pairs to synchronize after a timeline solve (links: Links with `used` set):
     partners for cameras with fewer than MIN_LINKS used pairs, for both cameras of a reliable pair
     the timeline rejected, and the best pair across every bridge of the used graph."""
@@ -125,37 +136,68 @@ def needed_pairs(n: int, links, evidence: np.ndarray) -> list[tuple[int, int]]:
     asking |= {k for p in links if p.result.reliable and not p.used for k in (p.a, p.b)}
     wanted = {tuple(sorted((k, j))) for k in asking for j in _partners(evidence, k, synced, ADDED_PARTNERS)}
     for side in bridge_sides(n, used):
-        other = [j for j in range(n) if j not in side]
-        across = [(evidence[a, b], tuple(sorted((a, b)))) for a in side for b in other
-                  if tuple(sorted((a, b))) not in synced]
+        across = [(value, tuple(sorted((a, int(b))))) for a in side
+                  for b, value in zip(*_row(evidence, a)) if b not in side and tuple(sorted((a, int(b)))) not in synced]
         if across:
             wanted.add(max(across)[1])
     return sorted(wanted - synced)
 
 
+def _row(evidence: csr_array, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Camera k's compared partners and their evidence."""
+    row = slice(evidence.indptr[k], evidence.indptr[k + 1])
+    return evidence.indices[row], evidence.data[row]
+
+
 def bridge_sides(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
     """For every bridge of the graph of distinct edges (an edge whose removal splits its group),
-    the cameras on the smaller side."""
-    adjacency = {k: set() for k in range(n)}
+    in the order of the edges, the cameras on the smaller side (the first camera's on a tie).
+    One depth-first search (Tarjan's low links): linear in the cameras and edges."""
+    adjacency: list[set[int]] = [set() for _ in range(n)]
     for a, b in edges:
         adjacency[a].add(b)
         adjacency[b].add(a)
+    order, rank, parent, low, size = _depth_first(adjacency)
+    root = list(range(n))
+    for k in order:  # preorder: a parent's root is known before its children's
+        root[k] = k if parent[k] < 0 else root[parent[k]]
     sides = []
     for a, b in edges:
-        side_a = _reached(adjacency, a, (a, b))
-        if b not in side_a:
-            side_b = _reached(adjacency, b, (a, b))
-            sides.append(side_a if len(side_a) <= len(side_b) else side_b)
+        child = b if parent[b] == a else a if parent[a] == b else None
+        if child is None or low[child] < rank[child]:
+            continue  # not a tree edge, or a cycle passes over it
+        below, above = size[child], size[root[child]] - size[child]
+        smaller_below = (below <= above) if a == child else (below < above)
+        top = root[child]
+        below_side = set(order[rank[child]:rank[child] + size[child]])
+        sides.append(below_side if smaller_below else set(order[rank[top]:rank[top] + size[top]]) - below_side)
     return sides
 
 
-def _reached(adjacency: dict, start: int, cut: tuple[int, int]) -> set[int]:
-    """The cameras reached from start without crossing the edge cut."""
-    reached, frontier = {start}, [start]
-    while frontier:
-        k = frontier.pop()
-        for j in adjacency[k] - reached:
-            if {k, j} != set(cut):
-                reached.add(j)
-                frontier.append(j)
-    return reached
+def _depth_first(adjacency: list[set[int]]):
+    """Preorder of a depth-first search of every group, each camera's rank in it, its parent (-1:
+    a root), the lowest rank its subtree reaches by one back edge, and its subtree's size."""
+    n = len(adjacency)
+    rank, parent, low, size = [-1] * n, [-1] * n, [0] * n, [1] * n
+    order: list[int] = []
+    for root in range(n):
+        if rank[root] >= 0:
+            continue
+        rank[root] = low[root] = len(order)
+        order.append(root)
+        stack = [(root, iter(sorted(adjacency[root])))]
+        while stack:
+            k, neighbours = stack[-1]
+            j = next(neighbours, None)
+            if j is None:
+                stack.pop()
+                if parent[k] >= 0:
+                    low[parent[k]] = min(low[parent[k]], low[k])
+                    size[parent[k]] += size[k]
+            elif rank[j] < 0:
+                parent[j], rank[j], low[j] = k, len(order), len(order)
+                order.append(j)
+                stack.append((j, iter(sorted(adjacency[j]))))
+            elif j != parent[k]:
+                low[k] = min(low[k], rank[j])
+    return order, rank, parent, low, size

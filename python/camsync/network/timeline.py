@@ -5,9 +5,11 @@ links that cycles confirm, and the cycle errors."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import combinations
 
 import numpy as np
+from scipy.sparse import coo_array
+from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import spsolve
 
 from ..assess import link_agrees
 from ..log3d.result3d import Sync3DResult
@@ -34,47 +36,46 @@ def inlier_frames(result: SyncResult | Sync3DResult) -> np.ndarray:
 
 
 def _solve(n: int, links: list[Link], reference: int):
-    """Weighted least squares for (log rho_k) then beta_k over the given links."""
+    """Weighted least squares for (log rho_k) then beta_k over the given links (one connected
+    group holding the reference)."""
     weights = np.array([1.0 / (BETA_STD_FLOOR**2 + np.nan_to_num(p.result.beta_std, nan=1.0) ** 2) for p in links])
-    unknowns = [k for k in range(n) if k != reference]
-    column = {k: c for c, k in enumerate(unknowns)}
-    A = np.zeros((len(links), len(unknowns)))
-    y = np.array([np.log(p.result.rho) for p in links])
-    for r, p in enumerate(links):  # log rho_ab = l_b - l_a
-        if p.b in column:
-            A[r, column[p.b]] += 1
-        if p.a in column:
-            A[r, column[p.a]] -= 1
-    w = np.sqrt(weights)[:, None]
-    logs = np.zeros(n)
-    logs[unknowns] = np.linalg.lstsq(A * w, y * w[:, 0], rcond=None)[0]
+    a, b = np.array([p.a for p in links]), np.array([p.b for p in links])
+    logs = _least_squares(n, a, b, np.array([np.log(p.result.rho) for p in links]), weights, reference)
     rho = np.exp(logs)
     # At camera-a frame m: j = (rho_b / rho_a) (m - beta_a) + beta_b. Divided by rho_b it is
     # u_b - u_a = (j - (rho_b / rho_a) m) / rho_b with u_k = beta_k / rho_k: every row in frames
     # of the reference, so no pair outweighs the others by its cameras' frame rates.
-    B = np.zeros((len(links), len(unknowns)))
-    z = np.zeros(len(links))
-    for r, p in enumerate(links):
-        z[r] = (p.result.mapping(p.middle) - rho[p.b] / rho[p.a] * p.middle) / rho[p.b]
-        if p.b in column:
-            B[r, column[p.b]] += 1
-        if p.a in column:
-            B[r, column[p.a]] -= 1
-    u = np.zeros(n)
-    u[unknowns] = np.linalg.lstsq(B * w, z * w[:, 0], rcond=None)[0]
-    return rho, u * rho
+    z = np.array([(p.result.mapping(p.middle) - rho[p.b] / rho[p.a] * p.middle) / rho[p.b] for p in links])
+    return rho, _least_squares(n, a, b, z, weights, reference) * rho
+
+
+def _least_squares(n: int, a: np.ndarray, b: np.ndarray, y: np.ndarray, weights: np.ndarray,
+                   reference: int) -> np.ndarray:
+    """x (x[reference] = 0, 0 off the links) minimising sum w (x_b - x_a - y)^2: the normal
+    equations of the links' graph, sparse (each link two entries), solved directly."""
+    rows = np.arange(len(y))
+    incidence = coo_array((np.r_[np.ones(len(y)), -np.ones(len(y))], (np.r_[rows, rows], np.r_[b, a])),
+                          shape=(len(y), n)).tocsc()
+    unknowns = np.setdiff1d(np.union1d(a, b), [reference])
+    x = np.zeros(n)
+    if len(unknowns):
+        D = incidence[:, unknowns]
+        weighted = D.T.multiply(weights).tocsc()
+        x[unknowns] = np.atleast_1d(spsolve((weighted @ D).tocsc(), weighted @ y))
+    return x
 
 
 def _connected(n: int, links: list[Link], reference: int) -> np.ndarray:
-    reached = np.zeros(n, bool)
-    reached[reference] = True
-    changed = True
-    while changed:
-        changed = False
-        for p in links:
-            if reached[p.a] != reached[p.b]:
-                reached[p.a] = reached[p.b] = changed = True
-    return reached
+    """The nodes joined to the reference by the links."""
+    labels = _groups(n, links)
+    return labels == labels[reference]
+
+
+def _groups(n: int, links: list[Link]) -> np.ndarray:
+    """Each node's connected group's label under the links."""
+    a, b = np.array([p.a for p in links], dtype=int), np.array([p.b for p in links], dtype=int)
+    graph = coo_array((np.ones(len(links)), (a, b)), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
 
 
 def choose_reference(n: int, links: list[Link], nodes: int | None = None) -> int:
@@ -83,7 +84,8 @@ def choose_reference(n: int, links: list[Link], nodes: int | None = None) -> int
     nodes = n if nodes is None else nodes
     reliable = [p for p in links if p.result.reliable]
     degree = np.bincount([k for p in reliable for k in (p.a, p.b)], minlength=nodes)
-    group = [int(_connected(nodes, reliable, k).sum()) for k in range(n)]
+    labels = _groups(nodes, reliable)
+    group = np.bincount(labels)[labels]
     return max(range(n), key=lambda k: (group[k], degree[k], -k))
 
 
@@ -91,16 +93,22 @@ def confirmed_links(links: list[Link]) -> list[Link]:
     """The links of at least one triangle whose cycle agrees (camsync.assess.link_agrees): two
     wrong pairs rarely agree with a third."""
     by_pair = {(p.a, p.b): p for p in links}
-    neighbours: dict[int, set[int]] = {}
-    for a, b in by_pair:
-        neighbours.setdefault(a, set()).add(b)
-        neighbours.setdefault(b, set()).add(a)
+    neighbours = _neighbours(by_pair)
     confirmed = set()
     for a, c in by_pair:
         for b in neighbours[a] & neighbours[c]:
             if link_agrees(_cycle_error(by_pair, a, b, c)):
                 confirmed |= {(a, c), tuple(sorted((a, b))), tuple(sorted((b, c)))}
     return [p for p in links if (p.a, p.b) in confirmed]
+
+
+def _neighbours(pairs) -> dict[int, set[int]]:
+    """Each node's partners in the pairs (a, b)."""
+    neighbours: dict[int, set[int]] = {}
+    for a, b in pairs:
+        neighbours.setdefault(a, set()).add(b)
+        neighbours.setdefault(b, set()).add(a)
+    return neighbours
 
 
 def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
@@ -127,7 +135,8 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     reliable = [p for p in links if p.result.reliable]
     confirmed = confirmed_links(reliable)
     touched = {k for p in confirmed for k in (p.a, p.b)}
-    active = confirmed + [p for p in reliable if p not in confirmed and not {p.a, p.b} <= touched]
+    kept = {id(p) for p in confirmed}
+    active = confirmed + [p for p in reliable if id(p) not in kept and not {p.a, p.b} <= touched]
     rho, beta, reached, component = _solve_links(n, links, active, reference)
     placed = [p for p in reliable if reached[p.a] and reached[p.b]]
     disagreeing = {k for p in placed if not link_agrees(p.residual) for k in (p.a, p.b)}
@@ -137,8 +146,9 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     if doubtful:
         active = [p for p in active if not {p.a, p.b} & doubtful]
         rho, beta, reached, component = _solve_links(n, links, active, reference)
+    used = {id(p) for p in component}
     for p in links:
-        p.used = p in component
+        p.used = id(p) in used
         if not (reached[p.a] and reached[p.b]):
             p.residual = float("nan")  # against a camera the timeline does not place
     rho[~reached], beta[~reached] = np.nan, np.nan  # unplaced: no number to invent
@@ -157,15 +167,17 @@ def _solve_links(n: int, links: list[Link], active: list[Link], reference: int):
             ratio = rho[p.b] / rho[p.a]
             p.residual = float(ratio * (p.middle - beta[p.a]) + beta[p.b] - p.result.mapping(p.middle))
         worst = max(component, key=lambda p: abs(p.residual) / rho[p.b], default=None)
-        # Cameras joined by a single link cannot be checked against anything: keep such links.
-        if worst is None or link_agrees(worst.residual) or len(component) <= n - 1:
+        # A link that alone joins two groups is fitted exactly (residual 0), so the worst link lies
+        # on a cycle and dropping it never splits the timeline.
+        if worst is None or link_agrees(worst.residual):
             return rho, beta, reached, component
         active.remove(worst)
 
 
 def cycle_errors(links: list[Link]) -> list[tuple[tuple[int, int, int], float]]:
-    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle."""
+    """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle
+    a < b < c of used links, in that order (found from each link's shared neighbours)."""
     by_pair = {(p.a, p.b): p for p in links if p.used}
-    return [((a, b, c), _cycle_error(by_pair, a, b, c))
-            for a, b, c in combinations(sorted({k for pair in by_pair for k in pair}), 3)
-            if {(a, b), (b, c), (a, c)} <= by_pair.keys()]
+    neighbours = _neighbours(by_pair)
+    triangles = sorted((a, b, c) for a, c in by_pair for b in neighbours[a] & neighbours[c] if a < b < c)
+    return [((a, b, c), _cycle_error(by_pair, a, b, c)) for a, b, c in triangles]
