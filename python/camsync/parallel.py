@@ -56,7 +56,7 @@ def _map_dask(function, jobs, scheduler, progress):
         raise ValueError("a Dask scheduler needs dask[distributed]: pip install 'dask[distributed]'") from None
     client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
     try:
-        futures = client.map(function, jobs, pure=False)
+        futures = client.map(function, _shared_once(client, jobs), pure=False)
         if progress is not None:
             for done, _ in enumerate(dask_completed(futures), start=1):
                 progress(done, len(jobs))
@@ -64,3 +64,19 @@ def _map_dask(function, jobs, scheduler, progress):
     finally:
         if client is not scheduler:
             client.close()
+
+
+def _shared_once(client, jobs: list) -> list:
+    """The jobs (tuples) with every part that several jobs hold (a camera's tracks in each of its
+    pairs) scattered to the cluster once: each job then carries a reference, not a copy, so the
+    task graph stays the size of its distinct data."""
+    count: dict[int, int] = {}
+    for job in jobs:
+        for part in job if isinstance(job, tuple) else ():
+            count[id(part)] = count.get(id(part), 0) + 1
+    repeated = {id(part): part for job in jobs if isinstance(job, tuple) for part in job
+                if count[id(part)] > 1 and not isinstance(part, (str, int, float, bool, type(None)))}
+    if not repeated:
+        return jobs
+    futures = dict(zip(repeated, client.scatter(list(repeated.values()), hash=False)))
+    return [tuple(futures.get(id(part), part) for part in job) if isinstance(job, tuple) else job for job in jobs]
