@@ -1,7 +1,8 @@
 """Large networks: the spanning pair selection against all pairs, and 100 cameras on a Dask cluster.
 
-    python benchmark/large_network.py [--cameras 100] [--subset 20] [--workers 2] [--seed 1]
-                                      [--evidence 100 200 400]
+    python benchmark/large_network.py [--cameras 100] [--subset 20] [--workers 2] [--seed 1] [--no-cli]
+                                      [--evidence 100 200 400 1000 2000] [--all-pairs-up-to 400]
+                                      [--timeline 250 500 1000 2000]
 
 A synthetic area network (camsync.synthetic.area: cameras along one object's path, each seeing it
 for a stretch of its recording). First the subset of the --subset cameras earliest along the path
@@ -9,8 +10,12 @@ with every pair and with pairs="spanning" (local process pool), then all --camer
 pairs="spanning" through a Dask LocalCluster of --workers processes, then the same through
 `camsync network --scheduler ADDRESS --pairs spanning` on files written to a temporary folder.
 Each row: pairs synchronized, cameras placed, the timeline's error against the truth (each placed
-camera's frame at the middle of its samples, frames of that camera) and the wall time. Last, the
-time of the spanning selection's evidence (every pair's speed correlation) for --evidence cameras.
+camera's frame at the middle of its samples, frames of that camera) and the wall time. Then how
+the pair selection and the timeline grow: the time of the spanning selection's evidence on
+--evidence cameras (the pairs the index proposes, and every pair up to --all-pairs-up-to cameras),
+and of the timeline solve, its cycle errors and the next round's pairs on links of --timeline
+cameras along a line, each linked to its 1st, 2nd, 3rd, 5th, 7th and 11th next (pairs made up,
+not synchronized: the solve alone).
 """
 
 from __future__ import annotations
@@ -21,13 +26,16 @@ import subprocess
 import sys
 import tempfile
 import time
+from itertools import combinations
 from pathlib import Path
 
 import numpy as np
+from scipy.sparse import csr_array
 
 from camsync import synchronize_network
 from camsync.formats.track_files import write_tracks
-from camsync.network.selection import covisibility
+from camsync.network.selection import MIN_LINKS, covisibility, needed_pairs
+from camsync.network.timeline import Link, choose_reference, cycle_errors, solve_timeline
 from camsync.synthetic.area import make_area_network
 
 
@@ -83,13 +91,54 @@ def through_cli(scene, address: str):
     return len(timeline["pairs"]), placed, errors, seconds
 
 
-def evidence_times(sizes: list[int], seed: int) -> None:
-    """The spanning selection's evidence (every pair's speed correlation) on area networks of each size."""
+def evidence_times(sizes: list[int], all_pairs_up_to: int, seed: int) -> None:
+    """The spanning selection's evidence on area networks of each size: on the index's pairs, and
+    on every pair."""
+    print(f"{'evidence':<24}{'cameras':>8}{'pairs':>10}{'seconds':>9}")
     for n in sizes:
         scene = make_area_network(n, seed=seed)
-        start = time.perf_counter()
-        covisibility(scene.cams, scene.fps)
-        print(f"{'':<4}evidence of every pair, {n} cameras: {time.perf_counter() - start:.1f} s")
+        for name, pairs in (("index", None), ("every pair", list(combinations(range(n), 2)))):
+            if pairs is not None and n > all_pairs_up_to:
+                continue
+            start = time.perf_counter()
+            evidence = covisibility(scene.cams, scene.fps, pairs)
+            print(f"{name:<24}{n:>8}{evidence.nnz // 2:>10}{time.perf_counter() - start:>9.1f}")
+
+
+class _Agreeing:
+    """A made-up reliable pair result: clock mapping j = i + beta."""
+
+    rho, beta_std, reliable = 1.0, 0.1, True
+
+    def __init__(self, beta: float):
+        self.beta = beta
+
+    def mapping(self, frame: float) -> float:
+        return frame + self.beta
+
+
+def timeline_times(sizes: list[int], seed: int) -> None:
+    """The timeline solve, its cycle errors and the next round's pairs on made-up links."""
+    rng = np.random.default_rng(seed)
+    print(f"{'timeline':<24}{'cameras':>8}{'links':>10}{'solve s':>9}{'cycles s':>10}{'round s':>9}")
+    for n in sizes:
+        start_of = rng.permutation(n) * 60.0
+        along = np.argsort(start_of)
+        links = []
+        for r in range(n):
+            for step in (1, 2, 3, 5, 7, 11):
+                if r + step < n:
+                    a, b = sorted((int(along[r]), int(along[r + step])))
+                    links.append(Link(a, b, _Agreeing(start_of[a] - start_of[b] + rng.normal(0, 0.05)), 700.0))
+        ends = np.array([[p.a, p.b] for p in links])
+        evidence = csr_array((np.ones(2 * len(links)), (ends.ravel(), ends[:, ::-1].ravel())), shape=(n, n))
+        times = []
+        for step in (lambda: solve_timeline(n, links, choose_reference(n, links), MIN_LINKS),
+                     lambda: cycle_errors(links), lambda: needed_pairs(n, links, evidence)):
+            start = time.perf_counter()
+            step()
+            times.append(time.perf_counter() - start)
+        print(f"{'':<24}{n:>8}{len(links):>10}{times[0]:>9.2f}{times[1]:>10.2f}{times[2]:>9.2f}")
 
 
 def main() -> None:
@@ -98,8 +147,13 @@ def main() -> None:
     parser.add_argument("--subset", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--evidence", type=int, nargs="*", default=[100, 200, 400],
+    parser.add_argument("--no-cli", action="store_true", help="leave out the CLI row")
+    parser.add_argument("--evidence", type=int, nargs="*", default=[100, 200, 400, 1000, 2000],
                         help="network sizes whose pair selection evidence is timed")
+    parser.add_argument("--all-pairs-up-to", type=int, default=400,
+                        help="the largest network whose every pair's evidence is timed too")
+    parser.add_argument("--timeline", type=int, nargs="*", default=[250, 500, 1000, 2000],
+                        help="network sizes whose timeline solve is timed on made-up links")
     args = parser.parse_args()
     scene = make_area_network(args.cameras, seed=args.seed)
     along = np.argsort([np.median((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)])
@@ -116,9 +170,11 @@ def main() -> None:
         n = args.cameras
         synced, placed, errors, seconds = through_library(scene, list(range(n)), "spanning", scheduler=cluster.scheduler_address)
         row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, seconds)
-        synced, placed, errors, seconds = through_cli(scene, cluster.scheduler_address)
-        row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, seconds)
-    evidence_times(args.evidence, args.seed)
+        if not args.no_cli:
+            synced, placed, errors, seconds = through_cli(scene, cluster.scheduler_address)
+            row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, seconds)
+    evidence_times(args.evidence, args.all_pairs_up_to, args.seed)
+    timeline_times(args.timeline, args.seed)
 
 
 if __name__ == "__main__":
