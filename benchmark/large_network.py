@@ -53,11 +53,30 @@ def timeline_errors(scene, cameras: list[int], reference: int, rho, beta, placed
     return np.abs(errors)
 
 
-def row(case: str, synced: int, total: int, placed, errors: np.ndarray, seconds: float) -> None:
-    worst = f"{errors.max():.3f}" if len(errors) else "-"
-    median = f"{np.median(errors):.3f}" if len(errors) else "-"
-    print(f"{case:<34}{f'{synced}/{total}':>11}{f'{int(np.sum(placed))}/{len(placed)}':>9}{median:>10}{worst:>10}"
-          f"{seconds:>9.1f}")
+SHARED = 300.0  # frames of camera 0 that two cameras must both see the object in for their pair's error
+
+
+def overlap_errors(scene, cameras: list[int], rho, beta, placed) -> np.ndarray:
+    """|network's frame of b - true frame| at the middle of the time both saw the object, for
+    every two placed cameras a, b that saw it together for more than SHARED frames: how well the
+    timeline holds the cameras that film the same moments, whatever their distance to the reference."""
+    k = np.flatnonzero(placed)
+    c = np.array(cameras)[k]
+    seen = [(scene.cams[j].frames - scene.beta[j]) / scene.rho[j] for j in c]  # camera 0's frames
+    first, last = np.array([s.min() for s in seen]), np.array([s.max() for s in seen])
+    a, b = np.triu_indices(len(k), 1)
+    shared = np.minimum(last[a], last[b]) - np.maximum(first[a], first[b])
+    a, b = a[shared > SHARED], b[shared > SHARED]
+    t = (np.maximum(first[a], first[b]) + np.minimum(last[a], last[b])) / 2
+    frame_a, true_b = scene.rho[c[a]] * t + scene.beta[c[a]], scene.rho[c[b]] * t + scene.beta[c[b]]
+    frame_b = rho[k[b]] / rho[k[a]] * (frame_a - beta[k[a]]) + beta[k[b]]
+    return np.abs(frame_b - true_b)
+
+
+def row(case: str, synced: int, total: int, placed, errors: np.ndarray, pairs: np.ndarray, seconds: float) -> None:
+    figures = [f"{f(e):.3f}" if len(e) else "-" for e in (errors, pairs) for f in (np.median, np.max)]
+    print(f"{case:<34}{f'{synced}/{total}':>11}{f'{int(np.sum(placed))}/{len(placed)}':>9}"
+          + "".join(f"{x:>10}" for x in figures) + f"{seconds:>9.1f}")
 
 
 def through_library(scene, cameras, selection, **options):
@@ -66,7 +85,7 @@ def through_library(scene, cameras, selection, **options):
                               pairs=selection, **options)
     seconds = time.perf_counter() - start
     errors = timeline_errors(scene, cameras, net.reference, net.rho, net.beta, net.reliable)
-    return len(net.pairs), net.reliable, errors, seconds
+    return len(net.pairs), net.reliable, errors, overlap_errors(scene, cameras, net.rho, net.beta, net.reliable), seconds
 
 
 def through_cli(scene, address: str):
@@ -87,8 +106,9 @@ def through_cli(scene, address: str):
     rho = np.array([np.nan if c["rho"] is None else c["rho"] for c in cams])
     beta = np.array([np.nan if c["beta"] is None else c["beta"] for c in cams])
     placed = np.array([c["reliable"] for c in cams])
-    errors = timeline_errors(scene, list(range(len(cams))), timeline["reference"], rho, beta, placed)
-    return len(timeline["pairs"]), placed, errors, seconds
+    cameras = list(range(len(cams)))
+    errors = timeline_errors(scene, cameras, timeline["reference"], rho, beta, placed)
+    return len(timeline["pairs"]), placed, errors, overlap_errors(scene, cameras, rho, beta, placed), seconds
 
 
 def evidence_times(sizes: list[int], all_pairs_up_to: int, seed: int) -> None:
@@ -159,20 +179,22 @@ def main() -> None:
     along = np.argsort([np.median((c.frames - scene.beta[k]) / scene.rho[k]) for k, c in enumerate(scene.cams)])
     subset = sorted(int(k) for k in along[:args.subset])
     print(f"area network of {args.cameras} cameras (seed {args.seed}), {args.workers} workers")
-    print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max err':>10}{'wall s':>9}")
+    print(f"{'':<54}{'to the reference':>20}{'overlapping pairs':>20}")
+    print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max':>10}{'median':>10}{'max':>10}{'wall s':>9}")
     n = len(subset)
     for selection in ("all", "spanning"):
-        synced, placed, errors, seconds = through_library(scene, subset, selection, workers=args.workers)
-        row(f"{n} cameras, {selection}", synced, n * (n - 1) // 2, placed, errors, seconds)
+        synced, placed, errors, pairs, seconds = through_library(scene, subset, selection, workers=args.workers)
+        row(f"{n} cameras, {selection}", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
     from dask.distributed import LocalCluster
 
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True) as cluster:
         n = args.cameras
-        synced, placed, errors, seconds = through_library(scene, list(range(n)), "spanning", scheduler=cluster.scheduler_address)
-        row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, seconds)
+        synced, placed, errors, pairs, seconds = through_library(scene, list(range(n)), "spanning",
+                                                                 scheduler=cluster.scheduler_address)
+        row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
         if not args.no_cli:
-            synced, placed, errors, seconds = through_cli(scene, cluster.scheduler_address)
-            row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, seconds)
+            synced, placed, errors, pairs, seconds = through_cli(scene, cluster.scheduler_address)
+            row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
     evidence_times(args.evidence, args.all_pairs_up_to, args.seed)
     timeline_times(args.timeline, args.seed)
 

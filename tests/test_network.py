@@ -15,6 +15,8 @@ from camsync.cli import main
 from camsync.formats.track_files import write_tracks
 from camsync.network.candidates import candidate_pairs
 from camsync.network.config import schema
+from camsync.network.graph import beyond_bridges
+from camsync.network.overlap import Recordings
 from camsync.network.result import NetworkResult
 from camsync.network.run import synchronize_network
 from camsync.network.selection import (
@@ -343,6 +345,29 @@ def test_bridges_are_the_edges_that_split_a_group():
     assert [sorted(s) for s in bridge_sides(6, triangles + [(2, 3)])] == [[0, 1, 2]]
     path = [(k, k + 1) for k in range(5)]  # every edge a bridge; the smaller side, the first camera's on a tie
     assert [sorted(s) for s in bridge_sides(6, path)] == [[0], [0, 1], [0, 1, 2], [4, 5], [5]]
+
+
+def test_a_group_that_one_pair_alone_joins_is_left_unplaced_when_two_links_are_asked_for():
+    # Two triangles, each consistent, joined by the pair 2-3 alone: nothing checks that pair.
+    truth = np.array([0.0, 10.0, 20.0, 900.0, 910.0, 920.0])
+    pairs = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5), (2, 3)]
+    links = [_link(a, b, 1.0, truth[b] - truth[a]) for a, b in pairs]
+    links[-1].result.beta += 300.0  # the lone pair confidently wrong
+    rho, beta, reliable = solve_timeline(6, links, 0, 2)
+    assert list(reliable) == [True] * 3 + [False] * 3 and np.isnan(beta[3:]).all()
+    assert not links[-1].used and np.allclose(beta[:3], truth[:3])
+    assert beyond_bridges(6, pairs, 0) == {3, 4, 5} and beyond_bridges(6, pairs, 4) == {0, 1, 2}
+    assert beyond_bridges(6, pairs[:6] + [(2, 3), (1, 4)], 0) == set()  # two paths: checked
+
+
+def test_the_timeline_proposes_the_recordings_that_overlap_a_camera_there_most():
+    on = np.array([[0.0, 600.0], [100.0, 700.0], [550.0, 1150.0], [650.0, 1250.0], [np.nan, np.nan],
+                   [2000.0, 2600.0], [-400.0, 300.0]])
+    recordings = Recordings(on)
+    assert recordings.partners(0, set(), 3) == [1, 6]  # camera 2 shares 50 frames: too few
+    assert recordings.partners(0, {(0, 1)}, 3) == [6]
+    assert recordings.partners(2, set(), 2) == [3, 1]
+    assert recordings.partners(4, set(), 2) == [] and recordings.partners(5, set(), 2) == []
 
 
 def test_the_index_proposes_partners_that_share_the_view_among_few_pairs():

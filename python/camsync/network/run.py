@@ -20,6 +20,7 @@ from ..phases import log
 from ..tracks.clock import Clock, on_clock
 from ..tracks.container import Tracks
 from .options import NetworkOptions, network_options
+from .overlap import Recordings, spans_on_timeline
 from .result import NetworkResult
 from .selection import (
     MAX_ROUNDS,
@@ -197,9 +198,11 @@ class _Network:
         n = len(self.cams)
         evidence = covisibility(self.cams, self.fps)
         links = self.synchronized(spanning_pairs(evidence))
+        spans = np.array([[c.frames.min(), c.frames.max()] if len(c.frames) else [np.nan, np.nan] for c in self.cams])
         for _ in range(MAX_ROUNDS):
-            solve_timeline(n, links, choose_reference(n, links) if reference is None else reference, MIN_LINKS)
-            extra = needed_pairs(n, links, evidence)
+            rho, beta, _ = solve_timeline(n, links, choose_reference(n, links) if reference is None else reference,
+                                          MIN_LINKS)
+            extra = needed_pairs(n, links, evidence, Recordings(spans_on_timeline(links, rho, beta, spans)))
             if not extra:
                 break
             links = sorted(links + self.synchronized(extra), key=lambda p: (p.a, p.b))

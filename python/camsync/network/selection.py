@@ -33,6 +33,8 @@ from ..pair.prior import (
 )
 from ..tracks.container import Tracks
 from .candidates import candidate_pairs
+from .graph import bridge_sides
+from .overlap import Recordings
 
 SELECTIONS = ("auto", "all", "spanning")
 MAX_ALL_PAIRS = 12  # cameras up to which "auto" synchronizes every pair
@@ -125,16 +127,21 @@ def _partners(evidence: csr_array, k: int, synced: set, count: int) -> list[int]
     return [j for j in order if j != k and tuple(sorted((k, j))) not in synced][:count]
 
 
-def needed_pairs(n: int, links, evidence: csr_array) -> list[tuple[int, int]]:
+def needed_pairs(n: int, links, evidence: csr_array, recordings: Recordings | None = None) -> list[tuple[int, int]]:
     """The next pairs to synchronize after a timeline solve (links: Links with `used` set):
-    partners for cameras with fewer than MIN_LINKS used pairs, for both cameras of a reliable pair
-    the timeline rejected, and the best pair across every bridge of the used graph."""
+    partners for cameras with fewer than MIN_LINKS used pairs and for both cameras of a reliable
+    pair the timeline rejected (those overlapping its recording on the timeline where it has a
+    place there, camsync.network.overlap; else by evidence), and the best pair across every
+    bridge of the used graph."""
     synced = {(p.a, p.b) for p in links}
     used = [(p.a, p.b) for p in links if p.used]
     degree = np.bincount([k for pair in used for k in pair], minlength=n)
     asking = {k for k in range(n) if degree[k] < MIN_LINKS}
     asking |= {k for p in links if p.result.reliable and not p.used for k in (p.a, p.b)}
-    wanted = {tuple(sorted((k, j))) for k in asking for j in _partners(evidence, k, synced, ADDED_PARTNERS)}
+    wanted = set()
+    for k in asking:
+        partners = recordings.partners(k, synced, ADDED_PARTNERS) if recordings is not None else []
+        wanted |= {tuple(sorted((k, j))) for j in partners or _partners(evidence, k, synced, ADDED_PARTNERS)}
     for side in bridge_sides(n, used):
         across = [(value, tuple(sorted((a, int(b))))) for a in side
                   for b, value in zip(*_row(evidence, a)) if b not in side and tuple(sorted((a, int(b)))) not in synced]
@@ -147,57 +154,3 @@ def _row(evidence: csr_array, k: int) -> tuple[np.ndarray, np.ndarray]:
     """Camera k's compared partners and their evidence."""
     row = slice(evidence.indptr[k], evidence.indptr[k + 1])
     return evidence.indices[row], evidence.data[row]
-
-
-def bridge_sides(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
-    """For every bridge of the graph of distinct edges (an edge whose removal splits its group),
-    in the order of the edges, the cameras on the smaller side (the first camera's on a tie).
-    One depth-first search (Tarjan's low links): linear in the cameras and edges."""
-    adjacency: list[set[int]] = [set() for _ in range(n)]
-    for a, b in edges:
-        adjacency[a].add(b)
-        adjacency[b].add(a)
-    order, rank, parent, low, size = _depth_first(adjacency)
-    root = list(range(n))
-    for k in order:  # preorder: a parent's root is known before its children's
-        root[k] = k if parent[k] < 0 else root[parent[k]]
-    sides = []
-    for a, b in edges:
-        child = b if parent[b] == a else a if parent[a] == b else None
-        if child is None or low[child] < rank[child]:
-            continue  # not a tree edge, or a cycle passes over it
-        below, above = size[child], size[root[child]] - size[child]
-        smaller_below = (below <= above) if a == child else (below < above)
-        top = root[child]
-        below_side = set(order[rank[child]:rank[child] + size[child]])
-        sides.append(below_side if smaller_below else set(order[rank[top]:rank[top] + size[top]]) - below_side)
-    return sides
-
-
-def _depth_first(adjacency: list[set[int]]):
-    """Preorder of a depth-first search of every group, each camera's rank in it, its parent (-1:
-    a root), the lowest rank its subtree reaches by one back edge, and its subtree's size."""
-    n = len(adjacency)
-    rank, parent, low, size = [-1] * n, [-1] * n, [0] * n, [1] * n
-    order: list[int] = []
-    for root in range(n):
-        if rank[root] >= 0:
-            continue
-        rank[root] = low[root] = len(order)
-        order.append(root)
-        stack = [(root, iter(sorted(adjacency[root])))]
-        while stack:
-            k, neighbours = stack[-1]
-            j = next(neighbours, None)
-            if j is None:
-                stack.pop()
-                if parent[k] >= 0:
-                    low[parent[k]] = min(low[parent[k]], low[k])
-                    size[parent[k]] += size[k]
-            elif rank[j] < 0:
-                parent[j], rank[j], low[j] = k, len(order), len(order)
-                order.append(j)
-                stack.append((j, iter(sorted(adjacency[j]))))
-            elif j != parent[k]:
-                low[k] = min(low[k], rank[j])
-    return order, rank, parent, low, size

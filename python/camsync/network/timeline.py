@@ -14,6 +14,7 @@ from scipy.sparse.linalg import spsolve
 from ..assess import link_agrees
 from ..log3d.result3d import Sync3DResult
 from ..pair.sync import SyncResult, inlier_or_all
+from .graph import beyond_bridges
 
 BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
 
@@ -131,7 +132,8 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     The reliable links that some consistent triangle confirms come first; a camera none of whose
     links is confirmed is placed by its unconfirmed ones where they all agree with the timeline and
     there are at least min_links of them (a single pair checks nothing: min_links 2 leaves such a
-    camera unplaced)."""
+    camera unplaced, and so every camera that the used links join to the reference only across a
+    bridge, one link that no cycle checks)."""
     reliable = [p for p in links if p.result.reliable]
     confirmed = confirmed_links(reliable)
     touched = {k for p in confirmed for k in (p.a, p.b)}
@@ -146,6 +148,10 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     if doubtful:
         active = [p for p in active if not {p.a, p.b} & doubtful]
         rho, beta, reached, component = _solve_links(n, links, active, reference)
+    if min_links >= 2:  # a group that one link alone joins is placed by nothing that checks it
+        unchecked = beyond_bridges(n, [(p.a, p.b) for p in component], reference)
+        reached[list(unchecked)] = False
+        component = [p for p in component if not {p.a, p.b} & unchecked]
     used = {id(p) for p in component}
     for p in links:
         p.used = id(p) in used
