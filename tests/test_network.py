@@ -16,7 +16,7 @@ from camsync.formats.track_files import write_tracks
 from camsync.network.candidates import candidate_pairs
 from camsync.network.config import schema
 from camsync.network.graph import beyond_bridges
-from camsync.network.overlap import Recordings
+from camsync.network.overlap import Recordings, spans_on_timeline
 from camsync.network.result import NetworkResult
 from camsync.network.run import synchronize_network
 from camsync.network.selection import (
@@ -368,6 +368,16 @@ def test_the_timeline_proposes_the_recordings_that_overlap_a_camera_there_most()
     assert recordings.partners(0, {(0, 1)}, 3) == [6]
     assert recordings.partners(2, set(), 2) == [3, 1]
     assert recordings.partners(4, set(), 2) == [] and recordings.partners(5, set(), 2) == []
+
+
+def test_cameras_off_the_timeline_are_found_there_through_their_reliable_pairs():
+    rho, beta = np.array([1.0, 2.0, 0.5, 1.5, 1.0]), np.array([0.0, 30.0, -20.0, 100.0, 7.0])
+    links = [_link(a, b, rho[b] / rho[a], beta[b] - rho[b] / rho[a] * beta[a]) for a, b in ((0, 1), (1, 2), (2, 3), (3, 4))]
+    links[3].result.reliable = False  # camera 4: no reliable pair, no place
+    spans = np.array([[0.0, 100.0], [10.0, 900.0], [0.0, 50.0], [5.0, 60.0], [0.0, 10.0]])
+    placed = np.array([1.0, np.nan, np.nan, np.nan, np.nan]), np.array([0.0, np.nan, np.nan, np.nan, np.nan])
+    on = spans_on_timeline(links, *placed, spans)
+    assert np.allclose(on[:4], ((spans - beta[:, None]) / rho[:, None])[:4]) and np.isnan(on[4]).all()
 
 
 def test_the_index_proposes_partners_that_share_the_view_among_few_pairs():

@@ -25,16 +25,17 @@ def bridge_sides(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
     return sides
 
 
-def beyond_bridges(n: int, edges: list[tuple[int, int]], root: int) -> set[int]:
-    """The cameras joined to root only across a bridge of the graph: no two edge-disjoint paths
-    lead from them to root, so a single link places them and nothing checks it."""
-    adjacency = _adjacency(n, edges)
-    order, rank, parent, low, size = _depth_first(adjacency, first=root)
+def beyond_bridges(n: int, edges: list[tuple[int, int]], root: int, checked: set = frozenset()) -> set[int]:
+    """The cameras joined to root only across a bridge of the graph that is not in checked (edges
+    (a, b), a < b, that something else confirms): no two edge-disjoint paths lead from them to
+    root, so a single link places them and nothing checks it."""
+    order, rank, parent, low, size = _depth_first(_adjacency(n, edges), first=root)
     beyond: set[int] = set()
     for k in order[1:]:
         if parent[k] < 0:
             break  # the search has left root's group
-        if k not in beyond and low[k] >= rank[k]:  # the edge to k's parent is a bridge
+        bridge = low[k] >= rank[k] and tuple(sorted((parent[k], k))) not in checked  # the edge to k's parent
+        if k not in beyond and bridge:
             beyond |= set(order[rank[k]:rank[k] + size[k]])
     return beyond
 

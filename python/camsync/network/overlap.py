@@ -13,19 +13,33 @@ MIN_SHARED = 100.0  # frames of the reference two recordings must share on the t
 
 def spans_on_timeline(links, rho: np.ndarray, beta: np.ndarray, spans: np.ndarray) -> np.ndarray:
     """(n, 2) each camera's recording (spans: its first and last sample frame) in frames of the
-    reference: placed cameras by their clocks (rho, beta; NaN: unplaced), an unplaced camera by
-    its first reliable pair with a placed one; NaN where neither."""
+    reference: placed cameras by their clocks (rho, beta; NaN: unplaced), and from them, one
+    reliable pair at a time, the unplaced cameras that reliable pairs reach (a group left off the
+    timeline for want of a second path still knows where to look for one); NaN where neither."""
     n = len(spans)
-    rho, beta = np.asarray(rho[:n], float), np.asarray(beta[:n], float)
-    on = (spans - beta[:, None]) / rho[:, None]
+    clock = np.column_stack([rho[:n], beta[:n]]).astype(float)
+    neighbours: list[list] = [[] for _ in range(n)]
     for p in links:
-        if p.b >= n or not p.result.reliable or np.isnan(on[p.a, 0]) == np.isnan(on[p.b, 0]):
-            continue
-        known, other = (p.a, p.b) if np.isfinite(on[p.a, 0]) else (p.b, p.a)
-        frames = spans[other]  # the other camera's frames in the known camera's, through the pair
-        frames = (frames - p.result.beta) / p.result.rho if other == p.b else p.result.rho * frames + p.result.beta
-        on[other] = np.sort((frames - beta[known]) / rho[known])
-    return on
+        if p.b < n and p.result.reliable:
+            neighbours[p.a].append(p)
+            neighbours[p.b].append(p)
+    frontier = list(np.flatnonzero(np.isfinite(clock[:, 0])))
+    while frontier:
+        known = frontier.pop()
+        for p in neighbours[known]:
+            other = p.b if p.a == known else p.a
+            if np.isnan(clock[other, 0]):
+                clock[other] = _through(p, known, clock[known])
+                frontier.append(other)
+    return np.sort((spans - clock[:, 1:]) / clock[:, :1], axis=1)
+
+
+def _through(p, known: int, clock: np.ndarray) -> np.ndarray:
+    """The other camera's (rho, beta) on the timeline from the known camera's, through pair p."""
+    rho, beta = clock
+    if known == p.a:  # j_b = r j_a + c with j_a = rho t + beta
+        return np.array([p.result.rho * rho, p.result.rho * beta + p.result.beta])
+    return np.array([rho / p.result.rho, (beta - p.result.beta) / p.result.rho])
 
 
 class Recordings:

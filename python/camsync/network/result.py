@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.sparse import csr_array
 
 from ..pair.result import JSON_SCHEMA_VERSION, finite_or_none
 from ..tracks.clock import Clock
@@ -25,7 +26,7 @@ class NetworkResult:
     cycle_errors: list[tuple[tuple[int, int, int], float]] = field(default_factory=list)
     names: list[str] = field(default_factory=list)
     selection: str = "all"  # which pairs were synchronized: "all", "spanning" or "given"
-    evidence: np.ndarray | None = None  # the spanning selection's co-visibility evidence, (n, n)
+    evidence: csr_array | None = None  # the spanning selection's co-visibility evidence: (n, n), the pairs compared
     n_cameras: int | None = None  # None: every node is a camera
     clocks: list[Clock | None] = field(default_factory=list)  # per node: frames = clock frames (None: no rate)
     reference_frame: float = 0.0  # the reference camera's median sample frame: where clocks are quoted
@@ -103,7 +104,8 @@ class NetworkResult:
         pairs = [p for p in self.pairs if k in (p.a, p.b)]
         if not any(p.result.reliable for p in pairs):
             return f"none of its {len(pairs)} pairs is reliable"
-        return "its reliable pairs do not reach the reference camera's group, or disagree with the timeline"
+        return ("its reliable pairs do not reach the reference camera's group, disagree with the timeline, or join "
+                "it by one pair that no other path checks")
 
     def summary(self) -> str:
         lines = [f"reference camera {self.reference}; camera k frame = rho_k * t + beta_k"]

@@ -148,8 +148,8 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     if doubtful:
         active = [p for p in active if not {p.a, p.b} & doubtful]
         rho, beta, reached, component = _solve_links(n, links, active, reference)
-    if min_links >= 2:  # a group that one link alone joins is placed by nothing that checks it
-        unchecked = beyond_bridges(n, [(p.a, p.b) for p in component], reference)
+    if min_links >= 2:  # a group that one unconfirmed link alone joins is placed by nothing that checks it
+        unchecked = beyond_bridges(n, [(p.a, p.b) for p in component], reference, {(p.a, p.b) for p in confirmed})
         reached[list(unchecked)] = False
         component = [p for p in component if not {p.a, p.b} & unchecked]
     used = {id(p) for p in component}
