@@ -9,8 +9,10 @@ for a stretch of its recording). First the subset of the --subset cameras earlie
 with every pair and with pairs="spanning" (local process pool), then all --cameras with
 pairs="spanning" through a Dask LocalCluster of --workers processes, then the same through
 `camsync network --scheduler ADDRESS --pairs spanning` on files written to a temporary folder.
-Each row: pairs synchronized, cameras placed, the timeline's error against the truth (each placed
-camera's frame at the middle of its samples, frames of that camera) and the wall time. Then how
+Each row: pairs synchronized, cameras placed, the timeline's error against the truth (frames of
+each placed camera at the middle of its samples, mapped from the reference; and between every two
+placed cameras that saw the object together for over SHARED frames, at the middle of that time),
+the wall time, and the reliable pairs more than a frame off the truth. Then how
 the pair selection and the timeline grow: the time of the spanning selection's evidence on
 --evidence cameras (the pairs the index proposes, and every pair up to --all-pairs-up-to cameras),
 and of the timeline solve, its cycle errors and the next round's pairs on links of --timeline
@@ -73,10 +75,21 @@ def overlap_errors(scene, cameras: list[int], rho, beta, placed) -> np.ndarray:
     return np.abs(frame_b - true_b)
 
 
-def row(case: str, synced: int, total: int, placed, errors: np.ndarray, pairs: np.ndarray, seconds: float) -> None:
+def wrong_pairs(scene, cameras: list[int], net) -> str:
+    """The reliable pairs more than a frame off the truth at the middle of their overlap, of all reliable."""
+    reliable = [p for p in net.pairs if p.result.reliable]
+    wrong = 0
+    for p in reliable:
+        true_rho, true_beta = scene.mapping(cameras[p.a], cameras[p.b])
+        wrong += abs(p.result.mapping(p.middle) - (true_rho * p.middle + true_beta)) > 1.0
+    return f"{wrong}/{len(reliable)}"
+
+
+def row(case: str, synced: int, total: int, placed, errors: np.ndarray, pairs: np.ndarray, seconds: float,
+        wrong: str = "-") -> None:
     figures = [f"{f(e):.3f}" if len(e) else "-" for e in (errors, pairs) for f in (np.median, np.max)]
     print(f"{case:<34}{f'{synced}/{total}':>11}{f'{int(np.sum(placed))}/{len(placed)}':>9}"
-          + "".join(f"{x:>10}" for x in figures) + f"{seconds:>9.1f}")
+          + "".join(f"{x:>10}" for x in figures) + f"{seconds:>9.1f}{wrong:>11}")
 
 
 def through_library(scene, cameras, selection, **options):
@@ -85,7 +98,8 @@ def through_library(scene, cameras, selection, **options):
                               pairs=selection, **options)
     seconds = time.perf_counter() - start
     errors = timeline_errors(scene, cameras, net.reference, net.rho, net.beta, net.reliable)
-    return len(net.pairs), net.reliable, errors, overlap_errors(scene, cameras, net.rho, net.beta, net.reliable), seconds
+    pairs = overlap_errors(scene, cameras, net.rho, net.beta, net.reliable)
+    return len(net.pairs), net.reliable, errors, pairs, seconds, wrong_pairs(scene, cameras, net)
 
 
 def through_cli(scene, address: str):
@@ -108,7 +122,7 @@ def through_cli(scene, address: str):
     placed = np.array([c["reliable"] for c in cams])
     cameras = list(range(len(cams)))
     errors = timeline_errors(scene, cameras, timeline["reference"], rho, beta, placed)
-    return len(timeline["pairs"]), placed, errors, overlap_errors(scene, cameras, rho, beta, placed), seconds
+    return len(timeline["pairs"]), placed, errors, overlap_errors(scene, cameras, rho, beta, placed), seconds, "-"
 
 
 def evidence_times(sizes: list[int], all_pairs_up_to: int, seed: int) -> None:
@@ -180,21 +194,21 @@ def main() -> None:
     subset = sorted(int(k) for k in along[:args.subset])
     print(f"area network of {args.cameras} cameras (seed {args.seed}), {args.workers} workers")
     print(f"{'':<54}{'to the reference':>20}{'overlapping pairs':>20}")
-    print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max':>10}{'median':>10}{'max':>10}{'wall s':>9}")
+    print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max':>10}{'median':>10}{'max':>10}{'wall s':>9}"
+          f"{'off > 1':>11}")
     n = len(subset)
     for selection in ("all", "spanning"):
-        synced, placed, errors, pairs, seconds = through_library(scene, subset, selection, workers=args.workers)
-        row(f"{n} cameras, {selection}", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
+        synced, *figures = through_library(scene, subset, selection, workers=args.workers)
+        row(f"{n} cameras, {selection}", synced, n * (n - 1) // 2, *figures)
     from dask.distributed import LocalCluster
 
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True) as cluster:
         n = args.cameras
-        synced, placed, errors, pairs, seconds = through_library(scene, list(range(n)), "spanning",
-                                                                 scheduler=cluster.scheduler_address)
-        row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
+        synced, *figures = through_library(scene, list(range(n)), "spanning", scheduler=cluster.scheduler_address)
+        row(f"{n} cameras, spanning, Dask", synced, n * (n - 1) // 2, *figures)
         if not args.no_cli:
-            synced, placed, errors, pairs, seconds = through_cli(scene, cluster.scheduler_address)
-            row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, placed, errors, pairs, seconds)
+            synced, *figures = through_cli(scene, cluster.scheduler_address)
+            row(f"{n} cameras, CLI --scheduler", synced, n * (n - 1) // 2, *figures)
     evidence_times(args.evidence, args.all_pairs_up_to, args.seed)
     timeline_times(args.timeline, args.seed)
 
