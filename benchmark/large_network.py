@@ -128,7 +128,8 @@ def through_cli(scene, address: str):
 def evidence_times(sizes: list[int], all_pairs_up_to: int, seed: int) -> None:
     """The spanning selection's evidence on area networks of each size: on the index's pairs, and
     on every pair."""
-    print(f"{'evidence':<24}{'cameras':>8}{'pairs':>10}{'seconds':>9}")
+    if sizes:
+        print(f"{'evidence':<24}{'cameras':>8}{'pairs':>10}{'seconds':>9}")
     for n in sizes:
         scene = make_area_network(n, seed=seed)
         for name, pairs in (("index", None), ("every pair", list(combinations(range(n), 2)))):
@@ -154,7 +155,8 @@ class _Agreeing:
 def timeline_times(sizes: list[int], seed: int) -> None:
     """The timeline solve, its cycle errors and the next round's pairs on made-up links."""
     rng = np.random.default_rng(seed)
-    print(f"{'timeline':<24}{'cameras':>8}{'links':>10}{'solve s':>9}{'cycles s':>10}{'round s':>9}")
+    if sizes:
+        print(f"{'timeline':<24}{'cameras':>8}{'links':>10}{'solve s':>9}{'cycles s':>10}{'round s':>9}")
     for n in sizes:
         start_of = rng.permutation(n) * 60.0
         along = np.argsort(start_of)
