@@ -372,7 +372,8 @@ def test_the_timeline_proposes_the_recordings_that_overlap_a_camera_there_most()
 
 def test_cameras_off_the_timeline_are_found_there_through_their_reliable_pairs():
     rho, beta = np.array([1.0, 2.0, 0.5, 1.5, 1.0]), np.array([0.0, 30.0, -20.0, 100.0, 7.0])
-    links = [_link(a, b, rho[b] / rho[a], beta[b] - rho[b] / rho[a] * beta[a]) for a, b in ((0, 1), (1, 2), (2, 3), (3, 4))]
+    links = [_link(a, b, rho[b] / rho[a], beta[b] - rho[b] / rho[a] * beta[a])
+             for a, b in ((0, 1), (1, 2), (2, 3), (3, 4))]
     links[3].result.reliable = False  # camera 4: no reliable pair, no place
     spans = np.array([[0.0, 100.0], [10.0, 900.0], [0.0, 50.0], [5.0, 60.0], [0.0, 10.0]])
     placed = np.array([1.0, np.nan, np.nan, np.nan, np.nan]), np.array([0.0, np.nan, np.nan, np.nan, np.nan])

@@ -40,12 +40,18 @@ def beyond_bridges(n: int, edges: list[tuple[int, int]], root: int, checked: set
     return beyond
 
 
-def _adjacency(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
-    adjacency: list[set[int]] = [set() for _ in range(n)]
+def neighbours(edges) -> dict[int, set[int]]:
+    """Each node's partners in the edges (a, b)."""
+    partners: dict[int, set[int]] = {}
     for a, b in edges:
-        adjacency[a].add(b)
-        adjacency[b].add(a)
-    return adjacency
+        partners.setdefault(a, set()).add(b)
+        partners.setdefault(b, set()).add(a)
+    return partners
+
+
+def _adjacency(n: int, edges: list[tuple[int, int]]) -> list[set[int]]:
+    partners = neighbours(edges)
+    return [partners.get(k, set()) for k in range(n)]
 
 
 def _depth_first(adjacency: list[set[int]], first: int = 0):

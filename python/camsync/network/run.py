@@ -193,12 +193,13 @@ class _Network:
     def pair_links(self, selection, reference: int | None) -> tuple[list[Link], object]:
         """The links of the selected pairs (a spanning set grown where the timeline needs more),
         and the co-visibility evidence of a spanning selection."""
-        if selection != "spanning":
-            return self.synchronized(list(combinations(range(len(self.cams)), 2)) if selection == "all" else selection), None
         n = len(self.cams)
+        if selection != "spanning":
+            return self.synchronized(list(combinations(range(n), 2)) if selection == "all" else selection), None
         evidence = covisibility(self.cams, self.fps)
         links = self.synchronized(spanning_pairs(evidence))
-        spans = np.array([[c.frames.min(), c.frames.max()] if len(c.frames) else [np.nan, np.nan] for c in self.cams])
+        spans = np.array([[c.frames.min(), c.frames.max()] if len(c.frames) else [np.nan, np.nan]
+                          for c in self.cams])
         for _ in range(MAX_ROUNDS):
             rho, beta, _ = solve_timeline(n, links, choose_reference(n, links) if reference is None else reference,
                                           MIN_LINKS)

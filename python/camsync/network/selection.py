@@ -127,7 +127,8 @@ def _partners(evidence: csr_array, k: int, synced: set, count: int) -> list[int]
     return [j for j in order if j != k and tuple(sorted((k, j))) not in synced][:count]
 
 
-def needed_pairs(n: int, links, evidence: csr_array, recordings: Recordings | None = None) -> list[tuple[int, int]]:
+def needed_pairs(n: int, links, evidence: csr_array,
+                 recordings: Recordings | None = None) -> list[tuple[int, int]]:
     """The next pairs to synchronize after a timeline solve (links: Links with `used` set):
     partners for cameras with fewer than MIN_LINKS used pairs and for both cameras of a reliable
     pair the timeline rejected (those overlapping its recording on the timeline where it has a
@@ -143,8 +144,8 @@ def needed_pairs(n: int, links, evidence: csr_array, recordings: Recordings | No
         partners = recordings.partners(k, synced, ADDED_PARTNERS) if recordings is not None else []
         wanted |= {tuple(sorted((k, j))) for j in partners or _partners(evidence, k, synced, ADDED_PARTNERS)}
     for side in bridge_sides(n, used):
-        across = [(value, tuple(sorted((a, int(b))))) for a in side
-                  for b, value in zip(*_row(evidence, a)) if b not in side and tuple(sorted((a, int(b)))) not in synced]
+        across = [(value, pair) for a in side for b, value in zip(*_row(evidence, a))
+                  if b not in side and (pair := tuple(sorted((a, int(b))))) not in synced]
         if across:
             wanted.add(max(across)[1])
     return sorted(wanted - synced)

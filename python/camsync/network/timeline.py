@@ -14,7 +14,7 @@ from scipy.sparse.linalg import spsolve
 from ..assess import link_agrees
 from ..log3d.result3d import Sync3DResult
 from ..pair.sync import SyncResult, inlier_or_all
-from .graph import beyond_bridges
+from .graph import beyond_bridges, neighbours
 
 BETA_STD_FLOOR = 0.5  # frames: the pairwise standard errors are optimistic (unmodelled effects)
 
@@ -94,22 +94,13 @@ def confirmed_links(links: list[Link]) -> list[Link]:
     """The links of at least one triangle whose cycle agrees (camsync.assess.link_agrees): two
     wrong pairs rarely agree with a third."""
     by_pair = {(p.a, p.b): p for p in links}
-    neighbours = _neighbours(by_pair)
+    partners = neighbours(by_pair)
     confirmed = set()
     for a, c in by_pair:
-        for b in neighbours[a] & neighbours[c]:
+        for b in partners[a] & partners[c]:
             if link_agrees(_cycle_error(by_pair, a, b, c)):
                 confirmed |= {(a, c), tuple(sorted((a, b))), tuple(sorted((b, c)))}
     return [p for p in links if (p.a, p.b) in confirmed]
-
-
-def _neighbours(pairs) -> dict[int, set[int]]:
-    """Each node's partners in the pairs (a, b)."""
-    neighbours: dict[int, set[int]] = {}
-    for a, b in pairs:
-        neighbours.setdefault(a, set()).add(b)
-        neighbours.setdefault(b, set()).add(a)
-    return neighbours
 
 
 def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
@@ -184,6 +175,6 @@ def cycle_errors(links: list[Link]) -> list[tuple[tuple[int, int, int], float]]:
     """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap, per triangle
     a < b < c of used links, in that order (found from each link's shared neighbours)."""
     by_pair = {(p.a, p.b): p for p in links if p.used}
-    neighbours = _neighbours(by_pair)
-    triangles = sorted((a, b, c) for a, c in by_pair for b in neighbours[a] & neighbours[c] if a < b < c)
+    partners = neighbours(by_pair)
+    triangles = sorted((a, b, c) for a, c in by_pair for b in partners[a] & partners[c] if a < b < c)
     return [((a, b, c), _cycle_error(by_pair, a, b, c)) for a, b, c in triangles]
