@@ -39,6 +39,7 @@ add_library(camsync
   cpp/camsync/robust/estimators.cc
   cpp/camsync/robust/refinement.cc
   cpp/camsync/robust/scoring.cc
+  cpp/camsync/image/background.cc
 )
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(camsync PUBLIC Eigen3::Eigen)
@@ -82,7 +83,7 @@ if(CAMSYNC_BUILD_PYTHON)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/parse.cc bindings/solvers.cc
                       bindings/ransac.cc bindings/errors.cc bindings/refinement.cc bindings/trajectory.cc
-                      bindings/prior.cc)
+                      bindings/prior.cc bindings/background.cc)
   target_link_libraries(_core PRIVATE camsync)
   # The problem generator and the solver benchmark: a module of their own, apart from the core's.
   nanobind_add_module(_benchmark NB_STATIC bindings/benchmark.cc bindings/convert.cc)

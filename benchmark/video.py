@@ -15,7 +15,8 @@ Sections (all by default):
   (answered: the pairs where both cameras gave tracks); the same columns, with the background's
   residual and the share of frames whose motion was lost;
 - throughput: decode + detect + track of a 1920x1080 H.264 render on one core (one decoder
-  thread, OpenCV on one thread), beside plain PyAV decoding of the same file, medians of 3 runs;
+  thread, OpenCV on one thread), beside plain PyAV decoding of the same file, medians of 3 runs,
+  and the background subtraction alone (camsync's mixture against OpenCV's MOG2);
 - moving throughput: the same for a 1920x1080 render of a panning, zooming, shaking camera
   (motion="moving"), beside a still camera's render of that size;
 - memory: peak resident memory of tracking 1920x1080 renders of two lengths, each in a fresh process.
@@ -39,7 +40,8 @@ import camsync
 from camsync.synthetic import VideoCamera, render_pair, render_scene
 from camsync.synthetic.world import CameraPath
 from camsync.tracks.container import one_object
-from camsync.video import probe, run_tracking, track
+from camsync.video import frames, probe, run_tracking, track
+from camsync.video.detect import Detector, DetectorSettings
 
 SECTIONS = ("centroids", "sync", "moving", "throughput", "moving-throughput", "memory")
 HAND = CameraPath(tilt=4, roll=3, pan=-8, tremor=0.3, period=6)  # a camera held in the hand
@@ -140,6 +142,25 @@ def throughput(folder: Path, seconds: float) -> None:
         mbit = path.stat().st_size * 8 / seconds / 1e6
         plain, tracking = np.median(plain), np.median(tracking)
         print(f"{mbit:9.1f} Mbit/s {n:7d} {n / plain:17.1f} {n / tracking:13.1f} {tracking / plain:6.2f}")
+    subtractor_times(path)
+
+
+def subtractor_times(path: Path) -> None:
+    """The background subtraction alone on the detector's 400 px copies of the video's frames:
+    each subtractor's ms a frame, median of 3 runs side by side."""
+    detector = Detector(DetectorSettings(), (HD[1], HD[0]))
+    copies = [cv2.resize(f.luma, detector.small_size, interpolation=cv2.INTER_LINEAR) for f in frames(path)]
+    times = {name: [] for name in ("mixture", "mog2")}
+    for _ in range(3):
+        for name in times:
+            model = Detector(DetectorSettings(subtractor=name), (HD[1], HD[0])).subtractor
+            start = time.perf_counter()
+            for copy in copies:
+                model.apply(copy)
+            times[name].append((time.perf_counter() - start) / len(copies) * 1e3)
+    mixture, mog2 = np.median(times["mixture"]), np.median(times["mog2"])
+    print(f"background subtraction on {detector.small_size[0]}x{detector.small_size[1]} copies, ms a frame: "
+          f"mixture {mixture:.2f}, OpenCV MOG2 {mog2:.2f} ({mixture / mog2:.2f})")
 
 
 def moving_throughput(folder: Path, seconds: float) -> None:

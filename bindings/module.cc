@@ -10,14 +10,16 @@ void bind_errors(nb::module_ &m);
 void bind_refinement(nb::module_ &m);
 void bind_trajectory(nb::module_ &m);
 void bind_prior(nb::module_ &m);
+void bind_background(nb::module_ &m);
 }  // namespace camsync::bindings
 
 NB_MODULE(_core, m) {
-    m.doc() = "camsync C++ core (solvers, RANSAC, refinement, interpolation, the shift prior's eigenvalues); use the camsync package for the documented API";
+    m.doc() = "camsync C++ core (solvers, RANSAC, refinement, interpolation, the shift prior's eigenvalues, the still background); use the camsync package for the documented API";
     camsync::bindings::bind_solvers(m);
     camsync::bindings::bind_ransac(m);
     camsync::bindings::bind_errors(m);
     camsync::bindings::bind_refinement(m);
     camsync::bindings::bind_trajectory(m);
     camsync::bindings::bind_prior(m);
+    camsync::bindings::bind_background(m);
 }

@@ -1,6 +1,7 @@
 """The C++ core (camsync._core) as the package sees it, and the one module that imports it: typed
 options and reports (RansacOptions, RansacStats, TimedModelFit, CameraFit, RefinementOptions,
-RefinementReport, RefinedModel, SolverInfo) and functions with numpy arrays in and out."""
+RefinementReport, RefinedModel, SolverInfo, MixtureBackground) and functions with numpy arrays in
+and out."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ TimedModelFit = _core.TimedModelFit
 CameraFit = _core.CameraFit
 RefinedModel = _core.RefinedModel
 SolverInfo = _core.SolverInfo
+MixtureBackground = _core.MixtureBackground
 
 ransac = _core.ransac
 ransac_camera = _core.ransac_camera

@@ -39,13 +39,15 @@ def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None
 
 
 def one_thread_each() -> None:
-    """A worker's BLAS pools at one thread: the pool's processes already share the cores (two
-    workers of two BLAS threads each ran the drone network slower than one worker)."""
+    """A worker's BLAS and OpenCV pools at one thread: the pool's processes already share the
+    cores (two workers of two BLAS threads each ran the drone network slower than one worker)."""
+    import cv2
     import numpy  # noqa: F401  the BLAS libraries loaded first: the limit holds for those loaded
     import scipy.linalg  # noqa: F401
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(limits=1)
+    cv2.setNumThreads(1)
 
 
 def _map_dask(function, jobs, scheduler, progress):

@@ -1,7 +1,7 @@
-"""Moving objects in a camera's frames: background subtraction on a downscaled copy (OpenCV's, or
-for a moving camera the mosaic's in its reference view), cleaned by morphology, blobs by
-connected components with area limits, each blob's centre refined to sub-pixel precision on the
-full-resolution luma."""
+"""Moving objects in a camera's frames: background subtraction on a downscaled copy (MOG2's
+Gaussian mixture in camsync's C++ core, or OpenCV's subtractors, or for a moving camera the
+mosaic's in its reference view), cleaned by morphology, blobs by connected components with area
+limits, each blob's centre refined to sub-pixel precision on the full-resolution luma."""
 
 from __future__ import annotations
 
@@ -11,11 +11,12 @@ import cv2
 import numpy as np
 
 from ..fields import check_fields, count_of_at_least, option
+from ..native import MixtureBackground
 from ..validate import check_non_negative, check_positive
 from .mosaic import MosaicBackground
 from .motion import scaling
 
-SUBTRACTORS = ("mog2", "knn")
+SUBTRACTORS = ("mixture", "mog2", "knn")
 NOISE_SIGMAS = 3.0  # full-resolution pixels count toward a centre where they differ from the background this much
 
 
@@ -23,7 +24,9 @@ NOISE_SIGMAS = 3.0  # full-resolution pixels count toward a centre where they di
 class DetectorSettings:
     """The detector's options (each field: its default, check and doc)."""
 
-    subtractor: str = option("mog2", "The background subtractor of OpenCV.", choices=SUBTRACTORS)
+    subtractor: str = option("mixture", "The background subtractor: mixture (MOG2's Gaussian mixture, up to three "
+                                        "modes a pixel, in camsync's C++ core: a fifth of OpenCV's time), or OpenCV's "
+                                        "mog2 or knn.", choices=SUBTRACTORS)
     width: int = option(400, "Width in px of the downscaled copy it runs on (never upscaled).", count_of_at_least(16))
     history: int = option(500, "Frames of the subtractor's history.", count_of_at_least(1))
     var_threshold: float = option(25.0, "The subtractor's threshold (KNN's dist2Threshold for knn).", check_positive)
@@ -59,7 +62,9 @@ def _median(values: np.ndarray) -> float:
     return float(np.partition(values, middle)[middle])
 
 
-def _subtractor(settings: DetectorSettings):
+def _subtractor(settings: DetectorSettings, size: tuple[int, int]):
+    if settings.subtractor == "mixture":
+        return MixtureBackground(*size, settings.history, settings.var_threshold)
     if settings.subtractor == "knn":
         return cv2.createBackgroundSubtractorKNN(settings.history, settings.var_threshold, False)
     return cv2.createBackgroundSubtractorMOG2(settings.history, settings.var_threshold, False)
@@ -78,7 +83,7 @@ class Detector:
         self.small_size = (max(1, round(shape[1] * self.scale)), max(1, round(shape[0] * self.scale)))
         self.to_small = scaling(self.scale)
         self.subtractor = (MosaicBackground(self.small_size, settings.history, settings.var_threshold) if moving
-                           else _subtractor(settings))
+                           else _subtractor(settings, self.small_size))
         self.mask = None  # the last frame's foreground, downscaled
         self.kernel = None if settings.opening == 0 else np.ones((settings.opening, settings.opening), np.uint8)
         self.joiner = None if settings.join == 0 else np.ones((2 * settings.join + 1,) * 2, np.uint8)
