@@ -65,10 +65,10 @@ if(CAMSYNC_BUILD_EXAMPLES AND NOT CAMSYNC_BUILD_PYTHON)
 endif()
 
 # The core's own tests: each solver on exact data, the generic RANSAC with a mock estimator, the
-# error functions, the refiner and the batched eigenvalues.
+# error functions, the refiner, the batched eigenvalues and the background mixture.
 if(CAMSYNC_BUILD_TESTS AND NOT CAMSYNC_BUILD_PYTHON)
   enable_testing()
-  foreach(name solvers errors ransac refinement eigen pose)
+  foreach(name solvers errors ransac refinement eigen pose background)
     add_executable(camsync_test_${name} tests/cpp/test_${name}.cc)
     target_link_libraries(camsync_test_${name} PRIVATE camsync_benchmark)
     target_include_directories(camsync_test_${name} PRIVATE tests/cpp)
