@@ -27,7 +27,7 @@ from camsync.network.selection import (
     resolve_selection,
     spanning_pairs,
 )
-from camsync.network.timeline import Link, cycle_errors, solve_timeline
+from camsync.network.timeline import Link, confirmed_links, cycle_errors, joining_links, solve_timeline
 from camsync.synthetic import make_logged_cameras, make_network
 from camsync.synthetic.area import make_area_network
 
@@ -358,6 +358,20 @@ def test_a_group_that_one_pair_alone_joins_is_left_unplaced_when_two_links_are_a
     assert not links[-1].used and np.allclose(beta[:3], truth[:3])
     assert beyond_bridges(6, pairs, 0) == {3, 4, 5} and beyond_bridges(6, pairs, 4) == {0, 1, 2}
     assert beyond_bridges(6, pairs[:6] + [(2, 3), (1, 4)], 0) == set()  # two paths: checked
+
+
+def test_two_groups_that_two_agreeing_pairs_join_share_one_timeline():
+    # Two consistent triangles joined by the pairs 2-3 and 1-4, which no triangle checks; they agree
+    # on how the groups' clocks relate, so both groups are placed even when two links are asked for.
+    # A third group joined by two pairs that disagree stays off the timeline.
+    truth = np.array([0.0, 10.0, 20.0, 900.0, 910.0, 920.0, 2000.0, 2010.0, 2020.0])
+    pairs = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5), (6, 7), (7, 8), (6, 8), (2, 3), (1, 4), (5, 6), (4, 7)]
+    links = [_link(a, b, 1.0, truth[b] - truth[a]) for a, b in pairs]
+    links[-1].result.beta += 300.0  # pair 4-7 confidently wrong: it disagrees with pair 5-6
+    rho, beta, reliable = solve_timeline(9, links, 0, 2)
+    assert list(reliable) == [True] * 6 + [False] * 3
+    assert np.allclose(beta[:6], truth[:6]) and links[9].used and links[10].used
+    assert {id(p) for p in joining_links(9, links, confirmed_links(links))} == {id(links[9]), id(links[10])}
 
 
 def test_the_timeline_proposes_the_recordings_that_overlap_a_camera_there_most():

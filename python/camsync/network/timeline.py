@@ -51,13 +51,14 @@ def _solve(n: int, links: list[Link], reference: int):
 
 
 def _least_squares(n: int, a: np.ndarray, b: np.ndarray, y: np.ndarray, weights: np.ndarray,
-                   reference: int) -> np.ndarray:
-    """x (x[reference] = 0, 0 off the links) minimising sum w (x_b - x_a - y)^2: the normal
-    equations of the links' graph, sparse (each link two entries), solved directly."""
+                   reference) -> np.ndarray:
+    """x (x = 0 at the reference, or at each of several references, one a group; 0 off the links)
+    minimising sum w (x_b - x_a - y)^2: the normal equations of the links' graph, sparse (each
+    link two entries), solved directly."""
     rows = np.arange(len(y))
     incidence = coo_array((np.r_[np.ones(len(y)), -np.ones(len(y))], (np.r_[rows, rows], np.r_[b, a])),
                           shape=(len(y), n)).tocsc()
-    unknowns = np.setdiff1d(np.union1d(a, b), [reference])
+    unknowns = np.setdiff1d(np.union1d(a, b), np.atleast_1d(reference))
     x = np.zeros(n)
     if len(unknowns):
         D = incidence[:, unknowns]
@@ -103,6 +104,49 @@ def confirmed_links(links: list[Link]) -> list[Link]:
     return [p for p in links if (p.a, p.b) in confirmed]
 
 
+def joining_links(n: int, reliable: list[Link], confirmed: list[Link]) -> list[Link]:
+    """The unconfirmed reliable links between two groups that confirmed links hold together, where
+    at least two of them agree on how the two groups' clocks relate: a cycle through both groups
+    checks them, as a triangle checks its pairs (a lone link between two such groups is never
+    used: in an area network of 1000 cameras most of them were wrong)."""
+    labels = _groups(n, confirmed)
+    touched = np.zeros(n, bool)
+    touched[[k for p in confirmed for k in (p.a, p.b)]] = True
+    kept = {id(p) for p in confirmed}
+    between: dict[tuple[int, int], list[Link]] = {}
+    for p in reliable:
+        if id(p) not in kept and touched[p.a] and touched[p.b] and labels[p.a] != labels[p.b]:
+            between.setdefault(tuple(sorted((labels[p.a], labels[p.b]))), []).append(p)
+    if not between:
+        return []
+    roots = np.unique(np.flatnonzero(touched)[np.unique(labels[touched], return_index=True)[1]])
+    rho, beta = _solve(n, confirmed, roots)  # each camera's clock in frames of its group's root
+    joined = []
+    for (first, _), group in between.items():
+        maps = [_group_map(p, first, labels, rho, beta) for p in group]
+        agreeing = max(([q for q in range(len(group)) if _maps_agree(maps[i], maps[q])] for i in range(len(group))),
+                       key=len)
+        if len(agreeing) >= 2:
+            joined += [group[q] for q in agreeing]
+    return joined
+
+
+def _group_map(p: Link, first: int, labels: np.ndarray, rho: np.ndarray, beta: np.ndarray):
+    """Link p as a map between its cameras' groups' clocks, t2 = slope t1 + intercept (group
+    `first`'s root frames t1 to the other's t2), and t1 at the middle of the pair's overlap."""
+    x, y = (p.a, p.b) if labels[p.a] == first else (p.b, p.a)
+    r, c = p.result.rho, p.result.beta
+    slope, offset = (r, c) if x == p.a else (1.0 / r, -c / r)  # j_y = slope j_x + offset
+    middle = p.middle if x == p.a else float(p.result.mapping(p.middle))
+    return (slope * rho[x] / rho[y], (slope * beta[x] + offset - beta[y]) / rho[y], (middle - beta[x]) / rho[x])
+
+
+def _maps_agree(one, other) -> bool:
+    """Two links' maps between the same two groups agree at the middles of both pairs' overlaps
+    (camsync.assess.link_agrees, in frames of the second group's root)."""
+    return all(link_agrees((one[0] - other[0]) * t + one[1] - other[1]) for t in (one[2], other[2]))
+
+
 def _cycle_error(by_pair: dict, a: int, b: int, c: int) -> float:
     """|a -> b -> c minus a -> c| in frames of c, at the middle of the a-c overlap (a < c; b any
     other camera)."""
@@ -120,13 +164,15 @@ def _map(link: Link, source: int, frame: float) -> float:
 
 def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int = 1):
     """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
-    The reliable links that some consistent triangle confirms come first; a camera none of whose
-    links is confirmed is placed by its unconfirmed ones where they all agree with the timeline and
+    The reliable links that some consistent triangle confirms come first, with the links that join
+    two groups of them where two agree (joining_links); a camera none of whose links is confirmed
+    is placed by its unconfirmed ones where they all agree with the timeline and
     there are at least min_links of them (a single pair checks nothing: min_links 2 leaves such a
     camera unplaced, and so every camera that the used links join to the reference only across a
     bridge, one link that no cycle checks)."""
     reliable = [p for p in links if p.result.reliable]
     confirmed = confirmed_links(reliable)
+    confirmed += joining_links(n, reliable, confirmed)
     touched = {k for p in confirmed for k in (p.a, p.b)}
     kept = {id(p) for p in confirmed}
     active = confirmed + [p for p in reliable if id(p) not in kept and not {p.a, p.b} <= touched]
