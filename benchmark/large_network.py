@@ -12,12 +12,14 @@ pairs="spanning" through a Dask LocalCluster of --workers processes, then the sa
 Each row: pairs synchronized, cameras placed, the timeline's error against the truth (frames of
 each placed camera at the middle of its samples, mapped from the reference; and between every two
 placed cameras that saw the object together for over SHARED frames, at the middle of that time),
-the wall time, and the reliable pairs more than a frame off the truth. Then how
-the pair selection and the timeline grow: the time of the spanning selection's evidence on
---evidence cameras (the pairs the index proposes, and every pair up to --all-pairs-up-to cameras),
-and of the timeline solve, its cycle errors and the next round's pairs on links of --timeline
-cameras along a line, each linked to its 1st, 2nd, 3rd, 5th, 7th and 11th next (pairs made up,
-not synchronized: the solve alone).
+the wall time, the reliable pairs more than a frame off the truth, and the pairs synchronized
+whose cameras never saw the object at the same time. Then how the pair selection and the timeline
+grow: on --evidence cameras, the time of the spanning selection's evidence (on the pairs the
+index proposes, and on every pair up to --all-pairs-up-to cameras) and its recall (the share of
+the pairs that saw the object together for over SHARED frames that it compares); on links of
+--timeline cameras along a line, each linked to its 1st, 2nd, 3rd, 5th, 7th and 11th next (pairs
+made up, not synchronized: the solve alone), the time of the timeline solve, its cycle errors and
+the next round's pairs.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from itertools import combinations
 from pathlib import Path
 
 import numpy as np
-from scipy.sparse import csr_array
+from scipy.sparse import csr_array, triu
 
 from camsync import synchronize_network
 from camsync.formats.track_files import write_tracks
@@ -64,8 +66,7 @@ def overlap_errors(scene, cameras: list[int], rho, beta, placed) -> np.ndarray:
     timeline holds the cameras that film the same moments, whatever their distance to the reference."""
     k = np.flatnonzero(placed)
     c = np.array(cameras)[k]
-    seen = [(scene.cams[j].frames - scene.beta[j]) / scene.rho[j] for j in c]  # camera 0's frames
-    first, last = np.array([s.min() for s in seen]), np.array([s.max() for s in seen])
+    first, last = _seen_spans(scene, list(c))
     a, b = np.triu_indices(len(k), 1)
     shared = np.minimum(last[a], last[b]) - np.maximum(first[a], first[b])
     a, b = a[shared > SHARED], b[shared > SHARED]
@@ -85,11 +86,18 @@ def wrong_pairs(scene, cameras: list[int], net) -> str:
     return f"{wrong}/{len(reliable)}"
 
 
+def blind_pairs(scene, cameras: list[int], net) -> str:
+    """The synchronized pairs whose cameras never saw the object at the same time, of all."""
+    first, last = _seen_spans(scene, cameras)
+    a, b = np.array([[p.a, p.b] for p in net.pairs]).T
+    return f"{int(np.sum(np.minimum(last[a], last[b]) <= np.maximum(first[a], first[b])))}/{len(net.pairs)}"
+
+
 def row(case: str, synced: int, total: int, placed, errors: np.ndarray, pairs: np.ndarray, seconds: float,
-        wrong: str = "-") -> None:
+        wrong: str = "-", blind: str = "-") -> None:
     figures = [f"{f(e):.3f}" if len(e) else "-" for e in (errors, pairs) for f in (np.median, np.max)]
     print(f"{case:<34}{f'{synced}/{total}':>11}{f'{int(np.sum(placed))}/{len(placed)}':>9}"
-          + "".join(f"{x:>10}" for x in figures) + f"{seconds:>9.1f}{wrong:>11}")
+          + "".join(f"{x:>10}" for x in figures) + f"{seconds:>9.1f}{wrong:>11}{blind:>13}")
 
 
 def through_library(scene, cameras, selection, **options):
@@ -99,7 +107,8 @@ def through_library(scene, cameras, selection, **options):
     seconds = time.perf_counter() - start
     errors = timeline_errors(scene, cameras, net.reference, net.rho, net.beta, net.reliable)
     pairs = overlap_errors(scene, cameras, net.rho, net.beta, net.reliable)
-    return len(net.pairs), net.reliable, errors, pairs, seconds, wrong_pairs(scene, cameras, net)
+    return (len(net.pairs), net.reliable, errors, pairs, seconds, wrong_pairs(scene, cameras, net),
+            blind_pairs(scene, cameras, net))
 
 
 def through_cli(scene, address: str):
@@ -127,17 +136,36 @@ def through_cli(scene, address: str):
 
 def evidence_times(sizes: list[int], all_pairs_up_to: int, seed: int) -> None:
     """The spanning selection's evidence on area networks of each size: on the index's pairs, and
-    on every pair."""
+    on every pair; with the share of the pairs that saw the object together for over SHARED frames
+    that were compared (the index's recall)."""
     if sizes:
-        print(f"{'evidence':<24}{'cameras':>8}{'pairs':>10}{'seconds':>9}")
+        print(f"{'evidence':<24}{'cameras':>8}{'pairs':>10}{'seconds':>9}{'recall':>8}")
     for n in sizes:
         scene = make_area_network(n, seed=seed)
+        together = covisible_pairs(scene, list(range(n)))
         for name, pairs in (("index", None), ("every pair", list(combinations(range(n), 2)))):
             if pairs is not None and n > all_pairs_up_to:
                 continue
             start = time.perf_counter()
             evidence = covisibility(scene.cams, scene.fps, pairs)
-            print(f"{name:<24}{n:>8}{evidence.nnz // 2:>10}{time.perf_counter() - start:>9.1f}")
+            seconds = time.perf_counter() - start
+            compared = triu(evidence, k=1).tocoo()
+            found = len(together & set(zip(compared.row.tolist(), compared.col.tolist())))
+            print(f"{name:<24}{n:>8}{evidence.nnz // 2:>10}{seconds:>9.1f}{found / max(len(together), 1):>8.2f}")
+
+
+def covisible_pairs(scene, cameras: list[int]) -> set[tuple[int, int]]:
+    """The pairs (a < b, indices into cameras) that saw the object together for over SHARED frames."""
+    first, last = _seen_spans(scene, cameras)
+    a, b = np.triu_indices(len(cameras), 1)
+    keep = np.minimum(last[a], last[b]) - np.maximum(first[a], first[b]) > SHARED
+    return set(zip(a[keep].tolist(), b[keep].tolist()))
+
+
+def _seen_spans(scene, cameras: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """The first and last frame of camera 0 in which each camera saw the object."""
+    seen = [(scene.cams[j].frames - scene.beta[j]) / scene.rho[j] for j in cameras]
+    return np.array([s.min() for s in seen]), np.array([s.max() for s in seen])
 
 
 class _Agreeing:
@@ -197,7 +225,7 @@ def main() -> None:
     print(f"area network of {args.cameras} cameras (seed {args.seed}), {args.workers} workers")
     print(f"{'':<54}{'to the reference':>20}{'overlapping pairs':>20}")
     print(f"{'case':<34}{'pairs':>11}{'placed':>9}{'median':>10}{'max':>10}{'median':>10}{'max':>10}{'wall s':>9}"
-          f"{'off > 1':>11}")
+          f"{'off > 1':>11}{'never both':>13}")
     n = len(subset)
     for selection in ("all", "spanning"):
         synced, *figures = through_library(scene, subset, selection, workers=args.workers)

@@ -1,18 +1,19 @@
-"""Running independent jobs (videos to track, camera pairs) in parallel: a local process pool or a
-Dask cluster."""
+"""Running independent jobs (videos to track, camera pairs) in parallel: a local process pool, kept
+for later calls, or a Dask cluster."""
 
 from __future__ import annotations
 
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 
 def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None, progress=None) -> list:
     """[function(job) for job in jobs], in order.
 
     scheduler: None for a local process pool of `workers` processes (default: the CPU count;
-    1 runs in this process), a Dask scheduler address ("tcp://host:8786") or a
+    1 runs in this process; the pool serves later calls too), a Dask scheduler address ("tcp://host:8786") or a
     dask.distributed.Client. progress(done, total) is called as jobs finish."""
     total = len(jobs)
     if scheduler is not None:
@@ -26,16 +27,34 @@ def map_jobs(function, jobs: list, *, scheduler=None, workers: int | None = None
                 progress(len(results), total)
         return results
     results = [None] * total
-    # Workers forked from a fresh server, not from this process: a process that already runs
-    # threads (OpenCV's, BLAS's, a caller's) can leave a forked copy holding a lock forever, or kill it.
-    context = multiprocessing.get_context("forkserver")
-    with ProcessPoolExecutor(max_workers=min(workers, total), mp_context=context, initializer=one_thread_each) as pool:
-        futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
+    pool = _pool(workers)
+    futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
+    try:
         for done, future in enumerate(as_completed(futures), start=1):
             results[futures[future]] = future.result()
             if progress is not None:
                 progress(done, total)
+    except BaseException as error:
+        for future in futures:
+            future.cancel()
+        if isinstance(error, BrokenProcessPool):  # a worker died: the next call starts a new pool
+            _pools.pop(workers, None)
+        raise
     return results
+
+
+_pools: dict[int, ProcessPoolExecutor] = {}
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    """The process pool of `workers` processes, kept for this process's life: starting one costs
+    about a second (each worker imports camsync), and a network runs several rounds of jobs."""
+    if workers not in _pools:
+        # Workers forked from a fresh server, not from this process: a process that already runs
+        # threads (OpenCV's, BLAS's, a caller's) can leave a forked copy holding a lock forever, or kill it.
+        context = multiprocessing.get_context("forkserver")
+        _pools[workers] = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=one_thread_each)
+    return _pools[workers]
 
 
 def one_thread_each() -> None:
