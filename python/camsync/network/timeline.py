@@ -166,10 +166,10 @@ def solve_timeline(n: int, links: list[Link], reference: int = 0, min_links: int
     """The global timeline from pairwise links: (rho, beta, reliable per camera), marking links used.
     The reliable links that some consistent triangle confirms come first, with the links that join
     two groups of them where two agree (joining_links); a camera none of whose links is confirmed
-    is placed by its unconfirmed ones where they all agree with the timeline and
-    there are at least min_links of them (a single pair checks nothing: min_links 2 leaves such a
-    camera unplaced, and so every camera that the used links join to the reference only across a
-    bridge, one link that no cycle checks)."""
+    is placed by its unconfirmed ones where they all agree with the timeline and there are at
+    least min_links of them (a single pair checks nothing: min_links 2 leaves such a camera
+    unplaced, and so every camera that the used links join to the reference only across a bridge,
+    one link that no cycle checks)."""
     reliable = [p for p in links if p.result.reliable]
     confirmed = confirmed_links(reliable)
     confirmed += joining_links(n, reliable, confirmed)
