@@ -119,7 +119,7 @@ def joining_links(n: int, reliable: list[Link], confirmed: list[Link]) -> list[L
             between.setdefault(tuple(sorted((labels[p.a], labels[p.b]))), []).append(p)
     if not between:
         return []
-    roots = np.unique(np.flatnonzero(touched)[np.unique(labels[touched], return_index=True)[1]])
+    roots = np.flatnonzero(touched)[np.unique(labels[touched], return_index=True)[1]]  # a camera a group
     rho, beta = _solve(n, confirmed, roots)  # each camera's clock in frames of its group's root
     joined = []
     for (first, _), group in between.items():
