@@ -40,6 +40,8 @@ add_library(camsync
   cpp/camsync/robust/refinement.cc
   cpp/camsync/robust/scoring.cc
   cpp/camsync/image/background.cc
+  cpp/camsync/image/blobs.cc
+  cpp/camsync/image/downscale.cc
 )
 target_include_directories(camsync PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(camsync PUBLIC Eigen3::Eigen)
@@ -65,10 +67,10 @@ if(CAMSYNC_BUILD_EXAMPLES AND NOT CAMSYNC_BUILD_PYTHON)
 endif()
 
 # The core's own tests: each solver on exact data, the generic RANSAC with a mock estimator, the
-# error functions, the refiner, the batched eigenvalues and the background mixture.
+# error functions, the refiner, the batched eigenvalues, the background mixture and the blob finder.
 if(CAMSYNC_BUILD_TESTS AND NOT CAMSYNC_BUILD_PYTHON)
   enable_testing()
-  foreach(name solvers errors ransac refinement eigen pose background)
+  foreach(name solvers errors ransac refinement eigen pose background blobs)
     add_executable(camsync_test_${name} tests/cpp/test_${name}.cc)
     target_link_libraries(camsync_test_${name} PRIVATE camsync_benchmark)
     target_include_directories(camsync_test_${name} PRIVATE tests/cpp)
@@ -83,7 +85,7 @@ if(CAMSYNC_BUILD_PYTHON)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_core NB_STATIC bindings/module.cc bindings/convert.cc bindings/parse.cc bindings/solvers.cc
                       bindings/ransac.cc bindings/errors.cc bindings/refinement.cc bindings/trajectory.cc
-                      bindings/prior.cc bindings/background.cc)
+                      bindings/prior.cc bindings/background.cc bindings/image.cc)
   target_link_libraries(_core PRIVATE camsync)
   # The problem generator and the solver benchmark: a module of their own, apart from the core's.
   nanobind_add_module(_benchmark NB_STATIC bindings/benchmark.cc bindings/convert.cc)

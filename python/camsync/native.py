@@ -23,6 +23,7 @@ solver_registry = _core.solver_registry
 interpolate_linear = _core.interpolate_linear
 linear_correspondences = _core.linear_correspondences
 smallest_eigenvalues = _core.smallest_eigenvalues
+downscale, find_blobs = _core.downscale, _core.find_blobs
 # The minimal and classical solvers, one to one with the C++ names (camsync.solvers documents them).
 f_beta_8pt, f_beta_9pt, h_beta_5pt = _core.f_beta_8pt, _core.f_beta_9pt, _core.h_beta_5pt
 f_7pt, f_8pt, h_4pt = _core.f_7pt, _core.f_8pt, _core.h_4pt

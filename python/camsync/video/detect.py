@@ -1,7 +1,8 @@
-"""Moving objects in a camera's frames: background subtraction on a downscaled copy (MOG2's
+"""Moving objects in a camera's frames: background subtraction on a bilinear downscaled copy (MOG2's
 Gaussian mixture in camsync's C++ core, or OpenCV's subtractors, or for a moving camera the
-mosaic's in its reference view), cleaned by morphology, blobs by connected components with area
-limits, each blob's centre refined to sub-pixel precision on the full-resolution luma."""
+mosaic's in its reference view), cleaned by morphology; then, in the C++ core, blobs by connected
+components with area limits, each blob's centre refined to sub-pixel precision on the
+full-resolution luma."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import cv2
 import numpy as np
 
 from ..fields import check_fields, count_of_at_least, option
-from ..native import MixtureBackground
+from ..native import MixtureBackground, downscale, find_blobs
 from ..validate import check_non_negative, check_positive
 from .mosaic import MosaicBackground
 from .motion import scaling
@@ -55,13 +56,6 @@ class Detections:
     areas: np.ndarray
 
 
-def _median(values: np.ndarray) -> float:
-    """The upper median: np.median's answer for an odd count, without its overhead (it runs for
-    every blob of every frame)."""
-    middle = len(values) // 2
-    return float(np.partition(values, middle)[middle])
-
-
 def _subtractor(settings: DetectorSettings, size: tuple[int, int]):
     if settings.subtractor == "mixture":
         return MixtureBackground(*size, settings.history, settings.var_threshold)
@@ -95,8 +89,7 @@ class Detector:
     def __call__(self, luma: np.ndarray, to_reference: np.ndarray | None = None) -> Detections:
         """The frame's blobs; to_reference: a moving camera's homography of the frame (coded
         full-resolution pixels to the reference view's)."""
-        # Bilinear at a 1/k scale averages 2x2 pixels: a third of the time of INTER_AREA.
-        small = cv2.resize(luma, self.small_size, interpolation=cv2.INTER_LINEAR)
+        small = downscale(luma, *self.small_size)
         if to_reference is None:
             mask = self.subtractor.apply(small)
         else:
@@ -110,58 +103,7 @@ class Detector:
         if self.kernel is not None:
             mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self.kernel)
         joined = mask if self.joiner is None else cv2.dilate(mask, self.joiner)
-        x, y, w, h = cv2.boundingRect(joined)
-        if w == 0:
-            return Detections(np.zeros((0, 2)), np.zeros(0))
-        # Components inside the foreground's bounding box only: most frames have little foreground.
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(joined[y:y + h, x:x + w], connectivity=8)
-        # Areas of the foreground itself, not of its dilation.
-        foreground = np.bincount(labels[mask[y:y + h, x:x + w] > 0], minlength=count) / self.scale**2
-        stats[:, 0] += x
-        stats[:, 1] += y
-        boxes = np.array([self._box(stat) for stat in stats])
-        centres, areas = [], []
-        for label in range(1, count):
-            area = foreground[label]
-            if not self.settings.min_area <= area <= self.settings.max_area:
-                continue
-            centre = self._refined_centre(luma, labels, (x, y), label, boxes[label])
-            if centre is not None:
-                centres.append(centre)
-                areas.append(area)
-        return Detections(np.array(centres, dtype=float).reshape(-1, 2), np.array(areas, dtype=float))
-
-    def _box(self, stat) -> tuple[int, int, int, int]:
-        """A component's full-resolution box (x0, y0, x1, y1), with the margin, inside the frame."""
-        x, y, w, h = (int(v) for v in stat[:4])
-        s, m = self.scale, self.settings.margin
-        return (max(0, int(np.floor(x / s)) - m), max(0, int(np.floor(y / s)) - m),
-                min(self.shape[1], int(np.ceil((x + w) / s)) + m), min(self.shape[0], int(np.ceil((y + h) / s)) + m))
-
-    def _refined_centre(self, luma, labels, corner, label, box) -> np.ndarray | None:
-        """The centroid of |luma - background| over the blob's own pixels (its component,
-        joined, at full resolution) inside its box, the background and its noise from the box's
-        border: neither another blob nor a textured background around it pulls the centre."""
-        x0, y0, x1, y1 = box
-        patch = luma[y0:y1, x0:x1].astype(np.float32)
-        if patch.shape[0] < 3 or patch.shape[1] < 3:
-            return None
-        ring = np.concatenate([patch[0], patch[-1], patch[1:-1, 0], patch[1:-1, -1]])
-        background = _median(ring)
-        noise = 1.4826 * _median(np.abs(ring - background)) + 0.5
-        weight = np.abs(patch - background) - NOISE_SIGMAS * noise
-        weight[~self._own(labels, corner, label, box)] = 0
-        np.maximum(weight, 0, out=weight)
-        moments = cv2.moments(weight)
-        if not moments["m00"] > 0:
-            return None
-        return np.array([x0 + moments["m10"] / moments["m00"], y0 + moments["m01"] / moments["m00"]])
-
-    def _own(self, labels, corner, label, box) -> np.ndarray:
-        """Over the full-resolution box (x0, y0, x1, y1): the pixels of the blob's component."""
-        x0, y0, x1, y1 = box
-        rows = ((np.arange(y0, y1) + 0.5) * self.scale).astype(int) - corner[1]
-        cols = ((np.arange(x0, x1) + 0.5) * self.scale).astype(int) - corner[0]
-        inside = np.outer((rows >= 0) & (rows < labels.shape[0]), (cols >= 0) & (cols < labels.shape[1]))
-        owner = labels[np.ix_(rows.clip(0, labels.shape[0] - 1), cols.clip(0, labels.shape[1] - 1))]
-        return inside & (owner == label)
+        settings = self.settings
+        centres, areas = find_blobs(mask, joined, luma, self.scale, settings.margin, settings.min_area,
+                                    settings.max_area, NOISE_SIGMAS)
+        return Detections(centres, areas)
