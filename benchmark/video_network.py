@@ -1,7 +1,7 @@
 """A network of videos: tracking and synchronization against the plain decoding of every video.
 
     python benchmark/video_network.py [--cameras 20] [--seconds 60] [--size 1920x1080] [--workers 2]
-                                      [--small 4]
+                                      [--small 4] [--keep FOLDER]
 
 Renders --cameras still cameras (camsync.synthetic.render_scene: one drone, 30 and 25 fps in
 turn, starts up to 2 s apart) of --seconds each into a temporary folder and writes their network
@@ -9,7 +9,8 @@ configuration. Then, in one run and on the same cores: the plain decoding of eve
 each video a job on --workers processes); `camsync network` of the configuration (tracking every
 video on the workers, then every pair) with --workers and no cache, against that decoding
 (target <= 1.5); and on the first --small videos `camsync network --workers 1` against
-`--workers 2` (target <= 0.6). Each row: wall time, cameras placed.
+`--workers 2` (target <= 0.6). Each row: wall time, cameras placed. --keep: render into FOLDER and
+keep the videos there, or time the ones a run with the same arguments left there.
 """
 
 from __future__ import annotations
@@ -35,9 +36,9 @@ def decoded_frames(path: str) -> int:
         return sum(1 for _ in container.decode(container.streams.video[0]))
 
 
-def write_config(folder: Path, videos, count: int) -> Path:
+def write_config(folder: Path, cameras: list[VideoCamera], count: int) -> Path:
     path = folder / f"network{count}.yaml"
-    entries = [f"  - {{name: {v.camera.name}, video: {v.path.name}, fps: {v.camera.fps}}}" for v in videos[:count]]
+    entries = [f"  - {{name: {c.name}, video: {c.file_name}, fps: {c.fps}}}" for c in cameras[:count]]
     path.write_text("cameras:\n" + "\n".join(entries) + "\n")
     return path
 
@@ -62,31 +63,43 @@ def main() -> None:
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--small", type=int, default=4, help="videos of the --workers 1 against 2 rows")
+    parser.add_argument("--keep", help="a folder to render the videos into and keep, or to time the ones kept there")
     args = parser.parse_args()
     width, height = (int(v) for v in args.size.split("x"))
     rng = np.random.default_rng(3)
     cameras = [VideoCamera(f"cam{k}", width, height, (30.0, 25.0)[k % 2], start=float(rng.uniform(0, 2)))
                for k in range(args.cameras)]
     with tempfile.TemporaryDirectory() as name:
-        folder = Path(name)
-        start = time.perf_counter()
-        videos = render_scene(folder, cameras, duration=args.seconds, seed=3).videos
-        print(f"{args.cameras} videos of {args.seconds:g} s at {width}x{height} rendered in "
-              f"{time.perf_counter() - start:.0f} s; {args.workers} workers")
+        folder = Path(args.keep or name)
+        rendered(folder, cameras, args)
         print(f"{'case':<44}{'wall s':>8}{'placed':>8}{'ratio':>8}")
         start = time.perf_counter()
-        map_jobs(decoded_frames, [str(v.path) for v in videos], workers=args.workers)
+        map_jobs(decoded_frames, [str(folder / c.file_name) for c in cameras], workers=args.workers)
         decoding = time.perf_counter() - start
         print(f"{f'plain decoding of {args.cameras} videos':<44}{decoding:>8.1f}")
-        seconds, placed = network(write_config(folder, videos, args.cameras), args.workers)
+        seconds, placed = network(write_config(folder, cameras, args.cameras), args.workers)
         print(f"{f'camsync network, {args.cameras} videos':<44}{seconds:>8.1f}{f'{placed}/{args.cameras}':>8}"
               f"{seconds / decoding:>8.2f}   (target <= 1.5 times the decoding)")
-        small = write_config(folder, videos, args.small)
+        small = write_config(folder, cameras, args.small)
         one, placed = network(small, 1)
         print(f"{f'camsync network, {args.small} videos, --workers 1':<44}{one:>8.1f}{f'{placed}/{args.small}':>8}")
         two, placed = network(small, 2)
         print(f"{f'camsync network, {args.small} videos, --workers 2':<44}{two:>8.1f}{f'{placed}/{args.small}':>8}"
               f"{two / one:>8.2f}   (target <= 0.6 times --workers 1)")
+
+
+def rendered(folder: Path, cameras: list[VideoCamera], args) -> None:
+    """The cameras' videos in folder: rendered, unless a run with the same arguments left them there."""
+    made = folder / "rendered.json"
+    asked = {"cameras": args.cameras, "seconds": args.seconds, "size": args.size}
+    if made.exists() and json.loads(made.read_text()) == asked:
+        print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} kept in {folder}; {args.workers} workers")
+        return
+    start = time.perf_counter()
+    render_scene(folder, cameras, duration=args.seconds, seed=3)
+    made.write_text(json.dumps(asked))
+    print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} rendered in {time.perf_counter() - start:.0f} s; "
+          f"{args.workers} workers")
 
 
 if __name__ == "__main__":
