@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "camsync/util/vector_clones.h"
+
 namespace camsync {
 
 MixtureBackground::MixtureBackground(size_t width, size_t height, const BackgroundOptions &options)
@@ -15,6 +17,8 @@ MixtureBackground::MixtureBackground(size_t width, size_t height, const Backgrou
     weight_.assign(n, 0.0f);
 }
 
+// A frame's every pixel, three modes each: cloned for AVX2 (util/vector_clones.h).
+CAMSYNC_VECTOR_CLONES
 void MixtureBackground::apply(const uint8_t *image, std::ptrdiff_t row_stride, uint8_t *mask) {
     ++frames_;
     if (frames_ == 1) return start(image, row_stride, mask);

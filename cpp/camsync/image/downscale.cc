@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "camsync/util/vector_clones.h"
+
 namespace camsync {
 namespace {
 
@@ -35,6 +37,7 @@ std::vector<Tap> taps(size_t source, size_t target) {
 
 }  // namespace
 
+CAMSYNC_VECTOR_CLONES  // every frame's first step
 void downscale(const Picture &picture, size_t width, size_t height, uint8_t *out) {
     const std::vector<Tap> cols = taps(picture.width, width), rows = taps(picture.height, height);
     std::vector<uint16_t> blended(picture.width);  // a target row's two source rows, blended: times ONE

@@ -2,7 +2,8 @@
 // inlined: for the baseline x86-64 and for x86-64-v3 (AVX2 and FMA: twice the vector width),
 // and the dynamic loader picks the version the CPU runs (GNU ifunc). Elsewhere: the baseline only.
 //
-// Only the RANSAC scoring is cloned. The solvers are not: FMA changes their rounding, and the
+// The RANSAC scoring and the detector's per-frame steps (the downscaling, the background mixture)
+// are cloned. The solvers are not: FMA changes their rounding, and the
 // 8-point F+beta solver's instances near a rank drop of its pencil are sensitive to it (one of
 // tests/test_solvers.py's loses its solution); a clone with AVX2 but no FMA keeps the rounding
 // but saves only 9 % of that solver's instructions (callgrind).
