@@ -1,7 +1,7 @@
 """A network of videos: tracking and synchronization against the plain decoding of every video.
 
     python benchmark/video_network.py [--cameras 20] [--seconds 60] [--size 1920x1080] [--workers 2]
-                                      [--small 4] [--keep FOLDER]
+                                      [--small 4] [--repeat 3] [--keep FOLDER]
 
 Renders --cameras still cameras (camsync.synthetic.render_scene: one drone, 30 and 25 fps in
 turn, starts up to 2 s apart) of --seconds each into a temporary folder and writes their network
@@ -9,7 +9,9 @@ configuration. Then, in one run and on the same cores: the plain decoding of eve
 each video a job on --workers processes); `camsync network` of the configuration (tracking every
 video on the workers, then every pair) with --workers and no cache, against that decoding
 (target <= 1.5); and on the first --small videos `camsync network --workers 1` against
-`--workers 2` (target <= 0.6). Each row: wall time, cameras placed. --keep: render into FOLDER and
+`--workers 2` (target <= 0.6). Each row: the median wall time of --repeat runs, the runs of the
+two cases it compares taking turns (the machine's speed drifts over minutes), and the cameras
+placed. --keep: render into FOLDER and
 keep the videos there, or time the ones a run with the same arguments left there.
 """
 
@@ -63,6 +65,7 @@ def main() -> None:
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--small", type=int, default=4, help="videos of the --workers 1 against 2 rows")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each case, taking turns")
     parser.add_argument("--keep", help="a folder to render the videos into and keep, or to time the ones kept there")
     args = parser.parse_args()
     width, height = (int(v) for v in args.size.split("x"))
@@ -73,19 +76,30 @@ def main() -> None:
         folder = Path(args.keep or name)
         rendered(folder, cameras, args)
         print(f"{'case':<44}{'wall s':>8}{'placed':>8}{'ratio':>8}")
-        start = time.perf_counter()
-        map_jobs(decoded_frames, [str(folder / c.file_name) for c in cameras], workers=args.workers)
-        decoding = time.perf_counter() - start
+        videos = [str(folder / c.file_name) for c in cameras]
+        config, small = write_config(folder, cameras, args.cameras), write_config(folder, cameras, args.small)
+        (decoding, _), (seconds, placed) = in_turn(args.repeat, lambda: (plain_decoding(videos, args.workers), None),
+                                              lambda: network(config, args.workers))
         print(f"{f'plain decoding of {args.cameras} videos':<44}{decoding:>8.1f}")
-        seconds, placed = network(write_config(folder, cameras, args.cameras), args.workers)
         print(f"{f'camsync network, {args.cameras} videos':<44}{seconds:>8.1f}{f'{placed}/{args.cameras}':>8}"
               f"{seconds / decoding:>8.2f}   (target <= 1.5 times the decoding)")
-        small = write_config(folder, cameras, args.small)
-        one, placed = network(small, 1)
-        print(f"{f'camsync network, {args.small} videos, --workers 1':<44}{one:>8.1f}{f'{placed}/{args.small}':>8}")
-        two, placed = network(small, 2)
-        print(f"{f'camsync network, {args.small} videos, --workers 2':<44}{two:>8.1f}{f'{placed}/{args.small}':>8}"
+        (one, placed_one), (two, placed_two) = in_turn(args.repeat, lambda: network(small, 1),
+                                                       lambda: network(small, 2))
+        print(f"{f'camsync network, {args.small} videos, --workers 1':<44}{one:>8.1f}{f'{placed_one}/{args.small}':>8}")
+        print(f"{f'camsync network, {args.small} videos, --workers 2':<44}{two:>8.1f}{f'{placed_two}/{args.small}':>8}"
               f"{two / one:>8.2f}   (target <= 0.6 times --workers 1)")
+
+
+def plain_decoding(videos: list[str], workers: int) -> float:
+    start = time.perf_counter()
+    map_jobs(decoded_frames, videos, workers=workers)
+    return time.perf_counter() - start
+
+
+def in_turn(repeat: int, first, second) -> tuple[tuple, tuple]:
+    """Each case's median wall time over `repeat` runs taking turns, with what its last run gave."""
+    runs = [(first(), second()) for _ in range(repeat)]
+    return tuple((float(np.median([r[k][0] for r in runs])), runs[-1][k][1]) for k in range(2))
 
 
 def rendered(folder: Path, cameras: list[VideoCamera], args) -> None:
@@ -93,12 +107,14 @@ def rendered(folder: Path, cameras: list[VideoCamera], args) -> None:
     made = folder / "rendered.json"
     asked = {"cameras": args.cameras, "seconds": args.seconds, "size": args.size}
     if made.exists() and json.loads(made.read_text()) == asked:
-        print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} kept in {folder}; {args.workers} workers")
+        print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} kept from an earlier run; "
+              f"{args.workers} workers")
         return
     start = time.perf_counter()
     render_scene(folder, cameras, duration=args.seconds, seed=3)
     made.write_text(json.dumps(asked))
-    print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} rendered in {time.perf_counter() - start:.0f} s; "
+    seconds = time.perf_counter() - start
+    print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} rendered in {seconds:.0f} s; "
           f"{args.workers} workers")
 
 

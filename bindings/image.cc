@@ -44,7 +44,10 @@ nb::tuple find(const PictureArray &mask, const PictureArray &joined, const Pictu
     const size_t centre_shape[2] = {blobs.size(), 2}, area_shape[1] = {blobs.size()};
     auto [centres, xy] = new_array<double>(centre_shape);
     auto [areas, area] = new_array<double>(area_shape);
-    for (size_t k = 0; k < blobs.size(); ++k) xy[2 * k] = blobs[k].x, xy[2 * k + 1] = blobs[k].y, area[k] = blobs[k].area;
+    for (size_t k = 0; k < blobs.size(); ++k) {
+        xy[2 * k] = blobs[k].x, xy[2 * k + 1] = blobs[k].y;
+        area[k] = blobs[k].area;
+    }
     return nb::make_tuple(centres, areas);
 }
 

@@ -8,6 +8,8 @@ import numpy as np
 def displayed_points(points: np.ndarray, rotation: int, coded_shape: tuple[int, int]) -> np.ndarray:
     """(n, 2) coded (x, y) -> displayed (x, y) for a display rotating the coded picture `rotation`
     degrees counterclockwise (what np.rot90 does to the image array)."""
+    if rotation == 0:
+        return points
     height, width = coded_shape
     x, y = points[:, 0], points[:, 1]
     turned = {0: (x, y), 90: (y, width - 1 - x), 180: (width - 1 - x, height - 1 - y), 270: (height - 1 - y, x)}

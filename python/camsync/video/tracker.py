@@ -108,6 +108,8 @@ class Tracker:
         return distance
 
     def _ambiguous(self, distance: np.ndarray, k: int, d: int) -> bool:
+        if distance.shape == (1, 1):  # one track, one detection: no rival (the common case, every frame)
+            return False
         reach = self.settings.ambiguity * distance[k, d] + 1.0
         rival_detection = np.delete(distance[k], d) < reach
         rival_track = np.delete(distance[:, d], k) < reach
