@@ -82,6 +82,10 @@ def test_bad_input_is_refused():
         find_blobs(mask, mask, luma[:, ::2], 0.25, 4, 0.0, 1e9, 3.0)
     with pytest.raises(ValueError, match="scale"):
         find_blobs(mask, mask, luma, 1.5, 4, 0.0, 1e9, 3.0)
+    far = mask.copy()
+    far[8:10, 16:19] = 255  # beyond a luma smaller than the masks at this scale imply: no blob, no read past it
+    centres, _ = find_blobs(far, far, luma[:20, :40], 0.25, 4, 0.0, 1e9, 3.0)
+    assert centres.shape == (0, 2)
     with pytest.raises(ValueError, match="positive"):
         downscale(luma, 0, 10)
     with pytest.raises(ValueError, match="empty"):

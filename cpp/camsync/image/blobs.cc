@@ -119,7 +119,7 @@ std::pair<float, float> border_level(const Picture &luma, const Box &b) {
 // noise_sigmas of its noise, or false where none stands out.
 bool refined_centre(const Picture &luma, const Labelling &labelling, int label, const Box &b, const BlobOptions &o,
                     Blob &blob) {
-    if (b.x1 - b.x0 < 3 || b.y1 - b.y0 < 3) return false;
+    if (b.x1 < b.x0 + 3 || b.y1 < b.y0 + 3) return false;  // also a box past a luma smaller than the masks say
     const auto [level, noise] = border_level(luma, b);
     const float floor_level = static_cast<float>(o.noise_sigmas) * noise;
     const auto small = [&](size_t full, size_t origin) {
