@@ -11,8 +11,8 @@ video on the workers, then every pair) with --workers and no cache, against that
 (target <= 1.5); and on the first --small videos `camsync network --workers 1` against
 `--workers 2` (target <= 0.6). Each row: the median wall time of --repeat runs, the runs of the
 two cases it compares taking turns (the machine's speed drifts over minutes), and the cameras
-placed. --keep: render into FOLDER and
-keep the videos there, or time the ones a run with the same arguments left there.
+placed. --keep: render into FOLDER and keep the videos there, or time the ones a run with the
+same arguments left there.
 """
 
 from __future__ import annotations

@@ -8,18 +8,15 @@
 namespace camsync::bindings {
 namespace {
 
-// Any uint8 picture of two dimensions whose rows are contiguous (a crop of a larger one too).
-using Picture = nb::ndarray<const uint8_t, nb::ndim<2>, nb::device::cpu>;
-
-nb::ndarray<nb::numpy, uint8_t> apply(MixtureBackground &model, const Picture &image) {
+nb::ndarray<nb::numpy, uint8_t> apply(MixtureBackground &model, const PictureArray &image) {
     if (image.shape(0) != model.height() || image.shape(1) != model.width())
         throw nb::value_error("the picture's size differs from the background's");
-    if (image.stride(1) != 1) throw nb::value_error("the picture's rows must be contiguous");
+    const Picture picture = to_picture(image, "the picture");
     const size_t shape[2] = {model.height(), model.width()};
     auto [mask, data] = new_array<uint8_t>(shape);
     {
         nb::gil_scoped_release release;
-        model.apply(image.data(), image.stride(0), data);
+        model.apply(picture.data, picture.row_stride, data);
     }
     return mask;
 }

@@ -100,4 +100,9 @@ nb::object to_points_array(const Points2D &points) {
     return owned_array<double>(values.data(), values.size(), shape);
 }
 
+Picture to_picture(const PictureArray &array, const char *name) {
+    if (array.stride(1) != 1) throw nb::value_error((std::string(name) + "'s rows must be contiguous").c_str());
+    return {array.data(), array.shape(1), array.shape(0), array.stride(0)};
+}
+
 }  // namespace camsync::bindings

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "camsync/image/picture.h"
 #include "camsync/types.h"
 
 namespace camsync::bindings {
@@ -27,6 +28,12 @@ Points2D to_points(const InputArray &array, const char *name, size_t min_points,
 Points3D to_points3d(const InputArray &array, const char *name, size_t points, bool exact);
 
 void check_same_length(const Points2D &x1, const Points2D &x2, const Points2D *v);
+
+// Any uint8 array of two dimensions whose rows are contiguous (a crop of a larger one too).
+using PictureArray = nb::ndarray<const uint8_t, nb::ndim<2>, nb::device::cpu>;
+
+// The array seen in place as a Picture, or ValueError "<name>'s rows must be contiguous".
+Picture to_picture(const PictureArray &array, const char *name);
 
 // A new numpy array of T of the given shape that owns its (uninitialised) data, with a pointer to
 // that data for the core to fill.

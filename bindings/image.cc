@@ -2,19 +2,10 @@
 #include "camsync/image/blobs.h"
 #include "camsync/image/downscale.h"
 
-#include <string>
-
 #include "convert.h"
 
 namespace camsync::bindings {
 namespace {
-
-using PictureArray = nb::ndarray<const uint8_t, nb::ndim<2>, nb::device::cpu>;
-
-Picture to_picture(const PictureArray &array, const char *name) {
-    if (array.stride(1) != 1) throw nb::value_error((std::string(name) + "'s rows must be contiguous").c_str());
-    return {array.data(), array.shape(1), array.shape(0), array.stride(0)};
-}
 
 nb::ndarray<nb::numpy, uint8_t> downscaled(const PictureArray &picture, size_t width, size_t height) {
     if (width == 0 || height == 0) throw nb::value_error("the downscaled size must be positive");

@@ -12,7 +12,7 @@ def displayed_points(points: np.ndarray, rotation: int, coded_shape: tuple[int, 
         return points
     height, width = coded_shape
     x, y = points[:, 0], points[:, 1]
-    turned = {0: (x, y), 90: (y, width - 1 - x), 180: (width - 1 - x, height - 1 - y), 270: (height - 1 - y, x)}
+    turned = {90: (y, width - 1 - x), 180: (width - 1 - x, height - 1 - y), 270: (height - 1 - y, x)}
     return np.column_stack(turned[rotation])
 
 
