@@ -110,6 +110,8 @@ def rendered(folder: Path, cameras: list[VideoCamera], args) -> None:
         print(f"{args.cameras} videos of {args.seconds:g} s at {args.size} kept from an earlier run; "
               f"{args.workers} workers")
         return
+    if not made.exists() and folder.is_dir() and any(folder.iterdir()):
+        raise SystemExit(f"{folder}: not empty and not a folder of this benchmark's videos; give a new or empty one")
     start = time.perf_counter()
     render_scene(folder, cameras, duration=args.seconds, seed=3)
     made.write_text(json.dumps(asked))
